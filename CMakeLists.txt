@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(arcsym VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ARCSYM_BUILD_TESTS "Build the unit and integration tests" ON)
+option(ARCSYM_BUILD_BENCH "Build the benchmarks" ON)
+option(ARCSYM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings and deterministic floating point for every project target.
+add_library(arcsym_warnings INTERFACE)
+target_compile_options(arcsym_warnings INTERFACE -Wall -Wextra -Werror -ffp-contract=off -fno-fast-math)
+
+# The real-time rules (kinematics/, hal/, firmware/): no exceptions, no RTTI.
+add_library(arcsym_rt_rules INTERFACE)
+target_compile_options(arcsym_rt_rules INTERFACE -fno-exceptions -fno-rtti)
+target_link_libraries(arcsym_rt_rules INTERFACE arcsym_warnings)
+
+if(ARCSYM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+enable_testing()
+
+add_subdirectory(kinematics)
+foreach(dir hal firmware tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(ARCSYM_BUILD_TESTS OR ARCSYM_BUILD_BENCH)
+  add_subdirectory(tests)
+endif()
