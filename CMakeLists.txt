@@ -26,6 +26,14 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Programs that run on the Linux target are linked statically (the image carries no C library)
+# and listed in <build>/target-manifest.txt, which `tools/arcsym target-image` copies into /bin.
+define_property(GLOBAL PROPERTY ARCSYM_TARGET_BINARIES BRIEF_DOCS "programs for the target image")
+function(arcsym_target_binary tgt)
+  target_link_options(${tgt} PRIVATE -static)
+  set_property(GLOBAL APPEND PROPERTY ARCSYM_TARGET_BINARIES "$<TARGET_FILE:${tgt}>")
+endfunction()
+
 enable_testing()
 
 add_subdirectory(kinematics)
@@ -37,3 +45,7 @@ endforeach()
 if(ARCSYM_BUILD_TESTS OR ARCSYM_BUILD_BENCH)
   add_subdirectory(tests)
 endif()
+
+get_property(arcsym_target_binaries GLOBAL PROPERTY ARCSYM_TARGET_BINARIES)
+list(JOIN arcsym_target_binaries "\n" arcsym_target_manifest)
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/target-manifest.txt CONTENT "${arcsym_target_manifest}\n")
