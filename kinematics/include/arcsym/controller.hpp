@@ -1,0 +1,68 @@
+// The per-cycle function the firmware calls: closed-loop tracking of one path sample, redundancy
+// resolution and one explicit integration step. Pure: the caller owns the state (theta, including
+// the virtual joint, which lives only here). Its operation count does not depend on the inputs.
+#pragma once
+
+#include <cstdint>
+
+#include "arcsym/redundancy.hpp"
+#include "arcsym/path_sample.hpp"
+#include "arcsym/robot_model.hpp"
+
+namespace arcsym {
+
+enum class Strategy : std::uint8_t {
+  none,  ///< six-joint solve, no avoidance, virtual joint held at its value
+  mid,   ///< augmented solve, theta_bar = theta_R (eq. 7)
+  mean,  ///< augmented solve, theta_bar = theta_Lambda (eq. 8), supplied by the caller
+};
+
+struct ControllerConfig {
+  RobotModel model = puma560_welding_torch();
+  Strategy strategy = Strategy::mid;
+  Vec6 theta_bar = puma560_welding_torch().theta_R;  ///< theta_R (mid) or theta_Lambda (mean)
+  Vec6 allowable_deviation = half_ranges(puma560_limits());  ///< W_ii = 1 / dev_i^2
+  double k_null = 1.0;        ///< h = -k grad z [rad^2/s]
+  double feedback_gain = 0.0; ///< K of t = t_d + K e [1/s]; 0 means 1/dt (dead-beat)
+  double dt = 0.004;          ///< cycle period [s]
+  double pivot_floor = 1e-6;  ///< LQ pivot floor (singularity guard), units of J
+  double min_rcond = 1e-3;    ///< below this conditioning the cycle reports near_singular
+};
+
+/// Everything derived from the configuration once, so the cycle does no set-up work.
+struct Controller {
+  ControllerConfig config;
+  LimitObjective objective;
+  double gain = 0.0;  ///< resolved feedback gain [1/s]
+};
+
+/// Validates nothing beyond what it needs: dt > 0 and allowable deviations > 0 are the caller's.
+Controller make_controller(const ControllerConfig& config);
+
+enum class CycleStatus : std::uint8_t {
+  ok,
+  near_singular,  ///< conditioning below min_rcond; the solution is damped where pivots are small
+  bad_input,      ///< a non-finite number in theta or the sample; theta is held
+};
+
+struct CycleResult {
+  Vec7 theta_next = Vec7::Zero();  ///< theta + dt * rate
+  Vec7 rate = Vec7::Zero();
+  CycleStatus status = CycleStatus::ok;
+  double rcond = 0.0;           ///< conditioning figure of the solve
+  double position_error = 0.0;  ///< |p_d - p| at the cycle's start [m]
+  double axis_error = 0.0;      ///< angle between the tool axis and the desired axis [rad]
+  double objective = 0.0;       ///< z at the cycle's start
+};
+
+/// Pose error e = [e_o; e_p] of `actual` against `desired`: e_o = 1/2 sum_i r_i x r_di (the
+/// orientation error of the full augmented frame), e_p = p_d - p.
+Vec6 pose_error(const Pose& actual, const Pose& desired);
+
+/// Angle between two tool axes (z columns), robust for small angles.
+double axis_angle(const Mat3& a, const Mat3& b);
+
+/// One control cycle at joint state theta (theta(6) = virtual joint) towards sample `desired`.
+CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSample& desired);
+
+}  // namespace arcsym

@@ -1,0 +1,31 @@
+// Inverse kinematics from a seed for a path's first pose: damped Newton steps on the LQ solve,
+// a bounded number of them. With the augmented chain the same iteration also descends z along
+// the self-motion, so the weld starts where the avoidance strategy would take it anyway.
+#pragma once
+
+#include "arcsym/controller.hpp"
+
+namespace arcsym {
+
+struct IkOptions {
+  int max_iterations = 500;
+  double tolerance = 1e-12;   ///< on |pose error| (m and rad mixed, as the twist)
+  double max_step = 0.3;      ///< largest joint change per iteration [rad]
+  double null_step = 0.5;     ///< fraction of the null-space descent of z taken per iteration
+};
+
+struct IkResult {
+  Vec7 theta = Vec7::Zero();
+  int iterations = 0;
+  bool converged = false;
+  double position_error = 0.0;
+  double axis_error = 0.0;
+};
+
+/// Solve for the frame `target` from `seed` with the controller's chain and strategy: the
+/// six-joint chain (virtual joint held at seed(6)) for Strategy::none, else the augmented chain
+/// with z descended in the null space until its null-space gradient vanishes.
+IkResult solve_initial_configuration(const Controller& c, const Pose& target, const Vec7& seed,
+                                     const IkOptions& options = {});
+
+}  // namespace arcsym

@@ -1,0 +1,37 @@
+// Householder LQ of a wide Jacobian (the paper's "orthogonalization scheme", Arenson et al.).
+//
+// J (6 x N, N = 6 or 7) is reduced from the right by Householder reflections, J = [L 0] Q^T with
+// L lower-triangular and Q orthogonal (computed as the QR factorisation of J^T, Eigen's
+// HouseholderQR on a fixed-size matrix). Then
+//   minimum-norm solution   x = Q [L^-1 t; 0]        (forward substitution, no J J^T, no J^+)
+//   null-space direction    n = Q e_N                (N = 7 only; J n = 0, |n| = 1)
+// so the problem keeps the condition number of J instead of its square.
+//
+// Singularity guard: forward substitution never divides by an unchecked pivot. Each pivot l_ii
+// is used as l_ii / (l_ii^2 + lambda_i^2) with lambda_i^2 = max(0, rho^2 - l_ii^2), rho being the
+// configured pivot floor: exact where |l_ii| >= rho, damped least squares (in the rotated
+// coordinates, where damping is the same as damping J itself since Q is orthogonal) below it.
+// The operation count does not depend on the data.
+#pragma once
+
+#include "arcsym/types.hpp"
+
+namespace arcsym {
+
+template <int N>
+struct LqSolution {
+  Eigen::Matrix<double, N, 1> x;      ///< minimum-norm (or damped, see `damped`) solution
+  Eigen::Matrix<double, N, 1> null;   ///< unit null-space direction (zero when N == 6)
+  double rcond = 0.0;                 ///< min|l_ii| / max|l_ii|: conditioning figure of L
+  double min_pivot = 0.0;             ///< min|l_ii|, in the units of J
+  bool damped = false;                ///< true when a pivot fell below the floor
+};
+
+/// Minimum-norm solution of J x = t and the null-space direction of J. pivot_floor > 0.
+template <int N>
+LqSolution<N> lq_solve(const Eigen::Matrix<double, 6, N>& J, const Vec6& t, double pivot_floor);
+
+extern template LqSolution<6> lq_solve<6>(const Eigen::Matrix<double, 6, 6>&, const Vec6&, double);
+extern template LqSolution<7> lq_solve<7>(const Eigen::Matrix<double, 6, 7>&, const Vec6&, double);
+
+}  // namespace arcsym

@@ -1,0 +1,27 @@
+// The paper's pipe-bride weld (eqs. 9-10): a circle of radius r in a horizontal plane with the
+// torch tilted by beta from the vertical and turning once about it per revolution.
+//   p(t) = [r cos(w t), cy + r sin(w t), cz],  R(t) = Rz(alpha) Rx(beta),
+//   alpha = pi/2 + w t,  beta = -3 pi / 4,  w = 2 pi / T.
+// The paper prints R(2,3) as cos(alpha) cos(beta); for R to be Rz(alpha) Rx(beta), a rotation,
+// it must be -cos(alpha) sin(beta) (a unit test keeps R orthonormal).
+#pragma once
+
+#include "arcsym/path_sample.hpp"
+
+namespace arcsym {
+
+struct PipeBride {
+  double period_s = 280.0;              ///< T, one turn
+  double radius_m = 0.1;                ///< r
+  Vec3 center = Vec3(0.0, 0.6, -0.59);  ///< circle centre in the part frame
+  double beta = -0.75 * 3.14159265358979323846;
+};
+
+/// The paper's eq. 10 rotation.
+Mat3 pipe_bride_rotation(const PipeBride& path, double t);
+
+/// Frame and exact twist at time t (t may exceed one period: the path repeats).
+/// omega = [0, 0, w] since Rx(beta) is constant; pdot = r w [-sin(w t), cos(w t), 0].
+PathSample pipe_bride_sample(const PipeBride& path, double t);
+
+}  // namespace arcsym

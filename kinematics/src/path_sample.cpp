@@ -1,0 +1,63 @@
+#include "eigen_checked.hpp"
+
+#include <cmath>
+
+#include "arcsym/path_sample.hpp"
+
+namespace arcsym {
+
+PathSample to_base_frame(const Pose& part_in_base, const PathSample& in_part) {
+  PathSample s;
+  s.pose.R = part_in_base.R * in_part.pose.R;
+  s.pose.p = part_in_base.R * in_part.pose.p + part_in_base.p;
+  s.twist.head<3>() = part_in_base.R * in_part.twist.head<3>();
+  s.twist.tail<3>() = part_in_base.R * in_part.twist.tail<3>();
+  return s;
+}
+
+Mat3 frame_about_axis(const Vec3& q, const Vec3& x_hint) {
+  const Vec3 z = q.normalized();
+  Vec3 x = x_hint - z * z.dot(x_hint);
+  if (x.norm() < 1e-9) {
+    // x_hint parallel to q: take the base axis least aligned with q.
+    const Vec3 a = std::abs(z.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    x = a - z * z.dot(a);
+  }
+  x.normalize();
+  Mat3 R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+Mat3 rotation_from_vector(const Vec3& v) {
+  const double angle = v.norm();
+  if (angle < 1e-12) {
+    Mat3 R = Mat3::Identity();
+    R(0, 1) = -v.z(), R(0, 2) = v.y();
+    R(1, 0) = v.z(), R(1, 2) = -v.x();
+    R(2, 0) = -v.y(), R(2, 1) = v.x();
+    return R;
+  }
+  return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
+}
+
+Vec3 rotation_vector(const Mat3& R) {
+  // Vector part of the skew-symmetric part gives sin(angle) * axis; the trace gives cos(angle).
+  const Vec3 s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double sin2 = s.norm();  // = 2 sin(angle)
+  const double cos2 = R.trace() - 1.0;  // = 2 cos(angle)
+  const double angle = std::atan2(sin2, cos2);
+  if (sin2 < 1e-12) return 0.5 * s;  // small angle: sin(angle) ~ angle
+  return s * (angle / sin2);
+}
+
+Twist twist_between(const Pose& a, const Pose& b, double dt) {
+  Twist t;
+  t.head<3>() = rotation_vector(b.R * a.R.transpose()) / dt;
+  t.tail<3>() = (b.p - a.p) / dt;
+  return t;
+}
+
+}  // namespace arcsym

@@ -1,0 +1,42 @@
+#include "eigen_checked.hpp"
+
+#include <numbers>
+
+#include "arcsym/robot_model.hpp"
+
+namespace arcsym {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+}  // namespace
+
+JointLimits puma560_limits() {
+  JointLimits l;
+  l.min << -160 * kDeg, -225 * kDeg, -45 * kDeg, -110 * kDeg, -100 * kDeg, -266 * kDeg;
+  l.max << 160 * kDeg, 45 * kDeg, 225 * kDeg, 170 * kDeg, 100 * kDeg, 266 * kDeg;
+  return l;
+}
+
+RobotModel puma560_welding_torch() {
+  RobotModel m;
+  //              a        b        alpha
+  m.chain.rows = {{{0.0, 0.0, -kPi / 2},
+                   {0.4318, 0.0, 0.0},
+                   {-0.0203, 0.1491, kPi / 2},
+                   {0.0, 0.4330, -kPi / 2},
+                   {0.0, 0.0, kPi / 2},
+                   {0.0, 0.7294, kPi / 6},
+                   {0.0, -0.2000, 0.0}}};
+  m.limits = puma560_limits();
+  m.theta_R << 0.0, -kPi / 2, kPi / 2, 0.0, 0.0, 0.0;
+  return m;
+}
+
+Vec6 half_ranges(const JointLimits& limits) { return 0.5 * (limits.max - limits.min); }
+
+Vec6 limit_margins(const JointLimits& limits, const Vec6& theta) {
+  return (theta - limits.min).cwiseMin(limits.max - theta);
+}
+
+}  // namespace arcsym
