@@ -1,0 +1,18 @@
+# arcsym_hal: the drive-bus interface, the CANopen codec and master, the SocketCAN backend,
+# the in-process bus and the simulated drives. Real-time rules: no exceptions, no RTTI.
+add_library(arcsym_hal STATIC
+  src/drive_bus.cpp
+  src/joint_encoder.cpp
+  src/bus_load.cpp
+  src/clock.cpp
+  src/canopen/codec.cpp
+  src/canopen/cia402.cpp
+  src/canopen/master.cpp
+  src/bus/inproc_bus.cpp
+  src/socketcan/socketcan_transport.cpp
+  src/socketcan/socketcan_drive_bus.cpp
+  src/sim/sim_drive_bus.cpp
+)
+target_include_directories(arcsym_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(arcsym_hal PRIVATE arcsym_rt_rules)
+target_compile_features(arcsym_hal PUBLIC cxx_std_20)

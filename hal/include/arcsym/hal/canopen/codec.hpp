@@ -1,0 +1,152 @@
+// CiA 301 frame codec: pure functions between CAN frames and message values. Nothing here
+// touches a socket or a clock, so every frame layout is unit-tested on hand-checked bytes.
+// Decoders validate everything (identifier, length, flags, command specifier) and never read
+// past len: the emulator feeds them whatever the bus carries.
+#pragma once
+
+#include <cstdint>
+
+#include "arcsym/hal/canopen/cob_id.hpp"
+#include "arcsym/hal/canopen/frame.hpp"
+
+namespace arcsym::hal::canopen {
+
+enum class DecodeStatus : std::uint8_t {
+  Ok,
+  WrongId,      // not this service's COB-ID
+  WrongLength,  // len does not match the service
+  NotData,      // extended, remote or error frame
+  BadValue,     // a field holds a value the service does not define
+  Unsupported,  // valid CANopen but outside what we implement (segmented/block SDO)
+};
+
+// ---- NMT (0x000, 2 bytes: command, node id; node 0 addresses all nodes) ----
+enum class NmtCommand : std::uint8_t {
+  Start = 0x01,
+  Stop = 0x02,
+  EnterPreOperational = 0x80,
+  ResetNode = 0x81,
+  ResetCommunication = 0x82,
+};
+struct NmtMessage {
+  NmtCommand command = NmtCommand::Start;
+  std::uint8_t node = 0;
+};
+Frame encode_nmt(NmtCommand command, std::uint8_t node);
+DecodeStatus decode_nmt(const Frame& f, NmtMessage& out);
+
+// ---- SYNC (0x080, 0 bytes, or 1 byte counter per CiA 301 when 0x1019 is set) ----
+struct SyncMessage {
+  bool has_counter = false;
+  std::uint8_t counter = 0;
+};
+Frame encode_sync();
+Frame encode_sync(std::uint8_t counter);
+DecodeStatus decode_sync(const Frame& f, SyncMessage& out);
+
+// ---- Heartbeat / boot-up (0x700 + node, 1 byte NMT state) ----
+enum class NmtState : std::uint8_t {
+  BootUp = 0x00,
+  Stopped = 0x04,
+  Operational = 0x05,
+  PreOperational = 0x7F,
+};
+struct Heartbeat {
+  std::uint8_t node = 0;
+  NmtState state = NmtState::BootUp;
+};
+Frame encode_heartbeat(std::uint8_t node, NmtState state);
+DecodeStatus decode_heartbeat(const Frame& f, Heartbeat& out);
+
+// ---- EMCY (0x080 + node, 8 bytes: error code u16, error register u8, 5 vendor bytes) ----
+struct Emcy {
+  std::uint8_t node = 0;
+  std::uint16_t error_code = 0;  // 0x0000 = error reset / no error
+  std::uint8_t error_register = 0;
+  std::uint8_t vendor[5] = {0, 0, 0, 0, 0};
+};
+Frame encode_emcy(const Emcy& e);
+DecodeStatus decode_emcy(const Frame& f, Emcy& out);
+
+// Emergency error codes used by the drives (CiA 301 Table 21, CiA 402 annex).
+namespace emcy_code {
+inline constexpr std::uint16_t kErrorReset = 0x0000;
+inline constexpr std::uint16_t kGeneric = 0x1000;
+inline constexpr std::uint16_t kHeartbeatError = 0x8130;  // life guard / heartbeat error
+inline constexpr std::uint16_t kFollowingError = 0x8611;
+inline constexpr std::uint16_t kReferenceLimit = 0x8612;  // position outside software limits
+// Manufacturer-specific (0xFFxx): commanded step between two SYNCs beyond the drive's limit.
+inline constexpr std::uint16_t kTargetJump = 0xFF01;
+}  // namespace emcy_code
+
+// Error register (object 0x1001) bits.
+namespace error_register {
+inline constexpr std::uint8_t kGeneric = 0x01;
+inline constexpr std::uint8_t kCurrent = 0x02;
+inline constexpr std::uint8_t kVoltage = 0x04;
+inline constexpr std::uint8_t kTemperature = 0x08;
+inline constexpr std::uint8_t kCommunication = 0x10;
+inline constexpr std::uint8_t kDeviceProfile = 0x20;
+inline constexpr std::uint8_t kManufacturer = 0x80;
+}  // namespace error_register
+
+// ---- PDOs with the mapping this project uses ----
+// RPDO1 (0x200 + node, 6 bytes): controlword 0x6040 u16, target position 0x607A i32.
+struct Rpdo1 {
+  std::uint8_t node = 0;
+  std::uint16_t controlword = 0;
+  std::int32_t target_position = 0;
+};
+// TPDO1 (0x180 + node, 6 bytes): statusword 0x6041 u16, position actual value 0x6064 i32.
+struct Tpdo1 {
+  std::uint8_t node = 0;
+  std::uint16_t statusword = 0;
+  std::int32_t actual_position = 0;
+};
+inline constexpr std::uint8_t kPdo1Length = 6;
+Frame encode_rpdo1(const Rpdo1& p);
+DecodeStatus decode_rpdo1(const Frame& f, Rpdo1& out);
+Frame encode_tpdo1(const Tpdo1& p);
+DecodeStatus decode_tpdo1(const Frame& f, Tpdo1& out);
+
+// ---- Expedited SDO (request 0x600 + node, response 0x580 + node, always 8 bytes) ----
+enum class SdoKind : std::uint8_t {
+  DownloadRequest,   // client writes: ccs = 1, e = 1
+  DownloadResponse,  // server confirms: scs = 3
+  UploadRequest,     // client reads: ccs = 2
+  UploadResponse,    // server answers: scs = 2, e = 1
+  Abort,             // either side: cs = 4, data = abort code
+};
+struct Sdo {
+  SdoKind kind = SdoKind::UploadRequest;
+  std::uint8_t node = 0;
+  std::uint16_t index = 0;
+  std::uint8_t subindex = 0;
+  std::uint32_t data = 0;  // value (little-endian bytes 4..7) or abort code
+  std::uint8_t size = 0;   // 1..4 data bytes; 0 = size not indicated (s = 0)
+};
+// Client -> server frames (DownloadRequest, UploadRequest, Abort).
+Frame encode_sdo_request(const Sdo& s);
+// Server -> client frames (DownloadResponse, UploadResponse, Abort).
+Frame encode_sdo_response(const Sdo& s);
+// Unsupported for segmented/block requests; index/subindex are still filled in when the
+// command carries them, so a server can abort the right object.
+DecodeStatus decode_sdo_request(const Frame& f, Sdo& out);
+DecodeStatus decode_sdo_response(const Frame& f, Sdo& out);
+
+// SDO abort codes (CiA 301 Table 22) that this project produces or interprets.
+namespace sdo_abort {
+inline constexpr std::uint32_t kTimeout = 0x05040000;
+inline constexpr std::uint32_t kBadCommand = 0x05040001;
+inline constexpr std::uint32_t kUnsupportedAccess = 0x06010000;
+inline constexpr std::uint32_t kWriteOnly = 0x06010001;
+inline constexpr std::uint32_t kReadOnly = 0x06010002;
+inline constexpr std::uint32_t kNoObject = 0x06020000;
+inline constexpr std::uint32_t kLengthMismatch = 0x06070010;
+inline constexpr std::uint32_t kNoSubindex = 0x06090011;
+inline constexpr std::uint32_t kValueRange = 0x06090030;
+inline constexpr std::uint32_t kDeviceState = 0x08000022;
+inline constexpr std::uint32_t kGeneral = 0x08000000;
+}  // namespace sdo_abort
+
+}  // namespace arcsym::hal::canopen

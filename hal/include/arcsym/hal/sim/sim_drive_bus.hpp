@@ -1,0 +1,71 @@
+// SimDriveBus: six in-process drives behind the DriveBus interface, for the firmware's unit
+// tests. No CAN at all: each cycle advances simulated time by one period, each axis follows
+// its target ideally or as a first-order lag (time constant tau), with a velocity limit, and
+// reports positions quantised to encoder counts. Faults are injected by the test: a drive
+// fault with an EMCY code, or heartbeat loss (reported after the consumer time, like the
+// real master). On a fault all axes are quick-stopped (they hold) if so configured.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "arcsym/hal/drive_bus.hpp"
+
+namespace arcsym::hal::sim {
+
+struct SimConfig {
+  std::array<JointEncoder, kAxes> joints = puma560_encoders();
+  std::array<std::uint8_t, kAxes> node_ids = {1, 2, 3, 4, 5, 6};
+  JointVector initial_rad{};
+  std::int64_t cycle_ns = 4'000'000;
+  double tau_s = 0.0;  // 0: ideal following
+  JointVector max_velocity_rad_s = {2.0, 2.0, 2.0, 4.0, 4.0, 4.0};
+  std::uint16_t consumer_heartbeat_ms = 60;
+  bool quick_stop_on_fault = true;
+  std::uint32_t bring_up_cycles = 5;  // simulated cycles bring_up() takes
+};
+
+class SimDriveBus final : public DriveBus {
+ public:
+  explicit SimDriveBus(const SimConfig& cfg);
+
+  BusStatus bring_up() override;
+  BusStatus cycle(const JointVector& targets_rad, CycleFeedback& out) override;
+  BusStatus quick_stop() override;
+  BusStatus disable() override;
+  bool next_fault(FaultEvent& out) override;
+  BusCounters counters() const override { return counters_; }
+
+  // Fault injection.
+  void inject_fault(std::size_t axis, std::uint16_t emcy_code, std::uint8_t error_register);
+  void inject_heartbeat_loss(std::size_t axis);
+  std::int64_t now_ns() const { return now_ns_; }
+
+ private:
+  struct Axis {
+    double position_rad = 0.0;  // continuous model state
+    std::int32_t counts = 0;
+    std::int32_t target_counts = 0;
+    canopen::Cia402State state = canopen::Cia402State::SwitchOnDisabled;
+    bool silent = false;
+    std::int64_t silent_since_ns = 0;
+    bool lost = false;
+    bool fault = false;
+  };
+  void push(const FaultEvent& e);
+  void step_axis(std::size_t i, double target_rad, bool follow);
+
+  SimConfig cfg_;
+  std::array<Axis, kAxes> axes_{};
+  bool up_ = false;
+  bool stopping_ = false;
+  bool disabled_ = false;
+  std::int64_t now_ns_ = 0;
+  BusCounters counters_{};
+  static constexpr std::size_t kQueue = 32;
+  std::array<FaultEvent, kQueue> queue_{};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+};
+
+}  // namespace arcsym::hal::sim
