@@ -21,9 +21,7 @@ Controller make_controller(const ControllerConfig& config) {
 
 Vec6 pose_error(const Pose& actual, const Pose& desired) {
   Vec6 e;
-  e.head<3>() = 0.5 * (actual.R.col(0).cross(desired.R.col(0)) +
-                       actual.R.col(1).cross(desired.R.col(1)) +
-                       actual.R.col(2).cross(desired.R.col(2)));
+  e.head<3>() = rotation_vector(desired.R * actual.R.transpose());
   e.tail<3>() = desired.p - actual.p;
   return e;
 }
@@ -50,6 +48,7 @@ CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSamp
           ? resolve_six_joint(s.J, t, c.config.pivot_floor)
           : resolve_augmented(s.J, t, th, c.objective, c.config.pivot_floor);
 
+  out.tool = s.tool;
   out.rcond = r.rcond;
   out.position_error = e.tail<3>().norm();
   out.axis_error = axis_angle(s.tool.R, d.pose.R);

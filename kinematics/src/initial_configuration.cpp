@@ -2,14 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "arcsym/initial_configuration.hpp"
 #include "arcsym/kinematics.hpp"
 
 namespace arcsym {
 
-IkResult solve_initial_configuration(const Controller& c, const Pose& target, const Vec7& seed,
-                                     const IkOptions& options) {
+namespace {
+
+/// Revolute joints repeat every 2 pi: take each one to within pi of theta-bar, where z measures.
+Vec7 wrap_near(const Vec7& theta, const Vec7& bar) {
+  Vec7 out;
+  for (int i = 0; i < kChainJoints; ++i)
+    out(i) = bar(i) + std::remainder(theta(i) - bar(i), 2.0 * std::numbers::pi);
+  return out;
+}
+
+IkResult newton(const Controller& c, const Pose& target, const Vec7& seed,
+                const IkOptions& options) {
   IkResult r;
   Vec7 theta = seed;
   const bool augmented = c.config.strategy != Strategy::none;
@@ -45,6 +56,20 @@ IkResult solve_initial_configuration(const Controller& c, const Pose& target, co
   }
   r.theta = theta;
   return r;
+}
+
+}  // namespace
+
+IkResult solve_initial_configuration(const Controller& c, const Pose& target, const Vec7& seed,
+                                     const IkOptions& options) {
+  // Solve, bring every joint to its 2-pi equivalent nearest theta-bar (z is not periodic, the
+  // robot is), and solve again from there so the null-space descent settles in that branch.
+  const Vec7 bar = c.objective.theta_bar;
+  IkResult first = newton(c, target, seed, options);
+  IkResult second = newton(c, target, wrap_near(first.theta, bar), options);
+  second.iterations += first.iterations;
+  second.theta = wrap_near(second.theta, bar);
+  return second;
 }
 
 }  // namespace arcsym

@@ -44,13 +44,23 @@ Mat3 rotation_from_vector(const Vec3& v) {
 }
 
 Vec3 rotation_vector(const Mat3& R) {
-  // Vector part of the skew-symmetric part gives sin(angle) * axis; the trace gives cos(angle).
+  // The skew part gives 2 sin(angle) * axis, the trace 1 + 2 cos(angle).
   const Vec3 s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  const double sin2 = s.norm();  // = 2 sin(angle)
-  const double cos2 = R.trace() - 1.0;  // = 2 cos(angle)
+  const double sin2 = s.norm();
+  const double cos2 = R.trace() - 1.0;
   const double angle = std::atan2(sin2, cos2);
-  if (sin2 < 1e-12) return 0.5 * s;  // small angle: sin(angle) ~ angle
-  return s * (angle / sin2);
+  if (cos2 > -1.99) {  // angle below ~174 deg: the skew part is well conditioned
+    if (sin2 < 1e-300) return Vec3::Zero();
+    return s * (angle / sin2);
+  }
+  // Near pi the skew part vanishes; the symmetric part is (1 - cos) a a^T + cos I.
+  const double c = 0.5 * cos2;
+  const Mat3 B = 0.5 * (R + R.transpose()) - c * Mat3::Identity();
+  int i = 0;
+  B.diagonal().maxCoeff(&i);
+  Vec3 a = B.col(i) / std::sqrt(B(i, i) * (1.0 - c));
+  if (a.dot(s) < 0.0) a = -a;  // the skew part still carries the sign for angle < pi
+  return a.normalized() * angle;
 }
 
 Twist twist_between(const Pose& a, const Pose& b, double dt) {

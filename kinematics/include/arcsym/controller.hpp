@@ -53,10 +53,13 @@ struct CycleResult {
   double position_error = 0.0;  ///< |p_d - p| at the cycle's start [m]
   double axis_error = 0.0;      ///< angle between the tool axis and the desired axis [rad]
   double objective = 0.0;       ///< z at the cycle's start
+  Pose tool;                    ///< tool frame F_7 at the cycle's start (forward kinematics)
 };
 
-/// Pose error e = [e_o; e_p] of `actual` against `desired`: e_o = 1/2 sum_i r_i x r_di (the
-/// orientation error of the full augmented frame), e_p = p_d - p.
+/// Pose error e = [e_o; e_p] of `actual` against `desired`: e_o is the rotation vector of
+/// R_d R^T (the full augmented frame; the log map, because the cheaper 1/2 sum r_i x r_di
+/// vanishes at a half-turn error too and lets an IK converge to a frame turned by pi), e_p =
+/// p_d - p.
 Vec6 pose_error(const Pose& actual, const Pose& desired);
 
 /// Angle between two tool axes (z columns), robust for small angles.

@@ -1,8 +1,7 @@
 // Householder LQ of a wide Jacobian (the paper's "orthogonalization scheme", Arenson et al.).
 //
-// J (6 x N, N = 6 or 7) is reduced from the right by Householder reflections, J = [L 0] Q^T with
-// L lower-triangular and Q orthogonal (computed as the QR factorisation of J^T, Eigen's
-// HouseholderQR on a fixed-size matrix). Then
+// J (6 x N, N = 6 or 7) is reduced from the right by six Householder reflections,
+// J H_1 ... H_6 = [L 0], so J = [L 0] Q^T with Q = H_1 ... H_6 and L lower-triangular. Then
 //   minimum-norm solution   x = Q [L^-1 t; 0]        (forward substitution, no J J^T, no J^+)
 //   null-space direction    n = Q e_N                (N = 7 only; J n = 0, |n| = 1)
 // so the problem keeps the condition number of J instead of its square.
@@ -12,6 +11,11 @@
 // configured pivot floor: exact where |l_ii| >= rho, damped least squares (in the rotated
 // coordinates, where damping is the same as damping J itself since Q is orthogonal) below it.
 // The operation count does not depend on the data.
+//
+// Hand-written rather than Eigen's HouseholderQR on J^T: that one, even at fixed size, compiles
+// its blocked path with references to free() and thread-safe function statics (cache-size
+// queries), which the core's no-heap rule forbids at link level. Six reflections on a 6 x 7
+// matrix are a few dozen lines, with every loop bound fixed at compile time.
 #pragma once
 
 #include "arcsym/types.hpp"

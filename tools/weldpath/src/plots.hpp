@@ -1,0 +1,26 @@
+// The paper's pictures from trajectory.csv, drawn by gnuplot (pngcairo): joints.png (Figures
+// 1-3: joint positions with their limits) and task.png (Figures 4-6: tip position, tool axis).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "arcsym/robot_model.hpp"
+
+namespace weldpath {
+
+struct PlotSeries {
+  std::string csv;    ///< a trajectory.csv
+  std::string label;  ///< legend entry
+};
+
+/// Writes out_png with one panel per robot joint, limits dashed, theta_bar dotted.
+/// Throws std::runtime_error (with gnuplot's complaint) when gnuplot is missing or fails.
+void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimits& limits,
+                 const arcsym::Vec6& theta_bar, const std::string& title,
+                 const std::string& out_png);
+
+/// Tip position and tool axis against time.
+void plot_task(const std::string& csv, const std::string& title, const std::string& out_png);
+
+}  // namespace weldpath

@@ -1,0 +1,143 @@
+#include "simulate_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "cli_values.hpp"
+#include "plots.hpp"
+#include "simulation.hpp"
+#include "summary_json.hpp"
+#include "trajectory_csv.hpp"
+
+namespace weldpath {
+
+namespace {
+
+/// The paper's theta_Lambda: a posture near this path, so the default seed for the first IK.
+arcsym::Vec7 default_seed() {
+  constexpr double pi = std::numbers::pi;
+  arcsym::Vec7 s;
+  s << pi / 2, -pi / 3, pi, 0.0, pi / 3, 0.0, 0.0;
+  return s;
+}
+
+std::unique_ptr<WeldPath> load_path(const std::string& name) {
+  if (name == "pipe-bride") return make_pipe_bride();
+  throw std::runtime_error("unknown path '" + name + "' (built-in: pipe-bride)");
+}
+
+void print_vec_deg(const char* label, const arcsym::Vec6& v) {
+  std::printf("  %-22s", label);
+  for (int i = 0; i < 6; ++i) std::printf(" %8.2f", v(i) * 180.0 / std::numbers::pi);
+  std::printf("\n");
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, SimulateArgs& a) {
+  CLI::App* s = app.add_subcommand("simulate", "offline simulation of a weld path");
+  s->add_option("--path", a.path, "path: pipe-bride")->capture_default_str();
+  s->add_option("--strategy", a.strategy, "none | mid | mean")
+      ->check(CLI::IsMember({"none", "mid", "mean"}))
+      ->capture_default_str();
+  s->add_option("--turns", a.turns, "consecutive turns of the path")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  s->add_option("--out", a.out, "output directory")->required();
+  s->add_option("--placement", a.placement, "part frame in the base frame: x,y,z,yaw [m, rad]");
+  s->add_option("--theta-bar", a.theta_bar,
+                "theta-bar for mid (default theta_R) or first guess for mean [6 x rad]");
+  s->add_option("--seed", a.seed, "IK seed for the first pose [6 x rad] (default: paper's theta_Lambda)");
+  s->add_option("--k-null", a.k_null, "null-space gain k of h = -k grad z")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  s->add_option("--gain", a.gain, "pose feedback gain K [1/s] (0: 1/cycle)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  s->add_option("--margin", a.margin, "joint-limit margin the check demands [rad]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  s->add_option("--mean-iterations", a.mean_iterations, "bound on the eq. 8 iteration")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  s->add_flag("--no-plots", a.no_plots, "skip joints.png and task.png");
+  s->add_flag("--quiet", a.quiet, "print only errors");
+}
+
+int run_simulate(const SimulateArgs& a) {
+  const std::unique_ptr<WeldPath> path = load_path(a.path);
+  SimulationOptions o;
+  o.controller.strategy = parse_strategy(a.strategy);
+  o.controller.dt = a.cycle_ms * 1e-3;
+  o.controller.k_null = a.k_null;
+  o.controller.feedback_gain = a.gain;
+  o.turns = a.turns;
+  o.limit_margin = a.margin;
+  o.mean_max_iterations = a.mean_iterations;
+  o.seed = default_seed();
+  if (!a.seed.empty()) o.seed.head<6>() = parse_vec6(a.seed, "--seed");
+  if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
+  if (!a.placement.empty()) o.placement = parse_placement(a.placement);
+  if (!a.quiet)
+    o.on_mean_iteration = [](int i, double change) {
+      std::fprintf(stderr, "\rmean-joint iteration %3d: theta_Lambda moved %.2e rad", i, change);
+      std::fflush(stderr);
+    };
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) throw std::runtime_error("cannot create " + a.out + ": " + ec.message());
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulationResult r = simulate(*path, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.on_mean_iteration) std::fprintf(stderr, "\n");
+
+  const std::string csv = a.out + "/trajectory.csv";
+  write_trajectory_csv(csv, r.rows);
+  RunInfo info{path->name(), a.turns, a.cycle_ms, wall};
+  arcsym::ControllerConfig cfg = o.controller;
+  {
+    std::ofstream f(a.out + "/summary.json");
+    if (!f) throw std::runtime_error("cannot write " + a.out + "/summary.json");
+    f << summary_json(r, info, cfg).dump(2) << "\n";
+  }
+  if (!a.no_plots) {
+    const std::string title = path->name() + ", strategy " + a.strategy + ", " +
+                              std::to_string(a.turns) + " turn(s)";
+    plot_joints({{csv, "strategy " + a.strategy}}, cfg.model.limits, r.theta_bar, title,
+                a.out + "/joints.png");
+    plot_task(csv, title, a.out + "/task.png");
+  }
+  if (!a.quiet) {
+    std::printf("%s, strategy %s, %d turn(s), %zu cycles of %.3g ms simulated in %.3f s\n",
+                path->name().c_str(), a.strategy.c_str(), a.turns, r.rows.size() - 1, a.cycle_ms,
+                wall);
+    if (r.strategy == arcsym::Strategy::mean)
+      std::printf("  theta_Lambda after %d iteration(s)%s\n", r.mean_iterations,
+                  r.mean_converged ? "" : " (NOT converged)");
+    print_vec_deg("theta-bar [deg]", r.theta_bar);
+    print_vec_deg("joint range [deg]", r.whole.range);
+    print_vec_deg("min limit margin [deg]", r.whole.min_margin);
+    std::printf("  limits respected: %s; cyclic error of the last turn: %.3g rad\n",
+                r.whole.limits_respected ? "yes" : "NO", r.whole.cyclic_error);
+    for (std::size_t j = 0; j < r.per_turn.size(); ++j)
+      std::printf("  turn %zu: min margin %7.2f deg, cyclic error %.3g rad, limits %s\n", j + 1,
+                  r.per_turn[j].min_margin.minCoeff() * 180.0 / std::numbers::pi,
+                  r.per_turn[j].cyclic_error, r.per_turn[j].limits_respected ? "ok" : "EXCEEDED");
+    std::printf("  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
+                r.max_position_error, r.max_axis_error, r.min_rcond);
+    std::printf("  wrote %s/{trajectory.csv,summary.json%s}\n", a.out.c_str(),
+                a.no_plots ? "" : ",joints.png,task.png");
+  }
+  return 0;
+}
+
+}  // namespace weldpath

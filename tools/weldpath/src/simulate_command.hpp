@@ -1,0 +1,32 @@
+// `weldpath simulate`: options, and the run that writes trajectory.csv, summary.json and plots.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace weldpath {
+
+struct SimulateArgs {
+  std::string path = "pipe-bride";
+  std::string strategy = "mid";
+  int turns = 1;
+  double cycle_ms = 4.0;
+  std::string out;
+  std::string placement;
+  std::string theta_bar;
+  std::string seed;
+  double k_null = 1.0;
+  double gain = 0.0;
+  double margin = 0.0;
+  int mean_iterations = 60;
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+void add_simulate_command(CLI::App& app, SimulateArgs& args);
+
+/// Returns the process exit status; throws std::runtime_error on a failure to report.
+int run_simulate(const SimulateArgs& args);
+
+}  // namespace weldpath

@@ -1,0 +1,188 @@
+#include "simulation.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "arcsym/kinematics.hpp"
+
+namespace weldpath {
+
+using arcsym::Vec6;
+using arcsym::Vec7;
+
+std::string strategy_name(arcsym::Strategy s) {
+  switch (s) {
+    case arcsym::Strategy::none: return "none";
+    case arcsym::Strategy::mid: return "mid";
+    case arcsym::Strategy::mean: return "mean";
+  }
+  return "?";
+}
+
+arcsym::Strategy parse_strategy(const std::string& s) {
+  if (s == "none") return arcsym::Strategy::none;
+  if (s == "mid") return arcsym::Strategy::mid;
+  if (s == "mean") return arcsym::Strategy::mean;
+  throw std::runtime_error("unknown strategy '" + s + "' (none, mid, mean)");
+}
+
+namespace {
+
+constexpr long kMaxCycles = 100'000'000;  // 111 h of path at 4 ms: a typo guard, not a limit
+
+int steps_per_turn(const WeldPath& path, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::runtime_error("cycle period must be > 0");
+  const double n = path.duration() / dt;
+  const double rounded = std::round(n);
+  if (rounded < 1.0 || std::abs(n - rounded) > 1e-6)
+    throw std::runtime_error("cycle period " + std::to_string(dt * 1e3) +
+                             " ms does not divide the path duration " +
+                             std::to_string(path.duration()) + " s into whole cycles");
+  return static_cast<int>(rounded);
+}
+
+/// The first pose's configuration for controller c; throws when the pose is out of reach.
+arcsym::IkResult start_configuration(const arcsym::Controller& c, const WeldPath& path,
+                                     const SimulationOptions& o) {
+  const arcsym::PathSample s0 = arcsym::to_base_frame(o.placement, path.sample(0.0));
+  const arcsym::IkResult ik = arcsym::solve_initial_configuration(c, s0.pose, o.seed);
+  if (!ik.converged && (ik.position_error > 1e-9 || ik.axis_error > 1e-9))
+    throw std::runtime_error("start pose unreachable from the seed: position error " +
+                             std::to_string(ik.position_error) + " m, axis error " +
+                             std::to_string(ik.axis_error) + " rad after " +
+                             std::to_string(ik.iterations) + " iterations");
+  return ik;
+}
+
+/// Mean of joints 1-6 over one turn (eq. 8; the rectangle rule is exact for the trapezoid of
+/// a closed path since the last sample equals the first).
+Vec6 mean_over_turn(const arcsym::Controller& c, const WeldPath& path,
+                    const SimulationOptions& o, int steps) {
+  const arcsym::IkResult ik = start_configuration(c, path, o);
+  Vec7 theta = ik.theta;
+  Vec6 sum = Vec6::Zero();
+  for (int k = 0; k < steps; ++k) {
+    sum += theta.head<6>();
+    const arcsym::PathSample d = arcsym::to_base_frame(o.placement, path.sample(k * c.config.dt));
+    theta = arcsym::control_cycle(c, theta, d).theta_next;
+  }
+  return sum / steps;
+}
+
+JointFigures figures(const std::vector<TrajectoryRow>& rows, std::size_t first, std::size_t last,
+                     const arcsym::JointLimits& limits, double margin) {
+  JointFigures f;
+  f.min = rows[first].theta.head<6>();
+  f.max = f.min;
+  for (std::size_t i = first; i <= last; ++i) {
+    f.min = f.min.cwiseMin(rows[i].theta.head<6>());
+    f.max = f.max.cwiseMax(rows[i].theta.head<6>());
+  }
+  f.range = f.max - f.min;
+  f.min_margin = (f.min - limits.min).cwiseMin(limits.max - f.max);
+  f.cyclic_error = (rows[last].theta.head<6>() - rows[first].theta.head<6>()).cwiseAbs().maxCoeff();
+  f.limits_respected = (f.min_margin.array() >= margin).all();
+  return f;
+}
+
+}  // namespace
+
+SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
+  if (o.turns < 1) throw std::runtime_error("turns must be >= 1");
+  if (o.turns > 1 && !path.closed())
+    throw std::runtime_error("the path is not closed: only one turn can be simulated");
+  arcsym::ControllerConfig cfg = o.controller;
+  if (!(cfg.allowable_deviation.array() > 0.0).all())
+    throw std::runtime_error("allowable deviations must be > 0");
+  const int steps = steps_per_turn(path, cfg.dt);
+  if (static_cast<long>(steps) * o.turns > kMaxCycles)
+    throw std::runtime_error("run too long: " + std::to_string(static_cast<long>(steps) * o.turns) +
+                             " cycles");
+
+  SimulationResult r;
+  r.strategy = cfg.strategy;
+  const arcsym::Vec6 first_bar = o.theta_bar ? *o.theta_bar : cfg.model.theta_R;
+  if (cfg.strategy == arcsym::Strategy::mid) cfg.theta_bar = first_bar;
+  if (cfg.strategy == arcsym::Strategy::mean) {
+    // Eq. 8 by fixed-point iteration: start from theta_R, run a turn, take its mean, repeat.
+    Vec6 bar = first_bar;
+    for (int i = 1; i <= o.mean_max_iterations; ++i) {
+      cfg.theta_bar = bar;
+      const Vec6 next = mean_over_turn(arcsym::make_controller(cfg), path, o, steps);
+      const double change = (next - bar).cwiseAbs().maxCoeff();
+      bar = next;
+      r.mean_iterations = i;
+      if (o.on_mean_iteration) o.on_mean_iteration(i, change);
+      if (change < o.mean_tolerance) {
+        r.mean_converged = true;
+        break;
+      }
+    }
+    cfg.theta_bar = bar;
+  }
+  r.theta_bar = cfg.theta_bar;
+
+  const arcsym::Controller c = arcsym::make_controller(cfg);
+  r.start = start_configuration(c, path, o);
+  r.steps_per_turn = steps;
+  const std::size_t cycles = static_cast<std::size_t>(steps) * o.turns;
+  r.rows.resize(cycles + 1);
+  Vec7 theta = r.start.theta;
+  for (std::size_t k = 0; k < cycles; ++k) {
+    const double t_path = static_cast<double>(k % steps) * cfg.dt;
+    const arcsym::PathSample d = arcsym::to_base_frame(o.placement, path.sample(t_path));
+    const arcsym::CycleResult cr = arcsym::control_cycle(c, theta, d);
+    TrajectoryRow& row = r.rows[k];
+    row.t = static_cast<double>(k) * cfg.dt;
+    row.theta = theta;
+    row.p = cr.tool.p;
+    row.q = cr.tool.R.col(2);
+    r.max_position_error = std::max(r.max_position_error, cr.position_error);
+    r.max_axis_error = std::max(r.max_axis_error, cr.axis_error);
+    r.min_rcond = std::min(r.min_rcond, cr.rcond);
+    r.near_singular_cycles += cr.status == arcsym::CycleStatus::near_singular;
+    r.bad_input_cycles += cr.status == arcsym::CycleStatus::bad_input;
+    theta = cr.theta_next;
+  }
+  {
+    const arcsym::Pose end = arcsym::forward_kinematics(cfg.model.chain, theta);
+    TrajectoryRow& row = r.rows[cycles];
+    row.t = static_cast<double>(cycles) * cfg.dt;
+    row.theta = theta;
+    row.p = end.p;
+    row.q = end.R.col(2);
+  }
+
+  r.whole = figures(r.rows, 0, cycles, cfg.model.limits, o.limit_margin);
+  for (int j = 0; j < o.turns; ++j)
+    r.per_turn.push_back(figures(r.rows, static_cast<std::size_t>(j) * steps,
+                                 static_cast<std::size_t>(j + 1) * steps, cfg.model.limits,
+                                 o.limit_margin));
+  // Cyclic error of the whole run is that of its last turn, as summary.json defines it.
+  r.whole.cyclic_error = r.per_turn.back().cyclic_error;
+  return r;
+}
+
+std::uint64_t trajectory_checksum(const std::vector<TrajectoryRow>& rows) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](double v) {
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    for (int i = 0; i < 8; ++i) {
+      h ^= (bits >> (8 * i)) & 0xffU;
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const TrajectoryRow& row : rows) {
+    mix(row.t);
+    for (int i = 0; i < 7; ++i) mix(row.theta(i));
+    for (int i = 0; i < 3; ++i) mix(row.p(i));
+    for (int i = 0; i < 3; ++i) mix(row.q(i));
+  }
+  return h;
+}
+
+}  // namespace weldpath

@@ -1,0 +1,26 @@
+// A weld path as the host tool sees it: a function of time giving the desired tool frame and
+// twist in the part frame, plus its duration. The firmware gets the same samples over the wire.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "arcsym/pipe_bride.hpp"
+
+namespace weldpath {
+
+class WeldPath {
+ public:
+  virtual ~WeldPath() = default;
+  /// Desired frame and twist at t in the part frame; t in [0, duration()].
+  virtual arcsym::PathSample sample(double t) const = 0;
+  /// Duration of one pass [s].
+  virtual double duration() const = 0;
+  /// True when the path ends where it starts (so turns can repeat).
+  virtual bool closed() const = 0;
+  virtual std::string name() const = 0;
+};
+
+std::unique_ptr<WeldPath> make_pipe_bride(const arcsym::PipeBride& params = {});
+
+}  // namespace weldpath
