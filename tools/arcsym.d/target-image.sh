@@ -1,0 +1,90 @@
+# help: build the Linux target's kernel + initramfs under build/target/ (target-image [--force])
+#
+# Output: build/target/kernel and build/target/initramfs.cpio.gz, plus image.txt (what went in).
+# The cpio is rebuilt only when an input changed (a fingerprint of every input file's path, size
+# and mtime is kept in build/target/image.stamp), so calling this before every run costs ~0.1 s.
+
+# shellcheck source=tools/target/kernel.sh
+source "$ARCSYM_ROOT/tools/target/kernel.sh"
+# shellcheck source=tools/target/image.sh
+source "$ARCSYM_ROOT/tools/target/image.sh"
+
+target_out_dir() {
+  printf '%s\n' "$ARCSYM_ROOT/build/target"
+}
+
+cmd_target_image() {
+  local force=0
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --force) force=1 ;;
+      -h|--help) echo "usage: tools/arcsym target-image [--force]"; return 0 ;;
+      *) die "target-image: unknown argument '$1' (usage: target-image [--force])" ;;
+    esac
+    shift
+  done
+
+  local tool
+  for tool in busybox cpio gzip qemu-system-x86_64 candump dpkg apt-get; do
+    command -v "$tool" >/dev/null || { cmd_setup; break; }
+  done
+  command -v busybox >/dev/null || die "target-image: busybox not found (package busybox-static)"
+
+  local out manifest
+  out=$(target_out_dir)
+  manifest="$ARCSYM_ROOT/build/release/target-manifest.txt"
+  [ -f "$manifest" ] || cmd_build release >&2
+  mkdir -p "$out"
+
+  # Concurrent runs (ctest -j) all ask for the image; one builds it, the others wait.
+  exec {lockfd}>"$out/.image.lock"
+  flock "$lockfd"
+
+  local pkg kroot krel
+  pkg=$(target_kernel_package)
+  kroot=$(target_kernel_fetch "$pkg")
+  krel=$(target_kernel_release "$kroot")
+
+  # Every input of the image, so that any change to one of them rebuilds it.
+  local -a inputs=("$kroot/boot/vmlinuz-$krel" "$(command -v busybox)" "$manifest"
+    "$ARCSYM_ROOT/firmware/target/init" "$ARCSYM_ROOT/tools/target/image.sh"
+    "$ARCSYM_ROOT/tools/target/kernel.sh")
+  local prog
+  while IFS= read -r prog; do
+    [ -n "$prog" ] && inputs+=("$prog")
+  done <"$manifest"
+  for tool in "${TARGET_CAN_UTILS[@]}"; do
+    prog=$(command -v "$tool") && inputs+=("$prog")
+  done
+  local stamp
+  stamp=$(stat -L -c '%n %s %Y' "${inputs[@]}" 2>/dev/null | sha256sum | cut -d' ' -f1)
+
+  if [ $force = 0 ] && [ -f "$out/initramfs.cpio.gz" ] && [ -f "$out/kernel" ] &&
+    [ "$(cat "$out/image.stamp" 2>/dev/null)" = "$stamp" ]; then
+    log "target-image: up to date ($out/initramfs.cpio.gz)"
+    flock -u "$lockfd"
+    return 0
+  fi
+
+  log "target-image: assembling the initramfs (kernel $krel)"
+  local root="$out/rootfs"
+  rm -rf "$root" && mkdir -p "$root"
+  target_populate_root "$root" "$kroot" "$krel" "$manifest"
+  target_write_cpio "$root" "$out/initramfs.cpio.gz"
+  # target-run boots build/target/kernel: the uncompressed ELF when it could be made (faster).
+  local kernel
+  kernel=$(target_kernel_vmlinux "$kroot" "$krel")
+  [ -n "$kernel" ] || kernel="$kroot/boot/vmlinuz-$krel"
+  install -m 0644 "$kernel" "$out/kernel"
+  {
+    echo "kernel-package $pkg"
+    echo "kernel-release $krel"
+    echo "initramfs-bytes $(stat -c %s "$out/initramfs.cpio.gz")"
+    echo "kernel-file $(basename "$kernel") $(stat -c %s "$out/kernel") bytes"
+    echo "programs $(find "$root/bin" -maxdepth 1 -type f ! -name busybox -printf '%f ' | sort)"
+    echo "modules $(sed 's|.*/||' "$root"/etc/arcsym/modules.* | tr '\n' ' ')"
+  } >"$out/image.txt"
+  printf '%s\n' "$stamp" >"$out/image.stamp"
+  flock -u "$lockfd"
+  log "target-image: wrote $out/initramfs.cpio.gz ($(( $(stat -c %s "$out/initramfs.cpio.gz") / 1024 )) KiB) and kernel"
+}

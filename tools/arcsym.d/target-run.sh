@@ -1,0 +1,131 @@
+# help: boot the Linux target under qemu and run a command in it: target-run [opts] -- CMD [ARGS]
+#
+# The target boots build/target/{kernel,initramfs.cpio.gz} (rebuilt first if an input changed),
+# brings up lo, eth0 and vcan0, runs CMD and powers off; target-run exits with CMD's status.
+# CMD's argv reaches the target byte for byte: it is written, quoted, into a small cpio that is
+# prepended to the image for this run only (nothing goes through the kernel command line).
+# The console is saved whole to build/target/logs/; CMD's own output is printed live.
+
+# shellcheck source=tools/target/console.sh
+source "$ARCSYM_ROOT/tools/target/console.sh"
+
+target_run_usage() {
+  cat <<'EOF'
+usage: tools/arcsym target-run [options] -- CMD [ARGS...]
+
+  --timeout S          kill the target after S seconds, boot included (default 120); exit 124
+  --fwd HOSTPORT:GUESTPORT
+                       forward TCP 127.0.0.1:HOSTPORT on the host to GUESTPORT in the target
+                       (repeatable; the target is 10.0.2.15, its gateway 10.0.2.2)
+  --share DIR          mount host directory DIR read-write at /share in the target (virtio-9p);
+                       CMD sees it as $ARCSYM_SHARE. This is how files get out of the target.
+  --cwd DIR            directory CMD starts in, inside the target (default /tmp, or /share)
+  --cpus N             virtual CPUs (default 1: under TCG a second one adds ~0.8 s of boot)
+  --kernel-args ARGS   extra kernel command line (e.g. 'loglevel=7' with -v to debug bring-up)
+  --memory SIZE        guest memory (default 512M)
+  -v, --verbose        print the whole console (kernel, init) live on stderr
+  --log FILE           also copy the console log to FILE
+
+CMD runs under busybox sh inside the target with stdin from /dev/null; for shell syntax pass
+  -- sh -c 'candump -L vcan0 > /share/bus.log & ...'
+EOF
+}
+
+# Quote each argument for a POSIX shell: 'it'\''s' style, which busybox sh reads back exactly.
+target_shell_quote() {
+  local a out=""
+  for a in "$@"; do
+    out+="'${a//\'/\'\\\'\'}' "
+  done
+  printf '%s\n' "${out% }"
+}
+
+cmd_target_run() {
+  local timeout=120 share="" cwd="" cpus=1 kargs="" memory=512M verbose=0 copy_log=""
+  local -a fwds=()
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --timeout) timeout=${2:?--timeout needs seconds}; shift ;;
+      --fwd) fwds+=("${2:?--fwd needs HOSTPORT:GUESTPORT}"); shift ;;
+      --share) share=${2:?--share needs a directory}; shift ;;
+      --cwd) cwd=${2:?--cwd needs a directory}; shift ;;
+      --cpus) cpus=${2:?--cpus needs a number}; shift ;;
+      --kernel-args) kargs=${2?--kernel-args needs an argument}; shift ;;
+      --memory) memory=${2:?--memory needs a size}; shift ;;
+      --log) copy_log=${2:?--log needs a file}; shift ;;
+      -v|--verbose) verbose=1 ;;
+      -h|--help) target_run_usage; return 0 ;;
+      --) shift; break ;;
+      *) target_run_usage >&2; die "target-run: unknown option '$1' (the command goes after --)" ;;
+    esac
+    shift
+  done
+  [ $# -gt 0 ] || { target_run_usage >&2; die "target-run: no command given (tools/arcsym target-run -- CMD ...)"; }
+  [[ $timeout =~ ^[1-9][0-9]*$ ]] || die "target-run: --timeout wants whole seconds > 0, not '$timeout'"
+  [[ $cpus =~ ^[1-8]$ ]] || die "target-run: --cpus wants 1..8, not '$cpus'"
+
+  # Host forwards: always bound to 127.0.0.1, never to other interfaces.
+  local netdev="user,id=n0,restrict=on" f
+  for f in "${fwds[@]}"; do
+    [[ $f =~ ^([0-9]{1,5}):([0-9]{1,5})$ ]] || die "target-run: --fwd wants HOSTPORT:GUESTPORT, not '$f'"
+    netdev+=",hostfwd=tcp:127.0.0.1:${BASH_REMATCH[1]}-:${BASH_REMATCH[2]}"
+  done
+
+  cmd_target_image
+  local out
+  out=$(target_out_dir)
+
+  local run
+  mkdir -p "$out/runs" "$out/logs"
+  run=$(mktemp -d "$out/runs/run.XXXXXX")
+  # shellcheck disable=SC2064 # expand $run now: it is local to this function
+  trap "rm -rf '$run'" EXIT
+
+  # The per-run part of the image: the command, and what init needs to know about this run.
+  local token
+  token=$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')
+  mkdir -p "$run/root/etc/arcsym"
+  target_shell_quote "$@" >"$run/root/etc/arcsym/run"
+  {
+    echo "TOKEN=$token"
+    echo "SHARE=$([ -n "$share" ] && echo 1 || echo 0)"
+    [ -z "$cwd" ] || echo "WORKDIR=$(target_shell_quote "$cwd")"
+    [ -n "$cwd" ] || [ -z "$share" ] || echo "WORKDIR=/share"
+  } >"$run/root/etc/arcsym/run.env"
+  # An uncompressed archive must come first: the kernel cannot find one after a gzip stream.
+  (cd "$run/root" && find . | LC_ALL=C sort | cpio --create --format=newc --owner=0:0 --quiet) >"$run/initrd"
+  cat "$out/initramfs.cpio.gz" >>"$run/initrd"
+
+  # shellcheck disable=SC2054 # the commas are qemu's option syntax
+  local -a qemu=(qemu-system-x86_64 -nodefaults -no-user-config -machine q35 -accel tcg
+    -smp "$cpus" -m "$memory" -display none -monitor none -serial stdio -no-reboot
+    -kernel "$out/kernel" -initrd "$run/initrd"
+    -append "console=ttyS0 quiet loglevel=3 panic=-1 8250.nr_uarts=1${kargs:+ $kargs}"
+    -netdev "$netdev" -device e1000,netdev=n0,romfile=)
+  if [ -n "$share" ]; then
+    mkdir -p "$share"
+    local sharepath
+    sharepath=$(realpath "$share")
+    # qemu's option syntax escapes a comma by doubling it.
+    qemu+=(-virtfs "local,path=${sharepath//,/,,},mount_tag=share,security_model=none,id=share")
+  fi
+
+  local log
+  log="$out/logs/$(date -u +%Y%m%dT%H%M%SZ)-$$.log"
+  ln -sfn "$(basename "$log")" "$out/logs/latest.log"
+  target_prune_logs "$out/logs" 50
+
+  local t0 qemu_status=0
+  t0=$(target_now_us)
+  # qemu's own complaints (a busy forward port, say) go to a file, not into CMD's output.
+  timeout --kill-after=5 "$timeout" "${qemu[@]}" </dev/null 2>"$run/qemu.err" |
+    target_console_reader "$token" "$log" "$run" "$t0" "$verbose" || qemu_status=${PIPESTATUS[0]}
+  if [ -s "$run/qemu.err" ]; then
+    { echo "--- qemu stderr"; cat "$run/qemu.err"; } >>"$log"
+    # A kill on timeout makes qemu say so; anything else qemu says is worth showing.
+    grep -v 'terminating on signal' "$run/qemu.err" >&2 || true
+  fi
+  [ -z "$copy_log" ] || cp "$log" "$copy_log"
+
+  target_run_verdict "$run" "$log" "$qemu_status" "$timeout"
+}

@@ -1,0 +1,96 @@
+# Sourced by tools/arcsym.d/target-image.sh: assembling the target's root file system.
+#
+# The image is a cpio (newc, gzip) initramfs: the kernel unpacks it into RAM and runs /init, so
+# the target needs no disk. Static programs go in as they are; dynamically linked ones (Debian's
+# can-utils) bring the shared libraries that ldd names, at the same paths as on the host.
+
+# The modules the target always loads (order is resolved from their dependencies), and those it
+# loads only for a --share (virtio-9p; virtio_pci is a module in Debian's kernel).
+TARGET_MODULES_BASE=(can can-raw vcan e1000)
+TARGET_MODULES_SHARE=(virtio_pci 9pnet_virtio 9p)
+
+# can-utils programs worth having on a CANopen bench; any that this host lacks are skipped.
+TARGET_CAN_UTILS=(candump cansend cangen canbusload canplayer cansniffer cansequence cangw
+  canfdtest log2asc asc2log log2long isotpsend isotprecv isotpdump)
+
+# Copy a dynamically linked executable and its shared libraries (by ldd) under root $1.
+target_copy_with_libs() {
+  local root=$1 exe=$2 dest=$3
+  install -D -m 0755 "$exe" "$root$dest"
+  local lib
+  # ldd prints "name => /path (addr)" or "/path (addr)" for the loader; vdso has no path.
+  while IFS= read -r lib; do
+    [ -e "$root$lib" ] || install -D -m 0755 "$(readlink -f "$lib")" "$root$lib"
+  done < <(ldd "$exe" 2>/dev/null | sed -n 's/.*=> \(\/[^ ]*\) .*/\1/p; s/^[[:space:]]*\(\/[^ ]*\) (.*/\1/p')
+}
+
+# Copy modules $5... and their dependencies into root $1 and list them, in load order, in
+# /etc/arcsym/modules.$4 (the init script insmods each line top to bottom).
+target_install_modules() {
+  local root=$1 moddir=$2 krel=$3 list=$4
+  shift 4
+  local order rel
+  order=$(target_module_closure "$moddir" "$@")
+  : >"$root/etc/arcsym/modules.$list"
+  while IFS= read -r rel; do
+    install -D -m 0644 "$moddir/$rel" "$root/lib/modules/$krel/$rel"
+    printf '/lib/modules/%s/%s\n' "$krel" "$rel" >>"$root/etc/arcsym/modules.$list"
+  done <<<"$order"
+}
+
+# Populate $1 (an empty directory) with the whole target root file system.
+# $2: unpacked kernel tree, $3: kernel release, $4: manifest of the project's target programs.
+target_populate_root() {
+  local root=$1 kroot=$2 krel=$3 manifest=$4
+  mkdir -p "$root"/{bin,sbin,usr/bin,usr/sbin,etc/arcsym,proc,sys,dev,tmp,run,share,root}
+  mkdir -p "$root/lib/modules/$krel"
+
+  # busybox and one symlink per applet, where busybox itself says the applet lives.
+  install -m 0755 "$(command -v busybox)" "$root/bin/busybox"
+  local applet
+  while IFS= read -r applet; do
+    [ -e "$root/$applet" ] || [ -L "$root/$applet" ] || ln -s /bin/busybox "$root/$applet"
+  done < <("$root/bin/busybox" --list-full)
+
+  # The project's own static programs, exactly those the build registered.
+  local prog
+  while IFS= read -r prog; do
+    [ -n "$prog" ] || continue
+    [ -x "$prog" ] || die "target-image: $prog (from the target manifest) is missing: run 'tools/arcsym build'"
+    if ldd "$prog" >/dev/null 2>&1; then
+      log "target-image: warning: $(basename "$prog") is dynamically linked; copying its libraries too"
+      target_copy_with_libs "$root" "$prog" "/bin/$(basename "$prog")"
+    else
+      install -m 0755 "$prog" "$root/bin/"
+    fi
+  done <"$manifest"
+
+  # can-utils, from the host's Debian package, with their libraries.
+  local tool exe
+  for tool in "${TARGET_CAN_UTILS[@]}"; do
+    exe=$(command -v "$tool") || continue
+    target_copy_with_libs "$root" "$exe" "/usr/bin/$tool"
+  done
+
+  # Kernel modules, in dependency order; the init script insmods each list top to bottom.
+  local moddir="$kroot/lib/modules/$krel"
+  target_install_modules "$root" "$moddir" "$krel" base "${TARGET_MODULES_BASE[@]}"
+  target_install_modules "$root" "$moddir" "$krel" share "${TARGET_MODULES_SHARE[@]}"
+
+  install -m 0755 "$ARCSYM_ROOT/firmware/target/init" "$root/init"
+  printf 'arcsym-target\n' >"$root/etc/hostname"
+  printf 'root:x:0:0:root:/root:/bin/sh\n' >"$root/etc/passwd"
+  printf 'root:x:0:\n' >"$root/etc/group"
+  printf '%s\n' "$krel" >"$root/etc/arcsym/kernel-release"
+}
+
+# Write root directory $1 as a gzip'd newc cpio to $2, byte-reproducibly: fixed mtimes, owner
+# root, sorted names, device-independent inode numbers, no gzip timestamp.
+target_write_cpio() {
+  local root=$1 out=$2
+  find "$root" -exec touch -h -d @0 {} +
+  (cd "$root" && find . -print0 | LC_ALL=C sort -z |
+    cpio --null --create --format=newc --owner=0:0 --reproducible --quiet) |
+    gzip -n -6 >"$out.tmp"
+  mv "$out.tmp" "$out"
+}
