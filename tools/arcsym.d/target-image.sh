@@ -13,6 +13,15 @@ target_out_dir() {
   printf '%s\n' "$ARCSYM_ROOT/build/target"
 }
 
+# True when manifest $1 exists and every program it lists is there.
+target_manifest_complete() {
+  [ -f "$1" ] || return 1
+  local prog
+  while IFS= read -r prog; do
+    [ -z "$prog" ] || [ -x "$prog" ] || return 1
+  done <"$1"
+}
+
 cmd_target_image() {
   local force=0
   while [ $# -gt 0 ]; do
@@ -32,8 +41,14 @@ cmd_target_image() {
 
   local out manifest
   out=$(target_out_dir)
-  manifest="$ARCSYM_ROOT/build/release/target-manifest.txt"
-  [ -f "$manifest" ] || cmd_build release >&2
+  manifest=${ARCSYM_TARGET_MANIFEST:-$ARCSYM_ROOT/build/release/target-manifest.txt}
+  # The manifest lists what the build will make; build if it or any program in it is missing.
+  if ! target_manifest_complete "$manifest"; then
+    log "target-image: building the release preset first (target programs missing)"
+    cmd_build release >&2
+    target_manifest_complete "$manifest" ||
+      die "target-image: the release build did not produce every program in $manifest"
+  fi
   mkdir -p "$out"
 
   # Concurrent runs (ctest -j) all ask for the image; one builds it, the others wait.
@@ -57,7 +72,8 @@ cmd_target_image() {
     prog=$(command -v "$tool") && inputs+=("$prog")
   done
   local stamp
-  stamp=$(stat -L -c '%n %s %Y' "${inputs[@]}" 2>/dev/null | sha256sum | cut -d' ' -f1)
+  stamp=$(stat -L -c '%n %s %Y' "${inputs[@]}" | sha256sum | cut -d' ' -f1) ||
+    die "target-image: an input of the image vanished while it was being fingerprinted"
 
   if [ $force = 0 ] && [ -f "$out/initramfs.cpio.gz" ] && [ -f "$out/kernel" ] &&
     [ "$(cat "$out/image.stamp" 2>/dev/null)" = "$stamp" ]; then
