@@ -1,4 +1,5 @@
 # help: build the Linux target's kernel + initramfs under build/target/ (target-image [--force])
+# shellcheck shell=bash
 #
 # Output: build/target/kernel and build/target/initramfs.cpio.gz, plus image.txt (what went in).
 # The cpio is rebuilt only when an input changed (a fingerprint of every input file's path, size

@@ -1,4 +1,5 @@
 # help: boot the Linux target under qemu and run a command in it: target-run [opts] -- CMD [ARGS]
+# shellcheck shell=bash
 #
 # The target boots build/target/{kernel,initramfs.cpio.gz} (rebuilt first if an input changed),
 # brings up lo, eth0 and vcan0, runs CMD and powers off; target-run exits with CMD's status.
@@ -115,11 +116,25 @@ cmd_target_run() {
   ln -sfn "$(basename "$log")" "$out/logs/latest.log"
   target_prune_logs "$out/logs" 50
 
-  local t0 qemu_status=0
+  # qemu runs in the background so that the INT/TERM trap can act at once (bash defers traps
+  # while a foreground pipeline runs): Ctrl-C or a harness's kill stops qemu, never orphans it.
+  local t0 qemu_status interrupted=0 pipe
   t0=$(target_now_us)
-  # qemu's own complaints (a busy forward port, say) go to a file, not into CMD's output.
-  timeout --kill-after=5 "$timeout" "${qemu[@]}" </dev/null 2>"$run/qemu.err" |
-    target_console_reader "$token" "$log" "$run" "$t0" "$verbose" || qemu_status=${PIPESTATUS[0]}
+  (
+    # qemu's own complaints (a busy forward port, say) go to a file, not into CMD's output.
+    timeout --kill-after=5 "$timeout" "${qemu[@]}" </dev/null 2>"$run/qemu.err" &
+    echo $! >"$run/timeout.pid"
+    status=0
+    wait $! || status=$?
+    echo "$status" >"$run/qemu.status"
+  ) | target_console_reader "$token" "$log" "$run" "$t0" "$verbose" &
+  pipe=$!
+  trap 'interrupted=1; kill -TERM "$(cat "$run/timeout.pid" 2>/dev/null)" 2>/dev/null || true' INT TERM
+  while kill -0 "$pipe" 2>/dev/null; do
+    wait "$pipe" || true
+  done
+  trap - INT TERM
+  qemu_status=$(cat "$run/qemu.status" 2>/dev/null || echo 125)
   if [ -s "$run/qemu.err" ]; then
     { echo "--- qemu stderr"; cat "$run/qemu.err"; } >>"$log"
     # A kill on timeout makes qemu say so; anything else qemu says is worth showing.
@@ -127,5 +142,9 @@ cmd_target_run() {
   fi
   [ -z "$copy_log" ] || cp "$log" "$copy_log"
 
+  if [ "$interrupted" = 1 ]; then
+    log "target-run: interrupted; qemu stopped (console log: $log)"
+    return 130
+  fi
   target_run_verdict "$run" "$log" "$qemu_status" "$timeout"
 }

@@ -1,4 +1,5 @@
 # Sourced by tools/arcsym.d/target-run.sh: reading the target's serial console.
+# shellcheck shell=bash
 #
 # The console carries kernel messages, init's bring-up and CMD's output, framed by the markers
 # that firmware/target/init prints (see there). The reader saves every line to the log, prints

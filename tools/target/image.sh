@@ -1,4 +1,5 @@
 # Sourced by tools/arcsym.d/target-image.sh: assembling the target's root file system.
+# shellcheck shell=bash
 #
 # The image is a cpio (newc, gzip) initramfs: the kernel unpacks it into RAM and runs /init, so
 # the target needs no disk. Static programs go in as they are; dynamically linked ones (Debian's

@@ -1,4 +1,5 @@
 # Sourced by tools/arcsym.d/target-image.sh: the Debian kernel of the Linux target.
+# shellcheck shell=bash
 #
 # The target runs Debian's own kernel (this host's and CI's kernels have no CAN), taken from the
 # versioned package that the linux-image-amd64 metapackage names. The .deb and its unpacked tree

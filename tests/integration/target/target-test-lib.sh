@@ -1,4 +1,5 @@
 # Sourced by the scripts that arcsym_add_target_test() generates (target_test.cmake): run one
+# shellcheck shell=bash
 # command in the target through `tools/arcsym target-run` and judge the result.
 #
 # target_test_main ROOT EXPECT_STATUS OUTPUT_REGEX ARTIFACT_DIR \
