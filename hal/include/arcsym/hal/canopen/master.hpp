@@ -139,7 +139,7 @@ class CanopenMaster final : public DriveBus {
   std::size_t fault_head_ = 0;
   std::size_t fault_count_ = 0;
 
-  mutable char failure_[160] = {};  // written by validate() too
+  mutable char failure_[320] = {};  // written by validate() too
 };
 
 // The 0x60C2 encoding of a period: value (u8) * 10^exponent s, exponent in [-6, -3] chosen

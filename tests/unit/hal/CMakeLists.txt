@@ -1,0 +1,12 @@
+# Unit tests of hal/ and of the drive emulator's node logic (no CAN, no qemu).
+add_executable(hal_unit_tests
+  codec_test.cpp
+  cia402_test.cpp
+  joint_encoder_test.cpp
+  bus_load_test.cpp
+  drive_node_test.cpp
+  sim_drive_bus_test.cpp
+  master_emulator_test.cpp
+)
+target_link_libraries(hal_unit_tests PRIVATE arcsym_hal puma_drives_core GTest::gtest_main arcsym_warnings)
+gtest_discover_tests(hal_unit_tests PROPERTIES LABELS "unit;hal")

@@ -1,0 +1,248 @@
+// The CANopen master against the puma-drives node logic over the in-process bus.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "emulated_bus.hpp"
+
+namespace hal = arcsym::hal;
+namespace co = arcsym::hal::canopen;
+using hal::test::EmulatedBus;
+
+namespace {
+
+constexpr std::int64_t kCycle = 4'000'000;
+
+puma_drives::EmulatorConfig puma_at(const hal::JointVector& q) {
+  puma_drives::EmulatorConfig c;
+  c.initial_rad = q;
+  return c;
+}
+
+struct Rig {
+  explicit Rig(const puma_drives::EmulatorConfig& ec = {}, co::MasterConfig mc = {})
+      : emu(ec), master(emu.master_port(), emu, mc) {}
+  // One control period: time passes (drives run), then the master's cycle.
+  hal::BusStatus cycle(const hal::JointVector& q) {
+    emu.advance(kCycle);
+    return master.cycle(q, fb);
+  }
+  EmulatedBus emu;
+  co::CanopenMaster master;
+  hal::CycleFeedback fb{};
+};
+
+hal::JointVector positions(const hal::CycleFeedback& fb) {
+  hal::JointVector q{};
+  for (std::size_t i = 0; i < hal::kAxes; ++i) q[i] = fb.axes[i].position_rad;
+  return q;
+}
+
+}  // namespace
+
+TEST(MasterEmulator, BringUpReachesOperationEnabledInCsp) {
+  const hal::JointVector q0 = {0.1, -0.8, 3.5, 0.5, 0.6, 1.8};
+  Rig r(puma_at(q0));
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  const auto enc = hal::puma560_encoders();
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    const auto& a = r.master.feedback().axes[i];
+    EXPECT_EQ(a.state, co::Cia402State::OperationEnabled) << "axis " << i;
+    EXPECT_EQ(a.position_counts, hal::joint_to_counts(enc[i], q0[i]).counts) << "axis " << i;
+    const puma_drives::DriveNode* d = r.emu.drives().node(static_cast<std::uint8_t>(i + 1));
+    EXPECT_EQ(d->state(), co::Cia402State::OperationEnabled);
+    EXPECT_EQ(d->mode(), 8);
+    EXPECT_EQ(d->heartbeat_ms(), 20);
+    EXPECT_DOUBLE_EQ(d->period_s(), 0.004);
+    EXPECT_EQ(d->nmt(), co::NmtState::Operational);
+  }
+  hal::FaultEvent e{};
+  EXPECT_FALSE(r.master.next_fault(e));
+  // Enabling did not move anything.
+  for (int k = 0; k < 10; ++k)
+    ASSERT_EQ(r.cycle(positions(r.master.feedback())), hal::BusStatus::Ok);
+  for (std::size_t i = 0; i < hal::kAxes; ++i)
+    EXPECT_EQ(r.fb.axes[i].position_counts, hal::joint_to_counts(enc[i], q0[i]).counts);
+}
+
+TEST(MasterEmulator, FollowsTrajectoryToWithinOneCount) {
+  Rig r;
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  // Smooth joint-space move: each joint travels d_i with a cosine profile over 2 s.
+  const hal::JointVector d = {0.8, -0.5, 1.2, -1.5, 1.0, 2.0};
+  const int n = 500;
+  hal::JointVector q{};
+  std::int32_t worst_lag = 0;
+  for (int k = 1; k <= n + 50; ++k) {
+    const double s = k >= n ? 1.0 : 0.5 * (1.0 - std::cos(std::numbers::pi * k / n));
+    for (std::size_t i = 0; i < hal::kAxes; ++i) q[i] = d[i] * s;
+    ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok) << "cycle " << k;
+    for (std::size_t i = 0; i < hal::kAxes; ++i) {
+      // The TPDOs answering bring-up's last SYNC were consumed by bring-up itself.
+      if (k > 1) {
+        ASSERT_TRUE(r.fb.axes[i].fresh) << "cycle " << k;
+      }
+      // Feedback is one cycle behind: what the drive reached on the previous SYNC.
+      worst_lag =
+          std::max(worst_lag, std::abs(r.fb.axes[i].target_counts - r.fb.axes[i].position_counts));
+    }
+  }
+  ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  const auto enc = hal::puma560_encoders();
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    const std::int32_t commanded = hal::joint_to_counts(enc[i], d[i]).counts;
+    EXPECT_LE(std::abs(r.fb.axes[i].position_counts - commanded), 1) << "axis " << i;
+    EXPECT_NEAR(r.fb.axes[i].position_rad, d[i], 1.0 / hal::counts_per_radian(enc[i]));
+  }
+  EXPECT_GT(worst_lag, 100);  // the motion really moved the drives each cycle
+  const hal::BusCounters c = r.master.counters();
+  EXPECT_EQ(c.frames_unsent, 0u);
+  EXPECT_EQ(c.tpdo_missing, 0u);
+  EXPECT_EQ(c.heartbeat_losses, 0u);
+}
+
+TEST(MasterEmulator, SilentNodeReportedWithinHeartbeatTimeAndOthersQuickStopped) {
+  co::MasterConfig mc;  // producer 20 ms, consumer 60 ms
+  Rig r({}, mc);
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  hal::JointVector q{};
+  for (int k = 0; k < 100; ++k) ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  ASSERT_EQ(r.emu.command("silence 3").rfind("ok", 0), 0u);
+  const std::int64_t t0 = r.emu.now_ns();
+  hal::FaultEvent e{};
+  std::int64_t detected = -1;
+  for (int k = 0; k < 100 && detected < 0; ++k) {
+    q[0] += 1e-4;  // keep the others moving so that the quick stop is visible
+    r.cycle(q);
+    while (r.master.next_fault(e))
+      if (e.kind == hal::FaultKind::HeartbeatLost) detected = e.time_ns;
+  }
+  ASSERT_GE(detected, 0) << "loss never reported";
+  EXPECT_EQ(e.node, 3);
+  EXPECT_EQ(e.axis, 2);
+  // Within the consumer time (plus the one cycle at which the master looks).
+  EXPECT_LE(detected - t0, std::int64_t{mc.consumer_heartbeat_ms} * 1'000'000 + kCycle);
+  // Not a false alarm right away either: the last heartbeat was at most 20 ms before t0.
+  EXPECT_GE(detected - t0,
+            std::int64_t{mc.consumer_heartbeat_ms - mc.producer_heartbeat_ms} * 1'000'000);
+  EXPECT_TRUE(r.fb.axes[2].lost);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(r.cycle(q), hal::BusStatus::Fault);
+  for (std::uint8_t id : {1, 2, 4, 5, 6}) {
+    EXPECT_EQ(r.emu.drives().node(id)->state(), co::Cia402State::QuickStopActive) << int(id);
+    EXPECT_EQ(r.fb.axes[id - 1u].state, co::Cia402State::QuickStopActive) << int(id);
+  }
+  EXPECT_EQ(r.master.counters().heartbeat_losses, 1u);
+}
+
+TEST(MasterEmulator, EmcyDecodedToNodeAndCode) {
+  Rig r;
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  hal::JointVector q{};
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  ASSERT_EQ(r.emu.command("fault 4 0x2310").rfind("ok", 0), 0u);
+  EXPECT_EQ(r.cycle(q), hal::BusStatus::Fault);
+  hal::FaultEvent e{};
+  ASSERT_TRUE(r.master.next_fault(e));
+  EXPECT_EQ(e.kind, hal::FaultKind::Emcy);
+  EXPECT_EQ(e.node, 4);
+  EXPECT_EQ(e.axis, 3);
+  EXPECT_EQ(e.emcy_code, 0x2310);
+  EXPECT_EQ(e.error_register, co::error_register::kGeneric | co::error_register::kCurrent);
+  EXPECT_FALSE(r.master.next_fault(e));  // one fault, reported once
+  r.cycle(q);
+  r.cycle(q);
+  EXPECT_EQ(r.fb.axes[3].state, co::Cia402State::Fault);
+  EXPECT_EQ(r.emu.drives().node(1)->state(), co::Cia402State::QuickStopActive);
+}
+
+TEST(MasterEmulator, TargetJumpMakesTheDriveFault) {
+  Rig r;
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  hal::JointVector q{};
+  ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  q[5] = 0.5;  // 0.5 rad in one 4 ms step: 125 rad/s, far beyond the drive's 5 rad/s
+  r.cycle(q);
+  r.cycle(q);
+  hal::FaultEvent e{};
+  ASSERT_TRUE(r.master.next_fault(e));
+  EXPECT_EQ(e.node, 6);
+  EXPECT_EQ(e.emcy_code, co::emcy_code::kTargetJump);
+  EXPECT_EQ(r.emu.drives().node(6)->position(), 0);  // it refused to move
+}
+
+TEST(MasterEmulator, BringUpReportsAMissingDrive) {
+  puma_drives::EmulatorConfig ec;
+  ec.nodes = {1, 2, 3, 4, 6};  // node 5 absent
+  co::MasterConfig mc;
+  mc.sdo_timeout_ns = 20'000'000;
+  Rig r(ec, mc);
+  EXPECT_EQ(r.master.bring_up(), hal::BusStatus::Timeout);
+  EXPECT_NE(std::string(r.master.failure()).find("node 5"), std::string::npos)
+      << r.master.failure();
+  hal::FaultEvent e{};
+  ASSERT_TRUE(r.master.next_fault(e));
+  EXPECT_EQ(e.kind, hal::FaultKind::SdoTimeout);
+  EXPECT_EQ(e.node, 5);
+  hal::CycleFeedback fb{};
+  EXPECT_EQ(r.master.cycle({}, fb), hal::BusStatus::NotReady);
+}
+
+TEST(MasterEmulator, SubsetOfAxesAndDropsCounted) {
+  puma_drives::EmulatorConfig ec;
+  ec.nodes = {1, 2};
+  co::MasterConfig mc;
+  mc.axis_mask = 0x03;
+  Rig r(ec, mc);
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  r.emu.master_port().refuse_next_sends(2);  // a full socket queue, twice
+  hal::JointVector q{};
+  EXPECT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  EXPECT_EQ(r.master.counters().frames_unsent, 2u);
+  EXPECT_EQ(r.master.counters().frames_sent > 0, true);
+}
+
+TEST(MasterEmulator, DrainIsBoundedUnderAFlood) {
+  Rig r;
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  hal::JointVector q{};
+  for (int k = 0; k < 5; ++k) {
+    // 200 frames of a foreign low-priority id arrive each cycle (no kernel filter in-process).
+    for (int j = 0; j < 200; ++j) r.emu.drive_port().send(co::make_frame(0x7F0 - 0x70, 8));
+    r.cycle(q);
+  }
+  const hal::BusCounters c = r.master.counters();
+  EXPECT_GE(c.rx_drain_limit_hits, 1u);
+  EXPECT_GE(c.rx_ignored, 5u * 64u - 200u);
+}
+
+TEST(MasterEmulator, RefusesABusLoadAboveTheLimit) {
+  co::MasterConfig mc;
+  mc.cycle_ns = 1'000'000;  // 1 ms on classical CAN at 1 Mbit/s: 182 %
+  Rig r({}, mc);
+  const std::uint64_t boot_frames = r.emu.bus().total_frames();  // the drives' boot-up messages
+  EXPECT_EQ(r.master.bring_up(), hal::BusStatus::BusLoadTooHigh);
+  EXPECT_NE(std::string(r.master.failure()).find("REFUSED"), std::string::npos)
+      << r.master.failure();
+  EXPECT_EQ(r.emu.bus().total_frames(), boot_frames);  // the master sent nothing
+  mc.bus_kind = hal::BusKind::Vcan;                    // the same on vcan is reported, not refused
+  Rig v({}, mc);
+  EXPECT_EQ(v.master.bring_up(), hal::BusStatus::Ok) << v.master.failure();
+}
+
+TEST(MasterEmulator, CycleTrafficIsRpdoPerDriveThenSync) {
+  Rig r;
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  r.emu.advance(kCycle);
+  const std::uint64_t before = r.emu.bus().total_frames();
+  ASSERT_EQ(r.master.cycle({}, r.fb), hal::BusStatus::Ok);
+  ASSERT_EQ(r.emu.bus().total_frames() - before, 7u);
+  for (std::uint64_t k = 0; k < 6; ++k) EXPECT_EQ(r.emu.bus().log_at(before + k).can_id, 0x201 + k);
+  EXPECT_EQ(r.emu.bus().log_at(before + 6).can_id, 0x080u);
+  r.emu.advance(1'000'000);  // the drives answer the SYNC with six TPDO1
+  int tpdos = 0;
+  for (std::uint64_t k = before + 7; k < r.emu.bus().total_frames(); ++k)
+    tpdos += (r.emu.bus().log_at(k).can_id & 0x780) == 0x180;
+  EXPECT_EQ(tpdos, 6);
+}

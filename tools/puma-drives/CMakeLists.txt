@@ -1,0 +1,11 @@
+# puma-drives: the drive emulator. The node logic is a library of its own so that the unit
+# tests run the CANopen master against it over the in-process bus; main.cpp is the socket loop.
+find_package(CLI11 REQUIRED)
+
+add_library(puma_drives_core STATIC src/drive_node.cpp src/drive_set.cpp)
+target_include_directories(puma_drives_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(puma_drives_core PUBLIC arcsym_hal PRIVATE arcsym_warnings)
+
+add_executable(puma-drives src/main.cpp)
+target_link_libraries(puma-drives PRIVATE puma_drives_core CLI11::CLI11 arcsym_warnings)
+arcsym_target_binary(puma-drives)

@@ -1,0 +1,83 @@
+// The six (or fewer) drives of the emulated arm plus the fault-injection switches that sit
+// between them and the bus: a node that stops answering, a fraction of outgoing frames
+// dropped, TPDOs delayed, a fault raised on a node. Pure logic like DriveNode: the socket
+// loop and the unit tests drive it with frames and time.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "arcsym/hal/joint_encoder.hpp"
+#include "puma_drives/drive_node.hpp"
+
+namespace puma_drives {
+
+struct EmulatorConfig {
+  std::vector<std::uint8_t> nodes = {1, 2, 3, 4, 5, 6};  // node id = axis index + 1
+  std::array<double, 6> initial_rad{};
+  std::array<arcsym::hal::JointEncoder, 6> encoders = arcsym::hal::puma560_encoders();
+  // Joint-side limits, converted to counts per axis with the encoders above.
+  std::array<double, 6> max_velocity_rad_s = {3.0, 3.0, 3.0, 5.0, 5.0, 5.0};
+  std::array<double, 6> max_acceleration_rad_s2 = {15.0, 15.0, 15.0, 30.0, 30.0, 30.0};
+  std::array<double, 6> position_limit_rad = {6.5, 6.5, 6.5, 6.5, 6.5, 6.5};  // +-
+  std::uint64_t seed = 1;
+};
+
+// Per-axis limits in counts from the joint-side configuration.
+AxisLimits axis_limits(const EmulatorConfig& cfg, std::size_t axis);
+
+struct InjectionState {
+  std::array<bool, 128> silent{};
+  double drop_fraction = 0.0;
+  std::int64_t tpdo_delay_ns = 0;
+};
+
+struct SetCounters {
+  std::uint64_t frames_in = 0;
+  std::uint64_t frames_out = 0;
+  std::uint64_t dropped_injected = 0;
+  std::uint64_t delayed = 0;
+};
+
+class DriveSet {
+ public:
+  explicit DriveSet(const EmulatorConfig& cfg);
+
+  void power_on(std::int64_t now_ns);
+  void on_frame(const Frame& f, std::int64_t now_ns);
+  void tick(std::int64_t now_ns);
+  // Next frame whose time has come, in order; false when none.
+  bool pop_due(std::int64_t now_ns, Frame& out);
+  // When the caller must call tick()/pop_due() next.
+  std::int64_t next_deadline_ns() const;
+
+  // Control commands (control socket, --at, tests). Returns "ok ..." or "error: ...".
+  //   silence N | resume N | drop P | delay MS | fault N CODE | clear | status
+  std::string command(std::string_view line, std::int64_t now_ns);
+
+  DriveNode* node(std::uint8_t id);
+  const std::vector<DriveNode>& nodes() const { return nodes_; }
+  const InjectionState& injection() const { return inj_; }
+  const SetCounters& counters() const { return counters_; }
+
+ private:
+  struct Pending {
+    std::int64_t due_ns;
+    Frame frame;
+  };
+  void collect(std::uint8_t id, std::vector<Frame>& produced, std::int64_t now_ns);
+  bool drop_roll();
+
+  std::vector<DriveNode> nodes_;
+  InjectionState inj_{};
+  std::deque<Pending> queue_;  // due times are non-decreasing except for delayed TPDOs
+  std::vector<Frame> scratch_;
+  std::uint64_t rng_;
+  SetCounters counters_{};
+};
+
+}  // namespace puma_drives

@@ -1,0 +1,197 @@
+#include "puma_drives/drive_set.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace puma_drives {
+
+namespace co = arcsym::hal::canopen;
+
+AxisLimits axis_limits(const EmulatorConfig& cfg, std::size_t i) {
+  const double k = arcsym::hal::counts_per_radian(cfg.encoders[i]);
+  AxisLimits l;
+  l.max_velocity = cfg.max_velocity_rad_s[i] * k;
+  l.max_acceleration = cfg.max_acceleration_rad_s2[i] * k;
+  l.quick_stop_deceleration = 2.0 * l.max_acceleration;
+  const std::int32_t a =
+      arcsym::hal::joint_to_counts(cfg.encoders[i], -cfg.position_limit_rad[i]).counts;
+  const std::int32_t b =
+      arcsym::hal::joint_to_counts(cfg.encoders[i], cfg.position_limit_rad[i]).counts;
+  l.min_position = std::min(a, b);
+  l.max_position = std::max(a, b);
+  // Window: 50 ms at full speed. A drive that cannot keep up for that long faults.
+  l.following_error_window = static_cast<std::uint32_t>(0.05 * l.max_velocity);
+  return l;
+}
+
+DriveSet::DriveSet(const EmulatorConfig& cfg) : rng_(cfg.seed ? cfg.seed : 1) {
+  for (std::uint8_t id : cfg.nodes) {
+    if (id < 1 || id > 6) continue;
+    const std::size_t axis = id - 1u;
+    const std::int32_t start =
+        arcsym::hal::joint_to_counts(cfg.encoders[axis], cfg.initial_rad[axis]).counts;
+    nodes_.emplace_back(id, axis_limits(cfg, axis), start);
+  }
+}
+
+DriveNode* DriveSet::node(std::uint8_t id) {
+  for (DriveNode& n : nodes_)
+    if (n.id() == id) return &n;
+  return nullptr;
+}
+
+bool DriveSet::drop_roll() {
+  if (inj_.drop_fraction <= 0.0) return false;
+  // splitmix64: deterministic for a given seed, so a failing run can be repeated.
+  std::uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53 < inj_.drop_fraction;
+}
+
+void DriveSet::collect(std::uint8_t id, std::vector<Frame>& produced, std::int64_t now) {
+  for (const Frame& f : produced) {
+    if (inj_.silent[id]) continue;
+    if (drop_roll()) {
+      ++counters_.dropped_injected;
+      continue;
+    }
+    const bool tpdo = (f.can_id & 0x780) == co::kTpdo1Base;
+    if (tpdo && inj_.tpdo_delay_ns > 0) {
+      ++counters_.delayed;
+      queue_.push_back({now + inj_.tpdo_delay_ns, f});
+    } else {
+      queue_.push_back({now, f});
+    }
+  }
+  produced.clear();
+}
+
+void DriveSet::power_on(std::int64_t now) {
+  for (DriveNode& n : nodes_) {
+    n.power_on(now, scratch_);
+    collect(n.id(), scratch_, now);
+  }
+}
+
+void DriveSet::on_frame(const Frame& f, std::int64_t now) {
+  ++counters_.frames_in;
+  for (DriveNode& n : nodes_) {
+    if (inj_.silent[n.id()]) continue;  // a hung node hears nothing and says nothing
+    n.on_frame(f, now, scratch_);
+    collect(n.id(), scratch_, now);
+  }
+}
+
+void DriveSet::tick(std::int64_t now) {
+  for (DriveNode& n : nodes_) {
+    if (inj_.silent[n.id()]) continue;
+    n.on_tick(now, scratch_);
+    collect(n.id(), scratch_, now);
+  }
+}
+
+bool DriveSet::pop_due(std::int64_t now, Frame& out) {
+  // Delayed TPDOs may sit behind immediate frames queued later: take the first due entry.
+  for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+    if (it->due_ns <= now) {
+      out = it->frame;
+      queue_.erase(it);
+      ++counters_.frames_out;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::int64_t DriveSet::next_deadline_ns() const {
+  std::int64_t t = INT64_MAX;
+  for (const Pending& p : queue_) t = std::min(t, p.due_ns);
+  for (const DriveNode& n : nodes_) t = std::min(t, n.next_deadline_ns());
+  return t;
+}
+
+namespace {
+
+bool parse_int(std::string_view s, long& v) {
+  int base = 10;
+  if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
+    s.remove_prefix(2);
+    base = 16;
+  }
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v, base);
+  return r.ec == std::errc{} && r.ptr == s.data() + s.size();
+}
+
+}  // namespace
+
+std::string DriveSet::command(std::string_view line, std::int64_t now) {
+  std::istringstream in{std::string(line)};
+  std::string verb, a, b;
+  in >> verb >> a >> b;
+  long n = 0, c = 0;
+  auto node_arg = [&](const std::string& s) -> DriveNode* {
+    return parse_int(s, n) && n >= 1 && n <= 127 ? node(static_cast<std::uint8_t>(n)) : nullptr;
+  };
+  if (verb == "silence" || verb == "stop") {
+    if (!node_arg(a)) return "error: silence needs an emulated node id";
+    inj_.silent[n] = true;
+    return "ok node " + a + " silent";
+  }
+  if (verb == "resume") {
+    if (!node_arg(a)) return "error: resume needs an emulated node id";
+    inj_.silent[n] = false;
+    return "ok node " + a + " answering";
+  }
+  if (verb == "drop") {
+    double p = -1.0;
+    try {
+      p = std::stod(a);
+    } catch (...) {
+    }
+    if (!(p >= 0.0 && p <= 1.0)) return "error: drop needs a fraction in [0, 1]";
+    inj_.drop_fraction = p;
+    return "ok drop " + a;
+  }
+  if (verb == "delay") {
+    double ms = -1.0;
+    try {
+      ms = std::stod(a);
+    } catch (...) {
+    }
+    if (!(ms >= 0.0 && ms <= 10'000.0)) return "error: delay needs milliseconds in [0, 10000]";
+    inj_.tpdo_delay_ns = static_cast<std::int64_t>(ms * 1e6);
+    return "ok tpdo delay " + a + " ms";
+  }
+  if (verb == "fault") {
+    DriveNode* d = node_arg(a);
+    if (!d) return "error: fault needs an emulated node id";
+    if (!parse_int(b, c) || c <= 0 || c > 0xFFFF) return "error: fault needs a code 0x0001..0xFFFF";
+    d->raise_fault(static_cast<std::uint16_t>(c), now, scratch_);
+    collect(d->id(), scratch_, now);
+    return "ok node " + a + " fault " + b;
+  }
+  if (verb == "clear") {
+    inj_ = InjectionState{};
+    return "ok cleared";
+  }
+  if (verb == "status") {
+    std::string s = "ok";
+    for (const DriveNode& d : nodes_) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "\nnode %u nmt 0x%02X %s pos %d target %d emcy 0x%04X%s",
+                    d.id(), static_cast<unsigned>(d.nmt()), co::to_string(d.state()), d.position(),
+                    d.target(), d.last_emcy(), inj_.silent[d.id()] ? " silent" : "");
+      s += buf;
+    }
+    return s;
+  }
+  return "error: unknown command '" + verb +
+         "' (silence N | resume N | drop P | delay MS | fault N CODE | clear | status)";
+}
+
+}  // namespace puma_drives

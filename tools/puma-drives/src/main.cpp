@@ -1,0 +1,275 @@
+// puma-drives: six emulated CiA 402 joint drives on a SocketCAN interface.
+//
+//   puma-drives --iface vcan0 [--nodes 1-6] [--initial-rad a,b,c,d,e,f] [--control PATH]
+//               [--silence N] [--drop P] [--delay-ms D] [--fault N:CODE]
+//               [--at SECONDS:COMMAND]... [--duration SECONDS] [--seed S] [-v]
+//   puma-drives --send PATH "COMMAND"     (talk to a running emulator's control socket)
+//
+// Commands: silence N | resume N | drop P | delay MS | fault N CODE | clear | status.
+// --at times count from the first SYNC the emulator sees, so a test can say "1.5 s into the
+// motion" without knowing how long bring-up took.
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "arcsym/hal/canopen/cob_id.hpp"
+#include "arcsym/hal/socketcan/socketcan_transport.hpp"
+#include "puma_drives/drive_set.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) {
+  g_stop = 1;
+}
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::vector<std::uint8_t> parse_nodes(const std::string& s) {
+  std::vector<std::uint8_t> out;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t comma = s.find(',', pos);
+    const std::string item =
+        s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::size_t dash = item.find('-');
+    const int a = std::stoi(item.substr(0, dash));
+    const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
+    for (int i = a; i <= b; ++i) {
+      if (i < 1 || i > 6) throw CLI::ValidationError("--nodes", "node ids are 1..6");
+      out.push_back(static_cast<std::uint8_t>(i));
+    }
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+struct Scheduled {
+  double at_s;
+  std::string command;
+  bool done = false;
+};
+
+int send_command(const std::string& path, const std::string& cmd) {
+  const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return perror("socket"), 2;
+  // Autobind to an abstract address so the emulator can answer.
+  sockaddr_un me{};
+  me.sun_family = AF_UNIX;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&me), sizeof(sa_family_t)) != 0)
+    return perror("bind"), 2;
+  sockaddr_un to{};
+  to.sun_family = AF_UNIX;
+  std::snprintf(to.sun_path, sizeof to.sun_path, "%s", path.c_str());
+  if (sendto(fd, cmd.data(), cmd.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to) < 0)
+    return perror("sendto"), 2;
+  pollfd p{fd, POLLIN, 0};
+  if (poll(&p, 1, 2000) <= 0)
+    return std::fprintf(stderr, "puma-drives: no reply from %s\n", path.c_str()), 2;
+  char buf[4096];
+  const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
+  close(fd);
+  if (n < 0) return perror("recv"), 2;
+  buf[n] = '\0';
+  std::printf("%s\n", buf);
+  return std::strncmp(buf, "ok", 2) == 0 ? 0 : 1;
+}
+
+int open_control(const std::string& path) {
+  const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) return -1;
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  if (path.size() >= sizeof a.sun_path) return -1;
+  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+  unlink(path.c_str());
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"puma-drives: six emulated CiA 402 joint drives (CANopen, CSP) on SocketCAN"};
+  std::string iface, nodes_arg = "1-6", initial_arg, control_path, send_path, send_cmd;
+  std::vector<int> silence;
+  std::vector<std::string> faults, at_args;
+  double drop = 0.0, delay_ms = 0.0, duration = 0.0;
+  std::uint64_t seed = 1;
+  bool verbose = false;
+  app.add_option("--iface", iface, "CAN interface (e.g. vcan0)");
+  app.add_option("--nodes", nodes_arg, "node ids to emulate: list and ranges, e.g. 1-6 or 1,3,5");
+  app.add_option("--initial-rad", initial_arg, "initial joint angles, 6 comma-separated radians");
+  app.add_option("--control", control_path, "UNIX datagram control socket path");
+  app.add_option("--silence", silence, "node that never answers (repeatable)");
+  app.add_option("--drop", drop, "fraction of outgoing frames to drop")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--delay-ms", delay_ms, "delay every TPDO by this many ms")
+      ->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--fault", faults, "raise a fault at start-up: N:CODE (repeatable)");
+  app.add_option("--at", at_args, "SECONDS:COMMAND, run COMMAND that long after the first SYNC");
+  app.add_option("--duration", duration, "exit after this many seconds (0: run until signalled)");
+  app.add_option("--seed", seed, "seed of the frame-drop generator");
+  app.add_flag("-v,--verbose", verbose, "log NMT/state changes and commands to stderr");
+  app.add_option("--send", send_path,
+                 "send a command to the control socket at PATH and print the reply");
+  app.add_option("command", send_cmd, "the command for --send");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!send_path.empty()) return send_command(send_path, send_cmd);
+  if (iface.empty()) {
+    std::fprintf(stderr, "puma-drives: --iface is required\n");
+    return 2;
+  }
+
+  puma_drives::EmulatorConfig cfg;
+  std::vector<Scheduled> schedule;
+  try {
+    cfg.nodes = parse_nodes(nodes_arg);
+    if (!initial_arg.empty()) {
+      std::size_t pos = 0;
+      for (std::size_t i = 0; i < 6; ++i) {
+        std::size_t used = 0;
+        cfg.initial_rad[i] = std::stod(initial_arg.substr(pos), &used);
+        pos += used + 1;
+      }
+    }
+    for (const std::string& a : at_args) {
+      const std::size_t colon = a.find(':');
+      if (colon == std::string::npos) throw CLI::ValidationError("--at", "expects SECONDS:COMMAND");
+      schedule.push_back({std::stod(a.substr(0, colon)), a.substr(colon + 1)});
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "puma-drives: bad argument: %s\n", e.what());
+    return 2;
+  }
+  cfg.seed = seed;
+  puma_drives::DriveSet set(cfg);
+
+  // Hardware acceptance filter: NMT, SYNC, and RPDO1 / SDO requests of our nodes only.
+  std::vector<can_filter> filters;
+  const canid_t mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  filters.push_back({arcsym::hal::canopen::kNmtCobId, mask});
+  filters.push_back({arcsym::hal::canopen::kSyncCobId, mask});
+  for (std::uint8_t id : cfg.nodes) {
+    filters.push_back({arcsym::hal::canopen::rpdo1_cob_id(id), mask});
+    filters.push_back({arcsym::hal::canopen::sdo_rx_cob_id(id), mask});
+  }
+  arcsym::hal::socketcan::SocketCanTransport can;
+  const auto os = can.open(iface.c_str(), filters, 0);
+  if (os != arcsym::hal::socketcan::OpenStatus::Ok) {
+    std::fprintf(stderr, "puma-drives: %s: %s (%s)\n", iface.c_str(),
+                 arcsym::hal::socketcan::to_string(os), std::strerror(can.last_errno()));
+    return 2;
+  }
+  int ctl = -1;
+  if (!control_path.empty() && (ctl = open_control(control_path)) < 0) {
+    std::fprintf(stderr, "puma-drives: cannot bind control socket %s: %s\n", control_path.c_str(),
+                 std::strerror(errno));
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  const std::int64_t start = now_ns();
+  for (int n : silence) set.command("silence " + std::to_string(n), start);
+  if (drop > 0.0) set.command("drop " + std::to_string(drop), start);
+  if (delay_ms > 0.0) set.command("delay " + std::to_string(delay_ms), start);
+  set.power_on(start);
+  for (const std::string& f : faults) {
+    std::string c = f;
+    std::replace(c.begin(), c.end(), ':', ' ');
+    std::fprintf(stderr, "puma-drives: %s\n", set.command("fault " + c, start).c_str());
+  }
+  std::fprintf(stderr, "puma-drives: %zu node(s) on %s%s%s\n", set.nodes().size(), iface.c_str(),
+               ctl >= 0 ? ", control " : "", ctl >= 0 ? control_path.c_str() : "");
+
+  std::int64_t first_sync = -1;
+  std::uint64_t unsent = 0;
+  std::vector<puma_drives::Cia402State> last_state(set.nodes().size());
+  while (!g_stop) {
+    std::int64_t now = now_ns();
+    if (duration > 0.0 && now - start > static_cast<std::int64_t>(duration * 1e9)) break;
+    std::int64_t wake = std::min(set.next_deadline_ns(), now + 50'000'000);
+    for (const Scheduled& s : schedule)
+      if (!s.done && first_sync >= 0)
+        wake = std::min(wake, first_sync + static_cast<std::int64_t>(s.at_s * 1e9));
+    const std::int64_t wait = std::max<std::int64_t>(0, wake - now);
+    pollfd p[2] = {{can.fd(), POLLIN, 0}, {ctl, POLLIN, 0}};
+    timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
+    ppoll(p, ctl >= 0 ? 2 : 1, &ts, nullptr);
+
+    arcsym::hal::canopen::Frame f{};
+    for (int i = 0; i < 512 && can.receive(f) == arcsym::hal::RxResult::Frame; ++i) {
+      now = now_ns();  // each frame at its own arrival time, as hardware would see it
+      if (first_sync < 0 && (f.can_id & CAN_SFF_MASK) == arcsym::hal::canopen::kSyncCobId)
+        first_sync = now;
+      set.on_frame(f, now);
+      while (set.pop_due(now, f))
+        if (can.send(f) != arcsym::hal::TxResult::Sent) ++unsent;
+    }
+    if (ctl >= 0) {
+      char buf[512];
+      sockaddr_un from{};
+      for (int i = 0; i < 16; ++i) {
+        socklen_t fl = sizeof from;
+        const ssize_t n =
+            recvfrom(ctl, buf, sizeof buf - 1, 0, reinterpret_cast<sockaddr*>(&from), &fl);
+        if (n <= 0) break;
+        buf[n] = '\0';
+        const std::string reply = set.command(buf, now_ns());
+        if (verbose) std::fprintf(stderr, "puma-drives: control '%s' -> %s\n", buf, reply.c_str());
+        if (fl > sizeof(sa_family_t))
+          sendto(ctl, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&from), fl);
+      }
+    }
+    now = now_ns();
+    for (Scheduled& s : schedule) {
+      if (s.done || first_sync < 0 || now < first_sync + static_cast<std::int64_t>(s.at_s * 1e9))
+        continue;
+      s.done = true;
+      std::fprintf(stderr, "puma-drives: at %.3f s: %s -> %s\n", s.at_s, s.command.c_str(),
+                   set.command(s.command, now).c_str());
+    }
+    set.tick(now);
+    while (set.pop_due(now, f))
+      if (can.send(f) != arcsym::hal::TxResult::Sent) ++unsent;
+    if (verbose) {
+      for (std::size_t i = 0; i < set.nodes().size(); ++i) {
+        const auto& d = set.nodes()[i];
+        if (d.state() != last_state[i])
+          std::fprintf(stderr, "puma-drives: node %u -> %s\n", d.id(),
+                       arcsym::hal::canopen::to_string(d.state()));
+        last_state[i] = d.state();
+      }
+    }
+  }
+  std::printf("%s\n", set.command("status", now_ns()).c_str());
+  std::printf("frames in %llu out %llu unsent %llu dropped-by-injection %llu\n",
+              static_cast<unsigned long long>(set.counters().frames_in),
+              static_cast<unsigned long long>(set.counters().frames_out),
+              static_cast<unsigned long long>(unsent),
+              static_cast<unsigned long long>(set.counters().dropped_injected));
+  if (ctl >= 0) unlink(control_path.c_str());
+  return 0;
+}
