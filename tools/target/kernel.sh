@@ -37,8 +37,8 @@ target_kernel_package() {
       sed -n 's/^ *Depends: \(linux-image-[0-9][^ ]*-amd64\)$/\1/p' | head -n1) || true
   fi
   if [ -z "$pkg" ]; then
-    pkg=$(find "$(target_cache_dir)" -mindepth 1 -maxdepth 1 -type d -name 'linux-image-*-amd64' \
-      -printf '%f\n' 2>/dev/null | sort -V | tail -n1) || true
+    pkg=$(find "$(target_cache_dir)" -mindepth 3 -maxdepth 3 -path '*/linux-image-*-amd64/root/.complete' \
+      2>/dev/null | sed 's|/root/.complete$||; s|.*/||' | sort -V | tail -n1) || true
     [ -n "$pkg" ] || die "target-image: apt-cache cannot resolve linux-image-amd64 and no kernel is cached (run 'apt-get update', or set ARCSYM_TARGET_KERNEL=linux-image-6.1.0-N-amd64)"
     log "target-image: apt cannot resolve linux-image-amd64; using cached $pkg"
   else
@@ -72,11 +72,16 @@ target_kernel_fetch() {
     local err
     if ! err=$(cd "$tmp" && apt-get download -q "$pkg" 2>&1 >/dev/null); then
       rm -rf "$tmp"
+      rmdir "$dir" 2>/dev/null || true
+      local first
+      first=$(printf '%s\n' "$err" | grep -m1 -E '^(E|Err):' || printf '%s\n' "${err%%$'\n'*}")
       case "$err" in
         *"Unable to locate"*|*"find any package"*)
           die "target-image: apt-get download failed: no package $pkg in apt's lists (run 'apt-get update')" ;;
+        *"connect"*|*"resolv"*|*"Connection"*|*"timed out"*|*"unreachable"*)
+          die "target-image: apt-get download failed: no network to the Debian archive ($first)" ;;
         *)
-          die "target-image: apt-get download failed: no network to the Debian archive? ($(printf '%s' "$err" | grep -m1 -E '^(E|Err):' || echo "${err%%$'\n'*}"))" ;;
+          die "target-image: apt-get download failed: $first" ;;
       esac
     fi
     deb=$(find "$tmp" -maxdepth 1 -name "${pkg}_*.deb" | head -n1)
@@ -88,6 +93,9 @@ target_kernel_fetch() {
   rm -rf "$dir/root"
   dpkg -x "$deb" "$dir/root" || die "target-image: dpkg -x failed on $deb (corrupt download? delete $dir)"
   touch "$dir/root/.complete"
+  # A new kernel supersedes the old ones: drop their ~500 MB each from the cache.
+  find "$(target_cache_dir)" -mindepth 1 -maxdepth 1 -type d -name 'linux-image-*-amd64' \
+    ! -name "$pkg" -exec rm -rf {} +
   printf '%s\n' "$dir/root"
 }
 
