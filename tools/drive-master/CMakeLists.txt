@@ -1,0 +1,5 @@
+# drive-master: command-line CANopen master (arcsym_hal over SocketCAN) for tests and users.
+find_package(CLI11 REQUIRED)
+add_executable(drive-master src/main.cpp src/trajectory.cpp)
+target_link_libraries(drive-master PRIVATE arcsym_hal CLI11::CLI11 arcsym_warnings)
+arcsym_target_binary(drive-master)

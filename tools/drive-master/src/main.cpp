@@ -1,0 +1,286 @@
+// drive-master: bring up the drives over SocketCAN with arcsym_hal's CANopen master, stream a
+// joint trajectory at a fixed cycle (clock_nanosleep, absolute deadlines), report the result.
+//
+//   drive-master --iface vcan0 (--trajectory trajectory.csv | --demo SECONDS)
+//                [--nodes 1-6] [--cycle-ms 4] [--bitrate 1000000] [--bus auto|classical|vcan]
+//                [--speedup F] [--max-seconds S] [--hold-ms 300] [--approach-speed 1.0]
+//                [--heartbeat-ms 20] [--consumer-ms 60] [--after-fault-ms 200]
+//                [--max-late-cycles 1] [--no-rt]
+//
+// Exit status: 0 success; 1 a drive faulted or was lost; 2 usage, configuration or bring-up
+// failure; 3 final positions off by more than one count; 4 a SYNC deadline missed by more
+// than --max-late-cycles cycles.
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "arcsym/hal/socketcan/socketcan_drive_bus.hpp"
+#include "trajectory.hpp"
+
+namespace hal = arcsym::hal;
+namespace co = arcsym::hal::canopen;
+
+namespace {
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleep_until(std::int64_t t) {
+  timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+std::uint8_t parse_mask(const std::string& s) {
+  std::uint8_t m = 0;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t comma = s.find(',', pos);
+    const std::string item =
+        s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::size_t dash = item.find('-');
+    const int a = std::stoi(item.substr(0, dash));
+    const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
+    for (int i = a; i <= b; ++i) {
+      if (i < 1 || i > 6) throw std::runtime_error("--nodes: node ids are 1..6");
+      m |= static_cast<std::uint8_t>(1u << (i - 1));
+    }
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return m;
+}
+
+// Real-time set-up as DESIGN.md asks: lock memory, SCHED_FIFO; warn and go on without.
+void try_realtime() {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    std::fprintf(stderr, "drive-master: warning: mlockall: %s\n", std::strerror(errno));
+  sched_param p{};
+  p.sched_priority = 80;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
+    std::fprintf(
+        stderr,
+        "drive-master: warning: SCHED_FIFO not permitted (%s); running at normal priority\n",
+        std::strerror(errno));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"drive-master: CANopen CiA 402 master streaming a joint trajectory to six drives"};
+  std::string iface, traj_path, nodes = "1-6", bus = "auto";
+  double demo_s = 0.0, cycle_ms = 4.0, speedup = 1.0, max_seconds = 0.0, hold_ms = 300.0;
+  double approach_speed = 1.0, after_fault_ms = 200.0;
+  std::uint32_t bitrate = 1'000'000;
+  std::uint16_t heartbeat_ms = 20, consumer_ms = 60;
+  int max_late_cycles = 1;
+  bool no_rt = false;
+  app.add_option("--iface", iface, "CAN interface (e.g. vcan0)")->required();
+  auto* topt = app.add_option("--trajectory", traj_path,
+                              "CSV with header t,theta1..theta7,... (weldpath simulate)");
+  app.add_option("--demo", demo_s,
+                 "instead of a file: a smooth joint-space motion of this many seconds")
+      ->excludes(topt);
+  app.add_option("--nodes", nodes, "axes/node ids on the bus: list and ranges, e.g. 1-6");
+  app.add_option("--cycle-ms", cycle_ms, "control cycle [ms]")->check(CLI::Range(0.05, 255.0));
+  app.add_option("--bitrate", bitrate, "CAN bitrate for the bus-load check [bit/s]");
+  app.add_option("--bus", bus, "auto | classical | vcan (auto: vcan* is vcan)")
+      ->check(CLI::IsMember({"auto", "classical", "vcan"}));
+  app.add_option("--speedup", speedup, "play the trajectory this many times faster")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-seconds", max_seconds,
+                 "stream at most this much of the trajectory [s, trajectory time]");
+  app.add_option("--hold-ms", hold_ms, "hold the final target this long before comparing");
+  app.add_option("--approach-speed", approach_speed,
+                 "peak joint speed of the move to the start [rad/s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--heartbeat-ms", heartbeat_ms,
+                 "producer heartbeat written to the drives (0x1017)");
+  app.add_option("--consumer-ms", consumer_ms,
+                 "heartbeat consumer time: loss after this much silence");
+  app.add_option("--after-fault-ms", after_fault_ms,
+                 "keep cycling (quick stop) this long after a fault");
+  app.add_option("--max-late-cycles", max_late_cycles,
+                 "fail if a cycle wakes later than this many periods");
+  app.add_flag("--no-rt", no_rt, "do not try mlockall / SCHED_FIFO");
+  CLI11_PARSE(app, argc, argv);
+  if (traj_path.empty() && demo_s <= 0.0) {
+    std::fprintf(stderr, "drive-master: give --trajectory FILE or --demo SECONDS\n");
+    return 2;
+  }
+
+  co::MasterConfig cfg;
+  cfg.cycle_ns = static_cast<std::int64_t>(std::llround(cycle_ms * 1e6));
+  cfg.bitrate_bps = bitrate;
+  cfg.bus_kind = (bus == "vcan" || (bus == "auto" && iface.rfind("vcan", 0) == 0))
+                     ? hal::BusKind::Vcan
+                     : hal::BusKind::Classical;
+  cfg.producer_heartbeat_ms = heartbeat_ms;
+  cfg.consumer_heartbeat_ms = consumer_ms;
+  try {
+    cfg.axis_mask = parse_mask(nodes);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drive-master: %s\n", e.what());
+    return 2;
+  }
+  const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
+
+  // Everything that allocates happens here, before the cycle starts.
+  drive_master::Trajectory tr;
+  try {
+    tr = traj_path.empty() ? drive_master::Trajectory{}
+                           : drive_master::read_csv(traj_path, max_seconds);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drive-master: %s\n", e.what());
+    return 2;
+  }
+
+  static hal::socketcan::SocketCanDriveBus bus_io;  // static: large, lives for the program
+  const auto os = bus_io.open(iface.c_str(), cfg);
+  if (os != hal::socketcan::OpenStatus::Ok) {
+    std::fprintf(stderr, "drive-master: %s: %s (%s)\n", iface.c_str(),
+                 hal::socketcan::to_string(os), std::strerror(bus_io.transport().last_errno()));
+    return 2;
+  }
+  co::CanopenMaster& m = bus_io.master();
+  char text[400];
+  hal::format_bus_load(m.bus_load_config(), m.bus_load(), text, sizeof text);
+  std::printf("drive-master: %s\n", text);
+  if (const hal::BusStatus v = m.validate(); v != hal::BusStatus::Ok) {
+    std::fprintf(stderr, "drive-master: %s: %s\n", hal::to_string(v), m.failure());
+    return 2;
+  }
+  if (!no_rt) try_realtime();
+
+  const std::int64_t t_up = now_ns();
+  const hal::BusStatus up = m.bring_up();
+  if (up != hal::BusStatus::Ok) {
+    std::fprintf(stderr, "drive-master: bring-up failed: %s: %s\n", hal::to_string(up),
+                 m.failure());
+    hal::FaultEvent e{};
+    while (m.next_fault(e))
+      std::printf("fault node %u %s detail 0x%08X\n", e.node, hal::to_string(e.kind), e.detail);
+    return 2;
+  }
+  std::printf("drive-master: bring-up ok in %.1f ms: all drives Operation Enabled (CSP)\n",
+              (now_ns() - t_up) / 1e6);
+
+  hal::JointVector start{};
+  for (std::size_t i = 0; i < hal::kAxes; ++i) start[i] = m.feedback().axes[i].position_rad;
+  if (traj_path.empty()) tr = drive_master::demo(start, demo_s, 0.3);
+  std::vector<hal::JointVector> path = drive_master::resample(tr, dt * speedup, max_seconds);
+  // Axes not on this bus stay where they are reported (zero).
+  const std::vector<hal::JointVector> lead =
+      drive_master::approach(start, path.front(), approach_speed, dt, 0.1);
+  std::vector<hal::JointVector> plan = lead;
+  plan.insert(plan.end(), path.begin(), path.end());
+  const std::size_t hold = static_cast<std::size_t>(std::ceil(hold_ms * 1e-3 / dt));
+  plan.insert(plan.end(), hold, path.back());
+  std::printf(
+      "drive-master: streaming %zu cycles: approach %zu, trajectory %zu (x%.2f), hold %zu\n",
+      plan.size(), lead.size(), path.size(), speedup, hold);
+  std::fflush(stdout);
+
+  // The cycle: absolute deadlines; a wake-up later than a period skips the missed cycles
+  // rather than bursting frames to catch up.
+  hal::CycleFeedback fb{};
+  std::int64_t next = now_ns() + cfg.cycle_ns;
+  std::int64_t late_max = 0, late_sum = 0;
+  std::uint64_t late_over_cycle = 0, skipped = 0, cycles = 0;
+  bool faulted = false;
+  std::int64_t fault_deadline = 0;
+  hal::JointVector last_cmd = start;
+  for (std::size_t k = 0; faulted || k < plan.size(); ++k) {
+    sleep_until(next);
+    const std::int64_t late = now_ns() - next;
+    late_max = std::max(late_max, late);
+    late_sum += late;
+    if (late > cfg.cycle_ns) {
+      ++late_over_cycle;
+      const std::int64_t missed = late / cfg.cycle_ns;
+      skipped += static_cast<std::uint64_t>(missed);
+      k += static_cast<std::size_t>(missed);
+      next += missed * cfg.cycle_ns;
+    }
+    next += cfg.cycle_ns;
+    const std::size_t idx = std::min(k, plan.size() - 1);
+    last_cmd = plan[idx];
+    const hal::BusStatus s = m.cycle(plan[idx], fb);
+    ++cycles;
+    if (s == hal::BusStatus::TransportError) {
+      std::fprintf(stderr, "drive-master: transport error on %s\n", iface.c_str());
+      return 2;
+    }
+    if (s == hal::BusStatus::Fault && !faulted) {
+      faulted = true;
+      fault_deadline = now_ns() + static_cast<std::int64_t>(after_fault_ms * 1e6);
+      std::printf("drive-master: fault at cycle %llu (%.3f s); quick stop\n",
+                  static_cast<unsigned long long>(cycles), cycles * dt);
+    }
+    // After a fault keep cycling (the master sends quick stop) until the after-fault time ends.
+    if (faulted && now_ns() > fault_deadline) break;
+  }
+
+  // Final report.
+  std::printf(
+      "result: cycles %llu late_max_us %.1f late_mean_us %.1f late_over_one_cycle %llu "
+      "skipped_cycles %llu\n",
+      static_cast<unsigned long long>(cycles), late_max / 1e3,
+      cycles ? late_sum / 1e3 / static_cast<double>(cycles) : 0.0,
+      static_cast<unsigned long long>(late_over_cycle), static_cast<unsigned long long>(skipped));
+  bool mismatch = false;
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    if (!((cfg.axis_mask >> i) & 1u)) continue;
+    const hal::AxisFeedback& a = fb.axes[i];
+    const std::int32_t cmd = hal::joint_to_counts(cfg.joints[i], last_cmd[i]).counts;
+    const long diff = static_cast<long>(a.position_counts) - cmd;
+    if (!faulted && std::labs(diff) > 1) mismatch = true;
+    std::printf("axis %zu node %u commanded %d actual %d diff %ld statusword 0x%04X state %s%s\n",
+                i + 1, cfg.node_ids[i], cmd, a.position_counts, diff, a.statusword,
+                co::to_string(a.state), a.lost ? " LOST" : "");
+  }
+  hal::FaultEvent e{};
+  while (m.next_fault(e)) {
+    if (e.kind == hal::FaultKind::Emcy)
+      std::printf("fault node %u emcy code 0x%04X register 0x%02X at %.3f s\n", e.node, e.emcy_code,
+                  e.error_register, (e.time_ns - t_up) / 1e9);
+    else
+      std::printf("fault node %u %s detail %u at %.3f s\n", e.node, hal::to_string(e.kind),
+                  e.detail, (e.time_ns - t_up) / 1e9);
+  }
+  const hal::BusCounters c = m.counters();
+  std::printf(
+      "counters: sent %llu unsent %llu received %llu rx_dropped %llu rx_ignored %llu "
+      "drain_limit_hits %llu tpdo_missing %llu heartbeat_losses %llu emcy %llu error_frames %llu\n",
+      (unsigned long long)c.frames_sent, (unsigned long long)c.frames_unsent,
+      (unsigned long long)c.frames_received, (unsigned long long)c.rx_dropped,
+      (unsigned long long)c.rx_ignored, (unsigned long long)c.rx_drain_limit_hits,
+      (unsigned long long)c.tpdo_missing, (unsigned long long)c.heartbeat_losses,
+      (unsigned long long)c.emcy_received, (unsigned long long)c.error_frames);
+  if (!faulted) m.disable();  // power stages off; a faulted run leaves the quick stop in place
+  if (faulted) return 1;
+  if (mismatch) {
+    std::printf(
+        "drive-master: final positions differ from the commanded ones by more than one count\n");
+    return 3;
+  }
+  if (late_max > static_cast<std::int64_t>(max_late_cycles) * cfg.cycle_ns) {
+    std::printf("drive-master: a SYNC deadline was missed by more than %d cycle(s)\n",
+                max_late_cycles);
+    return 4;
+  }
+  std::printf("drive-master: ok\n");
+  return 0;
+}
