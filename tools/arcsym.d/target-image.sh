@@ -79,7 +79,7 @@ cmd_target_image() {
   if [ $force = 0 ] && [ -f "$out/initramfs.cpio.gz" ] && [ -f "$out/kernel" ] &&
     [ "$(cat "$out/image.stamp" 2>/dev/null)" = "$stamp" ]; then
     log "target-image: up to date ($out/initramfs.cpio.gz)"
-    flock -u "$lockfd"
+    exec {lockfd}>&-
     return 0
   fi
 
@@ -92,7 +92,8 @@ cmd_target_image() {
   local kernel
   kernel=$(target_kernel_vmlinux "$kroot" "$krel")
   [ -n "$kernel" ] || kernel="$kroot/boot/vmlinuz-$krel"
-  install -m 0644 "$kernel" "$out/kernel"
+  # Replace atomically: a target-run that is booting keeps reading the old file.
+  install -m 0644 "$kernel" "$out/kernel.tmp" && mv "$out/kernel.tmp" "$out/kernel"
   {
     echo "kernel-package $pkg"
     echo "kernel-release $krel"
@@ -102,6 +103,6 @@ cmd_target_image() {
     echo "modules $(sed 's|.*/||' "$root"/etc/arcsym/modules.* | tr '\n' ' ')"
   } >"$out/image.txt"
   printf '%s\n' "$stamp" >"$out/image.stamp"
-  flock -u "$lockfd"
+  exec {lockfd}>&-
   log "target-image: wrote $out/initramfs.cpio.gz ($(( $(stat -c %s "$out/initramfs.cpio.gz") / 1024 )) KiB) and kernel"
 }

@@ -57,11 +57,11 @@ cmd_target_run() {
       -v|--verbose) verbose=1 ;;
       -h|--help) target_run_usage; return 0 ;;
       --) shift; break ;;
-      *) target_run_usage >&2; die "target-run: unknown option '$1' (the command goes after --)" ;;
+      *) die "target-run: unknown option '$1' (the command goes after --; see target-run --help)" ;;
     esac
     shift
   done
-  [ $# -gt 0 ] || { target_run_usage >&2; die "target-run: no command given (tools/arcsym target-run -- CMD ...)"; }
+  [ $# -gt 0 ] || die "target-run: no command given (tools/arcsym target-run [options] -- CMD [ARGS...])"
   [[ $timeout =~ ^[1-9][0-9]*$ ]] || die "target-run: --timeout wants whole seconds > 0, not '$timeout'"
   [[ $cpus =~ ^[1-8]$ ]] || die "target-run: --cpus wants 1..8, not '$cpus'"
 
