@@ -91,7 +91,10 @@ cmd_target_image() {
   # target-run boots build/target/kernel: the uncompressed ELF when it could be made (faster).
   local kernel
   kernel=$(target_kernel_vmlinux "$kroot" "$krel")
-  [ -n "$kernel" ] || kernel="$kroot/boot/vmlinuz-$krel"
+  if [ -z "$kernel" ]; then
+    log "target-image: warning: cannot unpack the kernel's xz payload (is xz-utils installed?); booting the compressed bzImage, ~2.5 s slower per boot"
+    kernel="$kroot/boot/vmlinuz-$krel"
+  fi
   # Replace atomically: a target-run that is booting keeps reading the old file.
   install -m 0644 "$kernel" "$out/kernel.tmp" && mv "$out/kernel.tmp" "$out/kernel"
   {

@@ -161,6 +161,7 @@ target_kernel_vmlinux() {
     off=$(LC_ALL=C grep -obUaP '\xfd7zXZ\x00' "$bz" | head -n1 | cut -d: -f1) || true
     [ -n "$off" ] || return 0
     # xz complains about the bzImage's trailing bytes after the stream; the ELF is complete.
+    command -v xz >/dev/null || return 0
     tail -c +"$((off + 1))" "$bz" | xz -dc 2>/dev/null >"$out.tmp" || true
     if [ "$(head -c 4 "$out.tmp" 2>/dev/null | od -An -c | tr -d ' ')" != '177ELF' ]; then
       rm -f "$out.tmp"
