@@ -67,7 +67,8 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
     const double lo = limits.min(j) * kDeg, hi = limits.max(j) * kDeg;
     const double span = hi - lo;
     g << "set ylabel 'theta" << j + 1 << " [deg]'\n"
-      << "set yrange [" << lo - 0.08 * span << ":" << hi + 0.08 * span << "]\n"
+      // At least the limits with a little room; wider when the motion leaves them.
+      << "set yrange [* < " << lo - 0.08 * span << " : " << hi + 0.08 * span << " < *]\n"
       << "plot ";
     for (std::size_t s = 0; s < series.size(); ++s) {
       g << quote(series[s].csv) << " every " << every << "::1 using 1:($" << j + 2 << "*"

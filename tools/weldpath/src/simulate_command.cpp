@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "cli_values.hpp"
 #include "plots.hpp"
 #include "simulation.hpp"
@@ -86,8 +88,10 @@ int run_simulate(const SimulateArgs& a) {
   if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
   if (!a.placement.empty()) o.placement = parse_placement(a.placement);
   if (!a.quiet)
-    o.on_mean_iteration = [](int i, double change) {
-      std::fprintf(stderr, "\rmean-joint iteration %3d: theta_Lambda moved %.2e rad", i, change);
+    o.on_mean_iteration = [tty = isatty(fileno(stderr)) != 0](int i, double change) {
+      // One line rewritten in place on a terminal, one line per iteration in a log.
+      std::fprintf(stderr, "%smean-joint iteration %3d: theta_Lambda moved %.2e rad%s",
+                   tty ? "\r" : "", i, change, tty ? "" : "\n");
       std::fflush(stderr);
     };
 
@@ -98,7 +102,7 @@ int run_simulate(const SimulateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const SimulationResult r = simulate(*path, o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (o.on_mean_iteration) std::fprintf(stderr, "\n");
+  if (o.on_mean_iteration && isatty(fileno(stderr))) std::fprintf(stderr, "\n");
 
   const std::string csv = a.out + "/trajectory.csv";
   write_trajectory_csv(csv, r.rows);
