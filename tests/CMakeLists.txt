@@ -12,6 +12,8 @@ function(arcsym_add_subdirs base)
 endfunction()
 
 if(ARCSYM_BUILD_TESTS)
+  # arcsym_add_target_test() for every area's target tests, whatever order the areas come in.
+  include(${CMAKE_CURRENT_SOURCE_DIR}/integration/target/target_test.cmake)
   arcsym_add_subdirs(${CMAKE_CURRENT_SOURCE_DIR}/unit)
   arcsym_add_subdirs(${CMAKE_CURRENT_SOURCE_DIR}/integration)
 endif()
