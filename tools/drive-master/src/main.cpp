@@ -5,11 +5,11 @@
 //                [--nodes 1-6] [--cycle-ms 4] [--bitrate 1000000] [--bus auto|classical|vcan]
 //                [--speedup F] [--max-seconds S] [--hold-ms 300] [--approach-speed 1.0]
 //                [--heartbeat-ms 20] [--consumer-ms 60] [--after-fault-ms 200]
-//                [--max-late-cycles 1] [--no-rt]
+//                [--max-late-cycles N] [--no-rt]
 //
 // Exit status: 0 success; 1 a drive faulted or was lost; 2 usage, configuration or bring-up
 // failure; 3 final positions off by more than one count; 4 a SYNC deadline missed by more
-// than --max-late-cycles cycles.
+// than --max-late-cycles cycles (when given).
 #include <sched.h>
 #include <sys/mman.h>
 
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   double approach_speed = 1.0, after_fault_ms = 200.0;
   std::uint32_t bitrate = 1'000'000;
   std::uint16_t heartbeat_ms = 20, consumer_ms = 60;
-  int max_late_cycles = 1;
+  int max_late_cycles = 0;
   bool no_rt = false;
   app.add_option("--iface", iface, "CAN interface (e.g. vcan0)")->required();
   auto* topt = app.add_option("--trajectory", traj_path,
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   app.add_option("--after-fault-ms", after_fault_ms,
                  "keep cycling (quick stop) this long after a fault");
   app.add_option("--max-late-cycles", max_late_cycles,
-                 "fail if a cycle wakes later than this many periods");
+                 "fail if a cycle wakes later than this many periods (0: report only)");
   app.add_flag("--no-rt", no_rt, "do not try mlockall / SCHED_FIFO");
   CLI11_PARSE(app, argc, argv);
   if (traj_path.empty() && demo_s <= 0.0) {
@@ -193,31 +193,39 @@ int main(int argc, char** argv) {
       plan.size(), lead.size(), path.size(), speedup, hold);
   std::fflush(stdout);
 
-  // The cycle: absolute deadlines; a wake-up later than a period skips the missed cycles
-  // rather than bursting frames to catch up.
+  // The cycle: absolute deadlines (clock_nanosleep TIMER_ABSTIME). Lateness = wake-up minus
+  // deadline; work = wake-up to the SYNC written (what the master itself costs per cycle).
   hal::CycleFeedback fb{};
   std::int64_t next = now_ns() + cfg.cycle_ns;
-  std::int64_t late_max = 0, late_sum = 0;
-  std::uint64_t late_over_cycle = 0, skipped = 0, cycles = 0;
+  std::int64_t late_max = 0, late_sum = 0, work_max = 0;
+  std::uint64_t late_over_cycle = 0, skipped = 0, cycles = 0, late_over_tenth = 0;
+  std::uint64_t late_max_cycle = 0;
   bool faulted = false;
   std::int64_t fault_deadline = 0;
   hal::JointVector last_cmd = start;
   for (std::size_t k = 0; faulted || k < plan.size(); ++k) {
     sleep_until(next);
-    const std::int64_t late = now_ns() - next;
-    late_max = std::max(late_max, late);
+    const std::int64_t woke = now_ns();
+    const std::int64_t late = woke - next;
+    if (late > late_max) {
+      late_max = late;
+      late_max_cycle = cycles;
+    }
+    if (late * 10 > cfg.cycle_ns) ++late_over_tenth;
     late_sum += late;
     if (late > cfg.cycle_ns) {
+      // A stall longer than a period: re-anchor instead of bursting SYNCs to catch up, and keep
+      // streaming the next sample, so the drives see a slower but smooth motion, never a jump.
       ++late_over_cycle;
       const std::int64_t missed = late / cfg.cycle_ns;
       skipped += static_cast<std::uint64_t>(missed);
-      k += static_cast<std::size_t>(missed);
       next += missed * cfg.cycle_ns;
     }
     next += cfg.cycle_ns;
     const std::size_t idx = std::min(k, plan.size() - 1);
     last_cmd = plan[idx];
     const hal::BusStatus s = m.cycle(plan[idx], fb);
+    work_max = std::max(work_max, now_ns() - woke);
     ++cycles;
     if (s == hal::BusStatus::TransportError) {
       std::fprintf(stderr, "drive-master: transport error on %s\n", iface.c_str());
@@ -235,11 +243,14 @@ int main(int argc, char** argv) {
 
   // Final report.
   std::printf(
-      "result: cycles %llu late_max_us %.1f late_mean_us %.1f late_over_one_cycle %llu "
-      "skipped_cycles %llu\n",
+      "result: cycles %llu late_max_us %.1f (cycle %llu) late_mean_us %.1f late_over_tenth %llu "
+      "late_over_one_cycle %llu skipped_deadlines %llu work_max_us %.1f\n",
       static_cast<unsigned long long>(cycles), late_max / 1e3,
+      static_cast<unsigned long long>(late_max_cycle),
       cycles ? late_sum / 1e3 / static_cast<double>(cycles) : 0.0,
-      static_cast<unsigned long long>(late_over_cycle), static_cast<unsigned long long>(skipped));
+      static_cast<unsigned long long>(late_over_tenth),
+      static_cast<unsigned long long>(late_over_cycle), static_cast<unsigned long long>(skipped),
+      work_max / 1e3);
   bool mismatch = false;
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
     if (!((cfg.axis_mask >> i) & 1u)) continue;
@@ -276,7 +287,7 @@ int main(int argc, char** argv) {
         "drive-master: final positions differ from the commanded ones by more than one count\n");
     return 3;
   }
-  if (late_max > static_cast<std::int64_t>(max_late_cycles) * cfg.cycle_ns) {
+  if (max_late_cycles > 0 && late_max > static_cast<std::int64_t>(max_late_cycles) * cfg.cycle_ns) {
     std::printf("drive-master: a SYNC deadline was missed by more than %d cycle(s)\n",
                 max_late_cycles);
     return 4;

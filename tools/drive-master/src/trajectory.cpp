@@ -68,10 +68,11 @@ Trajectory demo(const JointVector& start, double seconds, double amplitude) {
   const int n = std::max(2, static_cast<int>(seconds * 1000.0));
   for (int k = 0; k <= n; ++k) {
     const double s = static_cast<double>(k) / n;
-    // Out and back, joints phase-shifted so that they do not all peak together.
+    // Out to a new position with zero end velocity, alternate joints in opposite directions,
+    // so that the final comparison is made away from the start.
     JointVector q{};
     for (std::size_t i = 0; i < kAxes; ++i) {
-      const double w = 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * s));
+      const double w = 0.5 * (1.0 - std::cos(std::numbers::pi * s));
       q[i] = start[i] + amplitude * (i % 2 ? -w : w) * (1.0 - 0.1 * static_cast<double>(i));
     }
     tr.t.push_back(s * seconds);

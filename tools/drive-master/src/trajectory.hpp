@@ -19,7 +19,8 @@ struct Trajectory {
 // once a sample lies more than max_seconds (if > 0) after the first one.
 Trajectory read_csv(const std::string& path, double max_seconds = 0.0);
 
-// A cosine move of every joint by `amplitude` and back, starting at `start`, over `seconds`.
+// A cosine move of every joint by about `amplitude` (alternating sign) from `start`, over
+// `seconds`, ending at rest.
 Trajectory demo(const arcsym::hal::JointVector& start, double seconds, double amplitude);
 
 // Samples at k * dt (k = 0, 1, ...) up to the end (or max_seconds), linear in between.
