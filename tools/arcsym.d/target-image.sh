@@ -14,6 +14,14 @@ target_out_dir() {
   printf '%s\n' "$ARCSYM_ROOT/build/target"
 }
 
+# Print a digest of the named files' paths, sizes and mtimes (plain strings pass through).
+target_fingerprint() {
+  local f
+  for f in "$@"; do
+    if [ -e "$f" ]; then stat -L -c '%n %s %Y' "$f"; else printf '%s\n' "$f"; fi
+  done | sha256sum | cut -d' ' -f1
+}
+
 # True when manifest $1 exists and every program it lists is there.
 target_manifest_complete() {
   [ -f "$1" ] || return 1
@@ -61,20 +69,21 @@ cmd_target_image() {
   kroot=$(target_kernel_fetch "$pkg")
   krel=$(target_kernel_release "$kroot")
 
-  # Every input of the image, so that any change to one of them rebuilds it.
-  local -a inputs=("$kroot/boot/vmlinuz-$krel" "$(command -v busybox)" "$manifest"
-    "$ARCSYM_ROOT/firmware/target/init" "$ARCSYM_ROOT/tools/target/image.sh"
-    "$ARCSYM_ROOT/tools/target/kernel.sh")
+  # Fingerprints of every input, so that a change to any of them rebuilds what depends on it:
+  # the base (kernel, busybox, can-utils, this recipe) and, on top, the project's programs.
+  local -a base_inputs=("$kroot/boot/vmlinuz-$krel" "$(command -v busybox)"
+    "$ARCSYM_ROOT/tools/target/image.sh" "$ARCSYM_ROOT/tools/target/kernel.sh")
   local prog
-  while IFS= read -r prog; do
-    [ -n "$prog" ] && inputs+=("$prog")
-  done <"$manifest"
   for tool in "${TARGET_CAN_UTILS[@]}"; do
-    prog=$(command -v "$tool") && inputs+=("$prog")
+    prog=$(command -v "$tool") && base_inputs+=("$prog")
   done
-  local stamp
-  stamp=$(stat -L -c '%n %s %Y' "${inputs[@]}" | sha256sum | cut -d' ' -f1) ||
-    die "target-image: an input of the image vanished while it was being fingerprinted"
+  local -a project_inputs=("$manifest" "$ARCSYM_ROOT/firmware/target/init")
+  while IFS= read -r prog; do
+    [ -n "$prog" ] && project_inputs+=("$prog")
+  done <"$manifest"
+  local base_stamp stamp
+  base_stamp=$(target_fingerprint "${base_inputs[@]}")
+  stamp=$(target_fingerprint "$base_stamp" "${project_inputs[@]}")
 
   if [ $force = 0 ] && [ -f "$out/initramfs.cpio.gz" ] && [ -f "$out/kernel" ] &&
     [ "$(cat "$out/image.stamp" 2>/dev/null)" = "$stamp" ]; then
@@ -83,20 +92,29 @@ cmd_target_image() {
     return 0
   fi
 
-  log "target-image: assembling the initramfs (kernel $krel)"
-  local root="$out/rootfs"
-  rm -rf "$root" && mkdir -p "$root"
-  target_populate_root "$root" "$kroot" "$krel" "$manifest"
-  target_write_cpio "$root" "$out/initramfs.cpio.gz"
-  # target-run boots build/target/kernel: the uncompressed ELF when it could be made (faster).
   local kernel
   kernel=$(target_kernel_vmlinux "$kroot" "$krel")
   if [ -z "$kernel" ]; then
     log "target-image: warning: cannot unpack the kernel's xz payload (is xz-utils installed?); booting the compressed bzImage, ~2.5 s slower per boot"
     kernel="$kroot/boot/vmlinuz-$krel"
   fi
-  # Replace atomically: a target-run that is booting keeps reading the old file.
-  install -m 0644 "$kernel" "$out/kernel.tmp" && mv "$out/kernel.tmp" "$out/kernel"
+  if [ $force = 1 ] || [ ! -d "$out/base-root" ] || [ ! -f "$out/kernel" ] ||
+    [ "$(cat "$out/base.stamp" 2>/dev/null)" != "$base_stamp" ]; then
+    log "target-image: assembling the base (kernel $krel, busybox, can-utils)"
+    rm -rf "$out/base-root" "$out/base.stamp"
+    mkdir -p "$out/base-root"
+    target_populate_base "$out/base-root" "$kroot" "$krel"
+    # target-run boots build/target/kernel: the uncompressed ELF when it could be made (faster).
+    # Replace atomically: a target-run that is booting keeps reading the old file.
+    install -m 0644 "$kernel" "$out/kernel.tmp" && mv "$out/kernel.tmp" "$out/kernel"
+    printf '%s\n' "$base_stamp" >"$out/base.stamp"
+  fi
+
+  local root="$out/rootfs"
+  rm -rf "$root"
+  cp -a "$out/base-root" "$root"
+  target_add_project "$root" "$manifest"
+  target_write_cpio "$root" "$out/initramfs.cpio.gz"
   {
     echo "kernel-package $pkg"
     echo "kernel-release $krel"
@@ -107,5 +125,5 @@ cmd_target_image() {
   } >"$out/image.txt"
   printf '%s\n' "$stamp" >"$out/image.stamp"
   exec {lockfd}>&-
-  log "target-image: wrote $out/initramfs.cpio.gz ($(( $(stat -c %s "$out/initramfs.cpio.gz") / 1024 )) KiB) and kernel"
+  log "target-image: wrote $out/initramfs.cpio.gz ($(( $(stat -c %s "$out/initramfs.cpio.gz") / 1024 )) KiB; kernel $out/kernel)"
 }

@@ -39,10 +39,11 @@ target_install_modules() {
   done <<<"$order"
 }
 
-# Populate $1 (an empty directory) with the whole target root file system.
-# $2: unpacked kernel tree, $3: kernel release, $4: manifest of the project's target programs.
-target_populate_root() {
-  local root=$1 kroot=$2 krel=$3 manifest=$4
+# Populate $1 (an empty directory) with the part of the root file system that changes only with
+# the host's packages and the kernel: busybox, can-utils, modules. $2: unpacked kernel tree,
+# $3: kernel release. Built once and reused, since its ~300 symlinks and ldd calls take seconds.
+target_populate_base() {
+  local root=$1 kroot=$2 krel=$3
   mkdir -p "$root"/{bin,sbin,usr/bin,usr/sbin,etc/arcsym,proc,sys,dev,tmp,run,share,root}
   mkdir -p "$root/lib/modules/$krel"
 
@@ -52,19 +53,6 @@ target_populate_root() {
   while IFS= read -r applet; do
     [ -e "$root/$applet" ] || [ -L "$root/$applet" ] || ln -s /bin/busybox "$root/$applet"
   done < <("$root/bin/busybox" --list-full)
-
-  # The project's own static programs, exactly those the build registered.
-  local prog
-  while IFS= read -r prog; do
-    [ -n "$prog" ] || continue
-    [ -x "$prog" ] || die "target-image: $prog (from the target manifest) is missing: run 'tools/arcsym build'"
-    if ldd "$prog" >/dev/null 2>&1; then
-      log "target-image: warning: $(basename "$prog") is dynamically linked; copying its libraries too"
-      target_copy_with_libs "$root" "$prog" "/bin/$(basename "$prog")"
-    else
-      install -m 0755 "$prog" "$root/bin/"
-    fi
-  done <"$manifest"
 
   # can-utils, from the host's Debian package, with their libraries.
   local tool exe
@@ -78,11 +66,28 @@ target_populate_root() {
   target_install_modules "$root" "$moddir" "$krel" base "${TARGET_MODULES_BASE[@]}"
   target_install_modules "$root" "$moddir" "$krel" share "${TARGET_MODULES_SHARE[@]}"
 
-  install -m 0755 "$ARCSYM_ROOT/firmware/target/init" "$root/init"
   printf 'arcsym-target\n' >"$root/etc/hostname"
   printf 'root:x:0:0:root:/root:/bin/sh\n' >"$root/etc/passwd"
   printf 'root:x:0:\n' >"$root/etc/group"
   printf '%s\n' "$krel" >"$root/etc/arcsym/kernel-release"
+}
+
+# Add the project's part to root $1: the init script and the static programs that the build
+# registered in manifest $2, into /bin.
+target_add_project() {
+  local root=$1 manifest=$2
+  install -m 0755 "$ARCSYM_ROOT/firmware/target/init" "$root/init"
+  local prog
+  while IFS= read -r prog; do
+    [ -n "$prog" ] || continue
+    [ -x "$prog" ] || die "target-image: $prog (from the target manifest) is missing: run 'tools/arcsym build'"
+    if ldd "$prog" >/dev/null 2>&1; then
+      log "target-image: warning: ${prog##*/} is dynamically linked; copying its libraries too"
+      target_copy_with_libs "$root" "$prog" "/bin/${prog##*/}"
+    else
+      install -m 0755 "$prog" "$root/bin/"
+    fi
+  done <"$manifest"
 }
 
 # Write root directory $1 as a gzip'd newc cpio to $2, byte-reproducibly: fixed mtimes, owner
