@@ -20,6 +20,9 @@ usage: tools/arcsym target-run [options] -- CMD [ARGS...]
                        (repeatable; the target is 10.0.2.15, its gateway 10.0.2.2)
   --share DIR          mount host directory DIR read-write at /share in the target (virtio-9p);
                        CMD sees it as $ARCSYM_SHARE. This is how files get out of the target.
+  --file HOSTPATH[:GUESTPATH]
+                       copy a host file or directory into the target for this run (default
+                       /files/<name>); for scripts, configuration, paths (repeatable)
   --cwd DIR            directory CMD starts in, inside the target (default /tmp, or /share)
   --cpus N             virtual CPUs (default 1: under TCG a second one adds ~0.8 s of boot)
   --kernel-args ARGS   extra kernel command line (e.g. 'loglevel=7' with -v to debug bring-up)
@@ -43,12 +46,13 @@ target_shell_quote() {
 
 cmd_target_run() {
   local timeout=120 share="" cwd="" cpus=1 kargs="" memory=512M verbose=0 copy_log=""
-  local -a fwds=()
+  local -a fwds=() files=()
   while [ $# -gt 0 ]; do
     case "$1" in
       --timeout) timeout=${2:?--timeout needs seconds}; shift ;;
       --fwd) fwds+=("${2:?--fwd needs HOSTPORT:GUESTPORT}"); shift ;;
       --share) share=${2:?--share needs a directory}; shift ;;
+      --file) files+=("${2:?--file needs HOSTPATH[:GUESTPATH]}"); shift ;;
       --cwd) cwd=${2:?--cwd needs a directory}; shift ;;
       --cpus) cpus=${2:?--cpus needs a number}; shift ;;
       --kernel-args) kargs=${2?--kernel-args needs an argument}; shift ;;
@@ -86,6 +90,22 @@ cmd_target_run() {
   local token
   token=$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')
   mkdir -p "$run/root/etc/arcsym"
+  local spec src dst
+  for spec in "${files[@]}"; do
+    src=${spec%%:*}
+    dst=${spec#"$src"}
+    dst=${dst#:}
+    [ -n "$dst" ] || dst="/files/$(basename "$src")"
+    [ -e "$src" ] || die "target-run: --file $src: no such file or directory"
+    case "$dst" in
+      /tmp|/tmp/*|/proc*|/sys*|/dev*|/share|/share/*|/etc/arcsym*|/init)
+        die "target-run: --file destination $dst is hidden or owned by the target's init; use e.g. /files/..." ;;
+      /*) ;;
+      *) die "target-run: --file destination must be absolute, not '$dst'" ;;
+    esac
+    mkdir -p "$run/root$(dirname "$dst")"
+    cp -RL "$src" "$run/root$dst"
+  done
   target_shell_quote "$@" >"$run/root/etc/arcsym/run"
   {
     echo "TOKEN=$token"

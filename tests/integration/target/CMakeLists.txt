@@ -1,5 +1,5 @@
 # Smoke tests of the Linux target itself (label "target"): bring-up, the CAN bus, the runner's
-# exit-status, quoting, timeout, file-share and port-forward paths. Each boots the target once
+# exit-status, quoting, timeout, file-in, file-share and port-forward paths. Each boots the target once
 # (~3 s here under TCG), so keep them few and short.
 include(${CMAKE_CURRENT_SOURCE_DIR}/target_test.cmake)
 
@@ -19,6 +19,13 @@ arcsym_add_target_test(NAME target.vcan_roundtrip
     wait
   ]]
   CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check-candump.sh candump.log 080 203 701)
+
+# What init brings up is there: lo, eth0 with qemu's addresses, vcan0, the modules, the tools.
+# The check script reaches the target through FILES.
+arcsym_add_target_test(NAME target.bringup
+  FILES ${CMAKE_CURRENT_SOURCE_DIR}/guest/bringup-check.sh
+  COMMAND sh /files/bringup-check.sh
+  EXPECT_OUTPUT "^bringup-check: ok")
 
 # target-run exits with the command's own status.
 arcsym_add_target_test(NAME target.exit_status COMMAND sh -c "exit 7" EXPECT_STATUS 7)

@@ -14,6 +14,9 @@
 #     [CHECK <host program> [args...]]  run on the host after the target passed, in the
 #                                     artefact directory, with $ARCSYM_ARTIFACTS set
 #     [FWD <hostport:guestport>...]   TCP forwards from 127.0.0.1 on the host into the target
+#     [FILES <hostpath>[:<guestpath>]...]  copied into the target for the run (default
+#                                     /files/<name>): guest scripts, configuration; give
+#                                     absolute host paths (${CMAKE_CURRENT_SOURCE_DIR}/...)
 #     [TARGET_RUN_ARGS <args>...]     more target-run options (e.g. --cpus 2)
 #     [LABELS <label>...])            added to the label "target"
 #
@@ -41,7 +44,7 @@ set_tests_properties(target.image PROPERTIES
 function(arcsym_add_target_test)
   # Arguments are read one by one from ARGV<i>, not through cmake_parse_arguments: a CMake list
   # would split a shell script at its semicolons and drop empty arguments.
-  set(keywords NAME COMMAND TIMEOUT EXPECT_STATUS EXPECT_OUTPUT ARTIFACTS CHECK FWD
+  set(keywords NAME COMMAND TIMEOUT EXPECT_STATUS EXPECT_OUTPUT ARTIFACTS CHECK FWD FILES
     TARGET_RUN_ARGS LABELS)
   set(T_TIMEOUT 60)
   set(T_EXPECT_STATUS 0)
@@ -71,9 +74,12 @@ function(arcsym_add_target_test)
       _arcsym_shell_word(word "${arg}")
       string(APPEND words_${section} " ${word}")
       math(EXPR count_${section} "${count_${section}} + 1")
-    elseif(section STREQUAL "FWD" OR section STREQUAL "TARGET_RUN_ARGS")
+    elseif(section MATCHES "^(FWD|FILES|TARGET_RUN_ARGS)$")
       if(section STREQUAL "FWD")
         string(APPEND words_RUN " '--fwd'")
+        math(EXPR count_RUN "${count_RUN} + 1")
+      elseif(section STREQUAL "FILES")
+        string(APPEND words_RUN " '--file'")
         math(EXPR count_RUN "${count_RUN} + 1")
       endif()
       _arcsym_shell_word(word "${arg}")
