@@ -82,6 +82,8 @@ cmd_target_run() {
 
   local run
   mkdir -p "$out/runs" "$out/logs"
+  # Runs killed with SIGKILL leave their directory behind; clear those older than two hours.
+  find "$out/runs" -mindepth 1 -maxdepth 1 -name 'run.*' -mmin +120 -exec rm -rf {} + 2>/dev/null || true
   run=$(mktemp -d "$out/runs/run.XXXXXX")
   # shellcheck disable=SC2064 # expand $run now: it is local to this function
   trap "rm -rf '$run'" EXIT
