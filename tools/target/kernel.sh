@@ -7,8 +7,15 @@
 # (CI) downloads nothing, and a second run never touches the network. Nothing is installed.
 
 # Cache root for everything downloaded for the target.
+# Without a HOME (some CI environments), the cache falls back to build/, inside the clone.
 target_cache_dir() {
-  printf '%s\n' "${XDG_CACHE_HOME:-$HOME/.cache}/arcsym/target"
+  if [ -n "${XDG_CACHE_HOME:-}" ]; then
+    printf '%s\n' "$XDG_CACHE_HOME/arcsym/target"
+  elif [ -n "${HOME:-}" ]; then
+    printf '%s\n' "$HOME/.cache/arcsym/target"
+  else
+    printf '%s\n' "$ARCSYM_ROOT/build/cache/arcsym/target"
+  fi
 }
 
 # Print the versioned kernel package, e.g. linux-image-6.1.0-58-amd64.
