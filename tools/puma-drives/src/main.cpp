@@ -2,7 +2,8 @@
 //
 //   puma-drives --iface vcan0 [--nodes 1-6] [--initial-rad a,b,c,d,e,f] [--control PATH]
 //               [--silence N] [--drop P] [--delay-ms D] [--fault N:CODE]
-//               [--at SECONDS:COMMAND]... [--duration SECONDS] [--seed S] [-v]
+//               [--at SECONDS:COMMAND]... [--duration SECONDS] [--seed S]
+//               [--rt-priority N] [-v]
 //   puma-drives --send PATH "COMMAND"     (talk to a running emulator's control socket)
 //
 // Commands: silence N | resume N | drop P | delay MS | fault N CODE | clear | status.
@@ -10,6 +11,8 @@
 // motion" without knowing how long bring-up took.
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -117,6 +120,7 @@ int main(int argc, char** argv) {
   double drop = 0.0, delay_ms = 0.0, duration = 0.0;
   std::uint64_t seed = 1;
   bool verbose = false;
+  int rt_priority = 0;
   app.add_option("--iface", iface, "CAN interface (e.g. vcan0)");
   app.add_option("--nodes", nodes_arg, "node ids to emulate: list and ranges, e.g. 1-6 or 1,3,5");
   app.add_option("--initial-rad", initial_arg, "initial joint angles, 6 comma-separated radians");
@@ -130,6 +134,10 @@ int main(int argc, char** argv) {
   app.add_option("--at", at_args, "SECONDS:COMMAND, run COMMAND that long after the first SYNC");
   app.add_option("--duration", duration, "exit after this many seconds (0: run until signalled)");
   app.add_option("--seed", seed, "seed of the frame-drop generator");
+  app.add_option("--rt-priority", rt_priority,
+                 "run SCHED_FIFO at this priority (1..99) with locked memory, like the separate "
+                 "hardware a drive is")
+      ->check(CLI::Range(0, 99));
   app.add_flag("-v,--verbose", verbose, "log NMT/state changes and commands to stderr");
   app.add_option("--send", send_path,
                  "send a command to the control socket at PATH and print the reply");
@@ -187,6 +195,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "puma-drives: cannot bind control socket %s: %s\n", control_path.c_str(),
                  std::strerror(errno));
     return 2;
+  }
+  if (rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = rt_priority;
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+      std::fprintf(stderr, "puma-drives: warning: real-time priority not granted: %s\n",
+                   std::strerror(errno));
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
