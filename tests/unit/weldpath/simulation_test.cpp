@@ -43,6 +43,7 @@ TEST(Simulation, SameInputsGiveBitIdenticalTrajectories) {
 TEST(Simulation, MeanStrategyIteratesToAFixedPoint) {
   const auto path = make_pipe_bride();
   SimulationOptions o = options(arcsym::Strategy::mean, 1);
+  o.controller.dt = 0.04;  // 7,000 cycles a turn: the iteration's logic, at a tenth of the cost
   int calls = 0;
   o.on_mean_iteration = [&calls](int, double) { ++calls; };
   const SimulationResult r = simulate(*path, o);
