@@ -3,7 +3,7 @@ ARCSYM_PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libnlopt-cxx-dev
-  gnuplot-nox can-utils qemu-system-x86 qemu-utils busybox-static rt-tests cpio kmod
+  gnuplot-nox can-utils qemu-system-x86 qemu-utils busybox-static rt-tests cpio kmod xz-utils
 )
 
 cmd_setup() {
