@@ -1,0 +1,107 @@
+// What the cycle tells the rest of weldctl: state, progress, joints, margins, stop reasons,
+// cycle statistics. The cycle writes a snapshot every cycle; readers (intake server, telemetry,
+// logging) copy it through a sequence lock, never blocking the writer.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+
+namespace arcsym::firmware {
+
+enum class ControllerState : std::uint8_t {
+  boot,        ///< before the configuration is read
+  configured,  ///< configuration valid, bus not yet up
+  idle,        ///< drives enabled, holding position; a path may start
+  running,     ///< approaching the path start or following the path
+  stopping,    ///< controlled stop: decelerating to rest, then idle
+  fault,       ///< quick-stopped after a fault; needs a reset (or restart)
+};
+
+const char* to_string(ControllerState s);
+
+/// Why the last run ended (or none yet).
+enum class StopReason : std::uint8_t {
+  none,
+  path_complete,       ///< normal end: holding the last pose
+  operator_stop,       ///< STOP from a client
+  joint_limit,         ///< a target would come within the margin of a joint limit
+  velocity_limit,      ///< a joint rate beyond its limit
+  acceleration_limit,  ///< a joint acceleration beyond its limit
+  following_error,     ///< feedback too far from the command
+  drive_fault,         ///< a drive reported a fault (EMCY or statusword)
+  heartbeat_lost,      ///< a drive stopped answering
+  singularity,         ///< the core's conditioning fell below the floor
+  path_underrun,       ///< the path ring ran dry while the path was not finished
+  bad_sample,          ///< a non-finite sample reached the cycle
+  bus_error,           ///< the transport failed
+};
+
+const char* to_string(StopReason r);
+
+/// Reaction class of a stop reason: a controlled stop ramps the joints down along their
+/// current motion; a quick stop tells the drives to stop by themselves (CiA 402 quick stop).
+bool needs_quick_stop(StopReason r);
+
+struct CycleStats {
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;       ///< cycles whose work ran past the next deadline
+  std::uint32_t latency_p50_ns = 0; ///< wake-up latency percentiles from the histogram
+  std::uint32_t latency_p99_ns = 0;
+  std::uint32_t latency_max_ns = 0;
+  std::uint32_t compute_p50_ns = 0; ///< cycle work (feedback to publish)
+  std::uint32_t compute_max_ns = 0;
+};
+
+struct ControllerStatus {
+  ControllerState state = ControllerState::boot;
+  StopReason last_stop = StopReason::none;
+  std::uint8_t fault_node = 0;        ///< CANopen node of the last drive fault (0: none)
+  std::uint16_t fault_code = 0;       ///< its EMCY code
+  std::uint32_t path_index = 0;       ///< samples executed of the current / last path
+  std::uint32_t path_length = 0;      ///< samples in it (0 when streaming without a length)
+  std::array<double, 6> theta{};      ///< commanded joint positions [rad]
+  std::array<double, 6> actual{};     ///< drive feedback [rad]
+  std::array<double, 6> margin{};     ///< distance of the command to the nearer limit [rad]
+  double virtual_joint = 0.0;         ///< theta7 [rad]
+  double position_error_m = 0.0;      ///< tip error of the core's model this cycle
+  double max_position_error_m = 0.0;  ///< over the current / last path
+  double axis_error_rad = 0.0;
+  double rcond = 0.0;
+  CycleStats stats;
+  std::uint64_t heap_allocations = 0; ///< since the cycle started (must stay 0)
+  std::uint64_t ring_underruns = 0;
+  std::uint32_t last_token = 0;       ///< token of the last command the cycle took
+};
+
+/// Single writer (the cycle), many readers; a reader retries while a write is in progress.
+class StatusBoard {
+ public:
+  void publish(const ControllerStatus& s) {
+    const std::uint32_t v = seq_.load(std::memory_order_relaxed);
+    seq_.store(v + 1, std::memory_order_relaxed);  // odd: writing
+    std::atomic_thread_fence(std::memory_order_release);
+    data_ = s;
+    std::atomic_thread_fence(std::memory_order_release);
+    seq_.store(v + 2, std::memory_order_release);
+  }
+
+  /// Copies a consistent snapshot; false if 64 attempts all collided with writes.
+  bool read(ControllerStatus& out) const {
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      const std::uint32_t before = seq_.load(std::memory_order_acquire);
+      if (before & 1U) continue;
+      std::atomic_thread_fence(std::memory_order_acquire);
+      out = data_;
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (seq_.load(std::memory_order_relaxed) == before) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::atomic<std::uint32_t> seq_{0};
+  ControllerStatus data_{};
+};
+
+}  // namespace arcsym::firmware

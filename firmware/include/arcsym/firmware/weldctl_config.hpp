@@ -1,0 +1,48 @@
+// weldctl's configuration, as read from its TOML file at start-up (the only place that may
+// allocate). Everything the cycle, the supervisor and the intake need is here, by value.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "arcsym/controller.hpp"
+#include "arcsym/hal/joint_encoder.hpp"
+
+namespace arcsym::firmware {
+
+struct SupervisionLimits {
+  double limit_margin_rad = 0.05;  ///< never command a joint closer than this to a limit
+  Vec6 max_velocity = (Vec6() << 2.0, 2.0, 2.0, 4.0, 4.0, 4.0).finished();        ///< [rad/s]
+  Vec6 max_acceleration = (Vec6() << 10.0, 10.0, 10.0, 20.0, 20.0, 20.0).finished();  ///< [rad/s^2]
+  double max_following_error_rad = 0.02;  ///< |feedback - command| beyond this is a fault
+  double min_rcond = 1e-3;                ///< conditioning floor (singularity guard)
+  double stop_deceleration = 2.0;         ///< controlled-stop ramp [rad/s^2]
+  double approach_speed = 0.5;            ///< joint speed of the move to a path's start [rad/s]
+  double max_position_jump_m = 0.01;      ///< intake: largest tip step between samples
+  double max_axis_jump_rad = 0.05;        ///< intake: largest tool-axis step between samples
+};
+
+struct BusSettings {
+  std::string interface = "vcan0";  ///< CAN interface; "sim" runs the in-process drives
+  std::array<std::uint8_t, 6> node_ids = {1, 2, 3, 4, 5, 6};
+  std::array<hal::JointEncoder, 6> encoders = hal::puma560_encoders();
+  std::uint32_t bitrate = 1'000'000;  ///< of the real bus this stands for (vcan has none)
+  std::uint16_t heartbeat_ms = 20;    ///< drive producer heartbeat
+  std::uint16_t heartbeat_timeout_ms = 60;
+};
+
+struct WeldctlConfig {
+  ControllerConfig controller;  ///< model, limits, strategy, gains, dt (= cycle period)
+  SupervisionLimits supervision;
+  BusSettings bus;
+  std::string listen_address = "127.0.0.1";
+  std::uint16_t listen_port = 5555;
+  int cpu = 0;            ///< CPU the cycle thread is pinned to (-1: no pinning)
+  int priority = 80;      ///< SCHED_FIFO priority asked for
+  Pose placement;         ///< part frame in the robot base frame
+  Vec6 home = (Vec6() << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0.0,
+               1.0471975511965976, 0.0).finished();  ///< where a sim bus starts
+};
+
+}  // namespace arcsym::firmware
