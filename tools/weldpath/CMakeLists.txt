@@ -2,13 +2,15 @@
 # Ordinary host C++ (exceptions allowed) around the same core library the firmware links.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(NLopt REQUIRED)  # weldpath place: the placement search (issue 6)
+find_package(Threads REQUIRED)
 
 file(GLOB weldpath_lib_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER weldpath_lib_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(weldpath_lib STATIC ${weldpath_lib_sources})
 target_include_directories(weldpath_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(weldpath_lib PUBLIC arcsym_kinematics nlohmann_json::nlohmann_json
-                      PRIVATE arcsym_warnings)
+                      PRIVATE NLopt::nlopt Threads::Threads arcsym_warnings)
 
 add_executable(weldpath src/main.cpp)
 target_link_libraries(weldpath PRIVATE weldpath_lib CLI11::CLI11 arcsym_warnings)

@@ -1,0 +1,393 @@
+#include "place_optimizer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlopt.hpp>
+
+#include "cli_values.hpp"
+
+namespace weldpath {
+
+using arcsym::Vec6;
+
+PlacementParams PlacementParams::from_array(const std::array<double, 6>& a) {
+  return {a[0], a[1], a[2], a[3], a[4], a[5]};
+}
+
+arcsym::Pose placement_pose(const PlacementParams& p) {
+  arcsym::Pose pose;
+  pose.p = arcsym::Vec3(p.x, p.y, p.z);
+  pose.R = (Eigen::AngleAxisd(p.yaw, arcsym::Vec3::UnitZ()) *
+            Eigen::AngleAxisd(p.pitch, arcsym::Vec3::UnitY()) *
+            Eigen::AngleAxisd(p.roll, arcsym::Vec3::UnitX()))
+               .toRotationMatrix();
+  return pose;
+}
+
+PlacementBounds parse_bounds(const std::string& text) {
+  static const char* names[6] = {"x", "y", "z", "yaw", "roll", "pitch"};
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (parts.size() != 4 && parts.size() != 6)
+    throw std::runtime_error("--bounds: expected x0:x1,y0:y1,z0:z1,yaw0:yaw1[,roll0:roll1,pitch0:pitch1], got " +
+                             std::to_string(parts.size()) + " ranges");
+  std::array<double, 6> lo{}, hi{};
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    std::string r = parts[i];
+    std::replace(r.begin(), r.end(), ':', ',');
+    const std::vector<double> v = parse_numbers(r, 2, std::string("--bounds ") + names[i]);
+    if (v[0] > v[1])
+      throw std::runtime_error(std::string("--bounds ") + names[i] + ": lower bound above upper");
+    lo[i] = v[0];
+    hi[i] = v[1];
+  }
+  PlacementBounds b;
+  b.lo = PlacementParams::from_array(lo);
+  b.hi = PlacementParams::from_array(hi);
+  b.tilt = parts.size() == 6;
+  return b;
+}
+
+double placement_objective(const arcsym::ControllerConfig& c, const Vec6& theta_lambda) {
+  return ((theta_lambda - c.model.theta_R).cwiseQuotient(c.allowable_deviation)).norm();
+}
+
+SimulationOptions placement_simulation_options(const PlaceOptions& o, const PlacementParams& p,
+                                               double cycle_s, int turns) {
+  SimulationOptions s;
+  s.controller = o.controller;
+  s.controller.strategy = arcsym::Strategy::mean;
+  s.controller.dt = cycle_s;
+  s.turns = turns;
+  s.placement = placement_pose(p);
+  s.seed = o.seed;
+  s.mean_max_iterations = o.mean_max_iterations;
+  s.mean_tolerance = o.mean_tolerance;
+  s.limit_margin = o.margin;
+  return s;
+}
+
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions& o,
+                                       const PlacementParams& p, Stage stage) {
+  const bool verify = stage == Stage::verify;
+  PlacementEvaluation e;
+  e.params = p;
+  e.cycle_s = verify ? o.verify_cycle_s : o.search_cycle_s;
+  const auto t0 = std::chrono::steady_clock::now();
+  SimulationResult r;
+  try {
+    r = simulate(path, placement_simulation_options(o, p, e.cycle_s, o.check_turns));
+  } catch (const std::runtime_error& ex) {
+    e.reason = std::string("unreachable: ") + ex.what();
+    e.value = e.penalty = kUnreachablePenalty;
+    e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return e;
+  }
+  e.reachable = true;
+  e.theta_lambda = r.theta_bar;
+  e.mean_converged = r.mean_converged;
+  e.mean_iterations = r.mean_iterations;
+  e.objective = placement_objective(o.controller, r.theta_bar);
+  e.joint_min_margin = r.whole.min_margin;
+  e.min_margin = r.whole.min_margin.minCoeff();
+  e.max_position_error = r.max_position_error;
+  e.max_axis_error = r.max_axis_error;
+  e.min_rcond = r.min_rcond;
+  for (const JointFigures& f : r.per_turn) {
+    e.cyclic_errors.push_back(f.cyclic_error);
+    e.turn_min_margins.push_back(f.min_margin.minCoeff());
+  }
+  while (e.turns_within_limits < static_cast<int>(r.per_turn.size()) &&
+         r.per_turn[static_cast<std::size_t>(e.turns_within_limits)].limits_respected)
+    ++e.turns_within_limits;
+  {
+    const std::size_t steps = static_cast<std::size_t>(r.steps_per_turn);
+    const std::size_t first = r.rows.size() - 1 - steps;
+    Vec6 sum = Vec6::Zero();
+    for (std::size_t k = first; k < first + steps; ++k) sum += r.rows[k].theta.head<6>();
+    e.last_turn_mean = sum / static_cast<double>(steps);
+  }
+
+  // Violations, each >= 0 and about 1 per "order of magnitude" or per 0.1 rad.
+  double v = 0.0;
+  std::vector<std::string> why;
+  if (!std::isfinite(e.objective) || r.bad_input_cycles > 0) {
+    e.value = e.penalty = kUnreachablePenalty;
+    e.reason = "the simulation produced non-finite joint values";
+    return e;
+  }
+  if (!r.mean_converged) {
+    v += 1.0;
+    why.push_back("theta_Lambda iteration did not converge in " +
+                  std::to_string(r.mean_iterations) + " iterations");
+  }
+  if (e.min_margin < o.margin) {
+    v += (o.margin - e.min_margin) / 0.1;
+    int joint = 0;
+    e.joint_min_margin.minCoeff(&joint);
+    why.push_back("joint " + std::to_string(joint + 1) +
+                  fmt(" comes within %.1f deg of a limit (margin %.1f deg); ",
+                      e.min_margin * kDeg, o.margin * kDeg) +
+                  std::to_string(e.turns_within_limits) + " turn(s) inside");
+  }
+  double worst_cyclic = 0.0;
+  for (std::size_t j = 1; j < e.cyclic_errors.size(); ++j)
+    worst_cyclic = std::max(worst_cyclic, e.cyclic_errors[j]);
+  if (worst_cyclic > o.cyclic_tolerance) {
+    v += std::log10(worst_cyclic / o.cyclic_tolerance);
+    why.push_back(fmt("not cyclic from turn 2 (cyclic error up to %.2g rad)", worst_cyclic));
+  }
+  const double pos_bound = verify ? o.verify_max_position_error : o.search_max_position_error;
+  const double axis_bound = verify ? o.verify_max_axis_error : o.search_max_axis_error;
+  if (e.max_position_error > pos_bound) {
+    v += std::log10(e.max_position_error / pos_bound);
+    why.push_back(fmt("tip error %.2g m above %.2g m", e.max_position_error, pos_bound));
+  }
+  if (e.max_axis_error > axis_bound) {
+    v += std::log10(e.max_axis_error / axis_bound);
+    why.push_back(fmt("axis error %.2g rad above %.2g rad", e.max_axis_error, axis_bound));
+  }
+  if (e.min_rcond < o.rcond_floor) {
+    v += std::log10(o.rcond_floor / std::max(e.min_rcond, 1e-300));
+    why.push_back(fmt("conditioning %.2g below the floor %.2g", e.min_rcond, o.rcond_floor));
+  }
+  e.feasible = why.empty();
+  e.penalty = e.feasible ? 0.0 : kInfeasibleStep + v;
+  e.value = e.objective + e.penalty;
+  for (std::size_t i = 0; i < why.size(); ++i) e.reason += (i ? "; " : "") + why[i];
+  e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return e;
+}
+
+namespace {
+
+/// Evaluates `points` on up to `jobs` threads; slot i holds point i's result, so the output does
+/// not depend on the thread count or scheduling.
+std::vector<PlacementEvaluation> evaluate_batch(const WeldPath& path, const PlaceOptions& o,
+                                                const std::vector<PlacementParams>& points,
+                                                const std::function<void(const PlacementEvaluation&)>& done) {
+  std::vector<PlacementEvaluation> out(points.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex m;
+  auto work = [&] {
+    for (std::size_t i = next++; i < points.size(); i = next++) {
+      out[i] = evaluate_placement(path, o, points[i], Stage::search);
+      std::lock_guard<std::mutex> lock(m);
+      if (done) done(out[i]);
+    }
+  };
+  const int n = std::clamp(o.jobs, 1, 64);
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  return out;
+}
+
+/// Searched coordinates: those with a non-empty range.
+std::vector<int> active_dims(const PlacementBounds& b) {
+  std::vector<int> d;
+  const auto lo = b.lo.array(), hi = b.hi.array();
+  for (int i = 0; i < 6; ++i)
+    if (hi[static_cast<std::size_t>(i)] > lo[static_cast<std::size_t>(i)]) d.push_back(i);
+  return d;
+}
+
+PlacementParams clamp_to(const PlacementBounds& b, const PlacementParams& p) {
+  auto a = p.array();
+  const auto lo = b.lo.array(), hi = b.hi.array();
+  for (std::size_t i = 0; i < 6; ++i) a[i] = std::clamp(a[i], lo[i], hi[i]);
+  return PlacementParams::from_array(a);
+}
+
+/// Lexicographic on (value, order of evaluation): the first of equal values wins.
+bool better(const PlacementEvaluation& a, const PlacementEvaluation& b) { return a.value < b.value; }
+
+}  // namespace
+
+PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
+  if (o.max_evals < 1) throw std::runtime_error("--max-evals must be >= 1");
+  if (o.check_turns < 2) throw std::runtime_error("at least 2 turns must be checked");
+  const auto t0 = std::chrono::steady_clock::now();
+  PlaceResult res;
+  const std::vector<int> dims = active_dims(o.bounds);
+  const auto lo = o.bounds.lo.array(), hi = o.bounds.hi.array();
+  double best_value = std::numeric_limits<double>::infinity();
+  auto record = [&](const PlacementEvaluation& e, const char* phase) {
+    res.history.push_back(e);
+    if (e.value < best_value) {
+      best_value = e.value;
+      res.best = e;
+    }
+    if (o.on_progress)
+      o.on_progress(phase, static_cast<int>(res.history.size()), o.max_evals, best_value, e.value);
+  };
+
+  // 1. The start (the paper's placement unless told otherwise) and a lattice of cell centres,
+  //    n points per searched coordinate with n^d at most half the budget.
+  std::vector<PlacementParams> points{clamp_to(o.bounds, o.start)};
+  int n = std::max(1, o.lattice_points);
+  const int d = static_cast<int>(dims.size());
+  auto lattice_size = [d](int k) { return std::pow(static_cast<double>(k), d); };
+  while (n > 1 && 1.0 + lattice_size(n) > std::max(1.0, o.max_evals / 2.0)) --n;
+  if (n > 1 || d == 0) {
+    const long count = static_cast<long>(lattice_size(n));
+    for (long idx = 0; idx < count && d > 0; ++idx) {
+      auto a = o.bounds.lo.array();
+      long rest = idx;
+      for (int k = 0; k < d; ++k) {
+        const auto i = static_cast<std::size_t>(dims[static_cast<std::size_t>(k)]);
+        const long cell = rest % n;
+        rest /= n;
+        a[i] = lo[i] + (static_cast<double>(cell) + 0.5) / n * (hi[i] - lo[i]);
+      }
+      points.push_back(PlacementParams::from_array(a));
+    }
+  }
+  {
+    // The lattice's progress comes from its threads in completion order; the record (and so
+    // the result) is made afterwards in point order.
+    int done_count = 0;
+    double best_seen = std::numeric_limits<double>::infinity();
+    const std::vector<PlacementEvaluation> evals =
+        evaluate_batch(path, o, points, [&](const PlacementEvaluation& e) {
+          ++done_count;
+          best_seen = std::min(best_seen, e.value);
+          if (o.on_progress) o.on_progress("lattice", done_count, o.max_evals, best_seen, e.value);
+        });
+    for (const PlacementEvaluation& e : evals) {
+      res.history.push_back(e);
+      if (e.value < best_value) {
+        best_value = e.value;
+        res.best = e;
+      }
+    }
+  }
+  res.algorithm = "lattice " + std::to_string(n) + "^" + std::to_string(d);
+
+  // 2. Bounded Nelder-Mead (NLopt LN_NELDERMEAD) on the penalised value from the best distinct
+  //    lattice points, best first, while the budget lasts.
+  if (d > 0 && static_cast<int>(res.history.size()) < o.max_evals) {
+    std::vector<std::size_t> order(res.history.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return better(res.history[a], res.history[b]);
+    });
+    const int starts = 3;
+    std::vector<std::size_t> chosen;
+    for (std::size_t i : order) {
+      if (static_cast<int>(chosen.size()) == starts) break;
+      if (res.history[i].value >= kUnreachablePenalty) break;
+      chosen.push_back(i);
+    }
+    nlopt::srand(20240601);  // NM draws nothing at random; fixed anyway
+    int run = 0;
+    for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
+      const int left = o.max_evals - static_cast<int>(res.history.size());
+      if (left <= 0) break;
+      const int budget = left / static_cast<int>(chosen.size() - ci);
+      if (budget < d + 2) continue;
+      nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(d));
+      std::vector<double> lb(static_cast<std::size_t>(d)), ub(lb), x0(lb), step(lb), xtol(lb);
+      const auto start = res.history[chosen[ci]].params.array();
+      for (int k = 0; k < d; ++k) {
+        const auto i = static_cast<std::size_t>(dims[static_cast<std::size_t>(k)]);
+        const auto ks = static_cast<std::size_t>(k);
+        lb[ks] = lo[i];
+        ub[ks] = hi[i];
+        x0[ks] = start[i];
+        step[ks] = (hi[i] - lo[i]) / (2.0 * n);
+        xtol[ks] = 1e-4;  // 0.1 mm, 0.1 mrad
+      }
+      opt.set_lower_bounds(lb);
+      opt.set_upper_bounds(ub);
+      opt.set_initial_step(step);
+      opt.set_xtol_abs(xtol);
+      opt.set_ftol_abs(1e-7);
+      opt.set_maxeval(budget);
+      struct Ctx {
+        const WeldPath* path;
+        const PlaceOptions* o;
+        const std::vector<int>* dims;
+        std::array<double, 6> base;
+        std::function<void(const PlacementEvaluation&)> record;
+      } ctx{&path, &o, &dims, start, [&](const PlacementEvaluation& e) { record(e, "nelder-mead"); }};
+      opt.set_min_objective(
+          [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
+            auto* c = static_cast<Ctx*>(data);
+            auto a = c->base;
+            for (std::size_t k = 0; k < x.size(); ++k)
+              a[static_cast<std::size_t>((*c->dims)[k])] = x[k];
+            const PlacementEvaluation e =
+                evaluate_placement(*c->path, *c->o, PlacementParams::from_array(a), Stage::search);
+            c->record(e);
+            return e.value;
+          },
+          &ctx);
+      double f = 0.0;
+      try {
+        opt.optimize(x0, f);
+      } catch (const nlopt::roundoff_limited&) {
+        // NM stalls on a penalty plateau: the best point so far stands.
+      } catch (const nlopt::forced_stop&) {
+      }
+      ++run;
+    }
+    res.algorithm += " + NLopt LN_NELDERMEAD x" + std::to_string(run);
+  }
+  res.evaluations = static_cast<int>(res.history.size());
+  if (!res.best.reachable) {
+    throw std::runtime_error(
+        "no placement in the searched box can run the path (" + std::to_string(res.evaluations) +
+        " evaluated; at the start: " + res.history.front().reason + ")");
+  }
+
+  // 3. The answer at the fine cycle.
+  if (o.on_progress) o.on_progress("verify", res.evaluations, o.max_evals, best_value, best_value);
+  res.verified = evaluate_placement(path, o, res.best.params, Stage::verify);
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+std::vector<PlacementEvaluation> objective_grid(const WeldPath& path, const PlaceOptions& o,
+                                                const PlacementParams& at, int nx, int ny) {
+  std::vector<PlacementParams> points;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      PlacementParams p = at;
+      p.x = nx == 1 ? at.x : o.bounds.lo.x + (o.bounds.hi.x - o.bounds.lo.x) * i / (nx - 1);
+      p.y = ny == 1 ? at.y : o.bounds.lo.y + (o.bounds.hi.y - o.bounds.lo.y) * j / (ny - 1);
+      points.push_back(p);
+    }
+  int count = 0;
+  const int total = static_cast<int>(points.size());
+  return evaluate_batch(path, o, points, [&](const PlacementEvaluation& e) {
+    ++count;
+    if (o.on_progress) o.on_progress("heat map", count, total, e.value, e.value);
+  });
+}
+
+}  // namespace weldpath
