@@ -1,18 +1,34 @@
 # firmware: weldctl, the cycle executive and supervisor, and its path intake.
-# arcsym_firmware holds everything but main(): the cycle, the supervisor, the protocol codec
-# (shared with weldpath, the client), the intake server. Real-time rules apply to all of it.
-file(GLOB firmware_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER firmware_sources EXCLUDE REGEX ".*/weldctl_main\\.cpp$")
-add_library(arcsym_firmware STATIC ${firmware_sources})
+# Real-time rules (no exceptions, no RTTI, no heap in the cycle) apply to all of it.
+
+# The cycle: state machine, supervisor, status, configuration types.
+add_library(arcsym_firmware STATIC
+  src/controller_status.cpp
+  src/supervisor.cpp
+  src/weld_controller.cpp
+)
 target_include_directories(arcsym_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arcsym_firmware PUBLIC arcsym_kinematics arcsym_hal PRIVATE arcsym_rt_rules)
 
+# The path intake: protocol codec (shared with weldpath, the client), validator, TCP server.
+file(GLOB intake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/protocol*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/intake*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/path_validator*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/wire*.cpp)
+if(intake_sources)
+  add_library(arcsym_firmware_intake STATIC ${intake_sources})
+  target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE arcsym_rt_rules)
+endif()
+
+# weldctl itself: configuration file, threads, the hard-timed loop.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/weldctl_main.cpp)
   find_package(tomlplusplus REQUIRED)
   find_package(Threads REQUIRED)
-  add_executable(weldctl src/weldctl_main.cpp)
-  target_link_libraries(weldctl PRIVATE arcsym_firmware tomlplusplus::tomlplusplus Threads::Threads
-                        arcsym_rt_rules)
+  add_executable(weldctl src/weldctl_main.cpp src/config_file.cpp src/cycle_loop.cpp
+                         src/timing_histogram.cpp src/realtime_setup.cpp src/heap_counter.cpp)
+  target_link_libraries(weldctl PRIVATE arcsym_firmware arcsym_firmware_intake
+                        tomlplusplus::tomlplusplus Threads::Threads arcsym_rt_rules)
   target_compile_definitions(weldctl PRIVATE TOML_EXCEPTIONS=0)
+  # Count every malloc/calloc/realloc of the process (see src/heap_counter.cpp).
+  target_link_options(weldctl PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
   arcsym_target_binary(weldctl)
 endif()

@@ -1,0 +1,63 @@
+// LogRing: fixed-size log records from the cycle to a non-real-time thread that formats and
+// writes them. The cycle never formats text and never blocks; a full ring counts a drop.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+
+#include "arcsym/firmware/controller_status.hpp"
+
+namespace arcsym::firmware {
+
+enum class LogKind : std::uint8_t {
+  state_change,  ///< a = old state, b = new state
+  stop,          ///< a = stop reason, b = axis (0xFF: none), value = the offending figure
+  drive_fault,   ///< a = node, code = EMCY code, b = fault kind
+  path_started,  ///< code = path length
+  path_done,     ///< code = samples executed, value = max tip error [m]
+  command_refused,  ///< a = command, b = state it came in
+};
+
+struct LogRecord {
+  std::uint64_t cycle = 0;
+  LogKind kind = LogKind::state_change;
+  std::uint8_t a = 0;
+  std::uint8_t b = 0;
+  std::uint32_t code = 0;
+  double value = 0.0;
+};
+
+template <std::size_t Capacity>
+class LogRing {
+  static_assert((Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
+
+ public:
+  void push(const LogRecord& r) {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_.load(std::memory_order_acquire) == Capacity) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    slots_[head & (Capacity - 1)] = r;
+    head_.store(head + 1, std::memory_order_release);
+  }
+  bool pop(LogRecord& out) {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_.load(std::memory_order_acquire)) return false;
+    out = slots_[tail & (Capacity - 1)];
+    tail_.store(tail + 1, std::memory_order_release);
+    return true;
+  }
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+
+ private:
+  std::array<LogRecord, Capacity> slots_{};
+  alignas(64) std::atomic<std::size_t> head_{0};
+  alignas(64) std::atomic<std::size_t> tail_{0};
+  std::atomic<std::uint64_t> dropped_{0};
+};
+
+using WeldLogRing = LogRing<1024>;
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,37 @@
+// Per-cycle supervision: every check the cycle makes before it publishes a joint command, as
+// pure functions of the command, the previous commands, the drive feedback and the core's
+// result. The first check that fails names the stop reason; the caller reacts.
+#pragma once
+
+#include "arcsym/controller.hpp"
+#include "arcsym/firmware/controller_status.hpp"
+#include "arcsym/firmware/weldctl_config.hpp"
+#include "arcsym/hal/drive_bus.hpp"
+
+namespace arcsym::firmware {
+
+/// The joint band a command may occupy: the limits pulled in by the margin.
+struct JointBand {
+  Vec6 lo = Vec6::Zero();
+  Vec6 hi = Vec6::Zero();
+};
+JointBand command_band(const JointLimits& limits, double margin);
+
+/// Checks of a new command `next` after `prev` (commanded a cycle ago) moving at `prev_rate`.
+/// Order: bad sample, singularity, joint band, velocity, acceleration.
+StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
+                         const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
+                         double dt);
+
+/// Checks of the drive feedback against the command it answers: faults, lost nodes, following
+/// error (only axes that reported this cycle are compared).
+StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& fb,
+                          const Vec6& commanded);
+
+/// One cycle of a controlled stop: each joint's rate moves towards zero by at most
+/// decel * dt, and the command never leaves the band (the rate is cut at its edge).
+/// Returns true once every joint is at rest.
+bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta,
+                          Vec6& rate);
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,71 @@
+// WeldController: weldctl's state machine and per-cycle logic, without any timing or I/O, so
+// the same code runs in the hard-timed loop and in unit tests on simulated drives.
+//
+//   boot -> configured -> (bus up) idle -> running (approach, then path) -> stopping -> idle
+//                                       any state -> fault (quick stop) on a drive fault
+//
+// Each tick takes the drive feedback of this cycle and returns the joint targets to publish at
+// the next one. A path starts only from idle; it ends in a controlled stop to rest, after which
+// the robot holds position. Every loop is bounded; nothing allocates.
+#pragma once
+
+#include "arcsym/firmware/command_mailbox.hpp"
+#include "arcsym/firmware/controller_status.hpp"
+#include "arcsym/firmware/log_ring.hpp"
+#include "arcsym/firmware/path_ring.hpp"
+#include "arcsym/firmware/supervisor.hpp"
+#include "arcsym/firmware/weldctl_config.hpp"
+
+namespace arcsym::firmware {
+
+struct TickOutput {
+  hal::JointVector targets{};
+  bool quick_stop = false;  ///< tell every drive to quick-stop (once, on entering fault)
+};
+
+class WeldController {
+ public:
+  WeldController(const WeldctlConfig& cfg, WeldPathRing& ring, CommandMailbox& mailbox,
+                 WeldLogRing& log);
+
+  /// The bus is up: hold the drives' actual positions and become idle.
+  void enable(const hal::CycleFeedback& fb);
+
+  /// One control cycle. `fault` is the oldest fault event the bus queued this cycle, if any.
+  TickOutput tick(const hal::CycleFeedback& fb, const hal::FaultEvent* fault);
+
+  const ControllerStatus& status() const { return status_; }
+  ControllerStatus& status() { return status_; }
+
+ private:
+  enum class Phase : std::uint8_t { approach, path };
+
+  void enter(ControllerState s);
+  void begin_stop(StopReason r, double value);
+  void enter_fault(StopReason r, std::uint8_t node, std::uint16_t code);
+  void handle_command(const CommandRequest& c);
+  void step_running();
+  void step_approach();
+  void step_path();
+  TickOutput output(bool quick_stop) const;
+
+  WeldctlConfig cfg_;
+  Controller core_;
+  JointBand band_;
+  WeldPathRing& ring_;
+  CommandMailbox& mailbox_;
+  WeldLogRing& log_;
+  ControllerStatus status_;
+
+  Vec6 theta_ = Vec6::Zero();  ///< commanded joints
+  double virtual_ = 0.0;       ///< theta7: lives only here
+  Vec6 rate_ = Vec6::Zero();   ///< commanded joint rate of the last cycle
+  Phase phase_ = Phase::approach;
+  Vec7 approach_from_ = Vec7::Zero();
+  Vec7 approach_to_ = Vec7::Zero();
+  std::uint32_t approach_steps_ = 0;
+  std::uint32_t approach_k_ = 0;
+  std::uint64_t cycle_ = 0;
+};
+
+}  // namespace arcsym::firmware

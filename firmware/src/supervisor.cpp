@@ -1,0 +1,62 @@
+#include "arcsym/firmware/supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace arcsym::firmware {
+
+JointBand command_band(const JointLimits& limits, double margin) {
+  return {limits.min.array() + margin, limits.max.array() - margin};
+}
+
+StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
+                         const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
+                         double dt) {
+  if (core.status == CycleStatus::bad_input || !next.allFinite()) return StopReason::bad_sample;
+  if (core.rcond < s.min_rcond) return StopReason::singularity;
+  if ((next.array() < band.lo.array()).any() || (next.array() > band.hi.array()).any())
+    return StopReason::joint_limit;
+  const Vec6 rate = (next - prev) / dt;
+  if ((rate.cwiseAbs().array() > s.max_velocity.array()).any()) return StopReason::velocity_limit;
+  if ((((rate - prev_rate) / dt).cwiseAbs().array() > s.max_acceleration.array()).any())
+    return StopReason::acceleration_limit;
+  return StopReason::none;
+}
+
+StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& fb,
+                          const Vec6& commanded) {
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    if (fb.axes[i].lost) return StopReason::heartbeat_lost;
+  }
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    if (fb.axes[i].fault) return StopReason::drive_fault;
+  }
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    const int j = static_cast<int>(i);
+    if (fb.axes[i].fresh &&
+        std::abs(fb.axes[i].position_rad - commanded(j)) > s.max_following_error_rad)
+      return StopReason::following_error;
+  }
+  return StopReason::none;
+}
+
+bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta,
+                          Vec6& rate) {
+  const double dv = decel * dt;
+  bool at_rest = true;
+  for (int i = 0; i < 6; ++i) {
+    double v = rate(i);
+    v = v > 0.0 ? std::max(0.0, v - dv) : std::min(0.0, v + dv);
+    double next = theta(i) + v * dt;
+    if (next < band.lo(i) || next > band.hi(i)) {  // the ramp would cross the band: stop at it
+      next = std::clamp(next, band.lo(i), band.hi(i));
+      v = 0.0;
+    }
+    rate(i) = v;
+    theta(i) = next;
+    at_rest = at_rest && v == 0.0;
+  }
+  return at_rest;
+}
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,186 @@
+#include "arcsym/firmware/weld_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace arcsym::firmware {
+
+WeldController::WeldController(const WeldctlConfig& cfg, WeldPathRing& ring,
+                               CommandMailbox& mailbox, WeldLogRing& log)
+    : cfg_(cfg),
+      core_(make_controller(cfg.controller)),
+      band_(command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad)),
+      ring_(ring),
+      mailbox_(mailbox),
+      log_(log) {
+  status_.state = ControllerState::configured;
+}
+
+void WeldController::enter(ControllerState s) {
+  if (s == status_.state) return;
+  log_.push({cycle_, LogKind::state_change, static_cast<std::uint8_t>(status_.state),
+             static_cast<std::uint8_t>(s), 0, 0.0});
+  status_.state = s;
+}
+
+void WeldController::enable(const hal::CycleFeedback& fb) {
+  for (int i = 0; i < 6; ++i) theta_(i) = fb.axes[static_cast<std::size_t>(i)].position_rad;
+  rate_.setZero();
+  enter(ControllerState::idle);
+}
+
+void WeldController::begin_stop(StopReason r, double value) {
+  status_.last_stop = r;
+  log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), 0xFF, 0, value});
+  if (r == StopReason::path_complete)
+    log_.push({cycle_, LogKind::path_done, 0, 0, status_.path_index, status_.max_position_error_m});
+  enter(ControllerState::stopping);
+}
+
+void WeldController::enter_fault(StopReason r, std::uint8_t node, std::uint16_t code) {
+  status_.last_stop = r;
+  status_.fault_node = node;
+  status_.fault_code = code;
+  log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), node, code, 0.0});
+  rate_.setZero();
+  enter(ControllerState::fault);
+}
+
+void WeldController::handle_command(const CommandRequest& c) {
+  status_.last_token = c.token;
+  const bool ok_start = c.command == Command::start && status_.state == ControllerState::idle;
+  const bool ok_stop = c.command == Command::stop && status_.state == ControllerState::running;
+  if (ok_start) {
+    approach_from_.head<6>() = theta_;
+    approach_from_(6) = virtual_;
+    approach_to_ = c.start_theta;
+    // Cosine profile: peak speed pi/2 times the mean; sized so the peak is the approach speed.
+    const double distance = (approach_to_.head<6>() - theta_).cwiseAbs().maxCoeff();
+    const double duration =
+        0.5 * std::numbers::pi * distance / std::max(cfg_.supervision.approach_speed, 1e-3);
+    approach_steps_ = static_cast<std::uint32_t>(std::ceil(duration / cfg_.controller.dt));
+    approach_k_ = 0;
+    phase_ = Phase::approach;
+    status_.path_index = 0;
+    status_.path_length = c.path_length;
+    status_.max_position_error_m = 0.0;
+    status_.last_stop = StopReason::none;
+    log_.push({cycle_, LogKind::path_started, 0, 0, c.path_length, 0.0});
+    enter(ControllerState::running);
+  } else if (ok_stop) {
+    begin_stop(StopReason::operator_stop, 0.0);
+  } else if (c.command != Command::none) {
+    log_.push({cycle_, LogKind::command_refused, static_cast<std::uint8_t>(c.command),
+               static_cast<std::uint8_t>(status_.state), 0, 0.0});
+  }
+}
+
+void WeldController::step_approach() {
+  if (approach_k_ >= approach_steps_) {
+    theta_ = approach_to_.head<6>();
+    virtual_ = approach_to_(6);
+    rate_.setZero();
+    phase_ = Phase::path;
+    step_path();
+    return;
+  }
+  ++approach_k_;
+  const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * approach_k_ / approach_steps_);
+  const Vec6 next = approach_from_.head<6>() + s * (approach_to_.head<6>() - approach_from_.head<6>());
+  rate_ = (next - theta_) / cfg_.controller.dt;
+  theta_ = next;
+}
+
+void WeldController::step_path() {
+  RingSample rs;
+  if (!ring_.pop(rs)) {
+    const bool complete = status_.path_length != 0 && status_.path_index >= status_.path_length;
+    if (!complete) ++status_.ring_underruns;
+    begin_stop(complete ? StopReason::path_complete : StopReason::path_underrun, 0.0);
+    return;
+  }
+  Vec7 state;
+  state.head<6>() = theta_;
+  state(6) = virtual_;
+  const CycleResult r = control_cycle(core_, state, rs.sample);
+  const Vec6 next = r.theta_next.head<6>();
+  status_.rcond = r.rcond;
+  status_.position_error_m = r.position_error;
+  status_.axis_error_rad = r.axis_error;
+  status_.max_position_error_m = std::max(status_.max_position_error_m, r.position_error);
+  const StopReason why = check_command(cfg_.supervision, band_, theta_, rate_, next, r,
+                                       cfg_.controller.dt);
+  if (why != StopReason::none) {
+    begin_stop(why, r.rcond);  // the offending command is never published
+    return;
+  }
+  rate_ = (next - theta_) / cfg_.controller.dt;
+  theta_ = next;
+  virtual_ = r.theta_next(6);
+  status_.path_index = rs.index + 1;
+  if (rs.last) begin_stop(StopReason::path_complete, 0.0);
+}
+
+TickOutput WeldController::output(bool quick_stop) const {
+  TickOutput o;
+  for (std::size_t i = 0; i < hal::kAxes; ++i) o.targets[i] = theta_(static_cast<int>(i));
+  o.quick_stop = quick_stop;
+  return o;
+}
+
+TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEvent* fault) {
+  ++cycle_;
+  const ControllerState before = status_.state;
+  for (std::size_t i = 0; i < hal::kAxes; ++i) status_.actual[i] = fb.axes[i].position_rad;
+
+  if (before != ControllerState::fault && before != ControllerState::configured) {
+    if (fault != nullptr) {
+      enter_fault(fault->kind == hal::FaultKind::HeartbeatLost ? StopReason::heartbeat_lost
+                                                               : StopReason::drive_fault,
+                  fault->node, fault->emcy_code);
+    } else {
+      const StopReason why = check_feedback(cfg_.supervision, fb, theta_);
+      if (why != StopReason::none) {
+        std::uint8_t node = 0;
+        for (std::size_t i = 0; i < hal::kAxes; ++i)
+          if (fb.axes[i].fault || fb.axes[i].lost) node = cfg_.bus.node_ids[i];
+        enter_fault(why, node, 0);
+      }
+    }
+  }
+
+  CommandRequest c;
+  if (status_.state != ControllerState::fault && mailbox_.take(c)) handle_command(c);
+
+  switch (status_.state) {
+    case ControllerState::running:
+      if (phase_ == Phase::approach) {
+        step_approach();
+      } else {
+        step_path();
+      }
+      break;
+    case ControllerState::stopping:
+      if (controlled_stop_step(band_, cfg_.supervision.stop_deceleration, cfg_.controller.dt,
+                               theta_, rate_)) {
+        ring_.clear();
+        enter(ControllerState::idle);
+      }
+      break;
+    default:  // boot, configured, idle, fault: hold
+      rate_.setZero();
+      break;
+  }
+
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    const int j = static_cast<int>(i);
+    status_.theta[i] = theta_(j);
+    status_.margin[i] = std::min(theta_(j) - cfg_.controller.model.limits.min(j),
+                                 cfg_.controller.model.limits.max(j) - theta_(j));
+  }
+  status_.virtual_joint = virtual_;
+  return output(status_.state == ControllerState::fault && before != ControllerState::fault);
+}
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,220 @@
+// The state machine and supervisor on simulated drives: a path to its end, and every stop
+// reason the cycle can give, each with its reaction (controlled stop or quick stop).
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <numbers>
+
+#include "arcsym/firmware/weld_controller.hpp"
+#include "arcsym/hal/sim/sim_drive_bus.hpp"
+#include "arcsym/initial_configuration.hpp"
+#include "arcsym/pipe_bride.hpp"
+
+namespace arcsym::firmware {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Rig {
+  WeldctlConfig cfg;
+  std::unique_ptr<WeldPathRing> ring = std::make_unique<WeldPathRing>();
+  CommandMailbox mailbox;
+  WeldLogRing log;
+  std::unique_ptr<hal::sim::SimDriveBus> bus;
+  std::unique_ptr<WeldController> ctl;
+  hal::JointVector targets{};
+  bool quick_stopped = false;
+  Vec7 start = Vec7::Zero();
+
+  explicit Rig(WeldctlConfig c = {}, double tau = 0.0) : cfg(c) {
+    hal::sim::SimConfig sc;
+    for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
+    sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9);
+    sc.tau_s = tau;
+    bus = std::make_unique<hal::sim::SimDriveBus>(sc);
+    EXPECT_EQ(bus->bring_up(), hal::BusStatus::Ok);
+    ctl = std::make_unique<WeldController>(cfg, *ring, mailbox, log);
+    hal::CycleFeedback fb;
+    for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
+    bus->cycle(targets, fb);
+    ctl->enable(fb);
+  }
+
+  /// Queue `n` pipe-bride samples (or fewer marked last) and post start.
+  void start_pipe_bride(std::uint32_t n, std::uint32_t declared_length, bool mark_last = true) {
+    const PipeBride p;
+    const Controller core = make_controller(cfg.controller);
+    Vec7 seed;
+    seed << kPi / 2, -kPi / 3, kPi, 0, kPi / 3, 0, 0;
+    const IkResult ik = solve_initial_configuration(core, pipe_bride_sample(p, 0).pose, seed);
+    ASSERT_TRUE(ik.converged);
+    start = ik.theta;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      RingSample s{pipe_bride_sample(p, k * cfg.controller.dt), k, mark_last && k + 1 == n};
+      ASSERT_TRUE(ring->push(s));
+    }
+    ASSERT_TRUE(mailbox.post({Command::start, declared_length, 7, start}));
+  }
+
+  void run(int cycles) {
+    for (int k = 0; k < cycles; ++k) {
+      hal::CycleFeedback fb;
+      bus->cycle(targets, fb);
+      hal::FaultEvent ev;
+      const bool have = bus->next_fault(ev);
+      const TickOutput out = ctl->tick(fb, have ? &ev : nullptr);
+      if (out.quick_stop) {
+        bus->quick_stop();
+        quick_stopped = true;
+      }
+      targets = out.targets;
+    }
+  }
+
+  /// Run until idle or fault, at most `limit` cycles; returns cycles used.
+  int run_until_rest(int limit) {
+    for (int k = 0; k < limit; ++k) {
+      run(1);
+      const ControllerState s = ctl->status().state;
+      if (s == ControllerState::idle || s == ControllerState::fault) return k + 1;
+    }
+    return limit;
+  }
+
+  ControllerState state() const { return ctl->status().state; }
+  StopReason stop() const { return ctl->status().last_stop; }
+};
+
+TEST(WeldController, FollowsAPathToItsEndAndHolds) {
+  Rig rig;
+  rig.start_pipe_bride(2500, 2500);
+  rig.run(1);
+  EXPECT_EQ(rig.state(), ControllerState::running);
+  const int used = rig.run_until_rest(20000);
+  EXPECT_LT(used, 20000);
+  EXPECT_EQ(rig.state(), ControllerState::idle);
+  EXPECT_EQ(rig.stop(), StopReason::path_complete);
+  EXPECT_EQ(rig.ctl->status().path_index, 2500u);
+  EXPECT_LT(rig.ctl->status().max_position_error_m, 1e-6);
+  EXPECT_FALSE(rig.quick_stopped);
+  // Holding: the drives sit where the last command is, within one encoder count.
+  rig.run(50);
+  const auto& st = rig.ctl->status();
+  for (int i = 0; i < 6; ++i) {
+    const double count = 1.0 / hal::counts_per_radian(rig.cfg.bus.encoders[i]);
+    EXPECT_NEAR(st.actual[i], st.theta[i], count) << "joint " << i + 1;
+  }
+}
+
+TEST(WeldController, StartIsRefusedUnlessIdle) {
+  Rig rig;
+  rig.start_pipe_bride(500, 500);
+  rig.run(2);
+  ASSERT_EQ(rig.state(), ControllerState::running);
+  ASSERT_TRUE(rig.mailbox.post({Command::start, 10, 9, rig.start}));
+  rig.run(1);
+  EXPECT_EQ(rig.state(), ControllerState::running);
+  LogRecord r;
+  bool refused = false;
+  while (rig.log.pop(r)) refused = refused || r.kind == LogKind::command_refused;
+  EXPECT_TRUE(refused);
+}
+
+TEST(WeldController, OperatorStopRampsDownToIdle) {
+  Rig rig;
+  rig.start_pipe_bride(4000, 4000);
+  rig.run(1500);
+  ASSERT_EQ(rig.state(), ControllerState::running);
+  ASSERT_TRUE(rig.mailbox.post({Command::stop, 0, 8, {}}));
+  rig.run_until_rest(5000);
+  EXPECT_EQ(rig.state(), ControllerState::idle);
+  EXPECT_EQ(rig.stop(), StopReason::operator_stop);
+  EXPECT_FALSE(rig.quick_stopped);
+}
+
+struct ReasonCase {
+  const char* name;
+  StopReason expected;
+  bool quick;
+};
+
+class StopReasons : public ::testing::TestWithParam<ReasonCase> {};
+
+TEST_P(StopReasons, EachReasonHasItsReaction) {
+  const ReasonCase c = GetParam();
+  WeldctlConfig cfg;
+  double tau = 0.0;
+  std::uint32_t pushed = 3000, declared = 3000;
+  bool last = true;
+  switch (c.expected) {
+    case StopReason::joint_limit: {
+      // Joint 1 boxed in to +-2 mrad around the path's start (and the robot starting there): the
+      // path moves it further within a second.
+      Rig probe;
+      probe.start_pipe_bride(1, 1);
+      const double m = cfg.supervision.limit_margin_rad + 0.002;
+      cfg.controller.model.limits.min(0) = probe.start(0) - m;
+      cfg.controller.model.limits.max(0) = probe.start(0) + m;
+      cfg.home = probe.start.head<6>();
+      break;
+    }
+    case StopReason::velocity_limit: cfg.supervision.max_velocity.setConstant(1e-3); break;
+    case StopReason::acceleration_limit: cfg.supervision.max_acceleration.setConstant(1e-3); break;
+    case StopReason::singularity: cfg.supervision.min_rcond = 0.99; break;
+    case StopReason::following_error:
+      tau = 0.5;  // sluggish drives
+      cfg.supervision.max_following_error_rad = 1e-4;
+      break;
+    case StopReason::path_underrun:
+      declared = 5000;
+      last = false;
+      break;
+    default: break;
+  }
+  Rig rig(cfg, tau);
+  rig.start_pipe_bride(pushed, declared, last);
+  if (c.expected == StopReason::bad_sample) {
+    // Replace the queue with one poisoned sample after a few good ones.
+    rig.ring->clear();
+    PathSample s = pipe_bride_sample(PipeBride{}, 0.0);
+    for (std::uint32_t k = 0; k < 10; ++k) ASSERT_TRUE(rig.ring->push({s, k, false}));
+    s.pose.p.x() = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_TRUE(rig.ring->push({s, 10, false}));
+  }
+  rig.run(400);  // approach plus a little path
+  if (c.expected == StopReason::drive_fault) rig.bus->inject_fault(2, 0x8611, 0x21);
+  if (c.expected == StopReason::heartbeat_lost) rig.bus->inject_heartbeat_loss(4);
+  rig.run_until_rest(20000);
+  EXPECT_EQ(rig.stop(), c.expected) << c.name << ": got " << to_string(rig.stop());
+  EXPECT_EQ(rig.state(), c.quick ? ControllerState::fault : ControllerState::idle) << c.name;
+  EXPECT_EQ(rig.quick_stopped, c.quick) << c.name;
+  // The command never left the band.
+  const JointBand band = command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_GE(rig.ctl->status().theta[i], band.lo(i) - 1e-12) << c.name;
+    EXPECT_LE(rig.ctl->status().theta[i], band.hi(i) + 1e-12) << c.name;
+  }
+  if (c.expected == StopReason::drive_fault) {
+    EXPECT_EQ(rig.ctl->status().fault_node, 3);
+    EXPECT_EQ(rig.ctl->status().fault_code, 0x8611);
+  }
+  if (c.expected == StopReason::heartbeat_lost) {
+    EXPECT_EQ(rig.ctl->status().fault_node, 5);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllReasons, StopReasons,
+    ::testing::Values(ReasonCase{"joint_limit", StopReason::joint_limit, false},
+                      ReasonCase{"velocity", StopReason::velocity_limit, false},
+                      ReasonCase{"acceleration", StopReason::acceleration_limit, false},
+                      ReasonCase{"singularity", StopReason::singularity, false},
+                      ReasonCase{"underrun", StopReason::path_underrun, false},
+                      ReasonCase{"bad_sample", StopReason::bad_sample, false},
+                      ReasonCase{"following", StopReason::following_error, true},
+                      ReasonCase{"drive_fault", StopReason::drive_fault, true},
+                      ReasonCase{"heartbeat", StopReason::heartbeat_lost, true}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace arcsym::firmware
