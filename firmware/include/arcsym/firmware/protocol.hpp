@@ -1,0 +1,89 @@
+// The intake protocol's framing: a versioned, length-bounded, CRC-protected binary frame over TCP,
+// shared by weldctl (server) and weldpath (client). Pure functions on caller-owned buffers: no
+// heap, no exceptions, every loop bounded by the frame limits.
+//
+// Frame (little-endian):
+//   offset 0  magic    4 bytes "AWLD"
+//          4  version  u8  (kVersion)
+//          5  type     u8  (MsgType)
+//          6  sequence u32 (each side counts its own frames, +1 per frame)
+//         10  length   u16 payload bytes, <= kMaxPayload
+//         12  payload  `length` bytes
+//   12+length crc32    u32 IEEE 802.3 CRC-32 over header and payload
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace arcsym::firmware::protocol {
+
+inline constexpr std::uint8_t kMagic[4] = {'A', 'W', 'L', 'D'};
+inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::size_t kHeaderSize = 12;
+inline constexpr std::size_t kCrcSize = 4;
+inline constexpr std::size_t kMaxPayload = 4096;
+inline constexpr std::size_t kMaxFrame = kHeaderSize + kMaxPayload + kCrcSize;
+
+enum class MsgType : std::uint8_t {
+  // client -> server
+  hello = 0x01,
+  path_begin = 0x02,
+  path_samples = 0x03,
+  path_pipe_bride = 0x04,
+  path_end = 0x05,
+  start = 0x06,
+  stop = 0x07,
+  status_req = 0x08,
+  telemetry_subscribe = 0x09,
+  reset_fault = 0x0A,
+  // server -> client
+  hello_ack = 0x81,
+  ack = 0x82,
+  error = 0x83,
+  status = 0x84,
+  telemetry = 0x85,
+  run_end = 0x86,
+};
+
+bool is_known_type(std::uint8_t t);
+const char* to_string(MsgType t);
+
+struct FrameHeader {
+  std::uint8_t version = kVersion;
+  MsgType type = MsgType::hello;
+  std::uint32_t sequence = 0;
+  std::uint16_t length = 0;
+};
+
+enum class DecodeStatus : std::uint8_t {
+  ok,
+  need_more,     ///< not a whole frame yet: read more bytes (nothing consumed)
+  bad_magic,     ///< garbage before a frame: `consumed` skips to the next possible magic
+  bad_length,    ///< length > kMaxPayload: the header is skipped, framing resyncs on magic
+  bad_version,   ///< a whole frame of another version: `consumed` skips it
+  unknown_type,  ///< a whole frame of an unknown type: `consumed` skips it
+  bad_crc,       ///< a whole frame whose CRC does not match: `consumed` skips it
+};
+
+const char* to_string(DecodeStatus s);
+
+struct Decoded {
+  DecodeStatus status = DecodeStatus::need_more;
+  FrameHeader header;                  ///< valid from bad_version on (the header parsed)
+  const std::uint8_t* payload = nullptr;  ///< into the caller's buffer (ok only)
+  std::size_t consumed = 0;            ///< bytes the caller drops from the front of its buffer
+};
+
+/// Looks at the front of `data`: one frame, or the reason there is none. Always makes progress
+/// on an error (consumed > 0), so a stream of garbage cannot wedge a reader.
+Decoded decode_frame(const std::uint8_t* data, std::size_t n);
+
+/// Writes one frame into `out`; returns its size, or 0 if `length` > kMaxPayload or `cap` is
+/// too small.
+std::size_t encode_frame(MsgType type, std::uint32_t sequence, const std::uint8_t* payload,
+                         std::size_t length, std::uint8_t* out, std::size_t cap);
+
+/// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320, init and final xor 0xFFFFFFFF).
+std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0);
+
+}  // namespace arcsym::firmware::protocol

@@ -1,0 +1,166 @@
+// The intake protocol's messages: fixed-size structs and their payload codecs (little-endian,
+// doubles as IEEE-754 bit patterns). encode_* returns the payload size (0: does not fit);
+// decode_* returns false for a payload of the wrong size or an out-of-range field.
+//
+// Payloads (u8/u16/u32/u64, f64 = 8-byte double; [n] = repeated n times):
+//   HELLO            u8 protocol version, char[16] client name (NUL-padded)
+//   HELLO_ACK        u8 version, f64 cycle_s, u32 ring capacity, u16 max samples per batch,
+//                    u8 strategy, f64[6] joint min, f64[6] joint max, f64 limit margin,
+//                    f64[6] max velocity, f64[6] max acceleration, f64 max position jump,
+//                    f64 max axis jump, f64[3] placement p, f64[9] placement R (row-major)
+//   PATH_BEGIN       u32 total samples (0: streamed, ends with PATH_END), f64 sample period
+//   PATH_SAMPLES     u32 index of the first sample, u16 count (<= kMaxSamplesPerBatch),
+//                    count x (f64[3] tip p, f64[3] tool axis q), part frame [m]
+//   PATH_PIPE_BRIDE  f64 period_s, u32 turns, f64 radius, f64[3] centre, f64 beta
+//   PATH_END         u32 total samples sent (a check against the server's count)
+//   START/STOP/RESET_FAULT  u32 token (echoed in the status as last_token)
+//   STATUS_REQ       empty
+//   TELEMETRY_SUBSCRIBE  u32 period_ms (0: unsubscribe)
+//   ACK              u32 acknowledged sequence, u32 credit (samples the server takes now),
+//                    u32 samples validated so far
+//   ERROR            u32 sequence of the offending frame, u16 ErrorCode, u32 sample index
+//                    (kNoSample: none), u8 text length (<= 200), text
+//   STATUS/TELEMETRY/RUN_END  the StatusMessage below
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "arcsym/firmware/controller_status.hpp"
+#include "arcsym/firmware/protocol.hpp"
+
+namespace arcsym::firmware::protocol {
+
+/// Samples per PATH_SAMPLES frame: 48 bytes each, 6 bytes of batch header, within kMaxPayload.
+inline constexpr std::size_t kMaxSamplesPerBatch = 80;
+inline constexpr std::size_t kMaxErrorText = 200;
+inline constexpr std::uint32_t kNoSample = 0xFFFFFFFFU;
+
+enum class ErrorCode : std::uint16_t {
+  none = 0,
+  bad_frame = 1,       ///< magic, length or CRC
+  bad_version = 2,     ///< frame or HELLO version not supported
+  unknown_type = 3,
+  bad_sequence = 4,    ///< not the previous sequence + 1
+  bad_payload = 5,     ///< wrong size or out-of-range field
+  not_hello = 6,       ///< a request before HELLO
+  not_idle = 7,        ///< the controller is not idle
+  no_path = 8,         ///< START without a validated path
+  path_rejected = 9,   ///< the validator refused the path (text names sample and reason)
+  busy = 10,           ///< another client owns the path intake
+  bad_period = 11,     ///< sample period differs from the controller's cycle
+  protocol_order = 12, ///< e.g. PATH_SAMPLES without PATH_BEGIN
+  command_refused = 13,///< the cycle did not take the command
+};
+
+const char* to_string(ErrorCode c);
+
+struct Hello {
+  std::uint8_t version = kVersion;
+  std::array<char, 16> client{};
+};
+
+struct HelloAck {
+  std::uint8_t version = kVersion;
+  double cycle_s = 0.0;
+  std::uint32_t ring_capacity = 0;
+  std::uint16_t max_batch = kMaxSamplesPerBatch;
+  std::uint8_t strategy = 0;
+  std::array<double, 6> joint_min{}, joint_max{};
+  double limit_margin = 0.0;
+  std::array<double, 6> max_velocity{}, max_acceleration{};
+  double max_position_jump = 0.0, max_axis_jump = 0.0;
+  std::array<double, 3> placement_p{};
+  std::array<double, 9> placement_R{};
+};
+
+struct PathBegin {
+  std::uint32_t total = 0;
+  double period_s = 0.0;
+};
+
+struct WireSample {
+  std::array<double, 3> p{};
+  std::array<double, 3> q{};
+};
+
+struct PathSamples {
+  std::uint32_t first = 0;
+  std::uint16_t count = 0;
+  std::array<WireSample, kMaxSamplesPerBatch> samples{};
+};
+
+struct PathPipeBride {
+  double period_s = 280.0;
+  std::uint32_t turns = 1;
+  double radius = 0.1;
+  std::array<double, 3> centre = {0.0, 0.6, -0.59};
+  double beta = -0.75 * 3.14159265358979323846;
+};
+
+struct Token {
+  std::uint32_t token = 0;
+};
+
+struct Ack {
+  std::uint32_t sequence = 0;
+  std::uint32_t credit = 0;
+  std::uint32_t validated = 0;
+};
+
+struct Error {
+  std::uint32_t sequence = 0;
+  ErrorCode code = ErrorCode::none;
+  std::uint32_t sample = kNoSample;
+  std::uint8_t length = 0;
+  std::array<char, kMaxErrorText + 1> text{};  ///< NUL-terminated
+};
+
+/// What the intake knows beyond the cycle's status.
+enum class IntakeState : std::uint8_t {
+  empty,      ///< no path loaded
+  receiving,  ///< samples arriving, validated so far
+  validated,  ///< the whole path passed: START may be sent
+  streaming,  ///< started while samples still arrive (or are generated)
+  rejected,   ///< the validator refused the path
+};
+
+const char* to_string(IntakeState s);
+
+struct StatusMessage {
+  ControllerStatus status;
+  IntakeState intake = IntakeState::empty;
+  std::uint32_t validated = 0;  ///< samples validated of the current path
+  std::uint32_t credit = 0;     ///< samples the server takes now (flow control)
+  std::uint32_t token = 0;      ///< token of the run this client started (RUN_END)
+};
+
+std::size_t encode(const Hello& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const HelloAck& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const PathBegin& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const PathSamples& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const PathPipeBride& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const Token& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const Ack& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const Error& m, std::uint8_t* out, std::size_t cap);
+std::size_t encode(const StatusMessage& m, std::uint8_t* out, std::size_t cap);
+/// TELEMETRY_SUBSCRIBE and PATH_END carry one u32 too.
+std::size_t encode_u32(std::uint32_t v, std::uint8_t* out, std::size_t cap);
+
+bool decode(const std::uint8_t* p, std::size_t n, Hello& m);
+bool decode(const std::uint8_t* p, std::size_t n, HelloAck& m);
+bool decode(const std::uint8_t* p, std::size_t n, PathBegin& m);
+bool decode(const std::uint8_t* p, std::size_t n, PathSamples& m);
+bool decode(const std::uint8_t* p, std::size_t n, PathPipeBride& m);
+bool decode(const std::uint8_t* p, std::size_t n, Token& m);
+bool decode(const std::uint8_t* p, std::size_t n, Ack& m);
+bool decode(const std::uint8_t* p, std::size_t n, Error& m);
+bool decode(const std::uint8_t* p, std::size_t n, StatusMessage& m);
+bool decode_u32(const std::uint8_t* p, std::size_t n, std::uint32_t& v);
+
+/// An Error with printf-style text, truncated to kMaxErrorText.
+Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt,
+                 ...) __attribute__((format(printf, 4, 5)));
+
+}  // namespace arcsym::firmware::protocol

@@ -1,0 +1,85 @@
+// Little-endian field readers and writers over caller-owned byte buffers. A read or write past
+// the end sets `ok` to false and yields zeros instead, so a decoder checks once at the end
+// rather than after every field, and a short payload can never read out of bounds.
+#pragma once
+
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+
+namespace arcsym::firmware::protocol {
+
+class Writer {
+ public:
+  Writer(std::uint8_t* buf, std::size_t cap) : buf_(buf), cap_(cap) {}
+  void u8(std::uint8_t v) { put(v, 1); }
+  void u16(std::uint16_t v) { put(v, 2); }
+  void u32(std::uint32_t v) { put(v, 4); }
+  void u64(std::uint64_t v) { put(v, 8); }
+  void f64(double v) { put(std::bit_cast<std::uint64_t>(v), 8); }
+  void bytes(const void* p, std::size_t n) {
+    if (!ok_ || cap_ - pos_ < n) {
+      ok_ = false;
+      return;
+    }
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    for (std::size_t i = 0; i < n; ++i) buf_[pos_ + i] = b[i];
+    pos_ += n;
+  }
+  std::size_t size() const { return pos_; }
+  bool ok() const { return ok_; }
+
+ private:
+  void put(std::uint64_t v, std::size_t n) {
+    if (!ok_ || cap_ - pos_ < n) {
+      ok_ = false;
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) buf_[pos_++] = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+  std::uint8_t* buf_;
+  std::size_t cap_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+class Reader {
+ public:
+  Reader(const std::uint8_t* buf, std::size_t n) : buf_(buf), n_(n) {}
+  std::uint8_t u8() { return static_cast<std::uint8_t>(get(1)); }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(get(2)); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(get(4)); }
+  std::uint64_t u64() { return get(8); }
+  double f64() { return std::bit_cast<double>(get(8)); }
+  void bytes(void* p, std::size_t n) {
+    auto* b = static_cast<std::uint8_t*>(p);
+    if (!ok_ || n_ - pos_ < n) {
+      ok_ = false;
+      for (std::size_t i = 0; i < n; ++i) b[i] = 0;
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) b[i] = buf_[pos_ + i];
+    pos_ += n;
+  }
+  std::size_t remaining() const { return n_ - pos_; }
+  bool ok() const { return ok_; }
+  /// True when every byte was read and nothing ran past the end: a payload of the exact size.
+  bool done() const { return ok_ && pos_ == n_; }
+
+ private:
+  std::uint64_t get(std::size_t n) {
+    if (!ok_ || n_ - pos_ < n) {
+      ok_ = false;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(buf_[pos_++]) << (8 * i);
+    return v;
+  }
+  const std::uint8_t* buf_;
+  std::size_t n_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+}  // namespace arcsym::firmware::protocol
