@@ -5,6 +5,7 @@
 add_library(arcsym_firmware STATIC
   src/controller_status.cpp
   src/supervisor.cpp
+  src/timing_histogram.cpp
   src/weld_controller.cpp
 )
 target_include_directories(arcsym_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -19,15 +20,21 @@ if(intake_sources)
   target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE arcsym_rt_rules)
 endif()
 
-# weldctl itself: configuration file, threads, the hard-timed loop.
+# The configuration file reader: toml++ used header-only in its no-exceptions mode (Debian's
+# shared libtomlplusplus is built with exceptions, and the target binary is static anyway).
+find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+add_library(arcsym_firmware_config STATIC src/config_file.cpp)
+target_include_directories(arcsym_firmware_config SYSTEM PRIVATE ${TOMLPP_INCLUDE_DIR})
+target_compile_definitions(arcsym_firmware_config PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
+target_link_libraries(arcsym_firmware_config PUBLIC arcsym_firmware PRIVATE arcsym_rt_rules)
+
+# weldctl itself: threads, the hard-timed loop, heap accounting.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/weldctl_main.cpp)
-  find_package(tomlplusplus REQUIRED)
   find_package(Threads REQUIRED)
-  add_executable(weldctl src/weldctl_main.cpp src/config_file.cpp src/cycle_loop.cpp
-                         src/timing_histogram.cpp src/realtime_setup.cpp src/heap_counter.cpp)
-  target_link_libraries(weldctl PRIVATE arcsym_firmware arcsym_firmware_intake
-                        tomlplusplus::tomlplusplus Threads::Threads arcsym_rt_rules)
-  target_compile_definitions(weldctl PRIVATE TOML_EXCEPTIONS=0)
+  add_executable(weldctl src/weldctl_main.cpp src/cycle_loop.cpp src/realtime_setup.cpp
+                         src/heap_counter.cpp)
+  target_link_libraries(weldctl PRIVATE arcsym_firmware_config arcsym_firmware_intake
+                        Threads::Threads arcsym_rt_rules)
   # Count every malloc/calloc/realloc of the process (see src/heap_counter.cpp).
   target_link_options(weldctl PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
   arcsym_target_binary(weldctl)

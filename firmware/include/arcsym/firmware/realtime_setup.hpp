@@ -1,0 +1,24 @@
+// The start-up steps of a hard-timed thread: lock memory, prefault the stack, pin to a CPU,
+// ask for SCHED_FIFO. Each reports what it got; refusal (no privilege) is a warning, not an
+// error, so weldctl runs on a development host too.
+#pragma once
+
+#include <cstddef>
+
+namespace arcsym::firmware {
+
+struct RealtimeReport {
+  bool memory_locked = false;
+  bool pinned = false;
+  bool fifo = false;
+  int priority = 0;
+  char message[256] = {};  ///< what was refused and why, one line
+};
+
+/// Locks current and future pages (mlockall) and touches `stack_bytes` of stack.
+void lock_memory(RealtimeReport& r, std::size_t stack_bytes);
+
+/// For the calling thread: pin to `cpu` (-1: leave), then SCHED_FIFO at `priority`.
+void make_thread_realtime(RealtimeReport& r, int cpu, int priority);
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,31 @@
+// Fixed-size histogram of durations for the cycle's statistics: 1 us bins up to 20 ms and one
+// overflow bin; recording is one increment, percentiles are read off the bins afterwards.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace arcsym::firmware {
+
+class TimingHistogram {
+ public:
+  static constexpr std::uint32_t kBins = 20000;  ///< 1 us each: 0 .. 20 ms
+  static constexpr std::uint32_t kBinNs = 1000;
+
+  void record(std::int64_t ns);
+  std::uint64_t count() const { return count_; }
+  std::uint32_t max_ns() const { return max_ns_; }
+  /// The bin edge below which a fraction q of the samples lie (upper edge of its bin) [ns];
+  /// samples in the overflow bin report max_ns().
+  std::uint32_t percentile_ns(double q) const;
+  std::uint64_t bin(std::uint32_t i) const { return bins_[i]; }
+  std::uint64_t overflow() const { return overflow_; }
+
+ private:
+  std::array<std::uint64_t, kBins> bins_{};
+  std::uint64_t overflow_ = 0;
+  std::uint64_t count_ = 0;
+  std::uint32_t max_ns_ = 0;
+};
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,103 @@
+// weldctl.toml: a full file parses to the values it states; each kind of mistake is refused
+// with the line it is on.
+#include <gtest/gtest.h>
+
+#include "arcsym/firmware/config_file.hpp"
+#include "arcsym/firmware/timing_histogram.hpp"
+
+namespace arcsym::firmware {
+namespace {
+
+TEST(ConfigFile, FullFileParses) {
+  const ConfigResult r = parse_config(R"(
+[controller]
+cycle_ms = 1.0
+strategy = "mean"
+theta_bar = [1.5, -1.0, 3.1, 0.0, 1.0, 0.0]
+k_null = 2.0
+
+[supervision]
+limit_margin_rad = 0.1
+max_velocity = [1, 1, 1, 2, 2, 2]
+
+[bus]
+interface = "vcan0"
+node_ids = [11, 12, 13, 14, 15, 16]
+heartbeat_ms = 10
+heartbeat_timeout_ms = 35
+
+[server]
+address = "127.0.0.1"
+port = 6000
+
+[placement]
+xyz = [0.1, 0.0, 0.0]
+yaw = 0.5
+)",
+                                      "test.toml");
+  ASSERT_TRUE(r.ok) << r.error;
+  const WeldctlConfig& c = r.config;
+  EXPECT_DOUBLE_EQ(c.controller.dt, 0.001);
+  EXPECT_EQ(c.controller.strategy, Strategy::mean);
+  EXPECT_DOUBLE_EQ(c.controller.theta_bar(2), 3.1);
+  EXPECT_DOUBLE_EQ(c.controller.k_null, 2.0);
+  EXPECT_DOUBLE_EQ(c.supervision.limit_margin_rad, 0.1);
+  EXPECT_DOUBLE_EQ(c.supervision.max_velocity(3), 2.0);
+  EXPECT_EQ(c.bus.node_ids[5], 16);
+  EXPECT_EQ(c.bus.heartbeat_timeout_ms, 35);
+  EXPECT_EQ(c.listen_port, 6000);
+  EXPECT_DOUBLE_EQ(c.placement.p.x(), 0.1);
+  EXPECT_NEAR(c.placement.R(1, 0), std::sin(0.5), 1e-15);
+}
+
+TEST(ConfigFile, EmptyFileGivesTheDefaults) {
+  const ConfigResult r = parse_config("", "empty.toml");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_DOUBLE_EQ(r.config.controller.dt, 0.004);
+  EXPECT_EQ(r.config.controller.strategy, Strategy::mid);
+  EXPECT_EQ(r.config.listen_address, "127.0.0.1");
+}
+
+struct Bad {
+  const char* text;
+  const char* expect;  // substring of the error, which starts with "bad.toml:<line>:"
+  int line;
+};
+
+class BadConfig : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(BadConfig, IsRefusedWithLineAndReason) {
+  const Bad b = GetParam();
+  const ConfigResult r = parse_config(b.text, "bad.toml");
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error.rfind("bad.toml:" + std::to_string(b.line) + ":", 0), 0u) << r.error;
+  EXPECT_NE(r.error.find(b.expect), std::string::npos) << r.error;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Mistakes, BadConfig,
+    ::testing::Values(Bad{"[controller]\ncycle_ms = -4\n", "cycle_ms must be in", 2},
+                      Bad{"[controller]\n\nk_nul = 1\n", "unknown key controller.k_nul", 3},
+                      Bad{"[controler]\ncycle_ms = 4\n", "unknown section [controler]", 1},
+                      Bad{"[controller]\nstrategy = \"best\"\n", "strategy must be none, mid or mean", 2},
+                      Bad{"[controller]\nstrategy = \"mean\"\n", "needs controller.theta_bar", 1},
+                      Bad{"[bus]\nnode_ids = [1, 2, 3]\n", "node_ids must be an array of 6", 2},
+                      Bad{"[bus]\nnode_ids = [1, 2, 3, 4, 5, 300]\n", "node id 1..127", 2},
+                      Bad{"[server]\nport = \"x\"\n", "port must be an integer", 2},
+                      Bad{"[supervision]\nmax_velocity = [1, 1, 1, 1, 1, 0]\n", "max_velocity[5]", 2},
+                      Bad{"[controller]\ncycle_ms = 4 4\n", "", 2}));
+
+TEST(TimingHistogram, PercentilesComeFromTheBins) {
+  TimingHistogram h;
+  for (int i = 1; i <= 1000; ++i) h.record(i * 1000);  // 1 us .. 1000 us
+  h.record(50'000'000);                                  // 50 ms: overflow
+  EXPECT_EQ(h.count(), 1001u);
+  EXPECT_EQ(h.overflow(), 1u);
+  EXPECT_EQ(h.max_ns(), 50'000'000u);
+  EXPECT_NEAR(h.percentile_ns(0.5), 501'000, 2000);
+  EXPECT_NEAR(h.percentile_ns(0.99), 992'000, 2000);
+  EXPECT_EQ(h.percentile_ns(1.0), 50'000'000u);
+}
+
+}  // namespace
+}  // namespace arcsym::firmware
