@@ -16,3 +16,9 @@ add_library(arcsym_hal STATIC
 target_include_directories(arcsym_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arcsym_hal PRIVATE arcsym_rt_rules)
 target_compile_features(arcsym_hal PUBLIC cxx_std_20)
+
+# UBSan's vptr check needs RTTI of every polymorphic class it sees; arcsym_hal has none
+# (-fno-rtti), so code that uses its interfaces is compiled without that one check.
+if(ARCSYM_SANITIZE)
+  target_compile_options(arcsym_hal INTERFACE -fno-sanitize=vptr)
+endif()

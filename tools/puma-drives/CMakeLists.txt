@@ -8,4 +8,7 @@ target_link_libraries(puma_drives_core PUBLIC arcsym_hal PRIVATE arcsym_warnings
 
 add_executable(puma-drives src/main.cpp)
 target_link_libraries(puma-drives PRIVATE puma_drives_core CLI11::CLI11 arcsym_warnings)
-arcsym_target_binary(puma-drives)
+# Static linking and the sanitizers exclude each other; the target image takes the release build.
+if(NOT ARCSYM_SANITIZE)
+  arcsym_target_binary(puma-drives)
+endif()

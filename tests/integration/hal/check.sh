@@ -117,27 +117,37 @@ case "$scenario" in
     ;;
 
   flood)
-    for f in dm-quiet.out dm-flood.out; do
-      grep -q '^drive-master: ok' "$f" || fail "$f: the run did not finish ok"
-      check_final_positions "$f"
+    for r in quiet1 busrate quiet2 cpurate; do
+      grep -q '^drive-master: ok' "dm-$r.out" || fail "dm-$r.out: the run did not finish ok"
+      check_final_positions "dm-$r.out"
+      [ "$(field heartbeat_losses "dm-$r.out")" = 0 ] || fail "$r: heartbeat loss"
     done
-    sent=$(grep -Eo '[0-9]+$' flood-stats.txt)
-    master_frames=$(field sent dm-flood.out)
-    [ "$sent" -gt $((20 * master_frames)) ] ||
-      fail "the flood was weak: $sent frames on vcan0 vs $master_frames from the master"
-    # The kernel's CAN_RAW_FILTER kept the flood out of the master's socket entirely.
-    [ "$(field rx_ignored dm-flood.out)" = 0 ] || fail "flood frames reached the master's socket"
-    [ "$(field rx_dropped dm-flood.out)" = 0 ] || fail "the master's receive queue overflowed"
-    cycles=$(field cycles dm-flood.out)
-    # Deadlines: wake-ups later than one full cycle. The qemu (TCG) guest stalls on a quiet bus
-    # too when the host is busy (about 1 % of cycles here), so the flooded run is judged against
-    # a quiet run in the same boot: the flood may add at most 1 % of its cycles.
-    lq=$(field late_over_one_cycle dm-quiet.out)
-    lf=$(field late_over_one_cycle dm-flood.out)
-    allowed=$((lq + (cycles + 99) / 100))
+    for r in busrate:2 cpurate:4; do
+      factor=${r#*:}
+      r=${r%:*}
+      # vcan0's count includes the master's and the drives' own frames (about twice the master's).
+      sent=$(field vcan0_frames "dm-$r.out")
+      own=$(field sent "dm-$r.out")
+      [ "$sent" -gt $(((2 + factor) * own)) ] ||
+        fail "$r: the flood was weak: $sent frames on vcan0, $own of them the master's"
+      # The kernel's CAN_RAW_FILTER kept the flood out of the master's socket entirely.
+      [ "$(field rx_ignored "dm-$r.out")" = 0 ] || fail "$r: flood frames reached the master's socket"
+      [ "$(field rx_dropped "dm-$r.out")" = 0 ] || fail "$r: the master's receive queue overflowed"
+      ok "$r flood: $sent frames on vcan0 during the run, none reached the master (rx_ignored 0, rx_dropped 0)"
+    done
+    # Deadlines: wake-ups more than one cycle late. Under qemu TCG on a shared host the guest
+    # also stalls on a quiet bus (about 1-4 % of cycles here), so the bus-rate flood is judged
+    # against the quiet runs on either side of it: it may add at most 2 % of its cycles.
+    cycles=$(field cycles dm-busrate.out)
+    q1=$(field late_over_one_cycle dm-quiet1.out)
+    q2=$(field late_over_one_cycle dm-quiet2.out)
+    lf=$(field late_over_one_cycle dm-busrate.out)
+    base=$((q1 > q2 ? q1 : q2))
+    allowed=$((base + (2 * cycles + 99) / 100))
     [ "$lf" -le "$allowed" ] ||
-      fail "flooded: $lf of $cycles cycles woke more than one cycle late (quiet run: $lq, allowed $allowed)"
-    ok "flood of $sent frames on vcan0: the master's socket saw none of them (rx_ignored 0, rx_dropped 0); $lf of $cycles cycles more than one cycle late (quiet run: $lq, allowed $allowed); worst lateness $(field late_max_us dm-flood.out) us (quiet: $(field late_max_us dm-quiet.out) us); worst cycle work $(field work_max_us dm-flood.out) us (quiet: $(field work_max_us dm-quiet.out) us)"
+      fail "bus-rate flood: $lf of $cycles cycles woke more than one cycle late (quiet runs: $q1, $q2; allowed $allowed)"
+    ok "bus-rate flood: $lf of $cycles cycles more than one cycle late (quiet runs $q1 and $q2, allowed $allowed); worst lateness $(field late_max_us dm-busrate.out) us (quiet $(field late_max_us dm-quiet1.out), $(field late_max_us dm-quiet2.out) us)"
+    ok "cpu-rate flood (reported, not judged: it saturates the emulated CPU, which the host then has to find): $(field late_over_one_cycle dm-cpurate.out) of $(field cycles dm-cpurate.out) cycles more than one cycle late, worst $(field late_max_us dm-cpurate.out) us, worst cycle work $(field work_max_us dm-cpurate.out) us"
     ;;
   *) fail "unknown scenario" ;;
 esac
