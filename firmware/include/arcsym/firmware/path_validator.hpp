@@ -1,0 +1,138 @@
+// PathValidator: decides whether a weld path may run, before any of it moves the robot, by
+// doing to every sample what the cycle will do to it: complete the five-DOF sample (p, q) into
+// a frame and a twist, check it for NaN and jumps, solve the start configuration from the
+// current command, then run the core's control_cycle and the supervisor's check_command on it
+// from that configuration, exactly as WeldController::step_path does. A sample that passes is
+// handed out as the RingSample the cycle will execute; the first that fails ends the path with
+// a one-line reason naming the sample.
+//
+// Incremental by design: the state lives in the object, so a streamed path longer than the
+// ring is validated sample by sample as it arrives. No heap, no exceptions; each call does a
+// bounded amount of work (the start-configuration solve is the largest: <= 1000 iterations).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "arcsym/controller.hpp"
+#include "arcsym/firmware/path_ring.hpp"
+#include "arcsym/firmware/supervisor.hpp"
+#include "arcsym/firmware/weldctl_config.hpp"
+
+namespace arcsym::firmware {
+
+/// A weld path sample as a user gives it: tip position and tool axis, part frame [m].
+struct PartSample {
+  Vec3 p = Vec3::Zero();
+  Vec3 q = Vec3::UnitZ();
+};
+
+enum class PathFault : std::uint8_t {
+  none,
+  not_finite,         ///< NaN or infinity in a sample
+  zero_axis,          ///< tool axis of (near) zero length
+  position_jump,      ///< tip step beyond supervision.max_position_jump_m
+  axis_jump,          ///< tool-axis step beyond supervision.max_axis_jump_rad
+  unreachable,        ///< the start configuration solve did not reach the first pose
+  start_outside_band, ///< the start configuration is within the margin of a joint limit
+  joint_limit,        ///< the dry run comes within the margin of a joint limit
+  velocity_limit,
+  acceleration_limit,
+  singularity,        ///< conditioning below supervision.min_rcond
+  tracking_error,     ///< the core cannot follow: tip or axis error beyond the tolerance
+  empty,              ///< a path without samples
+};
+
+const char* to_string(PathFault f);
+
+/// Figures of the samples validated so far (the report of `weldpath check` and of an accept).
+struct ValidationFigures {
+  std::uint32_t samples = 0;
+  Vec6 min_margin = Vec6::Constant(1e9);  ///< closest approach to a limit per joint [rad]
+  Vec6 max_rate = Vec6::Zero();           ///< |joint rate| per joint [rad/s]
+  Vec6 max_acceleration = Vec6::Zero();   ///< |joint acceleration| per joint [rad/s^2]
+  double max_position_error = 0.0;        ///< core tip error [m]
+  double max_axis_error = 0.0;            ///< core axis error [rad]
+  double min_rcond = 1e9;
+  double max_position_step = 0.0;         ///< largest tip step between samples [m]
+  double max_axis_step = 0.0;             ///< largest tool-axis step between samples [rad]
+};
+
+struct ValidatorTolerances {
+  double ik_tolerance = 1e-6;        ///< start solve: residual tip [m] and axis [rad] error
+  double max_position_error = 1e-3;  ///< dry run: core tip error [m]
+  double max_axis_error = 1e-2;      ///< dry run: core axis error [rad]
+};
+
+class PathValidator {
+ public:
+  explicit PathValidator(const WeldctlConfig& config, const ValidatorTolerances& tol = {});
+
+  /// A new path, to start from the commanded joints `current` (theta(6): virtual joint).
+  void begin(const Vec7& current);
+
+  /// A five-DOF sample in the part frame. Its twist needs its successor, so what comes out is
+  /// the previous sample, completed and validated: returns true when `out` holds one.
+  bool push(const PartSample& s, RingSample& out);
+
+  /// A complete sample (frame and twist) in the part frame, e.g. from the parametric pipe-bride:
+  /// validated at once; returns true when `out` holds it. Do not mix with push() in one path.
+  bool push_complete(const PathSample& in_part, RingSample& out);
+
+  /// The end of the path: returns true with the pending last sample (marked `last`) in `out`.
+  /// A path of no samples is rejected here.
+  bool finish(RingSample& out);
+
+  bool rejected() const { return fault_ != PathFault::none; }
+  PathFault fault() const { return fault_; }
+  /// Index of the sample that failed (valid when rejected()).
+  std::uint32_t fault_index() const { return fault_index_; }
+  /// One line: the reason of a rejection, naming the sample and the figure against its limit.
+  const char* reason() const { return reason_; }
+  /// Samples handed out so far.
+  std::uint32_t validated() const { return figures_.samples; }
+  bool started() const { return started_; }
+  const Vec7& start_theta() const { return start_theta_; }
+  const ValidationFigures& figures() const { return figures_; }
+  double dt() const { return dt_; }
+
+  /// One line of figures: samples, start_theta, min margin, max rates; for logs and reports.
+  void summary(char* out, std::size_t n) const;
+
+ private:
+  bool check_input(const Vec3& p, const Vec3& q, std::uint32_t index);
+  bool dry_run(const PathSample& base, std::uint32_t index, bool last, RingSample& out);
+  bool solve_start(const PathSample& base, std::uint32_t index);
+  void reject(PathFault f, std::uint32_t index, const char* fmt, ...)
+      __attribute__((format(printf, 4, 5)));
+  void explain_stop(StopReason why, std::uint32_t index, const Vec6& next, const Vec6& rate,
+                    const Vec6& accel, const CycleResult& r);
+
+  Controller core_;
+  SupervisionLimits limits_;
+  JointBand band_;
+  Pose placement_;
+  ValidatorTolerances tol_;
+  double dt_;
+
+  // Per path.
+  Vec7 current_ = Vec7::Zero();
+  Vec7 start_theta_ = Vec7::Zero();
+  bool started_ = false;          ///< the start configuration is solved
+  bool have_pending_ = false;     ///< push(): a sample waits for its successor
+  Pose pending_;                  ///< part frame
+  Vec3 last_p_ = Vec3::Zero();    ///< previous input sample (jump checks)
+  Vec3 last_q_ = Vec3::UnitZ();
+  bool have_last_ = false;
+  Vec3 x_hint_ = Vec3::UnitX();   ///< previous frame's x axis (parallel transport)
+  std::uint32_t inputs_ = 0;      ///< samples received
+  Vec6 theta_ = Vec6::Zero();     ///< dry run state, as WeldController keeps it
+  double virtual_ = 0.0;
+  Vec6 rate_ = Vec6::Zero();
+  ValidationFigures figures_;
+  PathFault fault_ = PathFault::none;
+  std::uint32_t fault_index_ = 0;
+  char reason_[256] = {};
+};
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,177 @@
+// The validator: the pipe-bride passes and its dry run is the cycle's; each unsafe input is
+// refused at the sample that makes it unsafe, with a reason that says so.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "arcsym/firmware/path_validator.hpp"
+#include "arcsym/pipe_bride.hpp"
+
+namespace arcsym::firmware {
+namespace {
+
+Vec7 home() {
+  Vec7 h;
+  h.head<6>() = WeldctlConfig{}.home;
+  h(6) = 0.0;
+  return h;
+}
+
+WeldctlConfig config(double dt) {
+  WeldctlConfig c;
+  c.controller.dt = dt;
+  return c;
+}
+
+/// Five-DOF samples of the pipe-bride: what a file or a client would send.
+std::vector<PartSample> pipe_bride_points(const PipeBride& pb, double dt, int n) {
+  std::vector<PartSample> v;
+  for (int k = 0; k < n; ++k) {
+    const PathSample s = pipe_bride_sample(pb, k * dt);
+    v.push_back({s.pose.p, s.pose.R.col(2)});
+  }
+  return v;
+}
+
+/// Runs push() over every sample and finish(); returns the samples handed out.
+std::vector<RingSample> run(PathValidator& v, const std::vector<PartSample>& pts) {
+  std::vector<RingSample> out;
+  v.begin(home());
+  RingSample rs;
+  for (const PartSample& s : pts)
+    if (v.push(s, rs)) out.push_back(rs);
+  if (v.finish(rs)) out.push_back(rs);
+  return out;
+}
+
+TEST(PathValidator, PipeBrideAtTheRealCycleIsAcceptedAndMatchesTheCore) {
+  // Without avoidance the first turn stays inside the limits at this placement (the mid and
+  // mean strategies leave them: docs/reproduction.md).
+  WeldctlConfig cfg = config(0.004);
+  cfg.controller.strategy = Strategy::none;
+  PathValidator v(cfg);
+  v.begin(home());
+  const PipeBride pb;
+  RingSample rs;
+  const int n = 70000;
+  Vec7 theta = Vec7::Zero();
+  const Controller core = make_controller(cfg.controller);
+  for (int k = 0; k < n; ++k) {
+    ASSERT_TRUE(v.push_complete(pipe_bride_sample(pb, k * 0.004), rs)) << v.reason();
+    ASSERT_EQ(rs.index, static_cast<std::uint32_t>(k));
+    if (k == 0) theta = v.start_theta();
+    theta = control_cycle(core, theta, rs.sample).theta_next;
+  }
+  EXPECT_FALSE(v.finish(rs));  // complete samples are out already
+  EXPECT_FALSE(v.rejected()) << v.reason();
+  EXPECT_EQ(v.validated(), 70000u);
+  EXPECT_GT(v.figures().min_margin.minCoeff(), cfg.supervision.limit_margin_rad);
+  EXPECT_LT(v.figures().max_position_error, 1e-6);
+  char line[512];
+  v.summary(line, sizeof line);
+  EXPECT_NE(std::strstr(line, "70000 samples"), nullptr) << line;
+}
+
+TEST(PathValidator, MidStrategyAtTheDefaultPlacementComesTooCloseToJointThree) {
+  PathValidator v(config(0.004));
+  v.begin(home());
+  const PipeBride pb;
+  RingSample rs;
+  int k = 0;
+  while (k < 70000 && v.push_complete(pipe_bride_sample(pb, k * 0.004), rs)) ++k;
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), PathFault::joint_limit);
+  EXPECT_NE(std::strstr(v.reason(), "joint 3"), nullptr) << v.reason();
+  EXPECT_EQ(v.validated(), static_cast<std::uint32_t>(k));
+}
+
+TEST(PathValidator, FiveDofSamplesAreCompletedWithAForwardDifferenceTwist) {
+  const double dt = 0.04;
+  PathValidator v(config(dt));
+  const PipeBride pb;  // 280 s at 40 ms: slow enough to start from rest
+  const auto out = run(v, pipe_bride_points(pb, dt, 200));
+  ASSERT_FALSE(v.rejected()) << v.reason();
+  ASSERT_EQ(out.size(), 200u);
+  EXPECT_TRUE(out.back().last);
+  EXPECT_FALSE(out[198].last);
+  EXPECT_EQ(out.back().sample.twist, Twist::Zero());
+  // Tip velocity by forward difference: r w along the circle.
+  const double speed = pb.radius_m * 2 * std::numbers::pi / pb.period_s;
+  EXPECT_NEAR(out[10].sample.twist.tail<3>().norm(), speed, 1e-6);
+  // Tool axis equals the given q, in the base frame (placement identity).
+  const PathSample s = pipe_bride_sample(pb, 10 * dt);
+  EXPECT_LT((out[10].sample.pose.R.col(2) - s.pose.R.col(2)).norm(), 1e-12);
+}
+
+TEST(PathValidator, NaNIsRejectedAtItsSample) {
+  PathValidator v(config(0.04));
+  auto pts = pipe_bride_points(PipeBride{}, 0.04, 50);
+  pts[17].p.y() = std::numeric_limits<double>::quiet_NaN();
+  const auto out = run(v, pts);
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), PathFault::not_finite);
+  EXPECT_EQ(v.fault_index(), 17u);
+  EXPECT_EQ(out.size(), 16u);  // sample 16 waits for 17's pose and never leaves
+  EXPECT_NE(std::strstr(v.reason(), "sample 17"), nullptr) << v.reason();
+}
+
+TEST(PathValidator, TipJumpIsRejectedWithTheFigures) {
+  PathValidator v(config(0.04));
+  auto pts = pipe_bride_points(PipeBride{}, 0.04, 50);
+  for (std::size_t k = 30; k < pts.size(); ++k) pts[k].p.z() += 0.02;
+  run(v, pts);
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), PathFault::position_jump);
+  EXPECT_EQ(v.fault_index(), 30u);
+  EXPECT_NE(std::strstr(v.reason(), "0.01 m"), nullptr) << v.reason();
+}
+
+TEST(PathValidator, AxisJumpIsRejected) {
+  PathValidator v(config(0.04));
+  auto pts = pipe_bride_points(PipeBride{}, 0.04, 50);
+  pts[5].q = Eigen::AngleAxisd(0.2, Vec3::UnitX()) * pts[5].q;
+  run(v, pts);
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), PathFault::axis_jump);
+  EXPECT_EQ(v.fault_index(), 5u);
+}
+
+TEST(PathValidator, PoseFiveMetresAwayIsUnreachable) {
+  PathValidator v(config(0.04));
+  PipeBride pb;
+  pb.center = Vec3(5.0, 0.6, -0.59);
+  const auto out = run(v, pipe_bride_points(pb, 0.04, 10));
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), PathFault::unreachable);
+  EXPECT_EQ(v.fault_index(), 0u);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(PathValidator, TooFastAPathIsRefusedForItsJointRates) {
+  // The whole turn in 2.8 s: the joints would have to turn far beyond their limits' rates.
+  const double dt = 0.004;
+  PathValidator v(config(dt));
+  PipeBride pb;
+  pb.period_s = 2.8;
+  run(v, pipe_bride_points(pb, dt, 700));
+  ASSERT_TRUE(v.rejected());
+  EXPECT_TRUE(v.fault() == PathFault::acceleration_limit || v.fault() == PathFault::velocity_limit)
+      << v.reason();
+}
+
+TEST(PathValidator, EmptyPathIsRejectedAndBeginResets) {
+  PathValidator v(config(0.04));
+  RingSample rs;
+  v.begin(home());
+  EXPECT_FALSE(v.finish(rs));
+  EXPECT_EQ(v.fault(), PathFault::empty);
+  const auto out = run(v, pipe_bride_points(PipeBride{}, 0.04, 5));
+  EXPECT_FALSE(v.rejected()) << v.reason();
+  EXPECT_EQ(out.size(), 5u);
+}
+
+}  // namespace
+}  // namespace arcsym::firmware
