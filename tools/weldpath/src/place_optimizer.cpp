@@ -25,13 +25,7 @@ PlacementParams PlacementParams::from_array(const std::array<double, 6>& a) {
 }
 
 arcsym::Pose placement_pose(const PlacementParams& p) {
-  arcsym::Pose pose;
-  pose.p = arcsym::Vec3(p.x, p.y, p.z);
-  pose.R = (Eigen::AngleAxisd(p.yaw, arcsym::Vec3::UnitZ()) *
-            Eigen::AngleAxisd(p.pitch, arcsym::Vec3::UnitY()) *
-            Eigen::AngleAxisd(p.roll, arcsym::Vec3::UnitX()))
-               .toRotationMatrix();
-  return pose;
+  return placement_from_values(p.x, p.y, p.z, p.yaw, p.roll, p.pitch);
 }
 
 PlacementBounds parse_bounds(const std::string& text) {
@@ -64,7 +58,7 @@ double placement_objective(const arcsym::ControllerConfig& c, const Vec6& theta_
 }
 
 SimulationOptions placement_simulation_options(const PlaceOptions& o, const PlacementParams& p,
-                                               double cycle_s, int turns) {
+                                               double cycle_s, int turns, double mean_tolerance) {
   SimulationOptions s;
   s.controller = o.controller;
   s.controller.strategy = arcsym::Strategy::mean;
@@ -73,7 +67,7 @@ SimulationOptions placement_simulation_options(const PlaceOptions& o, const Plac
   s.placement = placement_pose(p);
   s.seed = o.seed;
   s.mean_max_iterations = o.mean_max_iterations;
-  s.mean_tolerance = o.mean_tolerance;
+  s.mean_tolerance = mean_tolerance;
   s.limit_margin = o.margin;
   return s;
 }
@@ -91,7 +85,8 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
 }  // namespace
 
 PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions& o,
-                                       const PlacementParams& p, Stage stage) {
+                                       const PlacementParams& p, Stage stage,
+                                       const Vec6* first_guess) {
   const bool verify = stage == Stage::verify;
   PlacementEvaluation e;
   e.params = p;
@@ -99,7 +94,11 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
   const auto t0 = std::chrono::steady_clock::now();
   SimulationResult r;
   try {
-    r = simulate(path, placement_simulation_options(o, p, e.cycle_s, o.check_turns));
+    SimulationOptions so = placement_simulation_options(
+        o, p, e.cycle_s, o.check_turns,
+        verify ? o.verify_mean_tolerance : o.search_mean_tolerance);
+    if (first_guess) so.theta_bar = *first_guess;
+    r = simulate(path, so);
   } catch (const std::runtime_error& ex) {
     e.reason = std::string("unreachable: ") + ex.what();
     e.value = e.penalty = kUnreachablePenalty;
@@ -107,34 +106,56 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
     return e;
   }
   e.reachable = true;
-  e.theta_lambda = r.theta_bar;
   e.mean_converged = r.mean_converged;
   e.mean_iterations = r.mean_iterations;
-  e.objective = placement_objective(o.controller, r.theta_bar);
-  e.joint_min_margin = r.whole.min_margin;
-  e.min_margin = r.whole.min_margin.minCoeff();
+  // Per joint, the 2 pi branch with the widest margin over all checked turns (ties: nearest
+  // theta_R), then the figures on those branches.
+  const arcsym::JointLimits& lim = o.controller.model.limits;
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  for (int i = 0; i < 6; ++i) {
+    double best_margin = -std::numeric_limits<double>::infinity(), best_dist = 0.0;
+    for (int k = -2; k <= 2; ++k) {
+      const double sh = k * two_pi;
+      double m = std::numeric_limits<double>::infinity();
+      for (const JointFigures& f : r.per_turn)
+        m = std::min({m, f.min(i) + sh - lim.min(i), lim.max(i) - (f.max(i) + sh)});
+      const double dist = std::abs(r.theta_bar(i) + sh - o.controller.model.theta_R(i));
+      if (m > best_margin + 1e-12 || (std::abs(m - best_margin) <= 1e-12 && dist < best_dist)) {
+        best_margin = m;
+        best_dist = dist;
+        e.branch_shift(i) = k;
+      }
+    }
+  }
+  const Vec6 shift = e.branch_shift * two_pi;
+  e.theta_lambda = r.theta_bar + shift;
+  e.objective = placement_objective(o.controller, e.theta_lambda);
+  e.joint_min_margin = Vec6::Constant(std::numeric_limits<double>::infinity());
+  for (const JointFigures& f : r.per_turn) {
+    const Vec6 m = (f.min + shift - lim.min).cwiseMin(lim.max - (f.max + shift));
+    e.joint_min_margin = e.joint_min_margin.cwiseMin(m);
+    e.cyclic_errors.push_back(f.cyclic_error);
+    e.turn_min_margins.push_back(m.minCoeff());
+  }
+  e.min_margin = e.joint_min_margin.minCoeff();
   e.max_position_error = r.max_position_error;
   e.max_axis_error = r.max_axis_error;
   e.min_rcond = r.min_rcond;
-  for (const JointFigures& f : r.per_turn) {
-    e.cyclic_errors.push_back(f.cyclic_error);
-    e.turn_min_margins.push_back(f.min_margin.minCoeff());
-  }
-  while (e.turns_within_limits < static_cast<int>(r.per_turn.size()) &&
-         r.per_turn[static_cast<std::size_t>(e.turns_within_limits)].limits_respected)
+  while (e.turns_within_limits < static_cast<int>(e.turn_min_margins.size()) &&
+         e.turn_min_margins[static_cast<std::size_t>(e.turns_within_limits)] >= o.margin)
     ++e.turns_within_limits;
   {
     const std::size_t steps = static_cast<std::size_t>(r.steps_per_turn);
     const std::size_t first = r.rows.size() - 1 - steps;
     Vec6 sum = Vec6::Zero();
     for (std::size_t k = first; k < first + steps; ++k) sum += r.rows[k].theta.head<6>();
-    e.last_turn_mean = sum / static_cast<double>(steps);
+    e.last_turn_mean = sum / static_cast<double>(steps) + shift;
   }
 
   // Violations, each >= 0 and about 1 per "order of magnitude" or per 0.1 rad.
   double v = 0.0;
   std::vector<std::string> why;
-  if (!std::isfinite(e.objective) || r.bad_input_cycles > 0) {
+  if (!std::isfinite(e.objective) || !std::isfinite(e.min_margin) || r.bad_input_cycles > 0) {
     e.value = e.penalty = kUnreachablePenalty;
     e.reason = "the simulation produced non-finite joint values";
     return e;
@@ -367,7 +388,7 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
 
   // 3. The answer at the fine cycle.
   if (o.on_progress) o.on_progress("verify", res.evaluations, o.max_evals, best_value, best_value);
-  res.verified = evaluate_placement(path, o, res.best.params, Stage::verify);
+  res.verified = evaluate_placement(path, o, res.best.params, Stage::verify, &res.best.theta_lambda);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

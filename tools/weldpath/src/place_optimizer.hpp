@@ -57,8 +57,9 @@ struct PlaceOptions {
   double search_max_position_error = 1e-3, search_max_axis_error = 1e-3;
   double verify_max_position_error = 1e-6, verify_max_axis_error = 1e-6;
   double rcond_floor = 1e-3;      ///< conditioning floor (the controller's near-singular threshold)
-  int mean_max_iterations = 60;
-  double mean_tolerance = 1e-9;
+  int mean_max_iterations = 300;     ///< the fixed point contracts slowly at some placements (0.85 per iteration)
+  double search_mean_tolerance = 1e-6;  ///< theta_Lambda accuracy of the search (~1e-5 rad)
+  double verify_mean_tolerance = 1e-9;  ///< and of the final check (weldpath simulate's default)
   PlacementBounds bounds;
   PlacementParams start;          ///< the search's first start (default: the paper's placement)
   int lattice_points = 3;         ///< per searched dimension, for the deterministic pre-scan
@@ -73,7 +74,8 @@ struct PlacementEvaluation {
   double cycle_s = 0.0;
   bool reachable = false;      ///< the simulation ran (IK of the first pose converged)
   std::string reason;          ///< why the placement is infeasible (empty when feasible)
-  arcsym::Vec6 theta_lambda = arcsym::Vec6::Zero();
+  arcsym::Vec6 theta_lambda = arcsym::Vec6::Zero();  ///< on the chosen 2 pi branches
+  arcsym::Vec6 branch_shift = arcsym::Vec6::Zero();  ///< multiples of 2 pi added per joint
   double objective = 0.0;      ///< |W^1/2 (theta_Lambda - theta_R)|
   double penalty = 0.0;        ///< 0 when feasible
   double value = 0.0;          ///< objective + penalty: what the search minimises
@@ -96,12 +98,21 @@ enum class Stage { search, verify };  ///< which cycle and tracking bounds a che
 
 /// Simulate the mean-joint strategy at `p` (search or verify cycle) and judge it. Never throws
 /// for an unreachable or failing placement (it is reported as such).
+///
+/// Revolute joints repeat every 2 pi, and shifting both theta and theta-bar of one joint by 2 pi
+/// shifts the whole mean-joint run by exactly that (z depends on theta - theta-bar only), so each
+/// joint's motion may sit on any of its 2 pi branches; the wider joints (6: +-266 deg) have two.
+/// The evaluation picks, per joint, the branch with the largest limit margin (then the one
+/// nearest theta_R) and reports theta_Lambda and the margins on it; `first_guess` (=
+/// theta_lambda) makes `weldpath simulate` start on that branch. `first_guess` here seeds the
+/// eq. 8 iteration (default theta_R).
 PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions& o,
-                                       const PlacementParams& p, Stage stage = Stage::search);
+                                       const PlacementParams& p, Stage stage = Stage::search,
+                                       const arcsym::Vec6* first_guess = nullptr);
 
 /// The SimulationOptions evaluate_placement uses (so `weldpath simulate` can repeat a check).
 SimulationOptions placement_simulation_options(const PlaceOptions& o, const PlacementParams& p,
-                                               double cycle_s, int turns);
+                                               double cycle_s, int turns, double mean_tolerance);
 
 /// |W^1/2 (theta - theta_R)| with the controller's weights.
 double placement_objective(const arcsym::ControllerConfig& c, const arcsym::Vec6& theta_lambda);

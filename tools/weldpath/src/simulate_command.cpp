@@ -53,7 +53,7 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   s->add_option("--out", a.out, "output directory")->required();
-  s->add_option("--placement", a.placement, "part frame in the base frame: x,y,z,yaw [m, rad]");
+  s->add_option("--placement", a.placement, "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json of weldpath place");
   s->add_option("--theta-bar", a.theta_bar,
                 "theta-bar for mid (default theta_R) or first guess for mean [6 x rad]");
   s->add_option("--seed", a.seed, "IK seed for the first pose [6 x rad] (default: paper's theta_Lambda)");
@@ -85,8 +85,13 @@ int run_simulate(const SimulateArgs& a) {
   o.mean_max_iterations = a.mean_iterations;
   o.seed = default_seed();
   if (!a.seed.empty()) o.seed.head<6>() = parse_vec6(a.seed, "--seed");
+  if (!a.placement.empty()) {
+    const PlacementArg pa = parse_placement_arg(a.placement);
+    o.placement = pa.pose;
+    // A placement.json's theta_Lambda seeds the mean-joint iteration on the branches it judged.
+    if (o.controller.strategy == arcsym::Strategy::mean) o.theta_bar = pa.theta_lambda;
+  }
   if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
-  if (!a.placement.empty()) o.placement = parse_placement(a.placement);
   if (!a.quiet)
     o.on_mean_iteration = [tty = isatty(fileno(stderr)) != 0](int i, double change) {
       // One line rewritten in place on a terminal, one line per iteration in a log.
