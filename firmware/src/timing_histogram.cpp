@@ -27,4 +27,25 @@ std::uint32_t TimingHistogram::percentile_ns(double q) const {
   return max_ns_;
 }
 
+void TimingHistogram::scan_step(std::uint32_t bins) {
+  if (scan_pos_ == 0) {
+    scan_total_ = count_ - overflow_;
+    scan_seen_ = 0;
+    scan_p50_ = scan_p99_ = 0;
+  }
+  const std::uint64_t r50 = scan_total_ / 2 + 1, r99 = scan_total_ - scan_total_ / 100;
+  const std::uint32_t end = std::min(kBins, scan_pos_ + bins);
+  for (std::uint32_t i = scan_pos_; i < end; ++i) {
+    const std::uint64_t before = scan_seen_;
+    scan_seen_ += bins_[i];
+    if (before < r50 && scan_seen_ >= r50) scan_p50_ = (i + 1) * kBinNs;
+    if (before < r99 && scan_seen_ >= r99) scan_p99_ = (i + 1) * kBinNs;
+  }
+  scan_pos_ = end == kBins ? 0 : end;
+  if (scan_pos_ == 0) {
+    live_p50_ = scan_p50_;
+    live_p99_ = scan_p99_;
+  }
+}
+
 }  // namespace arcsym::firmware

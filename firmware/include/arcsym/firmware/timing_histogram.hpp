@@ -21,11 +21,25 @@ class TimingHistogram {
   std::uint64_t bin(std::uint32_t i) const { return bins_[i]; }
   std::uint64_t overflow() const { return overflow_; }
 
+  /// Live percentiles for telemetry without a 20,000-bin pass in one cycle: each call walks
+  /// `bins` bins of a running pass; when a pass completes, p50/p99 are updated. The cost per
+  /// cycle is fixed and small; the figures lag by one pass.
+  void scan_step(std::uint32_t bins);
+  std::uint32_t live_p50_ns() const { return live_p50_; }
+  std::uint32_t live_p99_ns() const { return live_p99_; }
+
  private:
   std::array<std::uint64_t, kBins> bins_{};
   std::uint64_t overflow_ = 0;
   std::uint64_t count_ = 0;
   std::uint32_t max_ns_ = 0;
+  std::uint32_t scan_pos_ = 0;
+  std::uint64_t scan_total_ = 0;
+  std::uint64_t scan_seen_ = 0;
+  std::uint32_t scan_p50_ = 0;
+  std::uint32_t scan_p99_ = 0;
+  std::uint32_t live_p50_ = 0;
+  std::uint32_t live_p99_ = 0;
 };
 
 }  // namespace arcsym::firmware

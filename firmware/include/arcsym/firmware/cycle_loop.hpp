@@ -1,0 +1,45 @@
+// CycleLoop: the hard-timed part of weldctl. At each absolute deadline (clock_nanosleep on
+// CLOCK_MONOTONIC, TIMER_ABSTIME) it exchanges frames with the drives (publishing the targets
+// computed in the previous period, so they leave at a fixed phase), runs one WeldController
+// tick, records wake-up latency and compute time, and publishes the status. No heap, no
+// blocking call but the sleep, no text I/O.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "arcsym/firmware/timing_histogram.hpp"
+#include "arcsym/firmware/weld_controller.hpp"
+
+namespace arcsym::firmware {
+
+extern std::atomic<std::uint64_t> g_heap_calls;  ///< heap_counter.cpp (weldctl only)
+
+struct LoopTiming {
+  TimingHistogram latency;  ///< wake-up minus deadline
+  TimingHistogram compute;  ///< wake-up to the end of the cycle's work
+  std::uint64_t overruns = 0;  ///< cycles whose work ended past the next deadline
+  std::uint64_t cycles = 0;
+};
+
+class CycleLoop {
+ public:
+  CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard& board,
+            std::int64_t period_ns);
+
+  /// Runs until `quit` is set or `max_cycles` cycles have run (0: no count bound).
+  void run(const std::atomic<bool>& quit, std::uint64_t max_cycles);
+
+  const LoopTiming& timing() const { return timing_; }
+  std::uint64_t heap_calls_during_run() const { return heap_during_; }
+
+ private:
+  hal::DriveBus& bus_;
+  WeldController& ctl_;
+  StatusBoard& board_;
+  std::int64_t period_ns_;
+  LoopTiming timing_;
+  std::uint64_t heap_during_ = 0;
+};
+
+}  // namespace arcsym::firmware

@@ -1,0 +1,78 @@
+#include "arcsym/firmware/cycle_loop.hpp"
+
+#include <time.h>
+
+#include <cerrno>
+
+namespace arcsym::firmware {
+
+namespace {
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+std::int64_t now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return std::int64_t{t.tv_sec} * kNsPerS + t.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) {
+  return {static_cast<time_t>(ns / kNsPerS), static_cast<long>(ns % kNsPerS)};
+}
+}  // namespace
+
+CycleLoop::CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard& board,
+                     std::int64_t period_ns)
+    : bus_(bus), ctl_(controller), board_(board), period_ns_(period_ns) {}
+
+void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
+  hal::JointVector targets{};
+  for (std::size_t i = 0; i < hal::kAxes; ++i) targets[i] = ctl_.status().theta[i];
+  const std::uint64_t heap_at_start = g_heap_calls.load(std::memory_order_relaxed);
+  bool bus_failed = false;
+  std::int64_t deadline = now_ns();
+  while (!quit.load(std::memory_order_relaxed) &&
+         (max_cycles == 0 || timing_.cycles < max_cycles)) {
+    deadline += period_ns_;
+    const timespec at = to_timespec(deadline);
+    // EINTR (a signal) wakes early: sleep again towards the same deadline, a bounded number
+    // of times.
+    for (int attempt = 0; attempt < 4; ++attempt)
+      if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != EINTR) break;
+    const std::int64_t woke = now_ns();
+
+    hal::CycleFeedback fb;
+    const hal::BusStatus bs = bus_.cycle(targets, fb);
+    hal::FaultEvent ev;
+    bool have = bus_.next_fault(ev);
+    if (bs == hal::BusStatus::TransportError && !bus_failed) {
+      bus_failed = true;
+      ev = hal::FaultEvent{hal::FaultKind::BusError, 0xFF, 0, 0, 0, 0, woke};
+      have = true;
+    }
+    const TickOutput out = ctl_.tick(fb, have ? &ev : nullptr);
+    if (out.quick_stop) bus_.quick_stop();
+    targets = out.targets;
+
+    const std::int64_t done = now_ns();
+    timing_.latency.record(woke - deadline);
+    timing_.compute.record(done - woke);
+    timing_.latency.scan_step(80);
+    timing_.compute.scan_step(80);
+    ++timing_.cycles;
+    if (done > deadline + period_ns_) ++timing_.overruns;
+
+    ControllerStatus& st = ctl_.status();
+    st.stats.cycles = timing_.cycles;
+    st.stats.overruns = timing_.overruns;
+    st.stats.latency_p50_ns = timing_.latency.live_p50_ns();
+    st.stats.latency_p99_ns = timing_.latency.live_p99_ns();
+    st.stats.latency_max_ns = timing_.latency.max_ns();
+    st.stats.compute_p50_ns = timing_.compute.live_p50_ns();
+    st.stats.compute_max_ns = timing_.compute.max_ns();
+    heap_during_ = g_heap_calls.load(std::memory_order_relaxed) - heap_at_start;
+    st.heap_allocations = heap_during_;
+    board_.publish(st);
+  }
+}
+
+}  // namespace arcsym::firmware
