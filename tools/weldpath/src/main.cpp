@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "place_command.hpp"
 #include "simulate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   weldpath::SimulateArgs simulate;
   weldpath::add_simulate_command(app, simulate);
+  weldpath::PlaceArgs place;
+  weldpath::add_place_command(app, place);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -23,6 +26,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("simulate")) return weldpath::run_simulate(simulate);
+    if (app.got_subcommand("place")) return weldpath::run_place(place);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "weldpath: error: %s\n", e.what());
     return 1;

@@ -24,6 +24,13 @@ PlacementParams PlacementParams::from_array(const std::array<double, 6>& a) {
   return {a[0], a[1], a[2], a[3], a[4], a[5]};
 }
 
+arcsym::Vec7 paper_seed() {
+  constexpr double pi = std::numbers::pi;
+  arcsym::Vec7 s;
+  s << pi / 2, -pi / 3, pi, 0.0, pi / 3, 0.0, 0.0;
+  return s;
+}
+
 arcsym::Pose placement_pose(const PlacementParams& p) {
   return placement_from_values(p.x, p.y, p.z, p.yaw, p.roll, p.pitch);
 }

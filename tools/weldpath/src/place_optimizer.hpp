@@ -44,10 +44,14 @@ PlacementBounds parse_bounds(const std::string& text);
 inline constexpr double kInfeasibleStep = 10.0;    ///< penalty floor of an infeasible placement
 inline constexpr double kUnreachablePenalty = 1e3;  ///< value of a placement that cannot run
 
+/// The paper's theta_Lambda [pi/2, -pi/3, pi, 0, pi/3, 0] and 0 for the virtual joint: the IK
+/// seed `weldpath simulate` uses, so both commands start from the same configuration.
+arcsym::Vec7 paper_seed();
+
 struct PlaceOptions {
   /// Controller (gains, weights, model) for every run; strategy and dt are set per run.
   arcsym::ControllerConfig controller;
-  arcsym::Vec7 seed = arcsym::Vec7::Zero();  ///< IK seed of the first pose (default: paper's theta_Lambda)
+  arcsym::Vec7 seed = paper_seed();  ///< IK seed of the first pose
   double search_cycle_s = 0.040;  ///< cycle of the search's simulations (coarse)
   double verify_cycle_s = 0.004;  ///< cycle of the final check
   int check_turns = 10;           ///< consecutive turns simulated per candidate
