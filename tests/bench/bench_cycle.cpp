@@ -729,7 +729,7 @@ int main(int argc, char** argv) {
   if (!hist_path.empty()) {
     // Columns: bin lower edge [ns], then one fraction-of-calls column per headline variant.
     std::ofstream h(hist_path);
-    h << "# ns";
+    h << "ns";
     std::vector<std::vector<std::uint64_t>> hs;
     for (std::size_t k = 0; k < vs.size(); ++k)
       if (vs[k].headline) {

@@ -1,0 +1,249 @@
+# help: benchmarks into build/bench: core cycle vs KDL/Eigen, weldctl cycle timing vs cyclictest (bench --help)
+#
+# Compute: arcsym_bench_cycle (tests/bench) checks that every variant computes the same joint
+# rates, then times them per call in one process; callgrind counts instructions per call when
+# valgrind is installed. Timing: at each period, cyclictest and then weldctl --bench-cycle, at the
+# same period, priority and CPU, each for ARCSYM_BENCH_SECONDS (default 60). Raw figures go to
+# build/bench/*.json, pictures to build/bench/*.png and docs/img/bench-*.png.
+
+bench_usage() {
+  cat <<'EOF'
+usage: tools/arcsym bench [options]
+  --seconds S      seconds per period for cyclictest and for weldctl (default 60,
+                   or $ARCSYM_BENCH_SECONDS)
+  --quick          5 s per period and fewer compute rounds (a check, not a report)
+  --periods "P.."  periods in us (default "1000 250": 1 kHz and 4 kHz)
+  --cpu C          CPU of the measured thread (default 1; the drive side gets the other)
+  --drive-cpu D    CPU for weldctl's drive side, if weldctl accepts --drive-cpu (default 0)
+  --priority N     SCHED_FIFO priority (default 80; falls back to SCHED_OTHER if refused)
+  --no-compute     skip arcsym_bench_cycle
+  --no-callgrind   skip the callgrind instruction counts
+  --no-timing      skip cyclictest/weldctl
+EOF
+}
+
+# Instruction count of a callgrind dump file (its "summary:" line).
+bench_callgrind_ir() { sed -n 's/^summary: *//p' "$1" | head -1; }
+
+bench_compute() {
+  local out=$1 exe=$2 rounds=$3
+  log "bench: compute benchmark (agreement check, then ${rounds} rounds x 256 states per variant)"
+  local rc=0
+  "$exe" --rounds "$rounds" --json "$out/cycle.json" --hist "$out/cycle-hist.dat" \
+    --benchmark_out="$out/cycle-gbench.json" --benchmark_out_format=json \
+    --benchmark_min_time=0.2 | tee "$out/cycle.txt" || rc=$?
+  [ "$rc" -eq 0 ] || die "bench: arcsym_bench_cycle failed (exit $rc; 3 = variants disagree, nothing timed)"
+}
+
+bench_callgrind() {
+  local out=$1 exe=$2
+  if ! command -v valgrind >/dev/null; then
+    log "bench: valgrind not installed: no instruction counts (apt-get install valgrind)"
+    printf '{"status": "valgrind not installed"}\n' >"$out/callgrind.json"
+    return 0
+  fi
+  local dir="$out/callgrind" cycles=2560 v ir first=1
+  rm -rf "$dir" && mkdir -p "$dir"
+  log "bench: callgrind instruction counts ($cycles calls per variant)"
+  {
+    printf '{\n  "tool": "valgrind --tool=callgrind --instr-atstart=no",\n  "calls": %d,\n  "variants": {' "$cycles"
+    for v in arcsym kdl_pinv_nso eigen_cod eigen_svd arcsym_six; do
+      valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v.%p" \
+        "$exe" --callgrind "$v" --cycles "$cycles" >"$dir/$v.log" 2>&1 ||
+        die "bench: callgrind run of $v failed (see $dir/$v.log)"
+      ir=$(bench_callgrind_ir "$(ls "$dir/$v".*.1 | head -1)")
+      [ $first -eq 1 ] || printf ','
+      first=0
+      printf '\n    "%s": {"instructions_per_call": %s' "$v" "$(awk -v a="$ir" -v n="$cycles" 'BEGIN{printf "%.1f", a/n}')"
+      if [ "$v" = arcsym ] || [ "$v" = arcsym_six ] || [ "$v" = kdl_pinv_nso ]; then
+        # One dump per state: how much the work depends on the input.
+        mkdir -p "$dir/$v-per-state"
+        valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v-per-state/cg.%p" \
+          "$exe" --callgrind-per-state "$v" >"$dir/$v-per-state.log" 2>&1 ||
+          die "bench: callgrind per-state run of $v failed"
+        local f vals
+        vals=$(for f in "$dir/$v-per-state"/cg.*.*; do bench_callgrind_ir "$f"; done | sort -n)
+        printf ', "per_state_min": %s, "per_state_max": %s, "states": %s' \
+          "$(head -1 <<<"$vals")" "$(tail -1 <<<"$vals")" "$(wc -l <<<"$vals")"
+        rm -rf "$dir/$v-per-state"
+      fi
+      printf '}'
+    done
+    printf '\n  }\n}\n'
+  } >"$out/callgrind.json"
+  rm -f "$dir"/*.[0-9]*.[0-9]* 2>/dev/null || true
+  sed -n 's/^ *"\([a-z_]*\)": {"instructions_per_call": \([0-9.]*\).*/  \1: \2 instructions per call/p' "$out/callgrind.json" >&2
+}
+
+# How weldctl can be run for timing: prints the reason when it cannot.
+bench_weldctl_missing() {
+  local w=$1
+  if [ ! -x "$w" ]; then
+    echo "build/release/firmware/weldctl does not exist (not built yet, or its sources are not in the tree)"
+  elif ! "$w" --help 2>&1 | grep -q -- '--bench-cycle'; then
+    echo "weldctl exists but its --help does not list --bench-cycle (no timing mode yet)"
+  fi
+}
+
+bench_timing() {
+  local out=$1 report=$2 seconds=$3 periods=$4 cpu=$5 drive_cpu=$6 prio=$7
+  local weldctl="$ARCSYM_ROOT/build/release/firmware/weldctl"
+  command -v cyclictest >/dev/null || die "bench: cyclictest not found (apt-get install rt-tests)"
+  local policy="SCHED_FIFO" ct_prio=(-p "$prio")
+  if ! chrt -f "$prio" true 2>/dev/null; then
+    log "bench: SCHED_FIFO priority $prio refused here: cyclictest and weldctl run SCHED_OTHER"
+    policy="SCHED_OTHER"
+    ct_prio=(--policy other -p 0)
+  else
+    log "bench: SCHED_FIFO priority $prio granted"
+  fi
+  [ "$cpu" -lt "$(nproc)" ] || die "bench: --cpu $cpu but this machine has $(nproc) CPUs"
+  local missing
+  missing=$(bench_weldctl_missing "$weldctl")
+  if [ -n "$missing" ]; then
+    log "bench: weldctl cycle timing NOT measured: $missing; running cyclictest alone"
+  fi
+  local p
+  for p in $periods; do
+    log "bench: cyclictest at ${p} us for ${seconds} s on CPU $cpu ($policy)"
+    cyclictest -m -q -D "$seconds" -i "$p" "${ct_prio[@]}" -a "$cpu" -h 20000 \
+      --histfile="$out/cyclictest-$p.hist" --json="$out/cyclictest-$p.raw.json" \
+      >"$out/cyclictest-$p.log" 2>&1 || die "bench: cyclictest failed (see $out/cyclictest-$p.log)"
+    local wargs=(--weldctl-missing "$missing")
+    if [ -z "$missing" ]; then
+      local extra=()
+      "$weldctl" --help 2>&1 | grep -q -- '--drive-cpu' && extra=(--drive-cpu "$drive_cpu")
+      log "bench: weldctl --bench-cycle at ${p} us for ${seconds} s on CPU $cpu"
+      local rc=0
+      "$weldctl" --bench-cycle --period-us "$p" --duration-s "$seconds" --cpu "$cpu" \
+        --priority "$prio" "${extra[@]}" --json "$out/weldctl-$p.json" \
+        >"$out/weldctl-$p.log" 2>&1 || rc=$?
+      if [ "$rc" -ne 0 ] || [ ! -s "$out/weldctl-$p.json" ]; then
+        log "bench: weldctl --bench-cycle failed (exit $rc, see $out/weldctl-$p.log)"
+        wargs=(--weldctl-missing "weldctl --bench-cycle exited $rc without JSON (see weldctl-$p.log)")
+      else
+        wargs=(--weldctl-json "$out/weldctl-$p.json")
+      fi
+    fi
+    "$report" --period-us "$p" --seconds "$seconds" --cpu "$cpu" --priority "$prio" \
+      --cyclictest-hist "$out/cyclictest-$p.hist" --cyclictest-json "$out/cyclictest-$p.raw.json" \
+      --cyclictest-policy "$policy" "${wargs[@]}" \
+      --out "$out/timing-$p.json" --dat "$out/timing-$p.dat" | tee "$out/timing-$p.txt" >&2
+  done
+}
+
+bench_plots() {
+  local out=$1 periods=$2
+  command -v gnuplot >/dev/null || { log "bench: gnuplot not found: no pictures"; return 0; }
+  local img="$ARCSYM_ROOT/docs/img"
+  mkdir -p "$img"
+  if [ -s "$out/cycle-hist.dat" ]; then
+    gnuplot <<EOF
+set terminal pngcairo size 900,480 noenhanced font ",10"
+set output "$out/bench-compute.png"
+set title "Per-call compute time, one control cycle (arcsym_bench_cycle, $(nproc) CPUs, $(uname -r))"
+set logscale x
+set logscale y
+set xrange [100:100000]
+set yrange [1e-6:1]
+set xlabel "ns per call (log, 20 bins per decade)"
+set ylabel "fraction of calls"
+set key top right
+set grid
+plot for [c=2:6] "$out/cycle-hist.dat" using 1:(column(c) > 0 ? column(c) : 1/0) with steps lw 2 title columnhead(c)
+EOF
+    cp "$out/bench-compute.png" "$img/bench-compute.png" 2>/dev/null || true
+  fi
+  local p plots=() f
+  for p in $periods; do
+    f="$out/timing-$p.dat"
+    [ -s "$f" ] || continue
+    plots+=("\"$f\" using 1:(\$2>0?\$2:1/0) with steps lw 2 title \"cyclictest ${p} us\"")
+    if grep -q '"status": "measured"' "$out/timing-$p.json"; then
+      plots+=("\"$f\" using 1:(\$3>0?\$3:1/0) with steps lw 2 title \"weldctl wake-up ${p} us\"")
+      plots+=("\"$f\" using 1:(\$4>0?\$4:1/0) with steps lw 1 dt 2 title \"weldctl compute ${p} us\"")
+    fi
+  done
+  if [ ${#plots[@]} -gt 0 ]; then
+    local joined
+    joined=$(IFS=,; echo "${plots[*]}")
+    gnuplot <<EOF
+set terminal pngcairo size 900,480 noenhanced font ",10"
+set output "$out/bench-latency.png"
+set title "Wake-up latency, same period/priority/CPU, one run ($(nproc) CPUs, $(uname -r))"
+set logscale x
+set logscale y
+set xrange [1:20000]
+set xlabel "us (1 us bins)"
+set ylabel "fraction of wake-ups"
+set grid
+set key top right
+plot $joined
+EOF
+    cp "$out/bench-latency.png" "$img/bench-latency.png"
+  fi
+  log "bench: pictures in $out/bench-*.png and docs/img/bench-*.png"
+}
+
+bench_machine() {
+  local out=$1 seconds=$2
+  local virt="none"
+  grep -qw hypervisor /proc/cpuinfo && virt="hypervisor flag set ($(command -v systemd-detect-virt >/dev/null && systemd-detect-virt 2>/dev/null || echo guest))"
+  cat >"$out/machine.json" <<EOF
+{
+  "nproc": $(nproc),
+  "model_name": "$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)",
+  "kernel": "$(uname -r)",
+  "kernel_version": "$(uname -v)",
+  "virtualization": "$virt",
+  "clocksource": "$(cat /sys/devices/system/clocksource/clocksource0/current_clocksource 2>/dev/null)",
+  "git_commit": "$(git -C "$ARCSYM_ROOT" rev-parse --short HEAD 2>/dev/null)",
+  "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)",
+  "timing_seconds_per_period": $seconds
+}
+EOF
+}
+
+cmd_bench() {
+  local seconds=${ARCSYM_BENCH_SECONDS:-60} rounds=${ARCSYM_BENCH_ROUNDS:-600}
+  local periods="1000 250" cpu=1 drive_cpu=0 prio=80
+  local do_compute=1 do_callgrind=1 do_timing=1
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --seconds) seconds=${2:?}; shift ;;
+      --quick) seconds=5; rounds=100 ;;
+      --periods) periods=${2:?}; shift ;;
+      --cpu) cpu=${2:?}; shift ;;
+      --drive-cpu) drive_cpu=${2:?}; shift ;;
+      --priority) prio=${2:?}; shift ;;
+      --no-compute) do_compute=0 ;;
+      --no-callgrind) do_callgrind=0 ;;
+      --no-timing) do_timing=0 ;;
+      -h|--help) bench_usage; return 0 ;;
+      *) bench_usage >&2; die "bench: unknown option '$1'" ;;
+    esac
+    shift
+  done
+  [ "$(nproc)" -ge 2 ] || log "bench: one CPU only: controller and drive side share it"
+  [ "$(nproc)" -gt "$drive_cpu" ] || drive_cpu=0
+
+  cmd_setup
+  log "bench: building release (benchmarks, and weldctl if the tree has it)"
+  cmake --preset release >/dev/null
+  cmake --build build/release --target arcsym_bench_cycle arcsym_bench_timing_report ||
+    die "bench: building the benchmarks failed"
+  if cmake --build build/release --target help 2>/dev/null | grep -q '^weldctl:'; then
+    cmake --build build/release --target weldctl || log "bench: weldctl did not build: no cycle timing for it"
+  fi
+
+  local out="$ARCSYM_ROOT/build/bench"
+  mkdir -p "$out"
+  bench_machine "$out" "$seconds"
+  local exe="$ARCSYM_ROOT/build/release/tests/bench/arcsym_bench_cycle"
+  local report="$ARCSYM_ROOT/build/release/tests/bench/arcsym_bench_timing_report"
+  [ $do_compute -eq 0 ] || bench_compute "$out" "$exe" "$rounds"
+  [ $do_compute -eq 0 ] || [ $do_callgrind -eq 0 ] || bench_callgrind "$out" "$exe"
+  [ $do_timing -eq 0 ] || bench_timing "$out" "$report" "$seconds" "$periods" "$cpu" "$drive_cpu" "$prio"
+  bench_plots "$out" "$periods"
+  log "bench: raw figures in $out/*.json (cycle.json, cycle-gbench.json, callgrind.json, timing-*.json, machine.json)"
+}
