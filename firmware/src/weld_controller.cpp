@@ -27,6 +27,10 @@ void WeldController::enter(ControllerState s) {
 void WeldController::enable(const hal::CycleFeedback& fb) {
   for (int i = 0; i < 6; ++i) theta_(i) = fb.axes[static_cast<std::size_t>(i)].position_rad;
   rate_.setZero();
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    status_.theta[i] = theta_(static_cast<int>(i));  // the first targets the loop publishes
+    status_.actual[i] = fb.axes[i].position_rad;
+  }
   enter(ControllerState::idle);
 }
 
