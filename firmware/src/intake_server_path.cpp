@@ -319,7 +319,10 @@ void IntakeServer::on_start(std::size_t i, const FrameHeader& h, const std::uint
     return;
   }
   // Whole path validated, or a long one whose validated part fills the ring.
-  const bool prefilled = ring_.free_slots() == 0 && validator_.validated() > 0;
+  // (A sampled path's credit is zero when the ring is full but for the slot of the sample the
+  // validator holds back.)
+  const bool prefilled = validator_.validated() > 0 &&
+                         (kind_ == PathKind::samples ? credit() == 0 : ring_.free_slots() == 0);
   if (intake_ == IntakeState::rejected ||
       (intake_ != IntakeState::validated && !(intake_ == IntakeState::receiving && prefilled))) {
     send_error(c, h.sequence, ErrorCode::no_path, kNoSample,
