@@ -24,4 +24,21 @@ Mat3 pipe_bride_rotation(const PipeBride& path, double t);
 /// omega = [0, 0, w] since Rx(beta) is constant; pdot = r w [-sin(w t), cos(w t), 0].
 PathSample pipe_bride_sample(const PipeBride& path, double t);
 
+/// A run of the pipe-bride as a machine executes it: `turns` turns, starting from rest and
+/// ending at rest. The path parameter tau advances at rate sigma(t), a cosine ramp from 0 to 1
+/// over ramp_s at the start and back to 0 over ramp_s at the end, so tau runs from 0 to
+/// turns * T in turns * T + ramp_s seconds. Closed form in t: no accumulated error, and the
+/// host's prediction and the controller's samples are the same bits.
+struct PipeBrideRun {
+  PipeBride path;
+  int turns = 1;
+  double ramp_s = 1.0;  ///< 0: start and stop at full speed
+};
+
+/// Duration of the run [s].
+double pipe_bride_run_duration(const PipeBrideRun& run);
+
+/// Sample at run time t in [0, duration]: frame at tau(t), twist scaled by sigma(t).
+PathSample pipe_bride_run_sample(const PipeBrideRun& run, double t);
+
 }  // namespace arcsym

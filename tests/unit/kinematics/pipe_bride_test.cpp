@@ -76,3 +76,31 @@ TEST(Controller, NonFiniteInputHoldsPosition) {
 
 }  // namespace
 }  // namespace arcsym
+
+namespace arcsym {
+namespace {
+
+TEST(PipeBrideRun, StartsAndEndsAtRestAndCoversTheTurns) {
+  PipeBrideRun run;
+  run.path.period_s = 56.0;
+  run.turns = 2;
+  run.ramp_s = 1.0;
+  const double total = pipe_bride_run_duration(run);
+  EXPECT_DOUBLE_EQ(total, 113.0);
+  EXPECT_TRUE(pipe_bride_run_sample(run, 0.0).twist.isZero());
+  EXPECT_LT(pipe_bride_run_sample(run, total).twist.norm(), 1e-15);
+  // Ends where it started (two whole turns) and is the plain path in the middle.
+  EXPECT_LT((pipe_bride_run_sample(run, total).pose.p - pipe_bride_sample(run.path, 0).pose.p).norm(), 1e-12);
+  const PathSample mid = pipe_bride_run_sample(run, 30.5);
+  EXPECT_LT((mid.pose.p - pipe_bride_sample(run.path, 30.0).pose.p).norm(), 1e-15);
+  // The twist is the derivative of the pose everywhere, ramps included.
+  const double h = 1e-5;
+  for (double t : {0.2, 0.5, 0.99, 1.01, 50.0, 112.3, 112.9}) {
+    const Twist fd = twist_between(pipe_bride_run_sample(run, t - h).pose,
+                                   pipe_bride_run_sample(run, t + h).pose, 2 * h);
+    EXPECT_LT((fd - pipe_bride_run_sample(run, t).twist).norm(), 1e-8) << t;
+  }
+}
+
+}  // namespace
+}  // namespace arcsym
