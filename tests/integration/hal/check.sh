@@ -122,7 +122,7 @@ case "$scenario" in
       check_final_positions "dm-$r.out"
       [ "$(field heartbeat_losses "dm-$r.out")" = 0 ] || fail "$r: heartbeat loss"
     done
-    for r in busrate:2 cpurate:4; do
+    for r in busrate:1 cpurate:10; do
       factor=${r#*:}
       r=${r%:*}
       # vcan0's count includes the master's and the drives' own frames (about twice the master's).
@@ -135,19 +135,19 @@ case "$scenario" in
       [ "$(field rx_dropped "dm-$r.out")" = 0 ] || fail "$r: the master's receive queue overflowed"
       ok "$r flood: $sent frames on vcan0 during the run, none reached the master (rx_ignored 0, rx_dropped 0)"
     done
-    # Deadlines: wake-ups more than one cycle late. Under qemu TCG on a shared host the guest
-    # also stalls on a quiet bus (about 1-4 % of cycles here), so the bus-rate flood is judged
-    # against the quiet runs on either side of it: it may add at most 2 % of its cycles.
-    cycles=$(field cycles dm-busrate.out)
-    q1=$(field late_over_one_cycle dm-quiet1.out)
-    q2=$(field late_over_one_cycle dm-quiet2.out)
-    lf=$(field late_over_one_cycle dm-busrate.out)
-    base=$((q1 > q2 ? q1 : q2))
-    allowed=$((base + (2 * cycles + 99) / 100))
-    [ "$lf" -le "$allowed" ] ||
-      fail "bus-rate flood: $lf of $cycles cycles woke more than one cycle late (quiet runs: $q1, $q2; allowed $allowed)"
-    ok "bus-rate flood: $lf of $cycles cycles more than one cycle late (quiet runs $q1 and $q2, allowed $allowed); worst lateness $(field late_max_us dm-busrate.out) us (quiet $(field late_max_us dm-quiet1.out), $(field late_max_us dm-quiet2.out) us)"
-    ok "cpu-rate flood (reported, not judged: it saturates the emulated CPU, which the host then has to find): $(field late_over_one_cycle dm-cpurate.out) of $(field cycles dm-cpurate.out) cycles more than one cycle late, worst $(field late_max_us dm-cpurate.out) us, worst cycle work $(field work_max_us dm-cpurate.out) us"
+    # Deadlines. Under qemu TCG on a shared host the whole guest stalls now and then, on a
+    # quiet bus too (1-15 % of cycles more than a cycle late, and a median of 0.4-3 ms, varying
+    # from run to run with the host's load), so absolute counts do not say what the flood did.
+    # The median does: a flood that made the master late would move the typical cycle, stalls
+    # do not. Pass when the median wake-up lateness under each flood is within one cycle of the
+    # worse quiet run's; the tails are reported.
+    q=$(awk '/^lateness:/ {print $3}' dm-quiet1.out dm-quiet2.out | sort -g | tail -1)
+    for r in busrate cpurate; do
+      m=$(awk '/^lateness:/ {print $3}' "dm-$r.out")
+      awk -v m="$m" -v q="$q" 'BEGIN { exit !(m <= q + 4000) }' ||
+        fail "$r flood: median wake-up lateness $m us (quiet runs: up to $q us; one cycle 4000 us)"
+      ok "$r flood: median lateness $m us (quiet up to $q us); $(grep '^lateness:' "dm-$r.out" | cut -d' ' -f2-); $(field late_over_one_cycle "dm-$r.out") of $(field cycles "dm-$r.out") cycles more than one cycle late (quiet: $(field late_over_one_cycle dm-quiet1.out), $(field late_over_one_cycle dm-quiet2.out)); worst cycle work $(field work_max_us "dm-$r.out") us"
+    done
     ;;
   *) fail "unknown scenario" ;;
 esac

@@ -200,6 +200,8 @@ int main(int argc, char** argv) {
   std::int64_t late_max = 0, late_sum = 0, work_max = 0;
   std::uint64_t late_over_cycle = 0, skipped = 0, cycles = 0, late_over_tenth = 0;
   std::uint64_t late_max_cycle = 0;
+  std::vector<std::int64_t> lateness;  // per cycle, for percentiles; reserved before the loop
+  lateness.reserve(plan.size() + static_cast<std::size_t>(after_fault_ms * 1e-3 / dt) + 16);
   bool faulted = false;
   std::int64_t fault_deadline = 0;
   hal::JointVector last_cmd = start;
@@ -213,6 +215,7 @@ int main(int argc, char** argv) {
     }
     if (late * 10 > cfg.cycle_ns) ++late_over_tenth;
     late_sum += late;
+    if (lateness.size() < lateness.capacity()) lateness.push_back(late);
     if (late > cfg.cycle_ns) {
       // A stall longer than a period: re-anchor instead of bursting SYNCs to catch up, and keep
       // streaming the next sample, so the drives see a slower but smooth motion, never a jump.
@@ -251,6 +254,14 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(late_over_tenth),
       static_cast<unsigned long long>(late_over_cycle), static_cast<unsigned long long>(skipped),
       work_max / 1e3);
+  std::sort(lateness.begin(), lateness.end());
+  auto pct = [&](double p) {
+    if (lateness.empty()) return 0.0;
+    const auto i = static_cast<std::size_t>(p * static_cast<double>(lateness.size() - 1));
+    return static_cast<double>(lateness[i]) / 1e3;
+  };
+  std::printf("lateness: p50_us %.1f p90_us %.1f p99_us %.1f max_us %.1f\n", pct(0.5), pct(0.9),
+              pct(0.99), late_max / 1e3);
   bool mismatch = false;
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
     if (!((cfg.axis_mask >> i) & 1u)) continue;

@@ -1,7 +1,8 @@
 # The same motion on a quiet bus, under a bus-rate flood, on a quiet bus again, and under a
 # CPU-rate flood, all in one boot. Floods are cangen on the lowest-priority identifier 0x7FF
 # with 8 random bytes:
-#   bus rate: 9 frames per ms, about what a saturated 1 Mbit/s bus carries (111-135 bits each),
+#   bus rate: bursts of 18 every 1 ms gap (the gap stretches to ~2 ms in the qemu guest):
+#             7-9 frames per ms, about what a saturated 1 Mbit/s bus carries (111-135 bits each),
 #   cpu rate: -g 0, as fast as the guest can write (several times what any 1 Mbit/s bus holds).
 # Heartbeat times are relaxed (100 ms / 500 ms) so that a stall of the whole qemu guest, which
 # freezes the drives too, is not mistaken for a lost node: this test is about deadlines.
@@ -29,12 +30,12 @@ run() {
   tx1=$(cat /sys/class/net/vcan0/statistics/tx_packets)
   [ -n "$flood" ] && kill "$flood" && wait "$flood" 2>/dev/null
   echo "vcan0_frames $((tx1 - tx0))" >> "/share/dm-$name.out"
-  grep -E '^(result|counters|drive-master: ok)' "/share/dm-$name.out" | sed "s/^/$name: /"
+  grep -E '^(result|lateness|counters|drive-master: ok)' "/share/dm-$name.out" | sed "s/^/$name: /"
   [ $rc = 0 ] || { cat "/share/dm-$name.out"; stop_all; exit 1; }
 }
 
 run quiet1
-run busrate -g 1 -c 9
+run busrate -g 1 -c 18
 run quiet2
 run cpurate -g 0
 stop_all
