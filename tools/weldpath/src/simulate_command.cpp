@@ -27,8 +27,12 @@ arcsym::Vec7 default_seed() {
   return s;
 }
 
-std::unique_ptr<WeldPath> load_path(const std::string& name) {
-  if (name == "pipe-bride") return make_pipe_bride();
+std::unique_ptr<WeldPath> load_path(const SimulateArgs& a) {
+  const std::string& name = a.path;
+  arcsym::PipeBride pb;
+  pb.period_s = a.period_s;
+  if (name == "pipe-bride" && a.ramp_s > 0.0) return make_pipe_bride_run({pb, a.turns, a.ramp_s});
+  if (name == "pipe-bride") return make_pipe_bride(pb);
   throw std::runtime_error("unknown path '" + name + "' (built-in: pipe-bride)");
 }
 
@@ -48,6 +52,13 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
       ->capture_default_str();
   s->add_option("--turns", a.turns, "consecutive turns of the path")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  s->add_option("--period", a.period_s, "pipe-bride: seconds per turn (the paper's T)")
+      ->check(CLI::Range(1.0, 1e5))
+      ->capture_default_str();
+  s->add_option("--ramp-s", a.ramp_s,
+                "pipe-bride: run the turns as one pass from rest to rest with ramps this long")
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
       ->check(CLI::Range(0.01, 1000.0))
@@ -74,13 +85,13 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
 }
 
 int run_simulate(const SimulateArgs& a) {
-  const std::unique_ptr<WeldPath> path = load_path(a.path);
+  const std::unique_ptr<WeldPath> path = load_path(a);
   SimulationOptions o;
   o.controller.strategy = parse_strategy(a.strategy);
   o.controller.dt = a.cycle_ms * 1e-3;
   o.controller.k_null = a.k_null;
   o.controller.feedback_gain = a.gain;
-  o.turns = a.turns;
+  o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
   o.limit_margin = a.margin;
   o.mean_max_iterations = a.mean_iterations;
   o.seed = default_seed();

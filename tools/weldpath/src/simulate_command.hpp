@@ -11,6 +11,8 @@ struct SimulateArgs {
   std::string path = "pipe-bride";
   std::string strategy = "mid";
   int turns = 1;
+  double period_s = 280.0;  ///< pipe-bride: duration of one turn
+  double ramp_s = 0.0;      ///< pipe-bride: > 0 runs all turns as one pass from rest to rest
   double cycle_ms = 4.0;
   std::string out;
   std::string placement;

@@ -23,4 +23,8 @@ class WeldPath {
 
 std::unique_ptr<WeldPath> make_pipe_bride(const arcsym::PipeBride& params = {});
 
+/// The pipe-bride as one pass of `run.turns` turns from rest to rest (arcsym::PipeBrideRun):
+/// what weldctl executes for a parametric pipe-bride request, sample for sample.
+std::unique_ptr<WeldPath> make_pipe_bride_run(const arcsym::PipeBrideRun& run);
+
 }  // namespace weldpath
