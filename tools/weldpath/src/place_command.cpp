@@ -243,6 +243,12 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
   s->add_option("--rcond-floor", a.rcond_floor, "conditioning floor along the whole run")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  s->add_option("--max-tip-error", a.max_tip_error, "tracking bound of the verify run [m] (the search's: 1e-3)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  s->add_option("--max-axis-error", a.max_axis_error, "tracking bound of the verify run [rad]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   s->add_option("--lattice", a.lattice, "pre-scan points per searched coordinate")
       ->check(CLI::Range(1, 20))
       ->capture_default_str();
@@ -264,6 +270,8 @@ int run_place(const PlaceArgs& a) {
   o.search_cycle_s = a.search_cycle_ms * 1e-3;
   o.verify_cycle_s = a.verify_cycle_ms * 1e-3;
   o.rcond_floor = a.rcond_floor;
+  o.verify_max_position_error = a.max_tip_error;
+  o.verify_max_axis_error = a.max_axis_error;
   o.lattice_points = a.lattice;
   if (!a.bounds.empty()) o.bounds = parse_bounds(a.bounds);
   if (a.tilt && !o.bounds.tilt) {

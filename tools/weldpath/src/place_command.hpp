@@ -25,6 +25,8 @@ struct PlaceArgs {
   double search_cycle_ms = 40.0;
   double verify_cycle_ms = 4.0;
   double rcond_floor = 1e-3;
+  double max_tip_error = 1e-6;   ///< tracking bound of the verify run [m]
+  double max_axis_error = 1e-6;  ///< [rad]
   int lattice = 3;
   int heatmap = 15;
   int jobs = 0;  ///< 0: hardware threads, at most 4
