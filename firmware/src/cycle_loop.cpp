@@ -21,8 +21,8 @@ timespec to_timespec(std::int64_t ns) {
 }  // namespace
 
 CycleLoop::CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard& board,
-                     std::int64_t period_ns)
-    : bus_(bus), ctl_(controller), board_(board), period_ns_(period_ns) {}
+                     std::int64_t period_ns, TraceRing* trace)
+    : bus_(bus), ctl_(controller), board_(board), period_ns_(period_ns), trace_(trace) {}
 
 void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
   hal::JointVector targets{};
@@ -72,6 +72,8 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
     heap_during_ = g_heap_calls.load(std::memory_order_relaxed) - heap_at_start;
     st.heap_allocations = heap_during_;
     board_.publish(st);
+    if (trace_ && st.state != ControllerState::idle)
+      trace_->push({timing_.cycles, st.state, st.path_index, st.theta, st.virtual_joint, st.actual});
   }
 }
 

@@ -247,27 +247,36 @@ void IntakeServer::on_pipe_bride(std::size_t i, const FrameHeader& h, const std:
     return;
   }
   const double steps = m.period_s / dt_;
+  const double ramp_steps = m.ramp_s / dt_;
   const bool finite = std::isfinite(m.period_s) && std::isfinite(m.radius) &&
                       std::isfinite(m.beta) && std::isfinite(m.centre[0]) &&
-                      std::isfinite(m.centre[1]) && std::isfinite(m.centre[2]);
+                      std::isfinite(m.centre[1]) && std::isfinite(m.centre[2]) &&
+                      std::isfinite(m.ramp_s);
   if (!finite || !(m.radius > 0.0) || m.turns < 1 || m.turns > kMaxTurns || !(steps >= 1.0) ||
-      steps > 1e8 || std::abs(steps - std::round(steps)) > 1e-6) {
+      steps > 1e8 || std::abs(steps - std::round(steps)) > 1e-6 || !(m.ramp_s >= 0.0) ||
+      m.ramp_s > 0.5 * m.turns * m.period_s ||
+      std::abs(ramp_steps - std::round(ramp_steps)) > 1e-6) {
     send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample,
-               "PATH_PIPE_BRIDE: need finite values, radius > 0, 1..%u turns and a period that "
-               "is a whole number of %.6g s cycles",
+               "PATH_PIPE_BRIDE: need finite values, radius > 0, 1..%u turns, and a period and "
+               "ramp (<= half the run) that are whole numbers of %.6g s cycles",
                kMaxTurns, dt_);
     return;
   }
-  const double count = std::round(steps) * m.turns;
+  // Ramps: one pass of turns * T + ramp_s seconds (arcsym::PipeBrideRun), sampled at k * dt
+  // for k < duration / dt, as `weldpath simulate --ramp-s` samples it.
+  const double count = m.ramp_s > 0.0 ? std::round(steps * m.turns + ramp_steps)
+                                      : std::round(steps) * m.turns;
   if (count > 4e9) {
     send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "PATH_PIPE_BRIDE: too many samples");
     return;
   }
   if (!begin_path(i, h, PathKind::pipe_bride, static_cast<std::uint32_t>(count))) return;
-  pipe_.period_s = m.period_s;
-  pipe_.radius_m = m.radius;
-  pipe_.center = Vec3(m.centre[0], m.centre[1], m.centre[2]);
-  pipe_.beta = m.beta;
+  pipe_.path.period_s = m.period_s;
+  pipe_.path.radius_m = m.radius;
+  pipe_.path.center = Vec3(m.centre[0], m.centre[1], m.centre[2]);
+  pipe_.path.beta = m.beta;
+  pipe_.turns = static_cast<int>(m.turns);
+  pipe_.ramp_s = m.ramp_s;
   steps_ = static_cast<std::uint32_t>(std::round(steps));
   // Fill the ring now (bounded by its capacity): a path that fits is then validated whole
   // before this ACK, and a longer one is prefilled so START can follow at once.
@@ -281,9 +290,12 @@ void IntakeServer::generate() {
   const std::uint32_t batch = run_active_ ? kGenerateBatch : total_;
   for (std::uint32_t n = 0; n < batch && !input_done_; ++n) {
     if (!have_held_) {
-      // The same sample times as weldpath's simulation: t = (k mod steps) * dt.
-      const double t = static_cast<double>(generated_ % steps_) * dt_;
-      const PathSample s = pipe_bride_sample(pipe_, t);
+      // The same sample times as weldpath's simulation: t = (k mod steps) * dt without ramps,
+      // t = k * dt on the run from rest to rest with them.
+      const PathSample s =
+          pipe_.ramp_s > 0.0
+              ? pipe_bride_run_sample(pipe_, static_cast<double>(generated_) * dt_)
+              : pipe_bride_sample(pipe_.path, static_cast<double>(generated_ % steps_) * dt_);
       if (!validator_.push_complete(s, held_)) {
         reject_path(0);
         return;

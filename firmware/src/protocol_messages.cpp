@@ -152,6 +152,7 @@ std::size_t encode(const PathPipeBride& m, std::uint8_t* out, std::size_t cap) {
   w.f64(m.radius);
   put(w, m.centre);
   w.f64(m.beta);
+  w.f64(m.ramp_s);
   return finish(w);
 }
 
@@ -162,6 +163,7 @@ bool decode(const std::uint8_t* p, std::size_t n, PathPipeBride& m) {
   m.radius = r.f64();
   get(r, m.centre);
   m.beta = r.f64();
+  m.ramp_s = r.f64();
   return r.done();
 }
 

@@ -86,6 +86,14 @@ void print_log(const LogRecord& r, double dt) {
   }
 }
 
+void write_trace(FILE* f, const TraceRecord& r, double dt) {
+  std::fprintf(f, "%.6f,%s,%u", static_cast<double>(r.cycle) * dt, to_string(r.state), r.path_index);
+  for (double v : r.theta) std::fprintf(f, ",%.17g", v);
+  std::fprintf(f, ",%.17g", r.virtual_joint);
+  for (double v : r.actual) std::fprintf(f, ",%.17g", v);
+  std::fputc('\n', f);
+}
+
 /// Bench feeder: streams pipe-bride samples into the ring for as long as the run lasts. The
 /// path speeds up from rest over one second (a cosine ramp of the path parameter's rate), as a
 /// real weld does, so the first cycles respect the acceleration limits.
@@ -223,7 +231,20 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   WeldController controller(cfg, *ring, mailbox, *log);
   controller.enable(fb0);
   board->publish(controller.status());
-  CycleLoop loop(*bus, controller, *board, static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5));
+  std::unique_ptr<TraceRing> trace;
+  FILE* record = nullptr;
+  if (!opts.record_csv.empty()) {
+    record = std::fopen(opts.record_csv.c_str(), "w");
+    if (!record) {
+      std::fprintf(stderr, "weldctl: cannot write %s\n", opts.record_csv.c_str());
+      return 2;
+    }
+    std::fputs("t,state,path_index,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
+               "actual1,actual2,actual3,actual4,actual5,actual6\n", record);
+    trace = std::make_unique<TraceRing>();
+  }
+  CycleLoop loop(*bus, controller, *board, static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5),
+                 trace.get());
 
   RealtimeReport rt;
   lock_memory(rt, 128 * 1024);
@@ -238,11 +259,16 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   }
   std::thread logger([&] {
     LogRecord r;
-    while (!helpers_stop.load(std::memory_order_relaxed)) {
+    TraceRecord tr;
+    auto drain = [&] {
       while (log->pop(r)) print_log(r, cfg.controller.dt);
+      while (trace && trace->pop(tr)) write_trace(record, tr, cfg.controller.dt);
+    };
+    while (!helpers_stop.load(std::memory_order_relaxed)) {
+      drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    while (log->pop(r)) print_log(r, cfg.controller.dt);
+    drain();
   });
 
   std::uint64_t max_cycles = opts.max_cycles;
@@ -255,6 +281,23 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     loop.run(quit, max_cycles);
   });
   while (!rt_ready.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::thread watcher;
+  if (opts.exit_after_run) {
+    // Ends weldctl half a second after a run ends, so the drives' final positions are read.
+    watcher = std::thread([&] {
+      bool ran = false;
+      ControllerStatus s;
+      while (!quit.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!board->read(s)) continue;
+        if (s.state == ControllerState::running || s.state == ControllerState::stopping) ran = true;
+        if (ran && (s.state == ControllerState::idle || s.state == ControllerState::fault)) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(500));
+          quit.store(true);
+        }
+      }
+    });
+  }
   std::printf("weldctl: cycle running: memory %s, CPU %d %s, %s\n",
               rt.memory_locked ? "locked" : "NOT locked", cfg.cpu, rt.pinned ? "pinned" : "not pinned",
               rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER");
@@ -262,9 +305,15 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   std::fflush(stdout);
 
   cycle.join();
+  quit.store(true);
+  if (watcher.joinable()) watcher.join();
   helpers_stop.store(true);
   if (feeder.joinable()) feeder.join();
   logger.join();
+  if (record) std::fclose(record);
+  if (trace && trace->dropped())
+    std::fprintf(stderr, "weldctl: warning: %llu trace records dropped\n",
+                 static_cast<unsigned long long>(trace->dropped()));
   bus->disable();
 
   const LoopTiming& t = loop.timing();

@@ -41,6 +41,8 @@ struct Args {
   int cpu = -2;       // -2: from the configuration
   int priority = -1;  // -1: from the configuration
   const char* json = nullptr;
+  const char* record = nullptr;
+  bool exit_after_run = false;
 };
 
 void usage(FILE* f) {
@@ -52,6 +54,8 @@ void usage(FILE* f) {
       "  --check-config   validate the file and the bus load, then exit\n"
       "  --sim            in-process simulated drives instead of the configured CAN interface\n"
       "  --cycles N       stop after N cycles (default: run until SIGINT/SIGTERM)\n"
+      "  --record FILE    write the executed trajectory (commanded and actual joints) as CSV\n"
+      "  --exit-after-run exit once a path run has ended (tests, the demo)\n"
       "  --bench-cycle    timing run: the real cycle following a streamed pipe-bride path on\n"
       "                   simulated drives; histograms of wake-up latency and compute time\n",
       f);
@@ -103,6 +107,10 @@ bool parse_args(int argc, char** argv, Args& a) {
     } else if (!std::strcmp(s, "--priority")) {
       if (!number(s, d) || d < 1 || d > 99) return false;
       a.priority = static_cast<int>(d);
+    } else if (!std::strcmp(s, "--record")) {
+      if (!(a.record = value(s))) return false;
+    } else if (!std::strcmp(s, "--exit-after-run")) {
+      a.exit_after_run = true;
     } else if (!std::strcmp(s, "--json")) {
       if (!(a.json = value(s))) return false;
     } else if (!std::strcmp(s, "-h") || !std::strcmp(s, "--help")) {
@@ -146,6 +154,8 @@ int main(int argc, char** argv) {
   opts.bench = args.bench;
   opts.bench_duration_s = args.duration_s;
   opts.json_out = args.json ? args.json : "";
+  opts.record_csv = args.record ? args.record : "";
+  opts.exit_after_run = args.exit_after_run;
 
   struct sigaction sa{};
   sa.sa_handler = on_signal;

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "arcsym/firmware/timing_histogram.hpp"
+#include "arcsym/firmware/trace_ring.hpp"
 #include "arcsym/firmware/weld_controller.hpp"
 
 namespace arcsym::firmware {
@@ -24,8 +25,9 @@ struct LoopTiming {
 
 class CycleLoop {
  public:
+  /// `trace`, when given, receives one record per cycle outside idle.
   CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard& board,
-            std::int64_t period_ns);
+            std::int64_t period_ns, TraceRing* trace = nullptr);
 
   /// Runs until `quit` is set or `max_cycles` cycles have run (0: no count bound).
   void run(const std::atomic<bool>& quit, std::uint64_t max_cycles);
@@ -38,6 +40,7 @@ class CycleLoop {
   WeldController& ctl_;
   StatusBoard& board_;
   std::int64_t period_ns_;
+  TraceRing* trace_;
   LoopTiming timing_;
   std::uint64_t heap_during_ = 0;
 };

@@ -135,7 +135,7 @@ class IntakeServer {
   std::uint32_t total_ = 0;        ///< samples announced (0: streamed until PATH_END)
   std::uint32_t received_ = 0;     ///< samples received (samples path)
   bool input_done_ = false;        ///< PATH_END seen, or the generator finished
-  PipeBride pipe_;                 ///< generated path (pipe_bride)
+  PipeBrideRun pipe_;              ///< generated path (pipe_bride); ramp_s 0: no ramps
   std::uint32_t steps_ = 0;        ///< generator: samples per turn
   std::uint32_t generated_ = 0;    ///< generator: samples produced
   RingSample held_{};              ///< a validated sample waiting for ring space

@@ -28,12 +28,13 @@ struct LogRecord {
   double value = 0.0;
 };
 
-template <std::size_t Capacity>
+/// Single producer, single consumer, fixed capacity; a full ring counts a drop.
+template <std::size_t Capacity, typename Record = LogRecord>
 class LogRing {
   static_assert((Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
 
  public:
-  void push(const LogRecord& r) {
+  void push(const Record& r) {
     const std::size_t head = head_.load(std::memory_order_relaxed);
     if (head - tail_.load(std::memory_order_acquire) == Capacity) {
       dropped_.fetch_add(1, std::memory_order_relaxed);
@@ -42,7 +43,7 @@ class LogRing {
     slots_[head & (Capacity - 1)] = r;
     head_.store(head + 1, std::memory_order_release);
   }
-  bool pop(LogRecord& out) {
+  bool pop(Record& out) {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);
     if (tail == head_.load(std::memory_order_acquire)) return false;
     out = slots_[tail & (Capacity - 1)];
@@ -52,7 +53,7 @@ class LogRing {
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
-  std::array<LogRecord, Capacity> slots_{};
+  std::array<Record, Capacity> slots_{};
   alignas(64) std::atomic<std::size_t> head_{0};
   alignas(64) std::atomic<std::size_t> tail_{0};
   std::atomic<std::uint64_t> dropped_{0};

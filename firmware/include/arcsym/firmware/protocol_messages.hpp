@@ -11,7 +11,8 @@
 //   PATH_BEGIN       u32 total samples (0: streamed, ends with PATH_END), f64 sample period
 //   PATH_SAMPLES     u32 index of the first sample, u16 count (<= kMaxSamplesPerBatch),
 //                    count x (f64[3] tip p, f64[3] tool axis q), part frame [m]
-//   PATH_PIPE_BRIDE  f64 period_s, u32 turns, f64 radius, f64[3] centre, f64 beta
+//   PATH_PIPE_BRIDE  f64 period_s, u32 turns, f64 radius, f64[3] centre, f64 beta, f64 ramp_s
+//                    (ramp_s > 0: arcsym::PipeBrideRun, all turns from rest to rest)
 //   PATH_END         u32 total samples sent (a check against the server's count)
 //   START/STOP/RESET_FAULT  u32 token (echoed in the status as last_token)
 //   STATUS_REQ       empty
@@ -97,6 +98,7 @@ struct PathPipeBride {
   double radius = 0.1;
   std::array<double, 3> centre = {0.0, 0.6, -0.59};
   double beta = -0.75 * 3.14159265358979323846;
+  double ramp_s = 0.0;  ///< 0: turns at full speed from the first sample (the paper's runs)
 };
 
 struct Token {
