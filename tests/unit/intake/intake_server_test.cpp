@@ -170,6 +170,30 @@ TEST_F(FiveDofIntakeTest, SampledPathIsValidatedWholeThenRunsAndReportsStatus) {
   EXPECT_EQ(end.status.path_index, 300u);
 }
 
+TEST_F(IntakeServerTest, RampedPipeBrideRunFitsTheRingAndIsValidatedWhole) {
+  auto c = hello();
+  PathPipeBride pb;
+  pb.period_s = 28.0;  // time-scaled: 700 cycles of 40 ms a turn
+  pb.ramp_s = 1.0;     // + 25 cycles of ramps: 725 samples, from rest to rest
+  c->send(MsgType::path_pipe_bride, pb);
+  Ack a;
+  ASSERT_TRUE(c->expect(MsgType::ack, a)) << static_cast<int>(c->last().type);
+  EXPECT_EQ(a.validated, 725u);
+  c->send_payload(MsgType::status_req, nullptr, 0);
+  StatusMessage s;
+  ASSERT_TRUE(c->expect(MsgType::status, s));
+  EXPECT_EQ(s.intake, IntakeState::validated);
+  c->send(MsgType::start, Token{5});
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  const StatusMessage end = run_end(*c);
+  EXPECT_EQ(end.status.last_stop, StopReason::path_complete);
+  EXPECT_EQ(end.status.path_index, 725u);
+  // A ramp that is not a whole number of cycles is refused.
+  pb.ramp_s = 1.01;
+  c->send(MsgType::path_pipe_bride, pb);
+  EXPECT_NE(error_text(*c, ErrorCode::bad_payload).find("whole"), std::string::npos);
+}
+
 TEST_F(IntakeServerTest, StopEndsTheRunAndTelemetryFlows) {
   cycle->tick_us = 2000;  // 7000 samples would take 14 s
   auto c = hello();

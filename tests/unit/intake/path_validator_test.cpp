@@ -175,3 +175,37 @@ TEST(PathValidator, EmptyPathIsRejectedAndBeginResets) {
 
 }  // namespace
 }  // namespace arcsym::firmware
+
+namespace arcsym::firmware {
+namespace {
+
+// A time-scaled demo (one turn in 28 s at 4 ms): from rest at full path speed the first cycle
+// asks for more acceleration than the joints have; the run with cosine ramps does not.
+int validate_run(const PipeBrideRun& run, PathValidator& v) {
+  v.begin(home());
+  RingSample rs;
+  const int n = static_cast<int>(std::lround(pipe_bride_run_duration(run) / v.dt()));
+  int k = 0;
+  while (k < n && v.push_complete(pipe_bride_run_sample(run, k * v.dt()), rs)) ++k;
+  return k;
+}
+
+TEST(PathValidator, TimeScaledPipeBrideNeedsItsRamps) {
+  WeldctlConfig cfg = config(0.004);
+  cfg.controller.strategy = Strategy::none;
+  PathValidator v(cfg);
+  PipeBrideRun run;
+  run.path.period_s = 28.0;
+  run.ramp_s = 0.0;
+  validate_run(run, v);
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), PathFault::acceleration_limit) << v.reason();
+  EXPECT_EQ(v.fault_index(), 0u);
+  EXPECT_NE(std::strstr(v.reason(), "from rest"), nullptr) << v.reason();
+  run.ramp_s = 2.0;
+  EXPECT_EQ(validate_run(run, v), 7500);
+  EXPECT_FALSE(v.rejected()) << v.reason();
+}
+
+}  // namespace
+}  // namespace arcsym::firmware

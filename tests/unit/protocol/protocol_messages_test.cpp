@@ -128,7 +128,7 @@ TEST(ProtocolMessages, FixedSizeMessagesRefuseOtherSizes) {
   PathPipeBride pb;
   std::uint8_t out[64];
   const std::size_t n = encode(pb, out, sizeof out);
-  EXPECT_EQ(n, 52u);
+  EXPECT_EQ(n, 60u);
   EXPECT_TRUE(decode(out, n, pb));
   EXPECT_FALSE(decode(out, n - 1, pb));
   Token t;
