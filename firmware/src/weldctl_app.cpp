@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "arcsym/firmware/cycle_loop.hpp"
+#include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/firmware/realtime_setup.hpp"
 #include "arcsym/hal/bus_load.hpp"
 #include "arcsym/hal/sim/sim_drive_bus.hpp"
@@ -250,6 +251,19 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   lock_memory(rt, 128 * 1024);
 
   std::atomic<bool> helpers_stop{false};
+  // The path intake (not in the timing bench, which streams its own path).
+  std::unique_ptr<IntakeServer> intake;
+  std::thread intake_thread;
+  if (!opts.bench) {
+    intake = std::make_unique<IntakeServer>(cfg, *ring, mailbox, *board);
+    char err[160];
+    if (!intake->listen(err, sizeof err)) {
+      std::fprintf(stderr, "weldctl: path intake: %s\n", err);
+      return 2;
+    }
+    std::printf("weldctl: path intake listening on %s:%u\n", cfg.listen_address.c_str(), intake->port());
+    intake_thread = std::thread([&] { intake->run(helpers_stop); });
+  }
   std::thread feeder;
   if (opts.bench) {
     std::atomic<bool> prefilled{false};
@@ -309,6 +323,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   if (watcher.joinable()) watcher.join();
   helpers_stop.store(true);
   if (feeder.joinable()) feeder.join();
+  if (intake_thread.joinable()) intake_thread.join();
   logger.join();
   if (record) std::fclose(record);
   if (trace && trace->dropped())
