@@ -88,11 +88,12 @@ void print_log(const LogRecord& r, double dt) {
 }
 
 void write_trace(FILE* f, const TraceRecord& r, double dt) {
-  std::fprintf(f, "%.6f,%s,%u", static_cast<double>(r.cycle) * dt, to_string(r.state), r.path_index);
+  // Columns 2-8 as in weldpath's trajectory.csv; %.17g carries every bit of a double.
+  std::fprintf(f, "%.6f", static_cast<double>(r.cycle) * dt);
   for (double v : r.theta) std::fprintf(f, ",%.17g", v);
   std::fprintf(f, ",%.17g", r.virtual_joint);
   for (double v : r.actual) std::fprintf(f, ",%.17g", v);
-  std::fputc('\n', f);
+  std::fprintf(f, ",%u,%s\n", r.path_index, to_string(r.state));
 }
 
 /// Bench feeder: streams pipe-bride samples into the ring for as long as the run lasts. The
@@ -240,8 +241,8 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       std::fprintf(stderr, "weldctl: cannot write %s\n", opts.record_csv.c_str());
       return 2;
     }
-    std::fputs("t,state,path_index,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
-               "actual1,actual2,actual3,actual4,actual5,actual6\n", record);
+    std::fputs("t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
+               "actual1,actual2,actual3,actual4,actual5,actual6,path_index,state\n", record);
     trace = std::make_unique<TraceRing>();
   }
   CycleLoop loop(*bus, controller, *board, static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5),
