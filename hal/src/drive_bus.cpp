@@ -36,6 +36,8 @@ const char* to_string(FaultKind k) {
       return "sdo-timeout";
     case FaultKind::BusError:
       return "bus-error";
+    case FaultKind::NmtState:
+      return "nmt-state";
   }
   return "?";
 }

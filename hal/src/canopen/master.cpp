@@ -430,6 +430,14 @@ void CanopenMaster::handle_heartbeat(Node& n, const Frame& f, std::int64_t now) 
   }
   if (h.state == NmtState::BootUp) n.booted = true;
   n.nmt = h.state;
+  // After bring-up a drive that is not Operational ignores its RPDOs: it was reset or stopped.
+  const bool cycling = mode_ == Mode::Running || mode_ == Mode::QuickStop;
+  if (cycling && h.state != NmtState::Operational && !n.fault) {
+    n.fault = true;
+    const int axis = axis_of_node_[n.id];
+    push_fault({FaultKind::NmtState, std::uint8_t(axis), n.id, 0, 0,
+                static_cast<std::uint32_t>(h.state), now});
+  }
   if (n.hb_armed && !n.lost) {
     n.hb_seen = true;
     n.last_hb_ns = now;

@@ -85,10 +85,11 @@ case "$scenario" in
     # once per cycle, so the bound is consumer time + one cycle + its own worst wake-up lateness.
     silence_us=$(grep -Eo '^fault node 3 heartbeat-lost detail [0-9]+' drive-master.out | awk '{print $6}')
     late_us=$(field late_max_us drive-master.out)
-    bound=$(awk -v l="$late_us" 'BEGIN { printf "%d", 60000 + 4000 + l }')
-    [ "$silence_us" -gt 60000 ] || fail "loss declared after only $silence_us us (< consumer time 60 ms)"
+    consumer_us=300000  # guest/silent_node.sh: --consumer-ms 300
+    bound=$(awk -v c="$consumer_us" -v l="$late_us" 'BEGIN { printf "%d", c + 4000 + l }')
+    [ "$silence_us" -gt "$consumer_us" ] || fail "loss declared after only $silence_us us (< consumer time)"
     [ "$silence_us" -le "$bound" ] || fail "loss detected after $silence_us us > $bound us"
-    ok "node 3 loss reported $silence_us us after its last heartbeat (consumer 60 ms, bound $bound us)"
+    ok "node 3 loss reported $silence_us us after its last heartbeat (consumer $((consumer_us / 1000)) ms, bound $bound us)"
     grep -Eq '^axis 3 .* LOST' drive-master.out || fail "axis 3 not marked LOST"
     check_states drive-master.out quick-stop-active 1 2 4 5 6
     for n in 1 2 4 5 6; do

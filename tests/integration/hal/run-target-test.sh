@@ -15,17 +15,20 @@ cp "$here/guest/lib.sh" "$art/lib.sh"
 cp "$here/guest/$scenario.sh" "$art/scenario.sh"
 
 if [ "$scenario" = stream ]; then
+  # Heartbeat 50 ms / consumer 300 ms rather than the defaults (20 / 60): the qemu guest as a
+  # whole stalls for up to ~100 ms when the host is loaded, which must not look like a loss.
+  hb="--heartbeat-ms 50 --consumer-ms 300"
   if [ -n "$weldpath" ] && [ -x "$weldpath" ]; then
     "$weldpath" simulate --out "$art/weldpath" --no-plots --quiet
     # A shortened turn: the first 60 s of the path (15001 samples at 4 ms), played 20x faster.
     head -n 15002 "$art/weldpath/trajectory.csv" > "$art/trajectory.csv"
     rm -rf "$art/weldpath"
-    echo "--trajectory /share/trajectory.csv --speedup 20 --hold-ms 300" > "$art/args.txt"
+    echo "--trajectory /share/trajectory.csv --speedup 20 --hold-ms 300 $hb" > "$art/args.txt"
     # The emulated arm starts where the path starts (theta1..theta6 of the first sample).
     sed -n 2p "$art/trajectory.csv" | cut -d, -f2-7 > "$art/initial.txt"
     echo "stream: pipe-bride turn from weldpath simulate, first 60 s at 20x"
   else
-    echo "--demo 3 --hold-ms 300" > "$art/args.txt"
+    echo "--demo 3 --hold-ms 300 $hb" > "$art/args.txt"
     echo "0,0,0,0,0,0" > "$art/initial.txt"
     echo "stream: weldpath not built; drive-master's own demo motion"
   fi

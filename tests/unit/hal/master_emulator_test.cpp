@@ -246,3 +246,23 @@ TEST(MasterEmulator, CycleTrafficIsRpdoPerDriveThenSync) {
     tpdos += (r.emu.bus().log_at(k).can_id & 0x780) == 0x180;
   EXPECT_EQ(tpdos, 6);
 }
+
+TEST(MasterEmulator, DriveLeavingOperationalIsAFault) {
+  Rig r;
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  hal::JointVector q{};
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  // Someone else on the bus stops node 2 (a third endpoint, e.g. a service tool).
+  r.emu.bus().endpoint(2).send(co::encode_nmt(co::NmtCommand::Stop, 2));
+  hal::FaultEvent e{};
+  bool seen = false;
+  for (int k = 0; k < 10 && !seen; ++k) {
+    r.cycle(q);
+    while (r.master.next_fault(e)) seen = seen || e.kind == hal::FaultKind::NmtState;
+  }
+  ASSERT_TRUE(seen);
+  EXPECT_EQ(e.node, 2);
+  EXPECT_EQ(e.detail, static_cast<std::uint32_t>(co::NmtState::Stopped));
+  r.cycle(q);  // the quick stop sent in the detecting cycle reaches the drives
+  EXPECT_EQ(r.emu.drives().node(1)->state(), co::Cia402State::QuickStopActive);
+}

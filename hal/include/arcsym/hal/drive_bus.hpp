@@ -54,6 +54,7 @@ enum class FaultKind : std::uint8_t {
   SdoAbort,       // bring-up: the drive refused an object (abort code in detail)
   SdoTimeout,     // bring-up: the drive did not answer an SDO
   BusError,       // an error frame (bus-off, controller problems; CAN error class in detail)
+  NmtState,  // the drive's heartbeat says it left Operational (reset, stopped); state in detail
 };
 
 const char* to_string(FaultKind k);
