@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "compare_command.hpp"
 #include "place_command.hpp"
 #include "simulate_command.hpp"
 
@@ -14,6 +15,8 @@ int main(int argc, char** argv) {
   weldpath::add_simulate_command(app, simulate);
   weldpath::PlaceArgs place;
   weldpath::add_place_command(app, place);
+  weldpath::CompareArgs compare;
+  weldpath::add_compare_command(app, compare);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -27,6 +30,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("simulate")) return weldpath::run_simulate(simulate);
     if (app.got_subcommand("place")) return weldpath::run_place(place);
+    if (app.got_subcommand("compare")) return weldpath::run_compare(compare);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "weldpath: error: %s\n", e.what());
     return 1;

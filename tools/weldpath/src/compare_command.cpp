@@ -1,0 +1,141 @@
+#include "compare_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "arcsym/hal/joint_encoder.hpp"
+#include "arcsym/kinematics.hpp"
+#include "arcsym/robot_model.hpp"
+#include "plots.hpp"
+#include "simulation.hpp"
+#include "trajectory_csv.hpp"
+
+namespace weldpath {
+
+namespace {
+
+/// Rows of a CSV file as numbers; the first `columns` fields must parse, extra fields are kept
+/// as text in `tail`. Throws naming the file and line.
+struct CsvRow {
+  std::vector<double> v;
+  std::string tail;
+};
+
+std::vector<CsvRow> read_csv(const std::string& file, const std::string& header_start,
+                             std::size_t columns) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(header_start, 0) != 0)
+    throw std::runtime_error(file + ":1: expected a header starting '" + header_start + "'");
+  std::vector<CsvRow> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    std::string field;
+    CsvRow r;
+    while (r.v.size() < columns && std::getline(ss, field, ',')) {
+      char* end = nullptr;
+      const double x = std::strtod(field.c_str(), &end);
+      if (end == field.c_str() || !std::isfinite(x))
+        throw std::runtime_error(file + ":" + std::to_string(n) + ": '" + field + "' is not a number");
+      r.v.push_back(x);
+    }
+    if (r.v.size() < columns)
+      throw std::runtime_error(file + ":" + std::to_string(n) + ": expected " +
+                               std::to_string(columns) + " numbers");
+    std::getline(ss, r.tail);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, CompareArgs& a) {
+  CLI::App* c = app.add_subcommand("compare", "an executed run (weldctl --record) against the offline prediction");
+  c->add_option("--predicted", a.predicted, "trajectory.csv of weldpath simulate")->required();
+  c->add_option("--executed", a.executed, "the CSV weldctl --record wrote")->required();
+  c->add_option("--out", a.out, "output directory")->required();
+  c->add_option("--cycle-ms", a.cycle_ms, "control cycle of both runs [ms]")->capture_default_str();
+  c->add_flag("--no-plots", a.no_plots, "skip joints.png");
+}
+
+int run_compare(const CompareArgs& a) {
+  // predicted: t, theta1..7, p, q (14 numbers); executed: t, theta1..7, actual1..6, path_index, state.
+  const std::vector<CsvRow> pred = read_csv(a.predicted, "t,theta1", 14);
+  const std::vector<CsvRow> exec = read_csv(a.executed, "t,theta1", 15);
+  if (pred.empty() || exec.empty()) throw std::runtime_error("nothing to compare: a file has no rows");
+  const arcsym::RobotModel model = arcsym::puma560_welding_torch();
+  const auto encoders = arcsym::hal::puma560_encoders();
+
+  std::vector<TrajectoryRow> executed_path;
+  double max_dtheta = 0.0, max_tip = 0.0;
+  std::size_t compared = 0, last_index = 0;
+  for (const CsvRow& r : exec) {
+    const std::size_t j = static_cast<std::size_t>(r.v[14]);
+    const bool running = r.tail.rfind("running", 0) == 0;
+    if (!running || j == 0 || j >= pred.size()) continue;
+    last_index = std::max(last_index, j);
+    arcsym::Vec7 th, thp;
+    for (int i = 0; i < 7; ++i) {
+      th(i) = r.v[1 + i];
+      thp(i) = pred[j].v[1 + i];
+    }
+    max_dtheta = std::max(max_dtheta, (th.head<6>() - thp.head<6>()).cwiseAbs().maxCoeff());
+    arcsym::Vec7 actual = th;
+    for (int i = 0; i < 6; ++i) actual(i) = r.v[8 + i];
+    const arcsym::Pose fa = arcsym::forward_kinematics(model.chain, actual);
+    const arcsym::Pose fp = arcsym::forward_kinematics(model.chain, thp);
+    max_tip = std::max(max_tip, (fa.p - fp.p).norm());
+    ++compared;
+    const arcsym::Pose fc = arcsym::forward_kinematics(model.chain, th);
+    executed_path.push_back({static_cast<double>(j) * a.cycle_ms * 1e-3, th, fc.p, fc.R.col(2)});
+  }
+  if (compared == 0) throw std::runtime_error("the executed run never reached the path");
+
+  // Final rest: drives against the last command, in encoder counts.
+  const CsvRow& end = exec.back();
+  double worst_counts = 0.0;
+  nlohmann::json final_counts = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i) {
+    const double cpr = arcsym::hal::counts_per_radian(encoders[static_cast<std::size_t>(i)]);
+    const double d = (end.v[8 + i] - end.v[1 + i]) * cpr;
+    final_counts.push_back(d);
+    worst_counts = std::max(worst_counts, std::abs(d));
+  }
+  const bool complete = last_index + 1 >= pred.size();
+
+  std::filesystem::create_directories(a.out);
+  const std::string exec_csv = a.out + "/executed_path.csv";
+  write_trajectory_csv(exec_csv, executed_path);
+  nlohmann::json j;
+  j["predicted"] = a.predicted;
+  j["executed"] = a.executed;
+  j["samples_compared"] = compared;
+  j["path_complete"] = complete;
+  j["max_command_difference_rad"] = max_dtheta;
+  j["max_tip_deviation_of_drives_m"] = max_tip;
+  j["final_actual_minus_command_counts"] = final_counts;
+  j["final_max_counts"] = worst_counts;
+  std::ofstream(a.out + "/compare.json") << j.dump(2) << "\n";
+  if (!a.no_plots)
+    plot_joints({{a.predicted, "offline prediction"}, {exec_csv, "executed on the target"}},
+                model.limits, model.theta_R, "executed run vs offline prediction",
+                a.out + "/joints.png");
+
+  std::printf("compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "
+              "of the predicted tip; final position %.2f counts from the command\n",
+              compared, complete ? "complete" : "NOT complete", max_dtheta, max_tip, worst_counts);
+  return complete ? 0 : 1;
+}
+
+}  // namespace weldpath
