@@ -1,15 +1,84 @@
-# help: the main job; for now the offline pipe-bride weld under the three strategies
+# help: the main job: a pipe-bride weld fed from the host to weldctl on the Linux target
+#
+# Builds the target image, predicts the run offline (weldpath simulate), boots the target with
+# the drive emulator and weldctl on vcan0, streams the path with `weldpath send` through a
+# 127.0.0.1 forward, then compares the executed run with the prediction (weldpath compare).
+# ARCSYM_DEMO_PERIOD (s per turn, default 56: the paper's 280 s time-scaled by 5),
+# ARCSYM_DEMO_STRATEGY (none|mid|mean), ARCSYM_DEMO_PLACEMENT (x,y,z,yaw) and
+# ARCSYM_DEMO_THETA_BAR (theta_Lambda for mean) change the run.
 cmd_demo() {
+  local t0=$SECONDS
   cmd_build release >&2
-  local exe="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath"
+  cmd_target_image >&2
+  local wp="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath"
   local out="$ARCSYM_ROOT/build/demo"
-  local turns=${DEMO_TURNS:-2}
-  mkdir -p "$out"
-  local s
-  for s in none mid mean; do
-    log "demo: pipe-bride, strategy $s, $turns turn(s)"
-    "$exe" simulate --path pipe-bride --strategy "$s" --turns "$turns" --out "$out/$s"
-    echo
+  local period=${ARCSYM_DEMO_PERIOD:-56}
+  local strategy=${ARCSYM_DEMO_STRATEGY:-none}
+  local placement=${ARCSYM_DEMO_PLACEMENT:-0,0,0,0}
+  local theta_bar=${ARCSYM_DEMO_THETA_BAR:-0,-1.5707963267948966,1.5707963267948966,0,0,0}
+  local home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
+  rm -rf "$out"
+  mkdir -p "$out/target" "$out/files"
+
+  # weldctl's configuration for this run: the shipped defaults with the demo's choices.
+  local x y z yaw
+  IFS=, read -r x y z yaw <<<"$placement"
+  sed -e "s|^strategy = .*|strategy = \"$strategy\"|" \
+      -e "s|^theta_bar = .*|theta_bar = [${theta_bar//,/, }]|" \
+      -e "s|^address = .*|address = \"0.0.0.0\"   # inside the target; the host reaches it only via qemu's 127.0.0.1 forward|" \
+      -e "s|^xyz = .*|xyz = [$x, $y, $z]|" -e "s|^yaw = .*|yaw = $yaw|" \
+      -e "s|^theta = .*|theta = [${home//,/, }]|" \
+      "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
+  echo "$home" >"$out/files/home.txt"
+  cp "$ARCSYM_ROOT/tools/demo/guest.sh" "$out/files/guest.sh"
+
+  log "demo: offline prediction (strategy $strategy, ${period} s per turn, 1 s ramps)"
+  "$wp" simulate --path pipe-bride --strategy "$strategy" --period "$period" --ramp-s 1 --turns 1 \
+    --placement "$placement" --theta-bar "$theta_bar" --seed "$home" --out "$out/offline" \
+    >"$out/offline.txt" || { cat "$out/offline.txt"; die "demo: the offline prediction failed"; }
+
+  local port i
+  # A free loopback port for the forward: nothing answers on it.
+  for i in $(seq 1 50); do
+    port=$((20000 + RANDOM % 20000))
+    (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null || break
   done
-  log "demo: pictures in $out/{none,mid,mean}/{joints,task}.png"
+  log "demo: booting the target (weldctl + six emulated drives on vcan0), path intake on 127.0.0.1:$port"
+  "$ARCSYM_ROOT/tools/arcsym" target-run --timeout 400 --cpus 2 --share "$out/target" \
+    --file "$out/files/weldctl.toml" --file "$out/files/home.txt" --file "$out/files/guest.sh" \
+    --fwd "$port:5555" -- sh /files/guest.sh >"$out/target.log" 2>&1 &
+  local target_pid=$!
+
+  for i in $(seq 1 240); do
+    "$wp" status --to "127.0.0.1:$port" >/dev/null 2>&1 && break
+    kill -0 "$target_pid" 2>/dev/null || break
+    sleep 0.5
+  done
+  local send_rc=0
+  "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period "$period" --ramp-s 1 --turns 1 || send_rc=$?
+  local target_rc=0
+  wait "$target_pid" || target_rc=$?
+
+  echo
+  echo "== target console (weldctl and the drives) =="
+  grep -E '^(weldctl|puma-drives)' "$out/target.log" | grep -vE '^weldctl: \[' | tail -12
+  grep -E '^weldctl: \[' "$out/target.log" | tail -8
+  echo
+  local cmp_rc=0
+  if [ -s "$out/target/executed.csv" ]; then
+    echo "== executed run vs offline prediction =="
+    "$wp" compare --predicted "$out/offline/trajectory.csv" --executed "$out/target/executed.csv" \
+      --out "$out/compare" || cmp_rc=$?
+  else
+    echo "no executed trajectory was recorded"; cmp_rc=1
+  fi
+  echo
+  echo "== summary =="
+  echo "  path sent: $([ $send_rc -eq 0 ] && echo completed || echo "FAILED (weldpath send exit $send_rc)")"
+  echo "  target: weldctl exit $target_rc"
+  grep -E 'max tip error|min limit margin|limits respected' "$out/offline.txt" | sed 's/^ */  prediction: /'
+  grep -E '^weldctl: [0-9]+ cycles' "$out/target.log" | sed 's/^weldctl:/  cycle statistics (qemu TCG, says nothing about real-time latency):/'
+  echo "  pictures: $out/offline/joints.png (prediction), $out/compare/joints.png (executed vs predicted)"
+  echo "  demo took $((SECONDS - t0)) s"
+  [ $send_rc -eq 0 ] && [ $target_rc -eq 0 ] && [ $cmp_rc -eq 0 ]
 }
