@@ -37,8 +37,12 @@ check_states() {
   ok "axes $* in $state"
 }
 
-# The candump log as "time id data" lines.
-frames() { sed -n 's/^(\([0-9.]*\)) vcan0 \([0-9A-F]*\)#\([0-9A-F]*\)$/\1 \2 \3/p' candump.log; }
+# The candump log as "time id data" lines; a log with frames lost by candump is refused.
+frames() {
+  if grep -q DROPCOUNT candump.log; then
+    fail "candump lost frames: $(grep DROPCOUNT candump.log | tail -1)"
+  fi
+  sed -n 's/^(\([0-9.]*\)) vcan0 \([0-9A-F]*\)#\([0-9A-F]*\)$/\1 \2 \3/p' candump.log; }
 
 case "$scenario" in
   stream)

@@ -15,9 +15,12 @@ wait_rcvlist() {
 
 # start_candump [FILTER]: log vcan0 (optionally filtered, candump syntax). The log is written
 # to the guest's RAM and copied to /share at the end: writing through virtio-9p while logging
-# is slow enough that candump's socket queue would overflow and lose frames.
+# is slow enough that candump's socket queue would overflow and lose frames. candump runs at
+# normal priority under two SCHED_FIFO programs, so it also gets a large (8 MiB) receive buffer
+# to ride out the moments it is not scheduled; -d reports any frame it still loses (DROPCOUNT
+# lines, which the host checks refuse).
 start_candump() {
-  candump -L "vcan0${1:+,$1}" > /tmp/candump.log &
+  candump -L -d -r 8388608 "vcan0${1:+,$1}" > /tmp/candump.log &
   CANDUMP_PID=$!
   wait_rcvlist
 }
