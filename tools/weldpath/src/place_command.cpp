@@ -111,8 +111,6 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
                     e.reachable ? std::to_string(e.objective).c_str() : "NaN", e.value,
                     e.feasible ? 1 : 0, e.reachable ? e.min_margin : 0.0, e.turns_within_limits);
       f << line;
-      // gnuplot's image wants a blank line between rows of a grid.
-      if ((i + 1) % static_cast<std::size_t>(nx) == 0) f << "\n";
     }
   }
   const PlacementParams& b = r.best.params;
@@ -129,9 +127,12 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
     << "set xlabel 'x of the part frame in the base frame [m]'\n"
     << "set ylabel 'y [m]'\nset cblabel 'objective'\nset size ratio -1\n"
     << "set palette rgbformulae 33,13,10\nset key below\n"
-    << "set xrange [" << o.bounds.lo.x << ":" << o.bounds.hi.x << "]\n"
-    << "set yrange [" << o.bounds.lo.y << ":" << o.bounds.hi.y << "]\n"
-    << "plot " << quote(csv) << " every ::1 using 1:2:3 with image pixels notitle, "
+    << "dx = " << (o.bounds.hi.x - o.bounds.lo.x) / std::max(1, nx - 1) / 2.0 << "\n"
+    << "dy = " << (o.bounds.hi.y - o.bounds.lo.y) / std::max(1, static_cast<int>(grid.size()) / nx - 1) / 2.0 << "\n"
+    << "set style fill solid 1.0 noborder\n"
+    << "set xrange [" << o.bounds.lo.x << "-dx:" << o.bounds.hi.x << "+dx]\n"
+    << "set yrange [" << o.bounds.lo.y << "-dy:" << o.bounds.hi.y << "+dy]\n"
+    << "plot " << quote(csv) << " every ::1 using 1:2:(dx):(dy):3 with boxxyerror fc palette notitle, "
     << quote(csv) << " every ::1 using 1:2:($5 == 0 && $3 == $3 ? 1 : 1/0) with points pt 2 ps 1.2 lc rgb 'black' title 'infeasible', "
     << quote(csv) << " every ::1 using 1:2:($3 != $3 ? 1 : 1/0) with points pt 6 ps 1.2 lc rgb 'gray50' title 'unreachable', "
     << "'-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'white' title 'best', "
@@ -199,6 +200,7 @@ nlohmann::json placement_json(const PlaceResult& r, const PlaceOptions& o,
   j["verify"] = evaluation_json(v, o);
   j["search"] = evaluation_json(r.best, o);
   j["evaluations"] = r.evaluations;
+  j["verify_attempts"] = r.verify_attempts;
   j["max_evals"] = o.max_evals;
   j["algorithm"] = r.algorithm;
   j["bounds"] = {{"lo", params_json(o.bounds.lo)}, {"hi", params_json(o.bounds.hi)},
@@ -327,8 +329,9 @@ int run_place(const PlaceArgs& a) {
   std::printf("%s: best placement x %.4f m, y %.4f m, z %.4f m, yaw %.2f deg", path->name().c_str(),
               b.x, b.y, b.z, b.yaw * kDeg);
   if (o.bounds.tilt) std::printf(", roll %.2f deg, pitch %.2f deg", b.roll * kDeg, b.pitch * kDeg);
-  std::printf("\n  %d evaluations (%s) at %.3g ms, verified at %.3g ms; %.1f s\n", r.evaluations,
-              r.algorithm.c_str(), a.search_cycle_ms, a.verify_cycle_ms, r.wall_time_s);
+  std::printf("\n  %d evaluations (%s) at %.3g ms, verified at %.3g ms (candidate %d); %.1f s\n",
+              r.evaluations, r.algorithm.c_str(), a.search_cycle_ms, a.verify_cycle_ms,
+              r.verify_attempts, r.wall_time_s);
   print_deg("theta_Lambda [deg]", v.theta_lambda);
   print_deg("theta_R [deg]", o.controller.model.theta_R);
   print_deg("min limit margin [deg]", v.joint_min_margin);

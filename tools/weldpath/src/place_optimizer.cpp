@@ -95,6 +95,8 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
                                        const PlacementParams& p, Stage stage,
                                        const Vec6* first_guess) {
   const bool verify = stage == Stage::verify;
+  const double margin = verify ? o.margin : o.margin + o.search_margin_slack;
+  const double cyclic_tolerance = verify ? o.cyclic_tolerance : 0.1 * o.cyclic_tolerance;
   PlacementEvaluation e;
   e.params = p;
   e.cycle_s = verify ? o.verify_cycle_s : o.search_cycle_s;
@@ -149,7 +151,7 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
   e.max_axis_error = r.max_axis_error;
   e.min_rcond = r.min_rcond;
   while (e.turns_within_limits < static_cast<int>(e.turn_min_margins.size()) &&
-         e.turn_min_margins[static_cast<std::size_t>(e.turns_within_limits)] >= o.margin)
+         e.turn_min_margins[static_cast<std::size_t>(e.turns_within_limits)] >= margin)
     ++e.turns_within_limits;
   {
     const std::size_t steps = static_cast<std::size_t>(r.steps_per_turn);
@@ -172,20 +174,20 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
     why.push_back("theta_Lambda iteration did not converge in " +
                   std::to_string(r.mean_iterations) + " iterations");
   }
-  if (e.min_margin < o.margin) {
-    v += (o.margin - e.min_margin) / 0.1;
+  if (e.min_margin < margin) {
+    v += (margin - e.min_margin) / 0.1;
     int joint = 0;
     e.joint_min_margin.minCoeff(&joint);
     why.push_back("joint " + std::to_string(joint + 1) +
                   fmt(" comes within %.1f deg of a limit (margin %.1f deg); ",
-                      e.min_margin * kDeg, o.margin * kDeg) +
+                      e.min_margin * kDeg, margin * kDeg) +
                   std::to_string(e.turns_within_limits) + " turn(s) inside");
   }
   double worst_cyclic = 0.0;
   for (std::size_t j = 1; j < e.cyclic_errors.size(); ++j)
     worst_cyclic = std::max(worst_cyclic, e.cyclic_errors[j]);
-  if (worst_cyclic > o.cyclic_tolerance) {
-    v += std::log10(worst_cyclic / o.cyclic_tolerance);
+  if (worst_cyclic > cyclic_tolerance) {
+    v += std::log10(worst_cyclic / cyclic_tolerance);
     why.push_back(fmt("not cyclic from turn 2 (cyclic error up to %.2g rad)", worst_cyclic));
   }
   const double pos_bound = verify ? o.verify_max_position_error : o.search_max_position_error;
@@ -393,9 +395,42 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
         " evaluated; at the start: " + res.history.front().reason + ")");
   }
 
-  // 3. The answer at the fine cycle.
-  if (o.on_progress) o.on_progress("verify", res.evaluations, o.max_evals, best_value, best_value);
-  res.verified = evaluate_placement(path, o, res.best.params, Stage::verify, &res.best.theta_lambda);
+  // 3. The answer at the fine cycle: the best search point, or, when the fine cycle finds it
+  //    infeasible (it sits on a constraint), the next best distinct feasible ones.
+  std::vector<std::size_t> order(res.history.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return better(res.history[a], res.history[b]);
+  });
+  std::vector<std::size_t> candidates{order.front()};
+  for (std::size_t i : order) {
+    if (static_cast<int>(candidates.size()) >= std::max(1, o.verify_candidates)) break;
+    const PlacementEvaluation& e = res.history[i];
+    if (!e.feasible) break;
+    bool distinct = true;
+    for (std::size_t c : candidates)
+      distinct = distinct && res.history[c].params.array() != e.params.array();
+    if (distinct) candidates.push_back(i);
+  }
+  const PlacementEvaluation first = res.best;
+  for (std::size_t c : candidates) {
+    const PlacementEvaluation& cand = res.history[c];
+    if (o.on_progress)
+      o.on_progress("verify", res.verify_attempts + 1, static_cast<int>(candidates.size()),
+                    best_value, cand.value);
+    PlacementEvaluation v =
+        evaluate_placement(path, o, cand.params, Stage::verify, &cand.theta_lambda);
+    ++res.verify_attempts;
+    if (res.verify_attempts == 1 || v.feasible) {
+      res.best = cand;
+      res.verified = v;
+    }
+    if (v.feasible) break;
+  }
+  if (!res.verified.feasible) {
+    res.best = first;  // none verified: report the search's best and its fine-cycle figures
+    res.verified = evaluate_placement(path, o, first.params, Stage::verify, &first.theta_lambda);
+  }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

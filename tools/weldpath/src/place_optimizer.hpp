@@ -33,8 +33,8 @@ arcsym::Pose placement_pose(const PlacementParams& p);
 
 /// Search box; roll and pitch are searched only when `tilt` is set (else held at lo == hi == 0).
 struct PlacementBounds {
-  PlacementParams lo{-0.3, -0.3, -0.3, -3.14159265358979, 0.0, 0.0};
-  PlacementParams hi{0.3, 0.3, 0.3, 3.14159265358979, 0.0, 0.0};
+  PlacementParams lo{-0.4, -0.4, -0.3, -3.14159265358979, 0.0, 0.0};
+  PlacementParams hi{0.4, 0.4, 0.5, 3.14159265358979, 0.0, 0.0};
   bool tilt = false;
 };
 
@@ -57,6 +57,10 @@ struct PlaceOptions {
   int check_turns = 10;           ///< consecutive turns simulated per candidate
   double margin = 0.1;            ///< joint-limit margin demanded on every turn [rad]
   double cyclic_tolerance = 1e-6; ///< cyclic error bound from the second turn on [rad]
+  /// The search demands a little more than the answer must show, since its optimum lies on a
+  /// constraint and the fine cycle moves it slightly: margin + slack, cyclic tolerance / 10.
+  double search_margin_slack = 0.01;
+  int verify_candidates = 3;      ///< best distinct feasible search points tried at the fine cycle
   /// Tracking bounds: coarse ones for the search cycle, the project's for the verify cycle.
   double search_max_position_error = 1e-3, search_max_axis_error = 1e-3;
   double verify_max_position_error = 1e-6, verify_max_axis_error = 1e-6;
@@ -122,8 +126,9 @@ SimulationOptions placement_simulation_options(const PlaceOptions& o, const Plac
 double placement_objective(const arcsym::ControllerConfig& c, const arcsym::Vec6& theta_lambda);
 
 struct PlaceResult {
-  PlacementEvaluation best;      ///< best of the search, at the search cycle
+  PlacementEvaluation best;      ///< the answer, as the search judged it (search cycle)
   PlacementEvaluation verified;  ///< the same placement at the verify cycle
+  int verify_attempts = 0;       ///< search candidates checked at the fine cycle, best first
   int evaluations = 0;
   std::string algorithm;         ///< what ran, for placement.json
   std::vector<PlacementEvaluation> history;  ///< every search evaluation, in order
