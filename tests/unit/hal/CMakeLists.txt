@@ -7,6 +7,8 @@ add_executable(hal_unit_tests
   drive_node_test.cpp
   sim_drive_bus_test.cpp
   master_emulator_test.cpp
+  no_heap_test.cpp
+  socketcan_test.cpp
 )
 target_link_libraries(hal_unit_tests PRIVATE arcsym_hal puma_drives_core GTest::gtest_main arcsym_warnings)
 gtest_discover_tests(hal_unit_tests PROPERTIES LABELS "unit;hal")
