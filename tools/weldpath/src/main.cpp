@@ -5,8 +5,11 @@
 #include <CLI/CLI.hpp>
 
 #include "compare_command.hpp"
+#include "check_command.hpp"
 #include "place_command.hpp"
+#include "send_command.hpp"
 #include "simulate_command.hpp"
+#include "status_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"weldpath: check, simulate and feed arc-welding paths for arcsym"};
@@ -15,6 +18,12 @@ int main(int argc, char** argv) {
   weldpath::add_simulate_command(app, simulate);
   weldpath::PlaceArgs place;
   weldpath::add_place_command(app, place);
+  weldpath::CheckArgs check;
+  weldpath::add_check_command(app, check);
+  weldpath::SendArgs send;
+  weldpath::add_send_command(app, send);
+  weldpath::StatusArgs status;
+  weldpath::add_status_command(app, status);
   weldpath::CompareArgs compare;
   weldpath::add_compare_command(app, compare);
   try {
@@ -30,6 +39,9 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("simulate")) return weldpath::run_simulate(simulate);
     if (app.got_subcommand("place")) return weldpath::run_place(place);
+    if (app.got_subcommand("check")) return weldpath::run_check(check);
+    if (app.got_subcommand("send")) return weldpath::run_send(send);
+    if (app.got_subcommand("status")) return weldpath::run_status(status);
     if (app.got_subcommand("compare")) return weldpath::run_compare(compare);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "weldpath: error: %s\n", e.what());

@@ -1,0 +1,187 @@
+#include "check_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "arcsym/firmware/path_validator.hpp"
+#include "arcsym/pipe_bride.hpp"
+#include "cli_values.hpp"
+#include "path_files.hpp"
+#include "simulation.hpp"
+
+namespace weldpath {
+
+namespace {
+
+namespace fw = arcsym::firmware;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+void print_row(const char* label, const arcsym::Vec6& v, double scale, const char* fmt = " %8.2f") {
+  std::printf("  %-26s", label);
+  for (int i = 0; i < 6; ++i) std::printf(fmt, v(i) * scale);
+  std::printf("\n");
+}
+
+/// Turns of a closed path that stay inside the limits minus the margin, by the offline
+/// simulation; also theta_Lambda for the mean strategy.
+struct TurnsReport {
+  int possible = 0;
+  int tried = 0;
+  arcsym::Vec6 theta_bar = arcsym::Vec6::Zero();
+};
+
+TurnsReport turns_possible(const WeldPath& path, const fw::WeldctlConfig& cfg, int max_turns) {
+  SimulationOptions o;
+  o.controller = cfg.controller;
+  o.turns = max_turns;
+  o.placement = cfg.placement;
+  o.seed.head<6>() = cfg.home;
+  o.limit_margin = cfg.supervision.limit_margin_rad;
+  const SimulationResult r = simulate(path, o);
+  TurnsReport t;
+  t.tried = max_turns;
+  t.theta_bar = r.theta_bar;
+  for (const JointFigures& f : r.per_turn) {
+    if (!f.limits_respected) break;
+    ++t.possible;
+  }
+  return t;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, CheckArgs& a) {
+  CLI::App* s = app.add_subcommand("check", "validate and dry-run a weld path offline, as weldctl would");
+  s->add_option("path", a.path, "pipe-bride, a CSV file (t,px,py,pz,qx,qy,qz) or an APT-CL file")
+      ->required();
+  s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  s->add_option("--placement", a.placement,
+                "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json");
+  s->add_option("--strategy", a.strategy, "none | mid | mean")
+      ->check(CLI::IsMember({"none", "mid", "mean"}))
+      ->capture_default_str();
+  s->add_option("--margin", a.margin, "joint-limit margin [rad] (default: weldctl's, 0.05)");
+  s->add_option("--speed", a.speed, "APT-CL travel speed [m/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  s->add_option("--ramp-s", a.ramp_s, "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
+  s->add_option("--period", a.period_s, "pipe-bride: one turn [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  s->add_option("--turns", a.turns, "pipe-bride: turns in the run")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  s->add_option("--max-turns", a.max_turns, "closed paths: turns to try for 'turns possible'")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+}
+
+int run_check(const CheckArgs& a) {
+  fw::WeldctlConfig cfg;
+  cfg.controller.dt = a.cycle_ms * 1e-3;
+  cfg.controller.strategy = parse_strategy(a.strategy);
+  if (a.margin >= 0.0) cfg.supervision.limit_margin_rad = a.margin;
+  if (!a.placement.empty()) cfg.placement = parse_placement_arg(a.placement).pose;
+  const double dt = cfg.controller.dt;
+  const bool pipe = a.path == "pipe-bride";
+
+  // The path: the parametric pipe-bride as weldctl generates it, or a file's samples.
+  arcsym::PipeBrideRun run;
+  run.path.period_s = a.period_s;
+  run.turns = a.turns;
+  run.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.0;
+  std::vector<PathPoint> samples;
+  std::string what;
+  std::unique_ptr<WeldPath> closed_path;  // one turn of it, for the turns report
+  long count = 0;
+  if (pipe) {
+    const double steps = run.path.period_s / dt;
+    if (std::abs(steps - std::round(steps)) > 1e-6 ||
+        std::abs(run.ramp_s / dt - std::round(run.ramp_s / dt)) > 1e-6)
+      throw std::runtime_error("--period and --ramp-s must be whole numbers of cycles");
+    count = run.ramp_s > 0.0 ? std::lround((run.turns * run.path.period_s + run.ramp_s) / dt)
+                             : std::lround(steps) * run.turns;
+    closed_path = make_pipe_bride(run.path);
+    what = "pipe-bride, " + std::to_string(run.turns) + " turn(s) of " +
+           std::to_string(run.path.period_s) + " s";
+  } else {
+    Timing timing;
+    timing.speed = a.speed;
+    timing.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.5;
+    LoadedPath lp = load_path_file(a.path, dt, timing);
+    samples = std::move(lp.samples);
+    count = static_cast<long>(samples.size());
+    what = lp.description;
+    auto sp = make_sampled_path(samples, dt, a.path);
+    if (sp->closed()) closed_path = std::move(sp);
+  }
+
+  TurnsReport turns;
+  if (closed_path) turns = turns_possible(*closed_path, cfg, a.max_turns);
+  if (cfg.controller.strategy == arcsym::Strategy::mean) {
+    if (!closed_path) throw std::runtime_error("the mean strategy needs a closed path");
+    cfg.controller.theta_bar = turns.theta_bar;  // eq. 8, as the simulation iterated it
+  }
+
+  fw::PathValidator v(cfg);
+  arcsym::Vec7 current;
+  current.head<6>() = cfg.home;
+  current(6) = 0.0;
+  v.begin(current);
+  fw::RingSample rs;
+  if (pipe) {
+    const long steps = std::lround(run.path.period_s / dt);
+    for (long k = 0; k < count && !v.rejected(); ++k) {
+      const arcsym::PathSample s =
+          run.ramp_s > 0.0 ? arcsym::pipe_bride_run_sample(run, static_cast<double>(k) * dt)
+                           : arcsym::pipe_bride_sample(run.path, static_cast<double>(k % steps) * dt);
+      v.push_complete(s, rs);
+    }
+  } else {
+    for (const PathPoint& p : samples) {
+      if (v.rejected()) break;
+      v.push({p.p, p.q}, rs);
+    }
+    if (!v.rejected()) v.finish(rs);
+  }
+
+  std::printf("check: %s\n  %ld samples at %.4g ms (%.2f s), strategy %s, margin %.3g rad\n",
+              what.c_str(), count, a.cycle_ms, static_cast<double>(count) * dt, a.strategy.c_str(),
+              cfg.supervision.limit_margin_rad);
+  const fw::ValidationFigures& f = v.figures();
+  if (v.started()) {
+    std::printf("  reachable: yes (start configuration from weldctl's home pose)\n");
+    print_row("start theta [deg]", v.start_theta().head<6>(), kDeg);
+  } else if (v.rejected()) {
+    std::printf("  reachable: NO\n");
+  }
+  if (f.samples > 0) {
+    std::printf("  over %u validated samples:\n", f.samples);
+    print_row("min limit margin [deg]", f.min_margin, kDeg);
+    print_row("max joint rate [deg/s]", f.max_rate, kDeg);
+    print_row("  limit [deg/s]", cfg.supervision.max_velocity, kDeg);
+    print_row("max joint accel [deg/s2]", f.max_acceleration, kDeg, " %8.1f");
+    print_row("  limit [deg/s2]", cfg.supervision.max_acceleration, kDeg, " %8.1f");
+    std::printf("  max tip error %.3g m, axis error %.3g rad, min rcond %.3g; largest step %.3g m, "
+                "%.3g rad\n",
+                f.max_position_error, f.max_axis_error, f.min_rcond, f.max_position_step,
+                f.max_axis_step);
+  }
+  if (closed_path)
+    std::printf("  turns possible within the limits minus the margin: %d of %d tried%s\n",
+                turns.possible, turns.tried, pipe ? " (turns at full speed, no ramps)" : "");
+  else
+    std::printf("  turns possible: 1 pass (the path is not closed)\n");
+  if (v.rejected()) {
+    std::printf("  verdict: REJECTED: %s\n", v.reason());
+    return 1;
+  }
+  std::printf("  verdict: OK, weldctl would accept this path\n");
+  return 0;
+}
+
+}  // namespace weldpath

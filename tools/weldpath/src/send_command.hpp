@@ -1,0 +1,27 @@
+// `weldpath send`: feed a path to weldctl over the intake protocol and follow the run
+// (progress on stderr, faults, the run's end).
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace weldpath {
+
+struct SendArgs {
+  std::string to = "127.0.0.1:5555";
+  std::string path = "pipe-bride";  ///< pipe-bride, or a .csv / APT-CL file
+  double period_s = 280.0;          ///< pipe-bride: one turn [s]
+  int turns = 1;
+  double ramp_s = -1.0;             ///< < 0: pipe-bride 0, files 0.5 s
+  double speed = 0.01;              ///< APT-CL travel speed [m/s]
+  int telemetry_ms = 100;
+  bool quiet = false;
+};
+
+void add_send_command(CLI::App& app, SendArgs& args);
+
+/// 0: the path completed; 1: rejected, stopped or faulted (the reason is printed).
+int run_send(const SendArgs& args);
+
+}  // namespace weldpath

@@ -1,0 +1,84 @@
+#include "status_command.hpp"
+
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "client.hpp"
+
+namespace weldpath {
+
+namespace fw = arcsym::firmware;
+
+namespace {
+
+void row(const char* label, const std::array<double, 6>& v) {
+  std::printf("  %-20s", label);
+  for (double x : v) std::printf(" %8.2f", x * 180.0 / std::numbers::pi);
+  std::printf("\n");
+}
+
+void cycle_line(const fw::ControllerStatus& s) {
+  std::printf("  cycles %llu, overruns %llu, wake-up latency p50/p99/max %.1f/%.1f/%.1f us, "
+              "compute p50/max %.1f/%.1f us\n",
+              static_cast<unsigned long long>(s.stats.cycles),
+              static_cast<unsigned long long>(s.stats.overruns), s.stats.latency_p50_ns * 1e-3,
+              s.stats.latency_p99_ns * 1e-3, s.stats.latency_max_ns * 1e-3,
+              s.stats.compute_p50_ns * 1e-3, s.stats.compute_max_ns * 1e-3);
+  std::printf("  heap allocations during the run: %llu, ring underruns %llu\n",
+              static_cast<unsigned long long>(s.heap_allocations),
+              static_cast<unsigned long long>(s.ring_underruns));
+}
+
+void fault_line(const fw::ControllerStatus& s) {
+  if (s.fault_node != 0)
+    std::printf("  fault: node %u, EMCY code 0x%04X\n", s.fault_node, s.fault_code);
+}
+
+}  // namespace
+
+void print_status(const std::string& peer, const fw::protocol::StatusMessage& m) {
+  const fw::ControllerStatus& s = m.status;
+  std::printf("weldctl at %s: %s (last stop: %s); intake %s, %u samples validated, credit %u\n",
+              peer.c_str(), fw::to_string(s.state), fw::to_string(s.last_stop),
+              fw::protocol::to_string(m.intake), m.validated, m.credit);
+  fault_line(s);
+  std::printf("  path %u/%u\n", s.path_index, s.path_length);
+  row("joints [deg]", s.theta);
+  row("feedback [deg]", s.actual);
+  row("limit margins [deg]", s.margin);
+  std::printf("  virtual joint %.2f deg; tip error %.2e m (max %.2e m), axis error %.2e rad, "
+              "rcond %.3g\n",
+              s.virtual_joint * 180.0 / std::numbers::pi, s.position_error_m,
+              s.max_position_error_m, s.axis_error_rad, s.rcond);
+  cycle_line(s);
+}
+
+void print_run_end(const fw::protocol::StatusMessage& m) {
+  const fw::ControllerStatus& s = m.status;
+  const bool ok = s.last_stop == fw::StopReason::path_complete;
+  std::printf("run %s: %s, %u of %u samples; controller %s\n", ok ? "complete" : "ENDED",
+              fw::to_string(s.last_stop), s.path_index, s.path_length, fw::to_string(s.state));
+  fault_line(s);
+  std::printf("  max tip error %.3g m\n", s.max_position_error_m);
+  row("limit margins [deg]", s.margin);
+  cycle_line(s);
+}
+
+void add_status_command(CLI::App& app, StatusArgs& a) {
+  CLI::App* s = app.add_subcommand("status", "print weldctl's state, joints, margins and cycle statistics");
+  s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
+}
+
+int run_status(const StatusArgs& a) {
+  IntakeClient c(a.to);
+  c.hello();
+  c.send_payload(fw::protocol::MsgType::status_req, nullptr, 0);
+  const Frame f = c.reply(5000);
+  if (f.type == fw::protocol::MsgType::error) throw std::runtime_error(describe(f.as<fw::protocol::Error>()));
+  if (f.type != fw::protocol::MsgType::status) throw std::runtime_error("expected STATUS from weldctl");
+  print_status(a.to, f.as<fw::protocol::StatusMessage>());
+  return 0;
+}
+
+}  // namespace weldpath
