@@ -677,15 +677,16 @@ int main(int argc, char** argv) {
     if (vs[k].name == "timer_overhead") overhead = sampled[k].stats.p50;
 
   std::printf("\n%-30s %9s %9s %9s %9s %10s %9s %11s %11s\n", "variant (ns per call)", "median",
-              "p99", "p99.9", "max", "max/med", "ratio", "state-min", "st-max/med");
+              "p99", "p99.9", "max", "max/med", "ratio", "state-min", "st-max/st-med");
   for (std::size_t k = 0; k < vs.size(); ++k) {
     const Stats& s = sampled[k].stats;
     std::printf("%-30s %9.0f %9.0f %9.0f %9.0f %10.2f %9.2f %5.0f..%-5.0f %11.2f\n",
                 vs[k].name.c_str(), s.p50, s.p99, s.p999, s.max, s.max / s.p50, s.p50 / base.p50,
-                s.state_min_median, s.state_min_max, s.state_min_max / s.p50);
+                s.state_min_median, s.state_min_max, s.state_min_max / s.state_min_median);
   }
-  std::printf("(every sample includes the timer pair, median %.0f ns: timer_overhead row)\n",
-              overhead);
+  std::printf("(every sample includes the timer pair, median %.0f ns: timer_overhead row;\n"
+              " state-min: per state, the fastest of its %d calls, median..max over states)\n",
+              overhead, rounds);
   std::printf("ratio = variant median / arcsym median; net of the timer: ");
   for (std::size_t k = 1; k < vs.size() && vs[k].headline; ++k)
     std::printf("%s %.2f  ", vs[k].name.c_str(),
@@ -699,7 +700,10 @@ int main(int argc, char** argv) {
   j["states"] = w.states.size();
   j["agreement_tolerance_rad_s"] = kAgreeTolerance;
   j["timer_overhead_ns"] = overhead;
-  j["machine"] = {{"model_name", read_first_line("/proc/cpuinfo", "model name")}};
+  std::string load;
+  std::getline(std::ifstream("/proc/loadavg"), load);
+  j["machine"] = {{"model_name", read_first_line("/proc/cpuinfo", "model name")},
+                  {"loadavg_at_end", load}};
   j["histogram"] = {{"kind", "log10"}, {"lo_ns", Histogram::lo}, {"bins_per_decade", Histogram::per_decade}};
   for (std::size_t k = 0; k < vs.size(); ++k) {
     const Stats& s = sampled[k].stats;

@@ -223,18 +223,31 @@ int main(int argc, char** argv) {
   std::ofstream(a["out"]) << out.dump(2) << "\n";
 
   if (a.count("dat")) {
-    // us | cyclictest fraction | weldctl wake-up fraction | weldctl compute fraction (1 us bins)
+    // us | fraction per 1 us bin: cyclictest, weldctl wake-up, weldctl compute | the same as
+    // complementary CDF (fraction of samples at or above the bin; the overflow counts as above)
     std::ofstream d(a["dat"]);
-    d << "# us cyclictest weldctl_wakeup weldctl_compute\n";
-    std::size_t n = std::max({ct.bins.size(), wl.bins.size(), wc.bins.size()});
-    // trim trailing empty bins beyond the largest observed value
-    n = std::min<std::size_t>(n, 20001);
+    d << "# us cyclictest weldctl_wakeup weldctl_compute ccdf_cyclictest ccdf_wakeup ccdf_compute\n";
+    // Dense up to the last non-empty bin, so empty bins plot as gaps, not as flat steps.
+    auto last = [](const Hist& h) {
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < h.bins.size(); ++i)
+        if (h.bins[i]) n = i + 1;
+      return n;
+    };
+    const std::size_t n = std::min<std::size_t>(std::max({last(ct), last(wl), last(wc)}), 20001);
     auto frac = [](const Hist& h, std::size_t i) {
       return h.valid && i < h.bins.size() ? static_cast<double>(h.bins[i]) / static_cast<double>(h.count) : 0.0;
     };
-    for (std::size_t i = 0; i < n; ++i)
-      if (frac(ct, i) > 0 || frac(wl, i) > 0 || frac(wc, i) > 0)
-        d << i << " " << frac(ct, i) << " " << frac(wl, i) << " " << frac(wc, i) << "\n";
+    std::uint64_t seen_ct = 0, seen_wl = 0, seen_wc = 0;  // samples below bin i, exact
+    auto ccdf = [](const Hist& h, std::uint64_t seen) {
+      return h.valid ? static_cast<double>(h.count - std::min(seen, h.count)) / static_cast<double>(h.count) : 0.0;
+    };
+    auto bin = [](const Hist& h, std::size_t i) { return i < h.bins.size() ? h.bins[i] : 0; };
+    for (std::size_t i = 0; i < n; ++i) {
+      d << i << " " << frac(ct, i) << " " << frac(wl, i) << " " << frac(wc, i) << " "
+        << ccdf(ct, seen_ct) << " " << ccdf(wl, seen_wl) << " " << ccdf(wc, seen_wc) << "\n";
+      seen_ct += bin(ct, i), seen_wl += bin(wl, i), seen_wc += bin(wc, i);
+    }
   }
 
   auto row = [](const char* name, const Hist& h) {

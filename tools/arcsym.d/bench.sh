@@ -1,4 +1,5 @@
 # help: benchmarks into build/bench: core cycle vs KDL/Eigen, weldctl cycle timing vs cyclictest (bench --help)
+# shellcheck shell=bash
 #
 # Compute: arcsym_bench_cycle (tests/bench) checks that every variant computes the same joint
 # rates, then times them per call in one process; callgrind counts instructions per call when
@@ -51,7 +52,7 @@ bench_callgrind() {
       valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v.%p" \
         "$exe" --callgrind "$v" --cycles "$cycles" >"$dir/$v.log" 2>&1 ||
         die "bench: callgrind run of $v failed (see $dir/$v.log)"
-      ir=$(bench_callgrind_ir "$(ls "$dir/$v".*.1 | head -1)")
+      ir=$(bench_callgrind_ir "$(find "$dir" -maxdepth 1 -name "$v.*.1" | head -1)")
       [ $first -eq 1 ] || printf ','
       first=0
       printf '\n    "%s": {"instructions_per_call": %s' "$v" "$(awk -v a="$ir" -v n="$cycles" 'BEGIN{printf "%.1f", a/n}')"
@@ -154,31 +155,42 @@ plot for [c=2:6] "$out/cycle-hist.dat" using 1:(column(c) > 0 ? column(c) : 1/0)
 EOF
     cp "$out/bench-compute.png" "$img/bench-compute.png" 2>/dev/null || true
   fi
-  local p plots=() f
+  local p f hist=() ccdf=() measured
   for p in $periods; do
     f="$out/timing-$p.dat"
     [ -s "$f" ] || continue
-    plots+=("\"$f\" using 1:(\$2>0?\$2:1/0) with steps lw 2 title \"cyclictest ${p} us\"")
-    if grep -q '"status": "measured"' "$out/timing-$p.json"; then
-      plots+=("\"$f\" using 1:(\$3>0?\$3:1/0) with steps lw 2 title \"weldctl wake-up ${p} us\"")
-      plots+=("\"$f\" using 1:(\$4>0?\$4:1/0) with steps lw 1 dt 2 title \"weldctl compute ${p} us\"")
+    measured=0
+    grep -q '"status": "measured"' "$out/timing-$p.json" && measured=1
+    hist+=("\"$f\" using 1:(\$2>0?\$2:1/0) with points pt 7 ps 0.35 title \"cyclictest ${p} us\"")
+    ccdf+=("\"$f\" using 1:(\$5>0?\$5:1/0) with lines lw 2 title \"cyclictest ${p} us\"")
+    if [ $measured -eq 1 ]; then
+      hist+=("\"$f\" using 1:(\$3>0?\$3:1/0) with points pt 6 ps 0.45 title \"weldctl wake-up ${p} us\"")
+      ccdf+=("\"$f\" using 1:(\$6>0?\$6:1/0) with lines lw 2 title \"weldctl wake-up ${p} us\"")
+      ccdf+=("\"$f\" using 1:(\$7>0?\$7:1/0) with lines lw 1 dt 2 title \"weldctl compute ${p} us\"")
     fi
   done
-  if [ ${#plots[@]} -gt 0 ]; then
-    local joined
-    joined=$(IFS=,; echo "${plots[*]}")
+  if [ ${#hist[@]} -gt 0 ]; then
+    local jh jc
+    jh=$(IFS=,; echo "${hist[*]}")
+    jc=$(IFS=,; echo "${ccdf[*]}")
     gnuplot <<EOF
-set terminal pngcairo size 900,480 noenhanced font ",10"
+set terminal pngcairo size 1200,480 noenhanced font ",10"
 set output "$out/bench-latency.png"
-set title "Wake-up latency, same period/priority/CPU, one run ($(nproc) CPUs, $(uname -r))"
+set multiplot layout 1,2 title "Wake-up latency at the same period, priority and CPU, one run ($(nproc) CPUs, $(uname -r))"
 set logscale x
 set logscale y
-set xrange [1:20000]
-set xlabel "us (1 us bins)"
-set ylabel "fraction of wake-ups"
+set xrange [1:30000]
 set grid
 set key top right
-plot $joined
+set xlabel "us (1 us bins)"
+set ylabel "fraction of wake-ups per bin"
+set title "histogram"
+plot $jh
+set ylabel "fraction at or above"
+set title "tail (complementary CDF)"
+set yrange [1e-6:1.5]
+plot $jc
+unset multiplot
 EOF
     cp "$out/bench-latency.png" "$img/bench-latency.png"
   fi
@@ -199,6 +211,7 @@ bench_machine() {
   "clocksource": "$(cat /sys/devices/system/clocksource/clocksource0/current_clocksource 2>/dev/null)",
   "git_commit": "$(git -C "$ARCSYM_ROOT" rev-parse --short HEAD 2>/dev/null)",
   "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)",
+  "loadavg_at_start": "$(cat /proc/loadavg)",
   "timing_seconds_per_period": $seconds
 }
 EOF
@@ -245,5 +258,6 @@ cmd_bench() {
   [ $do_compute -eq 0 ] || [ $do_callgrind -eq 0 ] || bench_callgrind "$out" "$exe"
   [ $do_timing -eq 0 ] || bench_timing "$out" "$report" "$seconds" "$periods" "$cpu" "$drive_cpu" "$prio"
   bench_plots "$out" "$periods"
+  sed -i "s|^}\$|  ,\"loadavg_at_end\": \"$(cat /proc/loadavg)\"\n}|" "$out/machine.json"
   log "bench: raw figures in $out/*.json (cycle.json, cycle-gbench.json, callgrind.json, timing-*.json, machine.json)"
 }
