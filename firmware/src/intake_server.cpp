@@ -88,7 +88,12 @@ std::int64_t IntakeServer::now_ms() {
 }
 
 void IntakeServer::run(const std::atomic<bool>& quit) {
-  while (!quit.load(std::memory_order_relaxed)) poll_once(kPollMs);
+  while (!quit.load(std::memory_order_relaxed)) {
+    // A generated path refills the ring as fast as the cycle drains it, not once per poll.
+    const bool refill = kind_ == PathKind::pipe_bride && !input_done_ &&
+                        intake_ != IntakeState::rejected && ring_.free_slots() > 0;
+    poll_once(refill ? 1 : kPollMs);
+  }
 }
 
 void IntakeServer::poll_once(int timeout_ms) {

@@ -90,13 +90,13 @@ bool PathValidator::check_input(const Vec3& p, const Vec3& q, std::uint32_t inde
     figures_.max_position_step = std::max(figures_.max_position_step, step);
     figures_.max_axis_step = std::max(figures_.max_axis_step, turn);
     if (step > limits_.max_position_jump_m) {
-      reject(PathFault::position_jump, index, "tip jumps %.4g m from the previous sample (limit %.4g m)",
+      reject(PathFault::position_jump, index, "tip jumps %.6g m from the previous sample (limit %.6g m)",
              step, limits_.max_position_jump_m);
       return false;
     }
     if (turn > limits_.max_axis_jump_rad) {
       reject(PathFault::axis_jump, index,
-             "tool axis turns %.4g rad from the previous sample (limit %.4g rad)", turn,
+             "tool axis turns %.6g rad from the previous sample (limit %.6g rad)", turn,
              limits_.max_axis_jump_rad);
       return false;
     }

@@ -106,8 +106,10 @@ int run_check(const CheckArgs& a) {
     count = run.ramp_s > 0.0 ? std::lround((run.turns * run.path.period_s + run.ramp_s) / dt)
                              : std::lround(steps) * run.turns;
     closed_path = make_pipe_bride(run.path);
-    what = "pipe-bride, " + std::to_string(run.turns) + " turn(s) of " +
-           std::to_string(run.path.period_s) + " s";
+    char text[128];
+    std::snprintf(text, sizeof text, "pipe-bride, %d turn(s) of %g s, ramps %g s", run.turns,
+                  run.path.period_s, run.ramp_s);
+    what = text;
   } else {
     Timing timing;
     timing.speed = a.speed;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -86,14 +87,17 @@ LoadedPath load_path_file(const std::string& file, double dt, const Timing& timi
   if (csv) {
     const std::vector<TimedPoint> rows = read_csv_path(file);
     out.samples = resample(rows, dt);
-    out.description = file + " (CSV, " + std::to_string(rows.size()) + " rows over " +
-                      std::to_string(rows.back().t - rows.front().t) + " s)";
+    char text[96];
+    std::snprintf(text, sizeof text, " (CSV, %zu rows over %g s)", rows.size(),
+                  rows.back().t - rows.front().t);
+    out.description = file + text;
   } else {
     const AptPath apt = read_aptcl(file);
     out.samples = sample_polyline(apt.points, timing, dt);
-    out.description = file + " (APT-CL, " + std::to_string(apt.points.size()) + " GOTO in " +
-                      apt.units + ", " + std::to_string(timing.speed * 1e3) + " mm/s, ramps " +
-                      std::to_string(timing.ramp_s) + " s)";
+    char text[128];
+    std::snprintf(text, sizeof text, " (APT-CL, %zu GOTO points in %s, %g mm/s, ramps %g s)",
+                  apt.points.size(), apt.units.c_str(), timing.speed * 1e3, timing.ramp_s);
+    out.description = file + text;
   }
   return out;
 }

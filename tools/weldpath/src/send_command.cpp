@@ -71,7 +71,7 @@ class Session {
       if (f.type != MsgType::telemetry) return f;
       const auto m = f.as<proto::StatusMessage>();
       credit = m.credit;
-      progress_.update(m);
+      if (m.token == token && m.status.last_token != 0) progress_.update(m);  // our run only
     }
   }
   /// The answer to a request: ACK (returned) or ERROR (recorded, returns false).
@@ -94,6 +94,7 @@ class Session {
     }
   }
 
+  std::uint32_t token = 0;  ///< of our START: telemetry of earlier runs shows no progress
   std::uint32_t credit = 0;
   std::string error;
   bool ended = false;
@@ -180,7 +181,9 @@ int run_send(const SendArgs& a) {
   Session s(c, progress);
   c.send_u32(MsgType::telemetry_subscribe, static_cast<std::uint32_t>(a.telemetry_ms));
   if (!s.answer(5000)) throw std::runtime_error(s.error);
-  const std::uint32_t token = static_cast<std::uint32_t>(::getpid());
+  // Non-zero and unlikely to repeat between runs: the status echoes it for our run only.
+  const std::uint32_t token = static_cast<std::uint32_t>(::getpid()) | 0x80000000U;
+  s.token = token;
   bool running = false;
   if (a.path == "pipe-bride") {
     proto::PathPipeBride m;
@@ -219,7 +222,7 @@ int run_send(const SendArgs& a) {
   progress.update(s.end);
   progress.done();
   print_run_end(s.end);
-  if (!s.error.empty()) std::fprintf(stderr, "weldpath: path rejected while streaming: %s\n", s.error.c_str());
+  if (!s.error.empty()) std::fprintf(stderr, "weldpath: the path was stopped while streaming: %s\n", s.error.c_str());
   return s.end.status.last_stop == arcsym::firmware::StopReason::path_complete && s.error.empty() ? 0 : 1;
 }
 

@@ -1,0 +1,171 @@
+// Path files on small files written by the tests: CSV (header, rows, resampling), APT-CL
+// (GOTO, units, continuation, comments, ignored statements), and one-line errors naming the line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "aptcl_path.hpp"
+#include "csv_path.hpp"
+#include "path_files.hpp"
+
+namespace weldpath {
+namespace {
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "arcsym_path_files_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// The exception's message, or "" when none was thrown.
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CsvPath, ReadsNormalisesAndResamplesToTheCycle) {
+  const std::string f = write("line.csv",
+                              "# a straight seam\n"
+                              "t,px,py,pz,qx,qy,qz\n"
+                              "0.0, 0.0, 0.6, -0.5, 0, 0, 2\n"
+                              "1.0, 0.01, 0.6, -0.5, 0, 0, 2\n"
+                              "\n"
+                              "2.0, 0.02, 0.6, -0.5, 0, 2, 0\n");
+  const auto rows = read_csv_path(f);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_DOUBLE_EQ(rows[1].point.q.z(), 1.0);  // normalised
+  const auto s = resample(rows, 0.25);
+  ASSERT_EQ(s.size(), 9u);  // 0, 0.25, ..., 2.0
+  EXPECT_NEAR(s[2].p.x(), 0.005, 1e-15);
+  // Between rows 2 and 3 the axis turns on the great circle: 45 degrees half way.
+  EXPECT_NEAR(s[6].q.z(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(s[6].q.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(s[8].p.x(), 0.02, 1e-15);
+}
+
+TEST(CsvPath, KeepsTheLastPointWhenTheCycleDoesNotDivideTheDuration) {
+  const std::string f = write("odd.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1.1,0.011,0,0,0,0,1\n");
+  const auto s = resample(read_csv_path(f), 0.5);
+  ASSERT_EQ(s.size(), 4u);  // 0, 0.5, 1.0 and the end at 1.1
+  EXPECT_NEAR(s.back().p.x(), 0.011, 1e-15);
+}
+
+TEST(CsvPath, BadFilesNameTheLine) {
+  EXPECT_NE(error_of([&] { read_csv_path(write("h.csv", "time,x,y,z,i,j,k\n")); }).find("h.csv:1: header"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              read_csv_path(write("n.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1,0,nan,0,0,0,1\n"));
+            }).find("n.csv:3: 'nan' is not a finite number"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_csv_path(write("c.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,1\n")); })
+                .find("c.csv:2: expected 7 values, got 6"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              read_csv_path(write("t.csv", "t,px,py,pz,qx,qy,qz\n1,0,0,0,0,0,1\n1,0,0,0,0,0,1\n"));
+            }).find("t.csv:3: time 1 does not increase"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_csv_path(write("q.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,0\n")); })
+                .find("q.csv:2: tool axis"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_csv_path(write("e.csv", "t,px,py,pz,qx,qy,qz\n")); }).find("no rows"),
+            std::string::npos);
+}
+
+TEST(AptPath, ReadsGotoInMillimetresAndHonoursUnits) {
+  const std::string f = write("seam.apt",
+                              "PARTNO/SEAM 1\n"
+                              "$$ a comment line\n"
+                              "CUTTER/1.2\n"
+                              "FEDRAT/600.0\n"
+                              "GOTO/100.0, 600.0, -500.0, 0.0, 0.0, 1.0   $$ start\n"
+                              "goto/110.0,600.0,-500.0\n"
+                              "UNITS/INCHES\n"
+                              "GOTO/ 4.0 , 23.0 , $\n"
+                              "   -20.0, 0.0, 1.0, 1.0\n"
+                              "RAPID\n"
+                              "FINI\n");
+  const AptPath p = read_aptcl(f);
+  ASSERT_EQ(p.points.size(), 3u);
+  EXPECT_NEAR(p.points[0].p.x(), 0.1, 1e-15);
+  EXPECT_NEAR(p.points[1].p.x(), 0.11, 1e-15);
+  EXPECT_EQ(p.points[1].q, p.points[0].q);  // three values: the axis holds
+  EXPECT_NEAR(p.points[2].p.x(), 4.0 * 0.0254, 1e-15);
+  EXPECT_NEAR(p.points[2].p.z(), -20.0 * 0.0254, 1e-15);
+  EXPECT_NEAR(p.points[2].q.y(), std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(p.units, "inches");
+}
+
+TEST(AptPath, BadFilesNameTheLine) {
+  EXPECT_NE(error_of([&] { read_aptcl(write("a.apt", "FEDRAT/100\nGOTO/1,2\n")); }).find("a.apt:2: GOTO needs"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_aptcl(write("b.apt", "GOTO/1,2,3\n")); }).find("b.apt:1: GOTO/x,y,z without a tool axis"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_aptcl(write("c.apt", "UNITS/FEET\n")); }).find("c.apt:1: UNITS/FEET"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_aptcl(write("d.apt", "GOTO/1,2,x,0,0,1\n")); }).find("d.apt:1:"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_aptcl(write("e.apt", "GOTO/1,2,3,0,0,1 $\n")); }).find("ends inside"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_aptcl(write("f.apt", "$$ nothing\nFINI\n")); }).find("no GOTO"),
+            std::string::npos);
+}
+
+TEST(Polyline, TimedBySpeedWithRampsFromRestToRest) {
+  // 100 mm straight at 10 mm/s with 1 s ramps: 1 s + 10 s = 11 s.
+  const std::vector<PathPoint> v = {{arcsym::Vec3(0, 0, 0), arcsym::Vec3::UnitZ()},
+                                    {arcsym::Vec3(0.1, 0, 0), arcsym::Vec3::UnitZ()}};
+  Timing t;
+  t.speed = 0.01;
+  t.ramp_s = 1.0;
+  const double dt = 0.004;
+  const auto s = sample_polyline(v, t, dt);
+  ASSERT_EQ(s.size(), 2751u);  // 11 s / 4 ms + 1
+  EXPECT_EQ(s.front().p, v.front().p);
+  EXPECT_NEAR(s.back().p.x(), 0.1, 1e-15);
+  // At rest at both ends, full speed in the middle, never faster.
+  EXPECT_LT((s[1].p - s[0].p).norm() / dt, 1e-4);
+  EXPECT_LT((s.back().p - s[s.size() - 2].p).norm() / dt, 1e-4);
+  EXPECT_NEAR((s[1376].p - s[1375].p).norm() / dt, 0.01, 1e-9);
+  for (std::size_t k = 1; k < s.size(); ++k) EXPECT_LE((s[k].p - s[k - 1].p).norm() / dt, 0.01 + 1e-9);
+}
+
+TEST(Polyline, AReorientationAtOnePointStillTakesTime) {
+  const std::vector<PathPoint> v = {{arcsym::Vec3::Zero(), arcsym::Vec3::UnitZ()},
+                                    {arcsym::Vec3::Zero(), arcsym::Vec3::UnitX()}};
+  Timing t;
+  t.speed = 0.01;
+  t.ramp_s = 0.0;
+  const auto s = sample_polyline(v, t, 0.01);
+  // pi/2 rad at 0.05 m per rad = 78.5 mm of "travel" at 10 mm/s: 7.85 s.
+  EXPECT_EQ(s.size(), 787u);
+  EXPECT_NEAR(s.back().q.x(), 1.0, 1e-12);
+}
+
+TEST(SampledPath, ClosedWhenTheLastSampleRepeatsTheFirst) {
+  std::vector<PathPoint> ring;
+  for (int k = 0; k <= 100; ++k) {
+    const double a = 2 * 3.141592653589793 * k / 100;
+    ring.push_back({arcsym::Vec3(0.1 * std::cos(a), 0.6 + 0.1 * std::sin(a), -0.59), arcsym::Vec3::UnitZ()});
+  }
+  ring.back() = ring.front();
+  const auto p = make_sampled_path(ring, 0.04, "ring");
+  EXPECT_TRUE(p->closed());
+  EXPECT_DOUBLE_EQ(p->duration(), 100 * 0.04);
+  EXPECT_EQ(p->sample(4.0).pose.p, ring.front().p);  // one period on: the first sample again
+  ring.pop_back();
+  EXPECT_FALSE(make_sampled_path(ring, 0.04, "arc")->closed());
+}
+
+}  // namespace
+}  // namespace weldpath

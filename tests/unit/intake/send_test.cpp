@@ -1,0 +1,106 @@
+// `weldpath send` and `weldpath status` in-process against the intake server and a fake cycle:
+// the exit status a user sees for a completed path, a rejected file and a late rejection.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "arcsym/firmware/intake_server.hpp"
+#include "arcsym/pipe_bride.hpp"
+#include "fake_cycle.hpp"
+#include "send_command.hpp"
+#include "status_command.hpp"
+
+namespace weldpath {
+namespace {
+
+namespace fw = arcsym::firmware;
+
+class SendTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config.controller.dt = 0.04;  // coarse: short dry runs
+    config.listen_port = 0;
+    cycle = std::make_unique<fw::testing::FakeCycle>(ring, mailbox, board, config.home);
+    server = std::make_unique<fw::IntakeServer>(config, ring, mailbox, board);
+    char err[160];
+    ASSERT_TRUE(server->listen(err, sizeof err)) << err;
+    thread = std::thread([this] { server->run(quit); });
+    args.to = "127.0.0.1:" + std::to_string(server->port());
+    args.quiet = true;
+    args.telemetry_ms = 20;
+  }
+  void TearDown() override {
+    quit = true;
+    thread.join();
+  }
+  /// A CSV of the pipe-bride's first `seconds`, a row every 0.2 s; `edit` may spoil one.
+  static std::string csv(const std::string& name, double seconds, int spoil_row = -1) {
+    const auto dir = std::filesystem::temp_directory_path() / "arcsym_send_test";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / name).string();
+    std::ofstream f(path);
+    f << "t,px,py,pz,qx,qy,qz\n";
+    int row = 0;
+    for (double t = 0.0; t <= seconds + 1e-9; t += 0.2, ++row) {
+      const arcsym::PathSample s = arcsym::pipe_bride_sample(arcsym::PipeBride{}, t);
+      const double dz = row >= spoil_row && spoil_row >= 0 ? 0.05 : 0.0;
+      f << t << "," << s.pose.p.x() << "," << s.pose.p.y() << "," << s.pose.p.z() + dz << ","
+        << s.pose.R(0, 2) << "," << s.pose.R(1, 2) << "," << s.pose.R(2, 2) << "\n";
+    }
+    return path;
+  }
+
+  fw::WeldctlConfig config;  // strategy mid: five-DOF samples need the virtual joint
+  fw::WeldPathRing ring;
+  fw::CommandMailbox mailbox;
+  fw::StatusBoard board;
+  std::unique_ptr<fw::testing::FakeCycle> cycle;
+  std::unique_ptr<fw::IntakeServer> server;
+  std::atomic<bool> quit{false};
+  std::thread thread;
+  SendArgs args;
+};
+
+TEST_F(SendTest, CsvPathCompletesWithExitZero) {
+  args.path = csv("good.csv", 20.0);
+  EXPECT_EQ(run_send(args), 0);
+  EXPECT_EQ(cycle->executed.load(), 501u);  // 20 s at 40 ms, both ends included
+  StatusArgs st;
+  st.to = args.to;
+  EXPECT_EQ(run_status(st), 0);
+}
+
+TEST_F(SendTest, JumpInAFileIsRejectedWithExitOneAndNothingMoves) {
+  args.path = csv("jump.csv", 10.0, 20);
+  EXPECT_EQ(run_send(args), 1);
+  EXPECT_EQ(cycle->starts.load(), 0u);
+}
+
+TEST_F(SendTest, LateRejectionOfTheGeneratedPipeBrideStopsTheRunWithExitOne) {
+  // Mid strategy at the default placement: joint 3 comes within the margin late in the turn
+  // (sample ~5754 of 7000), beyond the ring's prefill, so the run starts and is then stopped.
+  args.path = "pipe-bride";
+  EXPECT_EQ(run_send(args), 1);
+  EXPECT_EQ(cycle->starts.load(), 1u);
+  EXPECT_EQ(cycle->stops.load(), 1u);
+  EXPECT_LT(cycle->executed.load(), 5754u);
+}
+
+TEST_F(SendTest, UnreachableServerIsAOneLineError) {
+  args.to = "127.0.0.1:1";
+  try {
+    run_send(args);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot connect to 127.0.0.1:1"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace weldpath
