@@ -118,6 +118,11 @@ void IntakeServer::poll_once(int timeout_ms) {
     const std::size_t i = slot[k];
     if (clients_[i].fd != fds[k].fd) continue;
     if (fds[k].revents & POLLOUT) flush_client(clients_[i]);
+    // A peer gone while its frame waits for ring space: nothing more will come from it.
+    if ((fds[k].revents & (POLLHUP | POLLERR)) && clients_[i].deferred) {
+      close_client(i);
+      continue;
+    }
     if (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) read_client(i);
   }
   watch_run();

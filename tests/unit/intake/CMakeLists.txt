@@ -10,3 +10,9 @@ add_executable(intake_host_tests path_files_test.cpp send_test.cpp)
 target_link_libraries(intake_host_tests PRIVATE weldpath_lib GTest::gtest_main Threads::Threads
                       arcsym_warnings)
 gtest_discover_tests(intake_host_tests PROPERTIES LABELS unit)
+
+# `weldpath check` on the command line: exit statuses and one-line errors.
+add_test(NAME intake.weldpath_check_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh $<TARGET_FILE:weldpath>
+                 ${CMAKE_CURRENT_BINARY_DIR}/check_cli)
+set_tests_properties(intake.weldpath_check_cli PROPERTIES LABELS unit)
