@@ -87,7 +87,7 @@ TEST(ProtocolMessages, StatusRoundTripsAndRefusesUnknownStates) {
   m.token = 0xDEADBEEF;
   std::uint8_t buf[kMaxPayload];
   const std::size_t n = encode(m, buf, sizeof buf);
-  ASSERT_GT(n, 0u);
+  ASSERT_EQ(n, 266u);  // the layout documented in protocol_messages.hpp
   StatusMessage back;
   ASSERT_TRUE(decode(buf, n, back));
   EXPECT_EQ(back.status.state, ControllerState::running);

@@ -21,7 +21,14 @@
 //                    u32 samples validated so far
 //   ERROR            u32 sequence of the offending frame, u16 ErrorCode, u32 sample index
 //                    (kNoSample: none), u8 text length (<= 200), text
-//   STATUS/TELEMETRY/RUN_END  the StatusMessage below
+//   STATUS/TELEMETRY/RUN_END  StatusMessage: u8 state, u8 last_stop, u8 fault_node,
+//                    u16 fault_code, u32 path_index, u32 path_length, f64[6] theta,
+//                    f64[6] actual, f64[6] margin, f64 virtual_joint, f64 position_error,
+//                    f64 max_position_error, f64 axis_error, f64 rcond, u64 cycles,
+//                    u64 overruns, u32 latency p50/p99/max ns, u32 compute p50/max ns,
+//                    u64 heap_allocations, u64 ring_underruns, u32 last_token,
+//                    u8 intake state, u32 validated, u32 credit, u32 token (the client's START
+//                    token of the current or last run); 266 bytes
 #pragma once
 
 #include <array>
