@@ -35,7 +35,7 @@ if [ "$scenario" = stream ]; then
 fi
 
 status=0
-"$root/tools/arcsym" target-run --timeout 150 --share "$art" -- sh /share/scenario.sh || status=$?
+"$root/tools/arcsym" target-run --timeout 150 ${ARCSYM_HAL_TARGET_ARGS:-} --share "$art" -- sh /share/scenario.sh || status=$?
 if [ "$status" != "$expect" ]; then
   echo "hal target test $scenario: target-run exited with $status, expected $expect" >&2
   exit 1

@@ -6,6 +6,7 @@
 
 #include "arcsym/hal/canopen/codec.hpp"
 #include "puma_drives/drive_node.hpp"
+#include "puma_drives/drive_set.hpp"
 
 namespace co = arcsym::hal::canopen;
 using puma_drives::DriveNode;
@@ -208,4 +209,26 @@ TEST(DriveNode, HeartbeatAtTheConfiguredPeriod) {
   }
   for (const auto& f : d.out) beats += f.can_id == 0x702u && f.data[0] == 0x7F;
   EXPECT_EQ(beats, 10);
+}
+
+TEST(DriveSet, SilencedNodeDoesNotHoldTheNextDeadline) {
+  // Regression: the socket loop sleeps until next_deadline_ns(); a silenced node's heartbeat
+  // deadline stopped moving and made the emulator spin at real-time priority.
+  puma_drives::DriveSet set({});
+  std::int64_t t = 0;
+  set.power_on(t);
+  co::Frame f{};
+  for (std::uint8_t id = 1; id <= 6; ++id)
+    set.on_frame(co::encode_sdo_request({co::SdoKind::DownloadRequest, id, 0x1017, 0, 50, 2}), t);
+  while (set.pop_due(t, f)) {
+  }
+  ASSERT_EQ(set.command("silence 3", t).rfind("ok", 0), 0u);
+  for (int k = 0; k < 20; ++k) {
+    t = set.next_deadline_ns();
+    ASSERT_LT(t, INT64_MAX);
+    set.tick(t);
+    while (set.pop_due(t, f)) EXPECT_NE(f.can_id, 0x703u);
+    EXPECT_GT(set.next_deadline_ns(), t) << "deadline did not advance at step " << k;
+  }
+  EXPECT_GE(t, 19 * 50'000'000);  // time moved on, one 50 ms heartbeat per step
 }

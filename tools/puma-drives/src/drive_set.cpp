@@ -111,7 +111,10 @@ bool DriveSet::pop_due(std::int64_t now, Frame& out) {
 std::int64_t DriveSet::next_deadline_ns() const {
   std::int64_t t = INT64_MAX;
   for (const Pending& p : queue_) t = std::min(t, p.due_ns);
-  for (const DriveNode& n : nodes_) t = std::min(t, n.next_deadline_ns());
+  // A silenced node's timers do not run (tick() skips it): its stale heartbeat deadline must
+  // not count, or the socket loop would spin on a deadline that never moves.
+  for (const DriveNode& n : nodes_)
+    if (!inj_.silent[n.id()]) t = std::min(t, n.next_deadline_ns());
   return t;
 }
 
