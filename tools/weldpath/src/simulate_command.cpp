@@ -77,8 +77,9 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
   s->add_option("--margin", a.margin, "joint-limit margin the check demands [rad]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  s->add_option("--mean-iterations", a.mean_iterations, "bound on the eq. 8 iteration")
-      ->check(CLI::Range(1, 1000))
+  s->add_option("--mean-iterations", a.mean_iterations,
+                "bound on the eq. 8 iteration (0: use --theta-bar as theta_Lambda, as weldctl does)")
+      ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   s->add_flag("--no-plots", a.no_plots, "skip joints.png and task.png");
   s->add_flag("--quiet", a.quiet, "print only errors");
@@ -141,8 +142,9 @@ int run_simulate(const SimulateArgs& a) {
                 path->name().c_str(), a.strategy.c_str(), a.turns, r.rows.size() - 1, a.cycle_ms,
                 wall);
     if (r.strategy == arcsym::Strategy::mean)
-      std::printf("  theta_Lambda after %d iteration(s)%s\n", r.mean_iterations,
-                  r.mean_converged ? "" : " (NOT converged)");
+      std::printf(a.mean_iterations == 0 ? "  theta_Lambda given (--theta-bar), not iterated\n"
+                                         : "  theta_Lambda after %d iteration(s)%s\n",
+                  r.mean_iterations, r.mean_converged ? "" : " (NOT converged)");
     print_vec_deg("theta-bar [deg]", r.theta_bar);
     print_vec_deg("joint range [deg]", r.whole.range);
     print_vec_deg("min limit margin [deg]", r.whole.min_margin);
