@@ -3,9 +3,11 @@
 # Builds the target image, predicts the run offline (weldpath simulate), boots the target with
 # the drive emulator and weldctl on vcan0, streams the path with `weldpath send` through a
 # 127.0.0.1 forward, then compares the executed run with the prediction (weldpath compare).
-# ARCSYM_DEMO_PERIOD (s per turn, default 56: the paper's 280 s time-scaled by 5),
-# ARCSYM_DEMO_STRATEGY (none|mid|mean), ARCSYM_DEMO_PLACEMENT (x,y,z,yaw) and
-# ARCSYM_DEMO_THETA_BAR (theta_Lambda for mean) change the run.
+# Defaults: the mean-joint strategy at the placement `weldpath place` found (docs/reproduction.md,
+# "Assembly placement"), with its theta_Lambda, one turn of 56 s (the paper's 280 s time-scaled
+# by 5) and the null-space gain scaled by the same 5 so the self-motion keeps pace with the path.
+# ARCSYM_DEMO_PERIOD, ARCSYM_DEMO_STRATEGY (none|mid|mean), ARCSYM_DEMO_PLACEMENT (x,y,z,yaw),
+# ARCSYM_DEMO_THETA_BAR and ARCSYM_DEMO_K_NULL change the run.
 cmd_demo() {
   local t0=$SECONDS
   cmd_build release >&2
@@ -13,9 +15,10 @@ cmd_demo() {
   local wp="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath"
   local out="$ARCSYM_ROOT/build/demo"
   local period=${ARCSYM_DEMO_PERIOD:-56}
-  local strategy=${ARCSYM_DEMO_STRATEGY:-none}
-  local placement=${ARCSYM_DEMO_PLACEMENT:-0,0,0,0}
-  local theta_bar=${ARCSYM_DEMO_THETA_BAR:-0,-1.5707963267948966,1.5707963267948966,0,0,0}
+  local strategy=${ARCSYM_DEMO_STRATEGY:-mean}
+  local placement=${ARCSYM_DEMO_PLACEMENT:-0.356592,0.0620453,0.151352,0.282006}
+  local theta_bar=${ARCSYM_DEMO_THETA_BAR:-1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912}
+  local k_null=${ARCSYM_DEMO_K_NULL:-5}
   local home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
   rm -rf "$out"
   mkdir -p "$out/target" "$out/files"
@@ -25,6 +28,7 @@ cmd_demo() {
   IFS=, read -r x y z yaw <<<"$placement"
   sed -e "s|^strategy = .*|strategy = \"$strategy\"|" \
       -e "s|^theta_bar = .*|theta_bar = [${theta_bar//,/, }]|" \
+      -e "s|^k_null = .*|k_null = $k_null|" \
       -e "s|^address = .*|address = \"0.0.0.0\"   # inside the target; the host reaches it only via qemu's 127.0.0.1 forward|" \
       -e "s|^xyz = .*|xyz = [$x, $y, $z]|" -e "s|^yaw = .*|yaw = $yaw|" \
       -e "s|^theta = .*|theta = [${home//,/, }]|" \
@@ -33,8 +37,10 @@ cmd_demo() {
   cp "$ARCSYM_ROOT/tools/demo/guest.sh" "$out/files/guest.sh"
 
   log "demo: offline prediction (strategy $strategy, ${period} s per turn, 1 s ramps)"
+  # --mean-iterations 0: theta-bar as given, the computation weldctl runs.
   "$wp" simulate --path pipe-bride --strategy "$strategy" --period "$period" --ramp-s 1 --turns 1 \
-    --placement "$placement" --theta-bar "$theta_bar" --seed "$home" --out "$out/offline" \
+    --placement "$placement" --theta-bar "$theta_bar" --k-null "$k_null" --mean-iterations 0 \
+    --seed "$home" --out "$out/offline" \
     >"$out/offline.txt" || { cat "$out/offline.txt"; die "demo: the offline prediction failed"; }
 
   local port i
