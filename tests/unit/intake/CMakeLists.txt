@@ -16,3 +16,11 @@ add_test(NAME intake.weldpath_check_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh $<TARGET_FILE:weldpath>
                  ${CMAKE_CURRENT_BINARY_DIR}/check_cli)
 set_tests_properties(intake.weldpath_check_cli PROPERTIES LABELS unit)
+
+# No heap in the intake loop: counted by interposing malloc, which the sanitizers own.
+if(NOT ARCSYM_SANITIZE)
+  add_executable(intake_no_heap_tests intake_no_heap_test.cpp)
+  target_link_libraries(intake_no_heap_tests PRIVATE arcsym_firmware_intake GTest::gtest_main
+                        Threads::Threads arcsym_warnings)
+  gtest_discover_tests(intake_no_heap_tests PROPERTIES LABELS unit)
+endif()

@@ -1,0 +1,130 @@
+// The intake loop allocates nothing after construction: malloc/calloc/realloc are counted on
+// the server's thread only (this executable interposes them), over a whole session of loads,
+// a streamed run, telemetry, status, a rejection and malformed frames.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include "arcsym/firmware/intake_server.hpp"
+#include "fake_cycle.hpp"
+#include "test_client.hpp"
+
+namespace {
+thread_local bool t_counting = false;
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+// Interposed for the whole process (operator new comes here too); counted on one thread.
+void* malloc(std::size_t n) {
+  if (t_counting) ++g_allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  if (t_counting) ++g_allocations;
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  if (t_counting) ++g_allocations;
+  return __libc_realloc(p, n);
+}
+}
+
+namespace arcsym::firmware {
+namespace {
+
+using namespace protocol;
+
+TEST(IntakeNoHeap, AWholeSessionAllocatesNothingOnTheServerThread) {
+  WeldctlConfig config;
+  config.controller.dt = 0.04;
+  config.controller.strategy = Strategy::none;
+  config.listen_port = 0;
+  WeldPathRing ring;
+  CommandMailbox mailbox;
+  StatusBoard board;
+  testing::FakeCycle cycle(ring, mailbox, board, config.home);
+  auto server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
+  char err[160];
+  ASSERT_TRUE(server->listen(err, sizeof err)) << err;
+  std::atomic<bool> quit{false};
+  std::atomic<long> counted_polls{0};
+  std::thread t([&] {
+    t_counting = true;
+    while (!quit) {
+      server->poll_once(1);
+      ++counted_polls;
+    }
+    t_counting = false;
+  });
+
+  testing::TestClient c(server->port());
+  ASSERT_TRUE(c.connected());
+  Hello h;
+  c.send(MsgType::hello, h);
+  HelloAck ha;
+  ASSERT_TRUE(c.expect(MsgType::hello_ack, ha));
+  c.send_u32(MsgType::telemetry_subscribe, 10);
+  Ack a;
+  ASSERT_TRUE(c.expect(MsgType::ack, a));
+  // A rejected five-DOF path (NaN) and malformed frames.
+  c.send(MsgType::path_begin, PathBegin{20, 0.04});
+  ASSERT_TRUE(c.expect(MsgType::ack, a));
+  PathSamples b;
+  b.count = 20;
+  for (std::size_t k = 0; k < 20; ++k) b.samples[k] = {{0.1, 0.6, -0.59}, {0.0, 0.0, -1.0}};
+  b.samples[7].p[0] = std::numeric_limits<double>::quiet_NaN();
+  c.send(MsgType::path_samples, b);
+  Error e;
+  ASSERT_TRUE(c.expect(MsgType::error, e));
+  const char junk[] = "garbage";
+  c.raw(reinterpret_cast<const std::uint8_t*>(junk), sizeof junk);
+  ASSERT_TRUE(c.expect(MsgType::error, e));
+  // A streamed run to its end, with status requests on the way.
+  c.send(MsgType::path_pipe_bride, PathPipeBride{});
+  ASSERT_TRUE(c.expect(MsgType::ack, a));
+  c.send(MsgType::start, Token{1});
+  ASSERT_TRUE(c.expect(MsgType::ack, a));
+  c.send_payload(MsgType::status_req, nullptr, 0);
+  testing::Frame f;
+  bool ended = false;
+  while (!ended && c.receive(f, 20000)) ended = f.type == MsgType::run_end;
+  EXPECT_TRUE(ended);
+  quit = true;
+  t.join();
+  EXPECT_GT(counted_polls.load(), 10);
+  EXPECT_EQ(cycle.executed.load(), 7000u);
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+// The counter counts: an allocation on a counting thread shows up (so a zero above means
+// something).
+TEST(IntakeNoHeap, TheCounterSeesAnAllocation) {
+  const long before = g_allocations.load();
+  std::thread t([] {
+    t_counting = true;
+    // Calls the compiler may not elide (a new-expression it may): operator new inside
+    // libstdc++, then malloc itself.
+    void* a = ::operator new(64);
+    void* (*volatile m)(std::size_t) = std::malloc;
+    void* b = m(64);
+    t_counting = false;
+    ::operator delete(a);
+    std::free(b);
+  });
+  t.join();
+  EXPECT_EQ(g_allocations.load(), before + 2);
+}
+
+}  // namespace
+}  // namespace arcsym::firmware
