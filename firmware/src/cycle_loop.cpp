@@ -59,7 +59,15 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
     timing_.latency.scan_step(80);
     timing_.compute.scan_step(80);
     ++timing_.cycles;
-    if (done > deadline + period_ns_) ++timing_.overruns;
+    if (done > deadline + period_ns_) {
+      // Overrun: the next release has passed already. Skip the releases that are gone (as
+      // cyclictest does) instead of running them back to back, which would report one stall
+      // as hundreds of late cycles and send the drives a burst of targets.
+      ++timing_.overruns;
+      const std::int64_t missed = (done - deadline) / period_ns_;
+      timing_.missed_releases += static_cast<std::uint64_t>(missed);
+      deadline += missed * period_ns_;
+    }
 
     ControllerStatus& st = ctl_.status();
     st.stats.cycles = timing_.cycles;

@@ -141,7 +141,8 @@ bool write_json(const std::string& path, const WeldctlConfig& cfg, const LoopTim
   if (!f) return false;
   std::fprintf(f, "{\n  \"program\": \"weldctl --bench-cycle\",\n  \"period_ns\": %" PRId64 ",\n",
                static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5));
-  std::fprintf(f, "  \"cycles\": %" PRIu64 ",\n  \"overruns\": %" PRIu64 ",\n", t.cycles, t.overruns);
+  std::fprintf(f, "  \"cycles\": %" PRIu64 ",\n  \"overruns\": %" PRIu64 ",\n  \"missed_releases\": %" PRIu64 ",\n",
+               t.cycles, t.overruns, t.missed_releases);
   std::fprintf(f, "  \"cpu\": %d,\n  \"pinned\": %s,\n  \"sched_fifo\": %s,\n  \"priority\": %d,\n",
                cfg.cpu, rt.pinned ? "true" : "false", rt.fifo ? "true" : "false", rt.priority);
   std::fprintf(f, "  \"memory_locked\": %s,\n  \"heap_allocations\": %" PRIu64 ",\n",
@@ -335,9 +336,9 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   const LoopTiming& t = loop.timing();
   ControllerStatus st;
   board->read(st);
-  std::printf("weldctl: %" PRIu64 " cycles, %" PRIu64 " overruns; wake-up latency p50 %.1f us, p99 %.1f us, "
+  std::printf("weldctl: %" PRIu64 " cycles, %" PRIu64 " overruns (%" PRIu64 " releases skipped); wake-up latency p50 %.1f us, p99 %.1f us, "
               "max %.1f us; compute p50 %.1f us, max %.1f us; heap allocations during the run: %" PRIu64 "\n",
-              t.cycles, t.overruns, t.latency.percentile_ns(0.5) * 1e-3,
+              t.cycles, t.overruns, t.missed_releases, t.latency.percentile_ns(0.5) * 1e-3,
               t.latency.percentile_ns(0.99) * 1e-3, t.latency.max_ns() * 1e-3,
               t.compute.percentile_ns(0.5) * 1e-3, t.compute.max_ns() * 1e-3, loop.heap_calls_during_run());
   if (!opts.json_out.empty() &&
