@@ -29,7 +29,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Programs that run on the Linux target are linked statically (the image carries no C library)
 # and listed in <build>/target-manifest.txt, which `tools/arcsym target-image` copies into /bin.
 define_property(GLOBAL PROPERTY ARCSYM_TARGET_BINARIES BRIEF_DOCS "programs for the target image")
+# Sanitizer builds cannot link statically: there the programs stay host programs.
 function(arcsym_target_binary tgt)
+  if(ARCSYM_SANITIZE)
+    return()
+  endif()
   target_link_options(${tgt} PRIVATE -static)
   set_property(GLOBAL APPEND PROPERTY ARCSYM_TARGET_BINARIES "$<TARGET_FILE:${tgt}>")
 endfunction()
