@@ -80,7 +80,9 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
     heap_during_ = g_heap_calls.load(std::memory_order_relaxed) - heap_at_start;
     st.heap_allocations = heap_during_;
     board_.publish(st);
-    if (trace_ && st.state != ControllerState::idle)
+    // Trace from the first run on, the holds after it included (the drives' final positions).
+    tracing_ = tracing_ || st.state != ControllerState::idle;
+    if (trace_ && tracing_)
       trace_->push({timing_.cycles, st.state, st.path_index, st.theta, st.virtual_joint, st.actual});
   }
 }

@@ -39,8 +39,18 @@ const char* to_string(PathFault f) {
   return "?";
 }
 
+namespace {
+
+ControllerConfig augmented(ControllerConfig c) {
+  if (c.strategy == Strategy::none) c.strategy = Strategy::mid;
+  return c;
+}
+
+}  // namespace
+
 PathValidator::PathValidator(const WeldctlConfig& config, const ValidatorTolerances& tol)
     : core_(make_controller(config.controller)),
+      free_roll_(make_controller(augmented(config.controller))),
       limits_(config.supervision),
       band_(command_band(config.controller.model.limits, config.supervision.limit_margin_rad)),
       placement_(config.placement),
@@ -49,6 +59,7 @@ PathValidator::PathValidator(const WeldctlConfig& config, const ValidatorToleran
 
 void PathValidator::begin(const Vec7& current) {
   current_ = current;
+  seed_ = current;
   start_theta_ = current;
   started_ = false;
   have_pending_ = false;
@@ -108,7 +119,7 @@ bool PathValidator::check_input(const Vec3& p, const Vec3& q, std::uint32_t inde
 }
 
 bool PathValidator::solve_start(const PathSample& base, std::uint32_t index) {
-  const IkResult ik = solve_initial_configuration(core_, base.pose, current_);
+  const IkResult ik = solve_initial_configuration(core_, base.pose, seed_);
   if (!ik.converged && (ik.position_error > tol_.ik_tolerance || ik.axis_error > tol_.ik_tolerance)) {
     reject(PathFault::unreachable, index,
            "first pose unreachable from the current joints: tip error %.3g m, axis error %.3g rad "
@@ -209,10 +220,29 @@ bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool la
   return true;
 }
 
+void PathValidator::choose_first_frame(const Vec3& q_part, const Vec3& p_part) {
+  // A five-DOF sample leaves the roll about q free, but the six-joint strategy tracks the whole
+  // frame, so the roll decides whether the start is reachable at all. Let the augmented chain
+  // choose it (its virtual joint is the roll): solve there, then read the frame the six robot
+  // joints give with the virtual joint where the six-joint run holds it. Same tip and axis,
+  // the roll a six-joint posture reaches, and that posture seeds the start solve.
+  if (core_.config.strategy != Strategy::none) return;
+  Pose target;
+  target.p = placement_.R * p_part + placement_.p;
+  target.R = frame_about_axis(placement_.R * q_part, placement_.R * x_hint_);
+  const IkResult ik = solve_initial_configuration(free_roll_, target, current_);
+  if (!ik.converged && (ik.position_error > tol_.ik_tolerance || ik.axis_error > tol_.ik_tolerance))
+    return;  // the start solve will report it
+  seed_.head<6>() = ik.theta.head<6>();
+  seed_(6) = current_(6);
+  x_hint_ = placement_.R.transpose() * forward_kinematics(core_.config.model.chain, seed_).R.col(0);
+}
+
 bool PathValidator::push(const PartSample& s, RingSample& out) {
   if (rejected()) return false;
   const std::uint32_t index = inputs_++;
   if (!check_input(s.p, s.q, index)) return false;
+  if (index == 0) choose_first_frame(s.q, s.p);
   Pose pose;
   pose.R = frame_about_axis(s.q, x_hint_);
   pose.p = s.p;

@@ -290,13 +290,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   std::uint64_t max_cycles = opts.max_cycles;
   if (opts.bench && max_cycles == 0)
     max_cycles = static_cast<std::uint64_t>(opts.bench_duration_s / cfg.controller.dt + 0.5);
-  std::atomic<bool> rt_ready{false};
-  std::thread cycle([&] {
-    make_thread_realtime(rt, cfg.cpu, cfg.priority);
-    rt_ready.store(true);
-    loop.run(quit, max_cycles);
-  });
-  while (!rt_ready.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // Made before the cycle starts: creating a thread allocates.
   std::thread watcher;
   if (opts.exit_after_run) {
     // Ends weldctl half a second after a run ends, so the drives' final positions are read.
@@ -314,6 +308,13 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       }
     });
   }
+  std::atomic<bool> rt_ready{false};
+  std::thread cycle([&] {
+    make_thread_realtime(rt, cfg.cpu, cfg.priority);
+    rt_ready.store(true);
+    loop.run(quit, max_cycles);
+  });
+  while (!rt_ready.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::printf("weldctl: cycle running: memory %s, CPU %d %s, %s\n",
               rt.memory_locked ? "locked" : "NOT locked", cfg.cpu, rt.pinned ? "pinned" : "not pinned",
               rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER");

@@ -81,10 +81,11 @@ int run_compare(const CompareArgs& a) {
   double max_dtheta = 0.0, max_tip = 0.0;
   std::size_t compared = 0, last_index = 0;
   for (const CsvRow& r : exec) {
+    // The first row of each new path index holds the command computed from that sample (the
+    // last one is already "stopping"); later rows with the same index are ramps and holds.
     const std::size_t j = static_cast<std::size_t>(r.v[14]);
-    const bool running = r.tail.rfind("running", 0) == 0;
-    if (!running || j == 0 || j >= pred.size()) continue;
-    last_index = std::max(last_index, j);
+    if (j == 0 || j <= last_index || j >= pred.size()) continue;
+    last_index = j;
     arcsym::Vec7 th, thp;
     for (int i = 0; i < 7; ++i) {
       th(i) = r.v[1 + i];

@@ -26,7 +26,7 @@ struct LoopTiming {
 
 class CycleLoop {
  public:
-  /// `trace`, when given, receives one record per cycle outside idle.
+  /// `trace`, when given, receives one record per cycle from the first run on.
   CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard& board,
             std::int64_t period_ns, TraceRing* trace = nullptr);
 
@@ -42,6 +42,7 @@ class CycleLoop {
   StatusBoard& board_;
   std::int64_t period_ns_;
   TraceRing* trace_;
+  bool tracing_ = false;
   LoopTiming timing_;
   std::uint64_t heap_during_ = 0;
 };

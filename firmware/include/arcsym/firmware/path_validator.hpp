@@ -108,7 +108,10 @@ class PathValidator {
   void explain_stop(StopReason why, std::uint32_t index, const Vec6& next, const Vec6& rate,
                     const Vec6& accel, const CycleResult& r);
 
+  void choose_first_frame(const Vec3& q_part, const Vec3& p_part);
+
   Controller core_;
+  Controller free_roll_;  ///< the augmented chain: picks the first frame's roll (strategy none)
   SupervisionLimits limits_;
   JointBand band_;
   Pose placement_;
@@ -117,6 +120,7 @@ class PathValidator {
 
   // Per path.
   Vec7 current_ = Vec7::Zero();
+  Vec7 seed_ = Vec7::Zero();      ///< where the start solve begins
   Vec7 start_theta_ = Vec7::Zero();
   bool started_ = false;          ///< the start configuration is solved
   bool have_pending_ = false;     ///< push(): a sample waits for its successor
