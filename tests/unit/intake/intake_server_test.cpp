@@ -37,9 +37,8 @@ WeldctlConfig test_config(Strategy strategy) {
 class IntakeServerTest : public ::testing::Test {
  protected:
   /// Without avoidance the pipe-bride's whole turn stays inside the limits at the default
-  /// placement (mid leaves them late in the turn: docs/reproduction.md). Five-DOF samples need
-  /// the augmented chain: their frame's rotation about q is the validator's choice, which only
-  /// the virtual joint absorbs for sure.
+  /// placement (mid leaves them late in the turn: docs/reproduction.md). The five-DOF tests
+  /// run with mid, weldctl's default, on paths short enough to stay inside.
   virtual Strategy strategy() const { return Strategy::none; }
 
   void SetUp() override {

@@ -209,3 +209,22 @@ TEST(PathValidator, TimeScaledPipeBrideNeedsItsRamps) {
 
 }  // namespace
 }  // namespace arcsym::firmware
+
+namespace arcsym::firmware {
+namespace {
+
+// Five-DOF samples under the six-joint strategy: the roll about q is the validator's choice,
+// and it must be one the six joints reach (here the default x hint alone is not).
+TEST(PathValidator, FiveDofSamplesUnderTheSixJointStrategyGetAReachableRoll) {
+  WeldctlConfig cfg = config(0.04);
+  cfg.controller.strategy = Strategy::none;
+  PathValidator v(cfg);
+  const auto out = run(v, pipe_bride_points(PipeBride{}, 0.04, 300));
+  EXPECT_FALSE(v.rejected()) << v.reason();
+  ASSERT_EQ(out.size(), 300u);
+  EXPECT_EQ(v.start_theta()(6), 0.0);  // the six-joint run holds the virtual joint
+  EXPECT_LT(v.figures().max_axis_error, 1e-6);
+}
+
+}  // namespace
+}  // namespace arcsym::firmware
