@@ -51,7 +51,10 @@ void IntakeServer::drop_path() {
 void IntakeServer::reject_path(std::uint32_t seq) {
   intake_ = IntakeState::rejected;
   have_held_ = false;
-  if (run_active_) stop_pending_ = true;  // streamed: stop before the bad sample is reached
+  if (run_active_) {  // streamed: stop now, long before the cycle reaches the bad sample
+    stop_pending_ = true;
+    post_pending_stop(read_status());
+  }
   if (owner_ >= 0)
     send_error(clients_[static_cast<std::size_t>(owner_)], seq, ErrorCode::path_rejected,
                validator_.fault_index(), "%s", validator_.reason());
@@ -395,18 +398,21 @@ void IntakeServer::on_reset(Client& c, const FrameHeader& h, const std::uint8_t*
   send_ack(c, h.sequence);
 }
 
+void IntakeServer::post_pending_stop(const ControllerStatus& s) {
+  if (!stop_pending_) return;
+  if (!is_running(s.state) && !run_active_) {
+    stop_pending_ = false;  // nothing to stop
+    return;
+  }
+  CommandRequest r;
+  r.command = Command::stop;
+  r.token = next_token_++;
+  if (mailbox_.post(r)) stop_pending_ = false;  // else: the mailbox is busy, retry next pass
+}
+
 void IntakeServer::watch_run() {
   const ControllerStatus s = read_status();
-  if (stop_pending_) {
-    if (!is_running(s.state) && !run_active_) {
-      stop_pending_ = false;  // nothing to stop
-    } else {
-      CommandRequest r;
-      r.command = Command::stop;
-      r.token = next_token_++;
-      if (mailbox_.post(r)) stop_pending_ = false;
-    }
-  }
+  post_pending_stop(s);
   if (!run_active_) return;
   if (is_running(s.state)) run_seen_running_ = true;
   // The cycle took START (tokens increase) and the run is over: it ran and came to rest, or

@@ -105,6 +105,7 @@ class IntakeServer {
   void reject_path(std::uint32_t seq);
   void generate();
   void watch_run();
+  void post_pending_stop(const ControllerStatus& s);
   void drop_path();
   bool push(const RingSample& s);
   bool may_push() const;
