@@ -23,7 +23,7 @@ expect() {  # expect STATUS PATTERN -- command...
 expect 0 "verdict: OK" -- "$weldpath" check pipe-bride --strategy none --max-turns 2
 expect 0 "turns possible within the limits minus the margin: 1 of 2" -- \
   "$weldpath" check pipe-bride --strategy none --max-turns 2
-expect 1 "REJECTED: sample 57545: joint 3" -- "$weldpath" check pipe-bride --max-turns 1
+expect 1 "REJECTED: sample [0-9]*: joint 3 would reach" -- "$weldpath" check pipe-bride --max-turns 1
 # Time-scaled without ramps: refused at the first sample; with ramps: accepted.
 expect 1 "starting from rest: add a ramp" -- "$weldpath" check pipe-bride --strategy none --period 28 --max-turns 1
 expect 0 "verdict: OK" -- "$weldpath" check pipe-bride --strategy none --period 28 --ramp-s 2 --max-turns 1

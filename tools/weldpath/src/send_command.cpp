@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <csignal>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +20,15 @@ namespace proto = arcsym::firmware::protocol;
 using proto::MsgType;
 
 namespace {
+
+// Ctrl-C during a run must stop the robot, not just the client: the first one sends STOP and
+// waits for the run's end, a second one leaves at once (the default action, restored).
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void on_interrupt(int) {
+  g_interrupted = 1;
+  std::signal(SIGINT, SIG_DFL);
+}
 
 /// Progress on stderr: one line rewritten in place on a terminal, a line per 10 % in a log.
 class Progress {
@@ -65,9 +76,22 @@ class Session {
   /// The next frame that is not TELEMETRY (throws after timeout_ms of silence).
   Frame next(int timeout_ms) {
     Frame f;
+    int silent_ms = 0;
     for (;;) {
-      if (!c_.receive(f, timeout_ms))
-        throw std::runtime_error("weldctl went silent for " + std::to_string(timeout_ms) + " ms");
+      // Short waits, so an interrupt is acted on within 100 ms.
+      if (g_interrupted && !stop_sent) {
+        stop_sent = true;
+        progress_.done();
+        std::fprintf(stderr, "weldpath: interrupted: stopping the robot (Ctrl-C again to leave)\n");
+        c_.send(MsgType::stop, proto::Token{token});
+      }
+      if (!c_.receive(f, 100)) {
+        silent_ms += 100;
+        if (silent_ms >= timeout_ms)
+          throw std::runtime_error("weldctl went silent for " + std::to_string(timeout_ms) + " ms");
+        continue;
+      }
+      silent_ms = 0;
       if (f.type != MsgType::telemetry) return f;
       const auto m = f.as<proto::StatusMessage>();
       credit = m.credit;
@@ -95,6 +119,7 @@ class Session {
   }
 
   std::uint32_t token = 0;  ///< of our START: telemetry of earlier runs shows no progress
+  bool stop_sent = false;   ///< after an interrupt
   std::uint32_t credit = 0;
   std::string error;
   bool ended = false;
@@ -115,12 +140,17 @@ bool stream_samples(IntakeClient& c, Session& s, const std::vector<PathPoint>& s
   std::uint32_t sent = 0;
   bool started = false;
   auto start = [&] {
+    if (g_interrupted) {
+      s.error = "interrupted before the start";
+      return false;
+    }
     c.send(MsgType::start, proto::Token{token});
     started = true;
     return s.answer(10000);
   };
   proto::PathSamples b;
   while (sent < n) {
+    if (g_interrupted) return started;  // before the start: nothing moves; after: STOP is sent
     if (s.credit == 0) {
       if (!started) {
         if (!start()) return false;
@@ -177,6 +207,8 @@ void add_send_command(CLI::App& app, SendArgs& a) {
 int run_send(const SendArgs& a) {
   IntakeClient c(a.to);
   const proto::HelloAck hello = c.hello();
+  g_interrupted = 0;
+  std::signal(SIGINT, on_interrupt);
   Progress progress(a.quiet);
   Session s(c, progress);
   c.send_u32(MsgType::telemetry_subscribe, static_cast<std::uint32_t>(a.telemetry_ms));
@@ -192,8 +224,12 @@ int run_send(const SendArgs& a) {
     m.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.0;
     c.send(MsgType::path_pipe_bride, m);
     if (s.answer(60000)) {
-      c.send(MsgType::start, proto::Token{token});
-      running = s.answer(10000);
+      if (g_interrupted) {
+        s.error = "interrupted before the start";
+      } else {
+        c.send(MsgType::start, proto::Token{token});
+        running = s.answer(10000);
+      }
     }
   } else {
     Timing timing;
@@ -206,6 +242,7 @@ int run_send(const SendArgs& a) {
     running = stream_samples(c, s, lp.samples, hello.cycle_s, token);
   }
   if (!running && !s.ended) {
+    std::signal(SIGINT, SIG_DFL);
     progress.done();
     std::fprintf(stderr, "weldpath: path not started: %s\n", s.error.c_str());
     return 1;
@@ -219,6 +256,7 @@ int run_send(const SendArgs& a) {
       s.ended = true;
     }
   }
+  std::signal(SIGINT, SIG_DFL);
   progress.update(s.end);
   progress.done();
   print_run_end(s.end);
