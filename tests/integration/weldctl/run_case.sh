@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# One end-to-end case of weldctl on the Linux target, driven from the host by weldpath:
+#   weld    the pipe-bride at the default 4 ms cycle; the executed commands equal the offline
+#           prediction (same core code on both sides), the drives end within one encoder count,
+#           no heap allocation during the run
+#   reject  a path with a jump is refused before anything moves; weldctl stays idle and the
+#           drives never leave their start
+#   kill    drive 3 stops answering mid-path: weldpath reports the fault and exits non-zero,
+#           weldctl quick-stops the others and ends in fault
+# usage: run_case.sh SOURCE_ROOT BUILD_DIR CASE
+set -uo pipefail
+root=$1 build=$2 case=$3
+wp="$build/tools/weldpath/weldpath"
+out="$build/target-artifacts/weldctl.$case"
+rm -rf "$out" && mkdir -p "$out/share" "$out/files"
+fail=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+
+# The demo's run: mean-joint strategy at the optimised placement, 56 s per turn.
+home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
+tb=1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912
+placement=0.356592,0.0620453,0.151352,0.282006
+sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^theta_bar = .*|theta_bar = [${tb//,/, }]|" \
+    -e 's|^k_null = .*|k_null = 5|' -e 's|^address = .*|address = "0.0.0.0"|' \
+    -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
+    -e "s|^theta = .*|theta = [${home//,/, }]|" "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
+echo "$home" >"$out/files/home.txt"
+: >"$out/files/drive-args.txt"
+cp "$root/tests/integration/weldctl/guest.sh" "$out/files/guest.sh"
+case $case in
+  kill) echo "--at '12:silence 3'" >"$out/files/drive-args.txt" ;;
+  reject) echo "--cycles 1500" >"$out/files/weldctl-args.txt" ;;
+esac
+
+port=0
+for _ in $(seq 1 50); do
+  port=$((20000 + RANDOM % 20000))
+  (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null || break
+done
+"$root/tools/arcsym" target-run --timeout 300 --cpus 2 --share "$out/share" \
+  --file "$out/files/weldctl.toml" --file "$out/files/home.txt" --file "$out/files/guest.sh" \
+  --file "$out/files/drive-args.txt" $( [ -f "$out/files/weldctl-args.txt" ] && echo --file "$out/files/weldctl-args.txt" ) \
+  --fwd "$port:5555" -- sh /files/guest.sh >"$out/target.log" 2>&1 &
+target=$!
+for _ in $(seq 1 240); do
+  "$wp" status --to "127.0.0.1:$port" >/dev/null 2>&1 && break
+  kill -0 $target 2>/dev/null || break
+  sleep 0.5
+done
+
+case $case in
+  weld)
+    "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null 5 \
+      --period 56 --ramp-s 1 --placement "$placement" --seed "$home" --no-plots --quiet --out "$out/offline"
+    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    send_rc=$?
+    wait $target
+    cat "$out/send.log"
+    check "weldpath send reports the path complete" "[ $send_rc -eq 0 ] && grep -q 'path complete' '$out/send.log'"
+    "$wp" compare --predicted "$out/offline/trajectory.csv" --executed "$out/share/executed.csv" \
+      --out "$out/compare" --no-plots >"$out/compare.log" 2>&1
+    cat "$out/compare.log"
+    check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
+    check "executed commands equal the offline prediction (< 1e-9 rad)" \
+      "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-9) }' '$out/compare/compare.json'"
+    check "drives end within one encoder count" \
+      "awk -F': ' '/final_max_counts/ { exit !(\$2 + 0 <= 1.0) }' '$out/compare/compare.json'"
+    check "no heap allocation during the run" "grep -q 'heap allocations during the run: 0' '$out/target.log'"
+    check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
+    ;;
+  reject)
+    # The pipe-bride as a CSV path (part frame), with a 20 cm jump halfway (4 cm per 4 ms cycle
+    # once resampled: beyond the 1 cm jump limit).
+    awk 'BEGIN {
+      pi = 3.141592653589793; w = 2 * pi / 2800; b = -0.75 * pi  # slow: starts from rest within the limits
+      print "t,px,py,pz,qx,qy,qz"
+      for (i = 0; i <= 200; i++) {
+        t = i * 0.02; a = pi / 2 + w * t
+        jump = (i >= 100) ? 0.2 : 0
+        printf "%.3f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", t, 0.1 * cos(w * t) + jump, 0.6 + 0.1 * sin(w * t), -0.59, sin(a) * sin(b), -cos(a) * sin(b), cos(b)
+      }
+    }' >"$out/jump.csv"
+    "$wp" send --to "127.0.0.1:$port" "$out/jump.csv" --quiet >"$out/send.log" 2>&1
+    send_rc=$?
+    "$wp" status --to "127.0.0.1:$port" >"$out/status.log" 2>&1
+    wait $target
+    cat "$out/send.log"
+    check "weldpath send exits non-zero on the rejection" "[ $send_rc -ne 0 ]"
+    check "the rejection names the jump" "grep -qi 'jump' '$out/send.log'"
+    check "weldctl stays idle" "grep -qi 'idle' '$out/status.log'"
+    check "nothing moved: no run was recorded" "[ ! -s '$out/share/executed.csv' ] || [ \$(wc -l <'$out/share/executed.csv') -le 1 ]"
+    check "weldctl ran to its cycle count (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
+    ;;
+  kill)
+    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    send_rc=$?
+    wait $target
+    cat "$out/send.log"
+    check "weldpath send exits non-zero" "[ $send_rc -ne 0 ]"
+    check "weldpath reports the lost drive" "grep -qiE 'heartbeat|node 3' '$out/send.log'"
+    check "weldctl logged the stop reason" "grep -q 'stop: heartbeat lost' '$out/target.log'"
+    check "weldctl ended in fault (exit 5)" "grep -q 'weldctl-exit=5' '$out/target.log'"
+    ;;
+esac
+[ $fail -eq 0 ] || { echo "--- target console ---"; tail -30 "$out/target.log"; }
+exit $fail
