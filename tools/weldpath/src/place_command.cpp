@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli_values.hpp"
+#include "plots.hpp"
 
 namespace weldpath {
 
@@ -68,34 +69,6 @@ nlohmann::json evaluation_json(const PlacementEvaluation& e, const PlaceOptions&
   return j;
 }
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
-void run_gnuplot(const std::string& script, const std::string& out_png) {
-  const std::string script_file = out_png + ".gp";
-  {
-    std::ofstream f(script_file);
-    if (!f) throw std::runtime_error("cannot write " + script_file);
-    f << script;
-  }
-  FILE* p = popen(("gnuplot " + quote(script_file) + " 2>&1").c_str(), "r");
-  if (!p) throw std::runtime_error("cannot start gnuplot");
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  std::remove(script_file.c_str());
-  if (status != 0) {
-    if (status == 127 << 8)
-      throw std::runtime_error("gnuplot not found: install gnuplot-nox (tools/arcsym setup)");
-    std::replace(out.begin(), out.end(), '\n', ' ');
-    throw std::runtime_error("gnuplot failed for " + out_png + ": " + out.substr(0, 300));
-  }
-}
-
 /// objective.csv: x, y, objective (NaN where unreachable), value, feasible; and the picture.
 void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const PlaceResult& r,
                     const PlaceOptions& o, const std::string& dir) {
@@ -121,9 +94,9 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
                 b.z, b.yaw * kDeg, o.search_cycle_s * 1e3, o.margin * kDeg, o.check_turns);
   std::ostringstream g;
   g << "set terminal pngcairo size 1000,820 font 'Sans,10'\n"
-    << "set output " << quote(dir + "/objective.png") << "\n"
+    << "set output " << gnuplot_quote(dir + "/objective.png") << "\n"
     << "set datafile separator ','\nset datafile missing 'NaN'\n"
-    << "set title " << quote(title) << " noenhanced\n"
+    << "set title " << gnuplot_quote(title) << " noenhanced\n"
     << "set xlabel 'x of the part frame in the base frame [m]'\n"
     << "set ylabel 'y [m]'\nset cblabel 'objective'\nset size ratio -1\n"
     << "set palette rgbformulae 33,13,10\nset key below\n"
@@ -132,9 +105,9 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
     << "set style fill solid 1.0 noborder\n"
     << "set xrange [" << o.bounds.lo.x << "-dx:" << o.bounds.hi.x << "+dx]\n"
     << "set yrange [" << o.bounds.lo.y << "-dy:" << o.bounds.hi.y << "+dy]\n"
-    << "plot " << quote(csv) << " every ::1 using 1:2:(dx):(dy):3 with boxxyerror fc palette notitle, "
-    << quote(csv) << " every ::1 using 1:2:($5 == 0 && $3 == $3 ? 1 : 1/0) with points pt 2 ps 1.2 lc rgb 'black' title 'infeasible', "
-    << quote(csv) << " every ::1 using 1:2:($3 != $3 ? 1 : 1/0) with points pt 6 ps 1.2 lc rgb 'gray50' title 'unreachable', "
+    << "plot " << gnuplot_quote(csv) << " every ::1 using 1:2:(dx):(dy):3 with boxxyerror fc palette notitle, "
+    << gnuplot_quote(csv) << " every ::1 using 1:2:($5 == 0 && $3 == $3 ? 1 : 1/0) with points pt 2 ps 1.2 lc rgb 'black' title 'infeasible', "
+    << gnuplot_quote(csv) << " every ::1 using 1:2:($3 != $3 ? 1 : 1/0) with points pt 6 ps 1.2 lc rgb 'gray50' title 'unreachable', "
     << "'-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'white' title 'best', "
     << "'-' using 1:2 with points pt 8 ps 2.5 lw 2 lc rgb 'magenta' title 'paper (0, 0)'\n"
     << b.x << "," << b.y << "\ne\n0,0\ne\n";

@@ -1,5 +1,6 @@
 #include "plots.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
@@ -22,7 +23,9 @@ long rows_of(const std::string& csv) {
   return n;
 }
 
-std::string quote(const std::string& s) {
+}  // namespace
+
+std::string gnuplot_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
   return q + "'";
@@ -35,7 +38,7 @@ void run_gnuplot(const std::string& script, const std::string& out_png) {
     if (!f) throw std::runtime_error("cannot write " + script_file);
     f << script;
   }
-  const std::string cmd = "gnuplot " + quote(script_file) + " 2>&1";
+  const std::string cmd = "gnuplot " + gnuplot_quote(script_file) + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("cannot start gnuplot");
   std::string out;
@@ -46,11 +49,11 @@ void run_gnuplot(const std::string& script, const std::string& out_png) {
   if (status != 0) {
     if (out.find("not found") != std::string::npos || status == 127 << 8)
       throw std::runtime_error("gnuplot not found: install gnuplot-nox (tools/arcsym setup)");
+    std::replace(out.begin(), out.end(), '\n', ' ');  // the error stays on one line
     throw std::runtime_error("gnuplot failed for " + out_png + ": " + out.substr(0, 300));
   }
 }
 
-}  // namespace
 
 void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimits& limits,
                  const arcsym::Vec6& theta_bar, const std::string& title,
@@ -59,9 +62,9 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
   const long every = std::max(1L, rows_of(series.front().csv) / 3000);
   std::ostringstream g;
   g << "set terminal pngcairo size 1400,1000 font 'Sans,10'\n"
-    << "set output " << quote(out_png) << "\n"
+    << "set output " << gnuplot_quote(out_png) << "\n"
     << "set datafile separator ','\n"
-    << "set multiplot layout 3,2 title " << quote(title) << "\n"
+    << "set multiplot layout 3,2 title " << gnuplot_quote(title) << "\n"
     << "set grid\nset xlabel 't [s]'\nset key top right font ',8'\n";
   for (int j = 0; j < 6; ++j) {
     const double lo = limits.min(j) * kDeg, hi = limits.max(j) * kDeg;
@@ -71,8 +74,8 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
       << "set yrange [* < " << lo - 0.08 * span << " : " << hi + 0.08 * span << " < *]\n"
       << "plot ";
     for (std::size_t s = 0; s < series.size(); ++s) {
-      g << quote(series[s].csv) << " every " << every << "::1 using 1:($" << j + 2 << "*"
-        << kDeg << ") with lines lw 2 title " << quote(series[s].label) << ", ";
+      g << gnuplot_quote(series[s].csv) << " every " << every << "::1 using 1:($" << j + 2 << "*"
+        << kDeg << ") with lines lw 2 title " << gnuplot_quote(series[s].label) << ", ";
     }
     g << lo << " with lines dt 2 lc rgb 'red' title 'limits', " << hi
       << " with lines dt 2 lc rgb 'red' notitle, " << theta_bar(j) * kDeg
@@ -85,11 +88,11 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
 void plot_task(const std::string& csv, const std::string& title, const std::string& out_png) {
   const long every = std::max(1L, rows_of(csv) / 3000);
   std::ostringstream g;
-  const std::string src = quote(csv) + " every " + std::to_string(every) + "::1";
+  const std::string src = gnuplot_quote(csv) + " every " + std::to_string(every) + "::1";
   g << "set terminal pngcairo size 1400,800 font 'Sans,10'\n"
-    << "set output " << quote(out_png) << "\n"
+    << "set output " << gnuplot_quote(out_png) << "\n"
     << "set datafile separator ','\n"
-    << "set multiplot layout 2,1 title " << quote(title) << "\n"
+    << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
     << "set grid\nset xlabel 't [s]'\nset key outside right\n"
     << "set ylabel 'tip position [m]'\n"
     << "plot " << src << " using 1:9 w l lw 2 t 'p_x', " << src << " using 1:10 w l lw 2 t 'p_y', "

@@ -20,6 +20,13 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
                  const arcsym::Vec6& theta_bar, const std::string& title,
                  const std::string& out_png);
 
+/// A string as one gnuplot single-quoted word.
+std::string gnuplot_quote(const std::string& s);
+
+/// Runs a gnuplot script that writes out_png; throws std::runtime_error with gnuplot's own
+/// complaint (or the package to install when gnuplot is missing).
+void run_gnuplot(const std::string& script, const std::string& out_png);
+
 /// Tip position and tool axis against time.
 void plot_task(const std::string& csv, const std::string& title, const std::string& out_png);
 
