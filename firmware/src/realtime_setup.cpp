@@ -31,6 +31,16 @@ void lock_memory(RealtimeReport& r, std::size_t stack_bytes) {
   prefault_stack(stack_bytes);
 }
 
+void keep_off_cpu(int cpu) {
+  if (cpu < 0) return;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0 || !CPU_ISSET(cpu, &set) || CPU_COUNT(&set) < 2)
+    return;
+  CPU_CLR(cpu, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
 void make_thread_realtime(RealtimeReport& r, int cpu, int priority) {
   if (cpu >= 0) {
     cpu_set_t set;

@@ -251,6 +251,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
 
   RealtimeReport rt;
   lock_memory(rt, 128 * 1024);
+  keep_off_cpu(cfg.cpu);  // the threads made from here on, but the cycle, use the other CPUs
 
   std::atomic<bool> helpers_stop{false};
   // The path intake (not in the timing bench, which streams its own path).

@@ -18,6 +18,11 @@ struct RealtimeReport {
 /// Locks current and future pages (mlockall) and touches `stack_bytes` of stack.
 void lock_memory(RealtimeReport& r, std::size_t stack_bytes);
 
+/// For the calling thread and the threads it creates afterwards: every online CPU but `cpu`,
+/// so the non-real-time threads (intake, log writer) stay off the cycle's CPU. No effect with
+/// cpu < 0 or a single CPU.
+void keep_off_cpu(int cpu);
+
 /// For the calling thread: pin to `cpu` (-1: leave), then SCHED_FIFO at `priority`.
 void make_thread_realtime(RealtimeReport& r, int cpu, int priority);
 
