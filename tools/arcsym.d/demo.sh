@@ -23,7 +23,8 @@ cmd_demo() {
   rm -rf "$out"
   mkdir -p "$out/target" "$out/files"
 
-  # weldctl's configuration for this run: the shipped defaults with the demo's choices.
+  # weldctl's configuration for this run: the shipped defaults with the demo's choices, and
+  # heartbeat / following-error bounds that tolerate the ~100 ms stalls of a TCG guest.
   local x y z yaw
   IFS=, read -r x y z yaw <<<"$placement"
   sed -e "s|^strategy = .*|strategy = \"$strategy\"|" \
@@ -32,6 +33,8 @@ cmd_demo() {
       -e "s|^address = .*|address = \"0.0.0.0\"   # inside the target; the host reaches it only via qemu's 127.0.0.1 forward|" \
       -e "s|^xyz = .*|xyz = [$x, $y, $z]|" -e "s|^yaw = .*|yaw = $yaw|" \
       -e "s|^theta = .*|theta = [${home//,/, }]|" \
+      -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
+      -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
       "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
   echo "$home" >"$out/files/home.txt"
   cp "$ARCSYM_ROOT/tools/demo/guest.sh" "$out/files/guest.sh"

@@ -23,7 +23,12 @@ placement=0.356592,0.0620453,0.151352,0.282006
 sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^theta_bar = .*|theta_bar = [${tb//,/, }]|" \
     -e 's|^k_null = .*|k_null = 5|' -e 's|^address = .*|address = "0.0.0.0"|' \
     -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
-    -e "s|^theta = .*|theta = [${home//,/, }]|" "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
+    -e "s|^theta = .*|theta = [${home//,/, }]|" \
+    -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
+    -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
+    "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
+# (Heartbeat 50/300 ms and a 0.1 rad following-error bound: the TCG guest stalls for up to
+# ~100 ms on a loaded host, which the hardware defaults 20/60 ms and 0.02 rad would call a fault.)
 echo "$home" >"$out/files/home.txt"
 : >"$out/files/drive-args.txt"
 cp "$root/tests/integration/weldctl/guest.sh" "$out/files/guest.sh"
