@@ -117,7 +117,6 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
                                                    "home"};
     if (!sections.count(std::string(k.str()))) r.fail(&v, "unknown section [" + std::string(k.str()) + "]");
   }
-  constexpr double kBig = 1e9;
   if (const toml::table* t = r.section("controller", {"cycle_ms", "strategy", "theta_bar", "k_null",
                                                       "feedback_gain", "pivot_floor"})) {
     double cycle_ms = c.controller.dt * 1e3;
@@ -235,9 +234,7 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
   if (const toml::table* t = r.section("home", {"theta"})) {
     r.numbers<6>(t, "home", "theta", c.home, -10.0, 10.0);
   }
-  c.supervision.min_rcond = std::max(c.supervision.min_rcond, 0.0);
   c.controller.min_rcond = c.supervision.min_rcond;
-  (void)kBig;
 }
 
 }  // namespace

@@ -269,7 +269,6 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   }
   std::thread feeder;
   if (opts.bench) {
-    std::atomic<bool> prefilled{false};
     feeder = std::thread([&] { feed_pipe_bride(*ring, cfg, helpers_stop); });
     while (ring->size() < WeldPathRing::capacity() / 2) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     mailbox.post({Command::start, 0, 1, bench_start});
