@@ -46,7 +46,8 @@ class Reader {
     const toml::node* n = t->get(key);
     if (!n) return;
     const auto v = n->value<double>();
-    if (!v || !std::isfinite(*v)) return fail(n, std::string(sec) + "." + key + " must be a number");
+    if (!v || !std::isfinite(*v))
+      return fail(n, std::string(sec) + "." + key + " must be a number");
     if (*v < lo || *v > hi)
       return fail(n, std::string(sec) + "." + key + " must be in [" + num(lo) + ", " + num(hi) +
                          "] (got " + num(*v) + ")");
@@ -59,7 +60,8 @@ class Reader {
     const toml::node* n = t->get(key);
     if (!n) return;
     const auto v = n->value<std::int64_t>();
-    if (!v || !n->is_integer()) return fail(n, std::string(sec) + "." + key + " must be an integer");
+    if (!v || !n->is_integer())
+      return fail(n, std::string(sec) + "." + key + " must be an integer");
     if (*v < lo || *v > hi)
       return fail(n, std::string(sec) + "." + key + " must be in [" + std::to_string(lo) + ", " +
                          std::to_string(hi) + "] (got " + std::to_string(*v) + ")");
@@ -97,7 +99,9 @@ class Reader {
     out = v;
   }
 
-  const toml::node* node(const toml::table* t, const char* key) { return t ? t->get(key) : nullptr; }
+  const toml::node* node(const toml::table* t, const char* key) {
+    return t ? t->get(key) : nullptr;
+  }
 
  private:
   static std::string num(double v) {
@@ -112,10 +116,11 @@ class Reader {
 
 void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
   for (const auto& [k, v] : root) {
-    static const std::set<std::string> sections = {"controller", "limits", "supervision", "bus",
-                                                   "encoders", "server", "realtime", "placement",
-                                                   "home"};
-    if (!sections.count(std::string(k.str()))) r.fail(&v, "unknown section [" + std::string(k.str()) + "]");
+    static const std::set<std::string> sections = {"controller", "limits",    "supervision",
+                                                   "bus",        "encoders",  "server",
+                                                   "realtime",   "placement", "home"};
+    if (!sections.count(std::string(k.str())))
+      r.fail(&v, "unknown section [" + std::string(k.str()) + "]");
   }
   if (const toml::table* t = r.section("controller", {"cycle_ms", "strategy", "theta_bar", "k_null",
                                                       "feedback_gain", "pivot_floor"})) {
@@ -131,12 +136,14 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
     } else if (s == "mean") {
       c.controller.strategy = Strategy::mean;
     } else {
-      r.fail(r.node(t, "strategy"), "controller.strategy must be none, mid or mean (got " + s + ")");
+      r.fail(r.node(t, "strategy"),
+             "controller.strategy must be none, mid or mean (got " + s + ")");
     }
     r.numbers<6>(t, "controller", "theta_bar", c.controller.theta_bar, -10.0, 10.0);
     if (c.controller.strategy == Strategy::mean && !r.node(t, "theta_bar"))
-      r.fail(t, "controller.strategy = \"mean\" needs controller.theta_bar (theta_Lambda, from "
-                "weldpath simulate --strategy mean)");
+      r.fail(t,
+             "controller.strategy = \"mean\" needs controller.theta_bar (theta_Lambda, from "
+             "weldpath simulate --strategy mean)");
     if (c.controller.strategy == Strategy::mid && !r.node(t, "theta_bar"))
       c.controller.theta_bar = c.controller.model.theta_R;
     r.number(t, "controller", "k_null", c.controller.k_null, 0.0, 1e3);
@@ -166,8 +173,8 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
     r.number(t, "supervision", "max_position_jump_m", s.max_position_jump_m, 1e-6, 1.0);
     r.number(t, "supervision", "max_axis_jump_rad", s.max_axis_jump_rad, 1e-6, 3.2);
   }
-  if (const toml::table* t = r.section("bus", {"interface", "node_ids", "bitrate", "heartbeat_ms",
-                                               "heartbeat_timeout_ms"})) {
+  if (const toml::table* t = r.section(
+          "bus", {"interface", "node_ids", "bitrate", "heartbeat_ms", "heartbeat_timeout_ms"})) {
     r.text(t, "bus", "interface", c.bus.interface);
     if (c.bus.interface.empty() || c.bus.interface.size() >= 16)
       r.fail(r.node(t, "interface"), "bus.interface must be a CAN interface name (or \"sim\")");
@@ -190,10 +197,11 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
     r.integer(t, "bus", "heartbeat_ms", c.bus.heartbeat_ms, 1, 10'000);
     r.integer(t, "bus", "heartbeat_timeout_ms", c.bus.heartbeat_timeout_ms, 1, 60'000);
     if (c.bus.heartbeat_timeout_ms <= c.bus.heartbeat_ms)
-      r.fail(r.node(t, "heartbeat_timeout_ms"), "bus.heartbeat_timeout_ms must exceed bus.heartbeat_ms");
+      r.fail(r.node(t, "heartbeat_timeout_ms"),
+             "bus.heartbeat_timeout_ms must exceed bus.heartbeat_ms");
   }
-  if (const toml::table* t = r.section("encoders", {"counts_per_motor_rev", "gear_ratio",
-                                                    "offset_counts", "direction"})) {
+  if (const toml::table* t = r.section(
+          "encoders", {"counts_per_motor_rev", "gear_ratio", "offset_counts", "direction"})) {
     Vec6 cpr, gear, offset, dir;
     for (int i = 0; i < 6; ++i) {
       const hal::JointEncoder& e = c.bus.encoders[static_cast<std::size_t>(i)];
@@ -207,7 +215,8 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
     r.numbers<6>(t, "encoders", "offset_counts", offset, -1e9, 1e9);
     r.numbers<6>(t, "encoders", "direction", dir, -1.0, 1.0);
     for (int i = 0; i < 6; ++i) {
-      if (dir(i) != 1.0 && dir(i) != -1.0) r.fail(r.node(t, "direction"), "encoders.direction entries must be 1 or -1");
+      if (dir(i) != 1.0 && dir(i) != -1.0)
+        r.fail(r.node(t, "direction"), "encoders.direction entries must be 1 or -1");
       hal::JointEncoder& e = c.bus.encoders[static_cast<std::size_t>(i)];
       e.counts_per_motor_rev = cpr(i);
       e.gear_ratio = gear(i);

@@ -83,7 +83,8 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
     // Trace from the first run on, the holds after it included (the drives' final positions).
     tracing_ = tracing_ || st.state != ControllerState::idle;
     if (trace_ && tracing_)
-      trace_->push({timing_.cycles, st.state, st.path_index, st.theta, st.virtual_joint, st.actual});
+      trace_->push(
+          {timing_.cycles, st.state, st.path_index, st.theta, st.virtual_joint, st.actual});
   }
 }
 

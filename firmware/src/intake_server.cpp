@@ -2,23 +2,23 @@
 #include "arcsym/firmware/intake_server.hpp"
 
 #include <arpa/inet.h>
-#include <cerrno>
-#include <cstdarg>
-#include <cstdio>
-#include <cstring>
-#include <ctime>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
 
 namespace arcsym::firmware {
 
 using namespace protocol;
 
-IntakeServer::IntakeServer(const WeldctlConfig& config, WeldPathRing& ring,
-                           CommandMailbox& mailbox, const StatusBoard& status)
+IntakeServer::IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, CommandMailbox& mailbox,
+                           const StatusBoard& status)
     : config_port_(config.listen_port),
       dt_(config.controller.dt),
       ring_(ring),
@@ -154,11 +154,11 @@ void IntakeServer::accept_clients() {
       }
     if (free_slot == nullptr) {
       // Tell the newcomer why, best effort, without a slot for it.
-      const Error e = make_error(0, ErrorCode::busy, kNoSample, "too many clients (%zu)",
-                                 kMaxClients);
+      const Error e =
+          make_error(0, ErrorCode::busy, kNoSample, "too many clients (%zu)", kMaxClients);
       const std::size_t pn = encode(e, payload_.data(), payload_.size());
-      const std::size_t fn = encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(),
-                                          frame_.size());
+      const std::size_t fn =
+          encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(), frame_.size());
       [[maybe_unused]] const ssize_t sent = ::send(fd, frame_.data(), fn, MSG_NOSIGNAL);
       ::close(fd);
       continue;

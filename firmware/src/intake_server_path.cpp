@@ -37,7 +37,9 @@ bool IntakeServer::may_push() const {
   return !run_seen_running_ || read_status().state == ControllerState::running;
 }
 
-bool IntakeServer::push(const RingSample& s) { return may_push() && ring_.push(s); }
+bool IntakeServer::push(const RingSample& s) {
+  return may_push() && ring_.push(s);
+}
 
 void IntakeServer::drop_path() {
   kind_ = PathKind::none;
@@ -71,13 +73,25 @@ bool IntakeServer::handle(std::size_t i, const FrameHeader& h, const std::uint8_
     return true;
   }
   switch (h.type) {
-    case MsgType::path_begin: on_path_begin(i, h, p); return true;
-    case MsgType::path_samples: return on_path_samples(i, h, p);
-    case MsgType::path_pipe_bride: on_pipe_bride(i, h, p); return true;
-    case MsgType::path_end: return on_path_end(i, h, p);
-    case MsgType::start: on_start(i, h, p); return true;
-    case MsgType::stop: on_stop(c, h, p); return true;
-    case MsgType::reset_fault: on_reset(c, h, p); return true;
+    case MsgType::path_begin:
+      on_path_begin(i, h, p);
+      return true;
+    case MsgType::path_samples:
+      return on_path_samples(i, h, p);
+    case MsgType::path_pipe_bride:
+      on_pipe_bride(i, h, p);
+      return true;
+    case MsgType::path_end:
+      return on_path_end(i, h, p);
+    case MsgType::start:
+      on_start(i, h, p);
+      return true;
+    case MsgType::stop:
+      on_stop(c, h, p);
+      return true;
+    case MsgType::reset_fault:
+      on_reset(c, h, p);
+      return true;
     case MsgType::status_req:
       if (h.length != 0) {
         send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "STATUS_REQ has no payload");
@@ -166,7 +180,8 @@ void IntakeServer::on_path_begin(std::size_t i, const FrameHeader& h, const std:
 bool IntakeServer::on_path_samples(std::size_t i, const FrameHeader& h, const std::uint8_t* p) {
   Client& c = clients_[i];
   if (owner_ != static_cast<int>(i) || kind_ != PathKind::samples) {
-    send_error(c, h.sequence, ErrorCode::protocol_order, kNoSample, "PATH_SAMPLES without PATH_BEGIN");
+    send_error(c, h.sequence, ErrorCode::protocol_order, kNoSample,
+               "PATH_SAMPLES without PATH_BEGIN");
     return true;
   }
   if (intake_ == IntakeState::rejected) {
@@ -267,10 +282,11 @@ void IntakeServer::on_pipe_bride(std::size_t i, const FrameHeader& h, const std:
   }
   // Ramps: one pass of turns * T + ramp_s seconds (arcsym::PipeBrideRun), sampled at k * dt
   // for k < duration / dt, as `weldpath simulate --ramp-s` samples it.
-  const double count = m.ramp_s > 0.0 ? std::round(steps * m.turns + ramp_steps)
-                                      : std::round(steps) * m.turns;
+  const double count =
+      m.ramp_s > 0.0 ? std::round(steps * m.turns + ramp_steps) : std::round(steps) * m.turns;
   if (count > 4e9) {
-    send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "PATH_PIPE_BRIDE: too many samples");
+    send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample,
+               "PATH_PIPE_BRIDE: too many samples");
     return;
   }
   if (!begin_path(i, h, PathKind::pipe_bride, static_cast<std::uint32_t>(count))) return;
@@ -422,8 +438,8 @@ void IntakeServer::watch_run() {
   if (!(taken && at_rest && (run_seen_running_ || s.last_stop != StopReason::none))) return;
   run_active_ = false;
   stop_pending_ = false;
-  if (run_client_ >= 0) send_status(clients_[static_cast<std::size_t>(run_client_)],
-                                    MsgType::run_end, false);
+  if (run_client_ >= 0)
+    send_status(clients_[static_cast<std::size_t>(run_client_)], MsgType::run_end, false);
   run_client_ = -1;
   drop_path();
 }

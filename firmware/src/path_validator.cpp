@@ -22,19 +22,32 @@ int worst(const Vec6& excess) {
 
 const char* to_string(PathFault f) {
   switch (f) {
-    case PathFault::none: return "none";
-    case PathFault::not_finite: return "not finite";
-    case PathFault::zero_axis: return "zero tool axis";
-    case PathFault::position_jump: return "position jump";
-    case PathFault::axis_jump: return "axis jump";
-    case PathFault::unreachable: return "unreachable";
-    case PathFault::start_outside_band: return "start outside the joint band";
-    case PathFault::joint_limit: return "joint limit";
-    case PathFault::velocity_limit: return "velocity limit";
-    case PathFault::acceleration_limit: return "acceleration limit";
-    case PathFault::singularity: return "singularity";
-    case PathFault::tracking_error: return "tracking error";
-    case PathFault::empty: return "empty path";
+    case PathFault::none:
+      return "none";
+    case PathFault::not_finite:
+      return "not finite";
+    case PathFault::zero_axis:
+      return "zero tool axis";
+    case PathFault::position_jump:
+      return "position jump";
+    case PathFault::axis_jump:
+      return "axis jump";
+    case PathFault::unreachable:
+      return "unreachable";
+    case PathFault::start_outside_band:
+      return "start outside the joint band";
+    case PathFault::joint_limit:
+      return "joint limit";
+    case PathFault::velocity_limit:
+      return "velocity limit";
+    case PathFault::acceleration_limit:
+      return "acceleration limit";
+    case PathFault::singularity:
+      return "singularity";
+    case PathFault::tracking_error:
+      return "tracking error";
+    case PathFault::empty:
+      return "empty path";
   }
   return "?";
 }
@@ -101,8 +114,9 @@ bool PathValidator::check_input(const Vec3& p, const Vec3& q, std::uint32_t inde
     figures_.max_position_step = std::max(figures_.max_position_step, step);
     figures_.max_axis_step = std::max(figures_.max_axis_step, turn);
     if (step > limits_.max_position_jump_m) {
-      reject(PathFault::position_jump, index, "tip jumps %.6g m from the previous sample (limit %.6g m)",
-             step, limits_.max_position_jump_m);
+      reject(PathFault::position_jump, index,
+             "tip jumps %.6g m from the previous sample (limit %.6g m)", step,
+             limits_.max_position_jump_m);
       return false;
     }
     if (turn > limits_.max_axis_jump_rad) {
@@ -120,7 +134,8 @@ bool PathValidator::check_input(const Vec3& p, const Vec3& q, std::uint32_t inde
 
 bool PathValidator::solve_start(const PathSample& base, std::uint32_t index) {
   const IkResult ik = solve_initial_configuration(core_, base.pose, seed_);
-  if (!ik.converged && (ik.position_error > tol_.ik_tolerance || ik.axis_error > tol_.ik_tolerance)) {
+  if (!ik.converged &&
+      (ik.position_error > tol_.ik_tolerance || ik.axis_error > tol_.ik_tolerance)) {
     reject(PathFault::unreachable, index,
            "first pose unreachable from the current joints: tip error %.3g m, axis error %.3g rad "
            "after %d iterations",
@@ -131,9 +146,10 @@ bool PathValidator::solve_start(const PathSample& base, std::uint32_t index) {
   const Vec6 below = band_.lo - th, above = th - band_.hi;
   if ((below.array() > 0.0).any() || (above.array() > 0.0).any()) {
     const int j = worst(below.cwiseMax(above));
-    reject(PathFault::start_outside_band, index,
-           "start configuration puts joint %d at %.4f rad, outside [%.4f, %.4f] (limits minus margin)",
-           j + 1, th(j), band_.lo(j), band_.hi(j));
+    reject(
+        PathFault::start_outside_band, index,
+        "start configuration puts joint %d at %.4f rad, outside [%.4f, %.4f] (limits minus margin)",
+        j + 1, th(j), band_.lo(j), band_.hi(j));
     return false;
   }
   start_theta_ = ik.theta;
@@ -293,11 +309,11 @@ void PathValidator::summary(char* out, std::size_t n) const {
                 "rad/s; max accel [%.3g %.3g %.3g %.3g %.3g %.3g] rad/s^2; max tip error %.2g m; "
                 "min rcond %.3g",
                 f.samples, s(0), s(1), s(2), s(3), s(4), s(5), s(6), f.min_margin(0),
-                f.min_margin(1), f.min_margin(2), f.min_margin(3), f.min_margin(4),
-                f.min_margin(5), f.max_rate(0), f.max_rate(1), f.max_rate(2), f.max_rate(3),
-                f.max_rate(4), f.max_rate(5), f.max_acceleration(0), f.max_acceleration(1),
-                f.max_acceleration(2), f.max_acceleration(3), f.max_acceleration(4),
-                f.max_acceleration(5), f.max_position_error, f.min_rcond);
+                f.min_margin(1), f.min_margin(2), f.min_margin(3), f.min_margin(4), f.min_margin(5),
+                f.max_rate(0), f.max_rate(1), f.max_rate(2), f.max_rate(3), f.max_rate(4),
+                f.max_rate(5), f.max_acceleration(0), f.max_acceleration(1), f.max_acceleration(2),
+                f.max_acceleration(3), f.max_acceleration(4), f.max_acceleration(5),
+                f.max_position_error, f.min_rcond);
 }
 
 }  // namespace arcsym::firmware

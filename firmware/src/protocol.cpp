@@ -49,35 +49,58 @@ bool is_known_type(std::uint8_t t) {
 
 const char* to_string(MsgType t) {
   switch (t) {
-    case MsgType::hello: return "HELLO";
-    case MsgType::path_begin: return "PATH_BEGIN";
-    case MsgType::path_samples: return "PATH_SAMPLES";
-    case MsgType::path_pipe_bride: return "PATH_PIPE_BRIDE";
-    case MsgType::path_end: return "PATH_END";
-    case MsgType::start: return "START";
-    case MsgType::stop: return "STOP";
-    case MsgType::status_req: return "STATUS_REQ";
-    case MsgType::telemetry_subscribe: return "TELEMETRY_SUBSCRIBE";
-    case MsgType::reset_fault: return "RESET_FAULT";
-    case MsgType::hello_ack: return "HELLO_ACK";
-    case MsgType::ack: return "ACK";
-    case MsgType::error: return "ERROR";
-    case MsgType::status: return "STATUS";
-    case MsgType::telemetry: return "TELEMETRY";
-    case MsgType::run_end: return "RUN_END";
+    case MsgType::hello:
+      return "HELLO";
+    case MsgType::path_begin:
+      return "PATH_BEGIN";
+    case MsgType::path_samples:
+      return "PATH_SAMPLES";
+    case MsgType::path_pipe_bride:
+      return "PATH_PIPE_BRIDE";
+    case MsgType::path_end:
+      return "PATH_END";
+    case MsgType::start:
+      return "START";
+    case MsgType::stop:
+      return "STOP";
+    case MsgType::status_req:
+      return "STATUS_REQ";
+    case MsgType::telemetry_subscribe:
+      return "TELEMETRY_SUBSCRIBE";
+    case MsgType::reset_fault:
+      return "RESET_FAULT";
+    case MsgType::hello_ack:
+      return "HELLO_ACK";
+    case MsgType::ack:
+      return "ACK";
+    case MsgType::error:
+      return "ERROR";
+    case MsgType::status:
+      return "STATUS";
+    case MsgType::telemetry:
+      return "TELEMETRY";
+    case MsgType::run_end:
+      return "RUN_END";
   }
   return "?";
 }
 
 const char* to_string(DecodeStatus s) {
   switch (s) {
-    case DecodeStatus::ok: return "ok";
-    case DecodeStatus::need_more: return "incomplete frame";
-    case DecodeStatus::bad_magic: return "bad magic";
-    case DecodeStatus::bad_length: return "payload length beyond 4096";
-    case DecodeStatus::bad_version: return "unsupported protocol version";
-    case DecodeStatus::unknown_type: return "unknown message type";
-    case DecodeStatus::bad_crc: return "CRC mismatch";
+    case DecodeStatus::ok:
+      return "ok";
+    case DecodeStatus::need_more:
+      return "incomplete frame";
+    case DecodeStatus::bad_magic:
+      return "bad magic";
+    case DecodeStatus::bad_length:
+      return "payload length beyond 4096";
+    case DecodeStatus::bad_version:
+      return "unsupported protocol version";
+    case DecodeStatus::unknown_type:
+      return "unknown message type";
+    case DecodeStatus::bad_crc:
+      return "CRC mismatch";
   }
   return "?";
 }

@@ -18,37 +18,58 @@ void get(Reader& r, std::array<double, N>& a) {
   for (double& v : a) v = r.f64();
 }
 
-std::size_t finish(const Writer& w) { return w.ok() ? w.size() : 0; }
+std::size_t finish(const Writer& w) {
+  return w.ok() ? w.size() : 0;
+}
 
 }  // namespace
 
 const char* to_string(ErrorCode c) {
   switch (c) {
-    case ErrorCode::none: return "none";
-    case ErrorCode::bad_frame: return "bad frame";
-    case ErrorCode::bad_version: return "bad version";
-    case ErrorCode::unknown_type: return "unknown type";
-    case ErrorCode::bad_sequence: return "bad sequence";
-    case ErrorCode::bad_payload: return "bad payload";
-    case ErrorCode::not_hello: return "HELLO first";
-    case ErrorCode::not_idle: return "controller not idle";
-    case ErrorCode::no_path: return "no validated path";
-    case ErrorCode::path_rejected: return "path rejected";
-    case ErrorCode::busy: return "busy";
-    case ErrorCode::bad_period: return "bad sample period";
-    case ErrorCode::protocol_order: return "out of order";
-    case ErrorCode::command_refused: return "command refused";
+    case ErrorCode::none:
+      return "none";
+    case ErrorCode::bad_frame:
+      return "bad frame";
+    case ErrorCode::bad_version:
+      return "bad version";
+    case ErrorCode::unknown_type:
+      return "unknown type";
+    case ErrorCode::bad_sequence:
+      return "bad sequence";
+    case ErrorCode::bad_payload:
+      return "bad payload";
+    case ErrorCode::not_hello:
+      return "HELLO first";
+    case ErrorCode::not_idle:
+      return "controller not idle";
+    case ErrorCode::no_path:
+      return "no validated path";
+    case ErrorCode::path_rejected:
+      return "path rejected";
+    case ErrorCode::busy:
+      return "busy";
+    case ErrorCode::bad_period:
+      return "bad sample period";
+    case ErrorCode::protocol_order:
+      return "out of order";
+    case ErrorCode::command_refused:
+      return "command refused";
   }
   return "?";
 }
 
 const char* to_string(IntakeState s) {
   switch (s) {
-    case IntakeState::empty: return "empty";
-    case IntakeState::receiving: return "receiving";
-    case IntakeState::validated: return "validated";
-    case IntakeState::streaming: return "streaming";
-    case IntakeState::rejected: return "rejected";
+    case IntakeState::empty:
+      return "empty";
+    case IntakeState::receiving:
+      return "receiving";
+    case IntakeState::validated:
+      return "validated";
+    case IntakeState::streaming:
+      return "streaming";
+    case IntakeState::rejected:
+      return "rejected";
   }
   return "?";
 }
@@ -171,7 +192,9 @@ std::size_t encode(const Token& m, std::uint8_t* out, std::size_t cap) {
   return encode_u32(m.token, out, cap);
 }
 
-bool decode(const std::uint8_t* p, std::size_t n, Token& m) { return decode_u32(p, n, m.token); }
+bool decode(const std::uint8_t* p, std::size_t n, Token& m) {
+  return decode_u32(p, n, m.token);
+}
 
 std::size_t encode_u32(std::uint32_t v, std::uint8_t* out, std::size_t cap) {
   Writer w(out, cap);
@@ -310,9 +333,8 @@ Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, c
   va_start(ap, fmt);
   const int n = std::vsnprintf(e.text.data(), e.text.size(), fmt, ap);
   va_end(ap);
-  e.length = static_cast<std::uint8_t>(n < 0 ? 0 : (n > static_cast<int>(kMaxErrorText)
-                                                        ? kMaxErrorText
-                                                        : n));
+  e.length = static_cast<std::uint8_t>(
+      n < 0 ? 0 : (n > static_cast<int>(kMaxErrorText) ? kMaxErrorText : n));
   return e;
 }
 

@@ -40,8 +40,7 @@ StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& 
   return StopReason::none;
 }
 
-bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta,
-                          Vec6& rate) {
+bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta, Vec6& rate) {
   const double dv = decel * dt;
   bool at_rest = true;
   for (int i = 0; i < 6; ++i) {

@@ -5,7 +5,8 @@
 namespace arcsym::firmware {
 
 void TimingHistogram::record(std::int64_t ns) {
-  const std::uint32_t v = ns < 0 ? 0U : static_cast<std::uint32_t>(std::min<std::int64_t>(ns, 0xFFFFFFFF));
+  const std::uint32_t v =
+      ns < 0 ? 0U : static_cast<std::uint32_t>(std::min<std::int64_t>(ns, 0xFFFFFFFF));
   const std::uint32_t i = v / kBinNs;
   if (i < kBins) {
     ++bins_[i];

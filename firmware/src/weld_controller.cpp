@@ -91,7 +91,8 @@ void WeldController::step_approach() {
   }
   ++approach_k_;
   const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * approach_k_ / approach_steps_);
-  const Vec6 next = approach_from_.head<6>() + s * (approach_to_.head<6>() - approach_from_.head<6>());
+  const Vec6 next =
+      approach_from_.head<6>() + s * (approach_to_.head<6>() - approach_from_.head<6>());
   rate_ = (next - theta_) / cfg_.controller.dt;
   theta_ = next;
 }
@@ -113,8 +114,8 @@ void WeldController::step_path() {
   status_.position_error_m = r.position_error;
   status_.axis_error_rad = r.axis_error;
   status_.max_position_error_m = std::max(status_.max_position_error_m, r.position_error);
-  const StopReason why = check_command(cfg_.supervision, band_, theta_, rate_, next, r,
-                                       cfg_.controller.dt);
+  const StopReason why =
+      check_command(cfg_.supervision, band_, theta_, rate_, next, r, cfg_.controller.dt);
   if (why != StopReason::none) {
     begin_stop(why, r.rcond);  // the offending command is never published
     return;

@@ -44,8 +44,8 @@ bool check_bus_load(const WeldctlConfig& c) {
   lc.cycle_ns = m.cycle_ns;
   lc.kind = m.bus_kind;
   hal::FrameClass classes[8];
-  const std::size_t n = hal::drive_bus_traffic(6, std::int64_t{m.producer_heartbeat_ms} * 1'000'000,
-                                               classes, 8);
+  const std::size_t n =
+      hal::drive_bus_traffic(6, std::int64_t{m.producer_heartbeat_ms} * 1'000'000, classes, 8);
   const hal::BusLoad load = hal::compute_bus_load(lc, std::span<const hal::FrameClass>(classes, n));
   char text[512];
   hal::format_bus_load(lc, load, text, sizeof text);
@@ -122,10 +122,11 @@ void feed_pipe_bride(WeldPathRing& ring, const WeldctlConfig& cfg, const std::at
 
 void write_histogram(FILE* f, const char* name, const TimingHistogram& h) {
   std::fprintf(f,
-               "  \"%s\": {\"count\": %" PRIu64 ", \"p50_ns\": %u, \"p99_ns\": %u, \"p999_ns\": %u, "
+               "  \"%s\": {\"count\": %" PRIu64
+               ", \"p50_ns\": %u, \"p99_ns\": %u, \"p999_ns\": %u, "
                "\"max_ns\": %u, \"overflow\": %" PRIu64 ", \"bin_ns\": %u, \"bins\": [",
-               name, h.count(), h.percentile_ns(0.5), h.percentile_ns(0.99),
-               h.percentile_ns(0.999), h.max_ns(), h.overflow(), TimingHistogram::kBinNs);
+               name, h.count(), h.percentile_ns(0.5), h.percentile_ns(0.99), h.percentile_ns(0.999),
+               h.max_ns(), h.overflow(), TimingHistogram::kBinNs);
   bool first = true;
   for (std::uint32_t i = 0; i < TimingHistogram::kBins; ++i) {
     if (h.bin(i) == 0) continue;
@@ -141,7 +142,9 @@ bool write_json(const std::string& path, const WeldctlConfig& cfg, const LoopTim
   if (!f) return false;
   std::fprintf(f, "{\n  \"program\": \"weldctl --bench-cycle\",\n  \"period_ns\": %" PRId64 ",\n",
                static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5));
-  std::fprintf(f, "  \"cycles\": %" PRIu64 ",\n  \"overruns\": %" PRIu64 ",\n  \"missed_releases\": %" PRIu64 ",\n",
+  std::fprintf(f,
+               "  \"cycles\": %" PRIu64 ",\n  \"overruns\": %" PRIu64
+               ",\n  \"missed_releases\": %" PRIu64 ",\n",
                t.cycles, t.overruns, t.missed_releases);
   std::fprintf(f, "  \"cpu\": %d,\n  \"pinned\": %s,\n  \"sched_fifo\": %s,\n  \"priority\": %d,\n",
                cfg.cpu, rt.pinned ? "true" : "false", rt.fifo ? "true" : "false", rt.priority);
@@ -242,8 +245,10 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       std::fprintf(stderr, "weldctl: cannot write %s\n", opts.record_csv.c_str());
       return 2;
     }
-    std::fputs("t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
-               "actual1,actual2,actual3,actual4,actual5,actual6,path_index,state\n", record);
+    std::fputs(
+        "t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
+        "actual1,actual2,actual3,actual4,actual5,actual6,path_index,state\n",
+        record);
     trace = std::make_unique<TraceRing>();
   }
   CycleLoop loop(*bus, controller, *board, static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5),
@@ -264,13 +269,15 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       std::fprintf(stderr, "weldctl: path intake: %s\n", err);
       return 2;
     }
-    std::printf("weldctl: path intake listening on %s:%u\n", cfg.listen_address.c_str(), intake->port());
+    std::printf("weldctl: path intake listening on %s:%u\n", cfg.listen_address.c_str(),
+                intake->port());
     intake_thread = std::thread([&] { intake->run(helpers_stop); });
   }
   std::thread feeder;
   if (opts.bench) {
     feeder = std::thread([&] { feed_pipe_bride(*ring, cfg, helpers_stop); });
-    while (ring->size() < WeldPathRing::capacity() / 2) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    while (ring->size() < WeldPathRing::capacity() / 2)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     mailbox.post({Command::start, 0, 1, bench_start});
   }
   std::thread logger([&] {
@@ -316,8 +323,8 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   });
   while (!rt_ready.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::printf("weldctl: cycle running: memory %s, CPU %d %s, %s\n",
-              rt.memory_locked ? "locked" : "NOT locked", cfg.cpu, rt.pinned ? "pinned" : "not pinned",
-              rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER");
+              rt.memory_locked ? "locked" : "NOT locked", cfg.cpu,
+              rt.pinned ? "pinned" : "not pinned", rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER");
   if (rt.message[0]) std::fprintf(stderr, "weldctl: warning: %s; carrying on\n", rt.message);
   std::fflush(stdout);
 
@@ -337,11 +344,14 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   const LoopTiming& t = loop.timing();
   ControllerStatus st;
   board->read(st);
-  std::printf("weldctl: %" PRIu64 " cycles, %" PRIu64 " overruns (%" PRIu64 " releases skipped); wake-up latency p50 %.1f us, p99 %.1f us, "
-              "max %.1f us; compute p50 %.1f us, max %.1f us; heap allocations during the run: %" PRIu64 "\n",
-              t.cycles, t.overruns, t.missed_releases, t.latency.percentile_ns(0.5) * 1e-3,
-              t.latency.percentile_ns(0.99) * 1e-3, t.latency.max_ns() * 1e-3,
-              t.compute.percentile_ns(0.5) * 1e-3, t.compute.max_ns() * 1e-3, loop.heap_calls_during_run());
+  std::printf(
+      "weldctl: %" PRIu64 " cycles, %" PRIu64 " overruns (%" PRIu64
+      " releases skipped); wake-up latency p50 %.1f us, p99 %.1f us, "
+      "max %.1f us; compute p50 %.1f us, max %.1f us; heap allocations during the run: %" PRIu64
+      "\n",
+      t.cycles, t.overruns, t.missed_releases, t.latency.percentile_ns(0.5) * 1e-3,
+      t.latency.percentile_ns(0.99) * 1e-3, t.latency.max_ns() * 1e-3,
+      t.compute.percentile_ns(0.5) * 1e-3, t.compute.max_ns() * 1e-3, loop.heap_calls_during_run());
   if (!opts.json_out.empty() &&
       !write_json(opts.json_out, cfg, t, rt, loop.heap_calls_during_run(), st)) {
     std::fprintf(stderr, "weldctl: cannot write %s\n", opts.json_out.c_str());

@@ -28,7 +28,9 @@ using namespace arcsym::firmware;
 namespace {
 
 std::atomic<bool> g_quit{false};
-extern "C" void on_signal(int) { g_quit.store(true); }
+extern "C" void on_signal(int) {
+  g_quit.store(true);
+}
 
 struct Args {
   const char* config = nullptr;
@@ -157,7 +159,7 @@ int main(int argc, char** argv) {
   opts.record_csv = args.record ? args.record : "";
   opts.exit_after_run = args.exit_after_run;
 
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

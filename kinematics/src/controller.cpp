@@ -43,10 +43,9 @@ CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSamp
   const ChainState s = chain_state(c.config.model.chain, th);
   const Vec6 e = pose_error(s.tool, d.pose);
   const Twist t = d.twist + c.gain * e;
-  const RateSolution r =
-      c.config.strategy == Strategy::none
-          ? resolve_six_joint(s.J, t, c.config.pivot_floor)
-          : resolve_augmented(s.J, t, th, c.objective, c.config.pivot_floor);
+  const RateSolution r = c.config.strategy == Strategy::none
+                             ? resolve_six_joint(s.J, t, c.config.pivot_floor)
+                             : resolve_augmented(s.J, t, th, c.objective, c.config.pivot_floor);
 
   out.tool = s.tool;
   out.rcond = r.rcond;
@@ -59,8 +58,8 @@ CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSamp
     out.rate.setZero();
     return out;
   }
-  out.status = r.rcond < c.config.min_rcond || r.damped ? CycleStatus::near_singular
-                                                        : CycleStatus::ok;
+  out.status =
+      r.rcond < c.config.min_rcond || r.damped ? CycleStatus::near_singular : CycleStatus::ok;
   out.rate = r.rate;
   out.theta_next = th + c.config.dt * r.rate;
   return out;

@@ -41,7 +41,9 @@ PathSample pipe_bride_run_sample(const PipeBrideRun& run, double t) {
   const double pi = std::numbers::pi;
   t = std::clamp(t, 0.0, total);
   // Distance covered by the cosine ramp after time u in [0, r]: u/2 - r/(2 pi) sin(pi u / r).
-  auto ramp_distance = [r, pi](double u) { return 0.5 * u - r / (2.0 * pi) * std::sin(pi * u / r); };
+  auto ramp_distance = [r, pi](double u) {
+    return 0.5 * u - r / (2.0 * pi) * std::sin(pi * u / r);
+  };
   auto ramp_speed = [r, pi](double u) { return 0.5 - 0.5 * std::cos(pi * u / r); };
   double tau = 0.0, sigma = 1.0;
   if (r <= 0.0) {

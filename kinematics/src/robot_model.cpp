@@ -33,7 +33,9 @@ RobotModel puma560_welding_torch() {
   return m;
 }
 
-Vec6 half_ranges(const JointLimits& limits) { return 0.5 * (limits.max - limits.min); }
+Vec6 half_ranges(const JointLimits& limits) {
+  return 0.5 * (limits.max - limits.min);
+}
 
 Vec6 limit_margins(const JointLimits& limits, const Vec6& theta) {
   return (theta - limits.min).cwiseMin(limits.max - theta);

@@ -33,6 +33,9 @@
 #include <benchmark/benchmark.h>
 #include <valgrind/callgrind.h>
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,9 +49,6 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolvervel_pinv_nso.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
-#include <Eigen/LU>
-#include <Eigen/QR>
-#include <Eigen/SVD>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -79,8 +79,8 @@ struct State {
 std::vector<State> path_states(const Controller& c, int count) {
   const PipeBride path;
   Vec7 seed;
-  seed << std::numbers::pi / 2, -std::numbers::pi / 3, std::numbers::pi, 0, std::numbers::pi / 3,
-      0, 0;
+  seed << std::numbers::pi / 2, -std::numbers::pi / 3, std::numbers::pi, 0, std::numbers::pi / 3, 0,
+      0;
   const IkResult ik = solve_initial_configuration(c, pipe_bride_sample(path, 0).pose, seed);
   if (!ik.converged) {
     std::fprintf(stderr, "arcsym_bench_cycle: initial configuration did not converge\n");
@@ -268,8 +268,8 @@ bool bit_identical(const ChainState& a, const ChainState& b) {
 
 struct World {
   Controller mid, none;
-  std::vector<State> states;       // along the mid (augmented) run
-  std::vector<State> six_states;   // along the none (six-joint) run
+  std::vector<State> states;      // along the mid (augmented) run
+  std::vector<State> six_states;  // along the none (six-joint) run
   std::vector<KdlState> kdl_states;
   std::unique_ptr<KdlCycle> kdl;
   std::unique_ptr<PrecomputedChain> pre;
@@ -321,13 +321,15 @@ std::vector<Variant> variants() {
                  w.out = control_cycle(w.mid, w.states[i].theta, w.states[i].sample);
                  benchmark::DoNotOptimize(w.out);
                }});
-  v.push_back({"kdl_pinv_nso", "KDL FK + ChainIkSolverVel_pinv_nso (incl. its JntToJac) + feedback + step",
-               true, [](World& w, std::size_t i) {
+  v.push_back({"kdl_pinv_nso",
+               "KDL FK + ChainIkSolverVel_pinv_nso (incl. its JntToJac) + feedback + step", true,
+               [](World& w, std::size_t i) {
                  w.kdl->cycle(w.kdl_states[i]);
                  benchmark::DoNotOptimize(w.kdl->q_next.data.data());
                  benchmark::ClobberMemory();
                }});
-  v.push_back({"eigen_cod", "core FK/J + Eigen CompleteOrthogonalDecomposition pseudoInverse, textbook eq. 5",
+  v.push_back({"eigen_cod",
+               "core FK/J + Eigen CompleteOrthogonalDecomposition pseudoInverse, textbook eq. 5",
                true, [](World& w, std::size_t i) {
                  w.tb = textbook_cycle(w.mid, w.states[i], cod_pinv);
                  benchmark::DoNotOptimize(w.tb);
@@ -337,8 +339,8 @@ std::vector<Variant> variants() {
                  w.tb = textbook_cycle(w.mid, w.states[i], svd_pinv);
                  benchmark::DoNotOptimize(w.tb);
                }});
-  v.push_back({"arcsym_six", "core control_cycle, Strategy::none (six-joint LQ, no avoidance)", true,
-               [](World& w, std::size_t i) {
+  v.push_back({"arcsym_six", "core control_cycle, Strategy::none (six-joint LQ, no avoidance)",
+               true, [](World& w, std::size_t i) {
                  w.out = control_cycle(w.none, w.six_states[i].theta, w.six_states[i].sample);
                  benchmark::DoNotOptimize(w.out);
                }});
@@ -369,27 +371,28 @@ std::vector<Variant> variants() {
                  w.kdl->fk->JntToCart(w.kdl_states[i].q, w.kdl->frame);
                  benchmark::DoNotOptimize(w.kdl->frame);
                }});
-  v.push_back({"part.kdl.jac", "KDL ChainJntToJacSolver::JntToJac", false,
-               [](World& w, std::size_t i) {
-                 w.kdl->jac->JntToJac(w.kdl_states[i].q, w.kdl->J);
-                 benchmark::DoNotOptimize(w.kdl->J.data.data());
-                 benchmark::ClobberMemory();
-               }});
-  v.push_back({"part.kdl.cart_to_jnt", "KDL ChainIkSolverVel_pinv_nso::CartToJnt (JntToJac + SVD + nso)",
-               false, [](World& w, std::size_t i) {
-                 w.kdl->nso->CartToJnt(w.kdl_states[i].q, w.kdl_states[i].desired_twist,
-                                       w.kdl->qdot);
-                 benchmark::DoNotOptimize(w.kdl->qdot.data.data());
-                 benchmark::ClobberMemory();
-               }});
+  v.push_back(
+      {"part.kdl.jac", "KDL ChainJntToJacSolver::JntToJac", false, [](World& w, std::size_t i) {
+         w.kdl->jac->JntToJac(w.kdl_states[i].q, w.kdl->J);
+         benchmark::DoNotOptimize(w.kdl->J.data.data());
+         benchmark::ClobberMemory();
+       }});
+  v.push_back(
+      {"part.kdl.cart_to_jnt", "KDL ChainIkSolverVel_pinv_nso::CartToJnt (JntToJac + SVD + nso)",
+       false, [](World& w, std::size_t i) {
+         w.kdl->nso->CartToJnt(w.kdl_states[i].q, w.kdl_states[i].desired_twist, w.kdl->qdot);
+         benchmark::DoNotOptimize(w.kdl->qdot.data.data());
+         benchmark::ClobberMemory();
+       }});
   v.push_back({"proposal.chain_state_const_alpha",
-               "chain_state with cos/sin(alpha) precomputed (proposal; bit-identical, checked)", false,
-               [](World& w, std::size_t i) {
+               "chain_state with cos/sin(alpha) precomputed (proposal; bit-identical, checked)",
+               false, [](World& w, std::size_t i) {
                  w.cs = chain_state_precomputed(*w.pre, w.states[i].theta);
                  benchmark::DoNotOptimize(w.cs);
                }});
-  v.push_back({"timer_overhead", "two steady_clock::now() around nothing (included in every sample)",
-               false, [](World&, std::size_t) { benchmark::ClobberMemory(); }});
+  v.push_back({"timer_overhead",
+               "two steady_clock::now() around nothing (included in every sample)", false,
+               [](World&, std::size_t) { benchmark::ClobberMemory(); }});
   return v;
 }
 
@@ -407,7 +410,8 @@ bool check_agreement(World& w) {
     const TextbookOut cod = textbook_cycle(w.mid, s, cod_pinv);
     const TextbookOut svd = textbook_cycle(w.mid, s, svd_pinv);
     for (int j = 0; j < 7; ++j) {
-      worst_kdl = std::max(worst_kdl, std::abs(ref.rate(j) - w.kdl->qdot(static_cast<unsigned>(j))));
+      worst_kdl =
+          std::max(worst_kdl, std::abs(ref.rate(j) - w.kdl->qdot(static_cast<unsigned>(j))));
       worst_step = std::max(worst_step,
                             std::abs(ref.theta_next(j) - w.kdl->q_next(static_cast<unsigned>(j))));
     }
@@ -439,16 +443,19 @@ bool check_agreement(World& w) {
     proposal_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, q),
                                         chain_state_precomputed(*w.pre, q));
   }
-  std::printf("agreement on %zu pipe-bride states (max |rate - arcsym rate|, rad/s; tolerance %g):\n",
-              w.states.size(), kAgreeTolerance);
-  std::printf("  kdl_pinv_nso %.3g   eigen_cod %.3g   eigen_svd %.3g   theta_next %.3g\n", worst_kdl,
-              worst_cod, worst_svd, worst_step);
+  std::printf(
+      "agreement on %zu pipe-bride states (max |rate - arcsym rate|, rad/s; tolerance %g):\n",
+      w.states.size(), kAgreeTolerance);
+  std::printf("  kdl_pinv_nso %.3g   eigen_cod %.3g   eigen_svd %.3g   theta_next %.3g\n",
+              worst_kdl, worst_cod, worst_svd, worst_step);
   std::printf("  arcsym_six vs Eigen FullPivLU on the same six-joint system: %.3g\n", worst_six);
-  const bool ok = kdl_errors == 0 && proposal_mismatch == 0 && worst_kdl <= kAgreeTolerance && worst_cod <= kAgreeTolerance &&
-                  worst_svd <= kAgreeTolerance && worst_six <= kAgreeTolerance &&
+  const bool ok = kdl_errors == 0 && proposal_mismatch == 0 && worst_kdl <= kAgreeTolerance &&
+                  worst_cod <= kAgreeTolerance && worst_svd <= kAgreeTolerance &&
+                  worst_six <= kAgreeTolerance &&
                   std::isfinite(worst_kdl + worst_cod + worst_svd + worst_six);
-  std::printf("  proposal chain_state_const_alpha: %d of %zu states not bit-identical to the core\n",
-              proposal_mismatch, w.states.size() + 10000);
+  std::printf(
+      "  proposal chain_state_const_alpha: %d of %zu states not bit-identical to the core\n",
+      proposal_mismatch, w.states.size() + 10000);
   if (proposal_mismatch) std::printf("  (the proposal is wrong; fix the benchmark)\n");
   if (kdl_errors) std::printf("  KDL CartToJnt returned an error on %d states\n", kdl_errors);
   return ok;
@@ -464,13 +471,13 @@ struct Stats {
 };
 
 double quantile(const std::vector<std::uint32_t>& sorted, double q) {
-  const std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size()))) ;
+  const std::size_t i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
   return sorted[std::min(sorted.size() - 1, i == 0 ? 0 : i - 1)];
 }
 
 struct Sampled {
-  std::vector<std::uint32_t> samples;     // ns per call
-  std::vector<std::uint32_t> state_min;   // ns, per state, min over rounds
+  std::vector<std::uint32_t> samples;    // ns per call
+  std::vector<std::uint32_t> state_min;  // ns, per state, min over rounds
   Stats stats;
 };
 
@@ -599,17 +606,28 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--json") json_path = value();
-    else if (a == "--hist") hist_path = value();
-    else if (a == "--rounds") rounds = std::atoi(value().c_str());
-    else if (a == "--states") n_states = std::atoi(value().c_str());
-    else if (a == "--cycles") cycles = std::atol(value().c_str());
-    else if (a == "--callgrind") callgrind_variant = value();
-    else if (a == "--callgrind-per-state") per_state_variant = value();
-    else if (a == "--no-gbench") gbench = false;
-    else if (a == "--list") list = true;
-    else if (a == "--help" || a == "-h") return usage();
-    else rest.push_back(argv[i]);
+    if (a == "--json")
+      json_path = value();
+    else if (a == "--hist")
+      hist_path = value();
+    else if (a == "--rounds")
+      rounds = std::atoi(value().c_str());
+    else if (a == "--states")
+      n_states = std::atoi(value().c_str());
+    else if (a == "--cycles")
+      cycles = std::atol(value().c_str());
+    else if (a == "--callgrind")
+      callgrind_variant = value();
+    else if (a == "--callgrind-per-state")
+      per_state_variant = value();
+    else if (a == "--no-gbench")
+      gbench = false;
+    else if (a == "--list")
+      list = true;
+    else if (a == "--help" || a == "-h")
+      return usage();
+    else
+      rest.push_back(argv[i]);
   }
   if (rounds < 1 || n_states < 8 || cycles < 1) return usage();
 
@@ -684,9 +702,10 @@ int main(int argc, char** argv) {
                 vs[k].name.c_str(), s.p50, s.p99, s.p999, s.max, s.max / s.p50, s.p50 / base.p50,
                 s.state_min_median, s.state_min_max, s.state_min_max / s.state_min_median);
   }
-  std::printf("(every sample includes the timer pair, median %.0f ns: timer_overhead row;\n"
-              " state-min: per state, the fastest of its %d calls, median..max over states)\n",
-              overhead, rounds);
+  std::printf(
+      "(every sample includes the timer pair, median %.0f ns: timer_overhead row;\n"
+      " state-min: per state, the fastest of its %d calls, median..max over states)\n",
+      overhead, rounds);
   std::printf("ratio = variant median / arcsym median; net of the timer: ");
   for (std::size_t k = 1; k < vs.size() && vs[k].headline; ++k)
     std::printf("%s %.2f  ", vs[k].name.c_str(),
@@ -704,26 +723,27 @@ int main(int argc, char** argv) {
   std::getline(std::ifstream("/proc/loadavg"), load);
   j["machine"] = {{"model_name", read_first_line("/proc/cpuinfo", "model name")},
                   {"loadavg_at_end", load}};
-  j["histogram"] = {{"kind", "log10"}, {"lo_ns", Histogram::lo}, {"bins_per_decade", Histogram::per_decade}};
+  j["histogram"] = {
+      {"kind", "log10"}, {"lo_ns", Histogram::lo}, {"bins_per_decade", Histogram::per_decade}};
   for (std::size_t k = 0; k < vs.size(); ++k) {
     const Stats& s = sampled[k].stats;
-    nlohmann::json v = {{"name", vs[k].name},
-                        {"what", vs[k].what},
-                        {"headline", vs[k].headline},
-                        {"n", s.n},
-                        {"min", s.min},
-                        {"median", s.p50},
-                        {"p90", s.p90},
-                        {"p99", s.p99},
-                        {"p99_9", s.p999},
-                        {"max", s.max},
-                        {"mean", s.mean},
-                        {"state_min_median", s.state_min_median},
-                        {"state_min_max", s.state_min_max},
-                        {"ratio_to_arcsym_median", s.p50 / base.p50},
-                        {"ratio_to_arcsym_median_net_of_timer",
-                         (s.p50 - overhead) / (base.p50 - overhead)},
-                        {"histogram", Histogram::of(sampled[k].samples)}};
+    nlohmann::json v = {
+        {"name", vs[k].name},
+        {"what", vs[k].what},
+        {"headline", vs[k].headline},
+        {"n", s.n},
+        {"min", s.min},
+        {"median", s.p50},
+        {"p90", s.p90},
+        {"p99", s.p99},
+        {"p99_9", s.p999},
+        {"max", s.max},
+        {"mean", s.mean},
+        {"state_min_median", s.state_min_median},
+        {"state_min_max", s.state_min_max},
+        {"ratio_to_arcsym_median", s.p50 / base.p50},
+        {"ratio_to_arcsym_median_net_of_timer", (s.p50 - overhead) / (base.p50 - overhead)},
+        {"histogram", Histogram::of(sampled[k].samples)}};
     j["variants"].push_back(v);
   }
   if (!json_path.empty()) {
@@ -746,7 +766,8 @@ int main(int argc, char** argv) {
       for (const auto& x : hs) {
         std::uint64_t total = 0;
         for (std::uint64_t c : x) total += c;
-        h << " " << static_cast<double>(x[static_cast<std::size_t>(b)]) / static_cast<double>(total);
+        h << " "
+          << static_cast<double>(x[static_cast<std::size_t>(b)]) / static_cast<double>(total);
       }
       h << "\n";
     }

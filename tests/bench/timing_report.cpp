@@ -106,10 +106,12 @@ Hist read_weldctl_hist(const json& j) {
       if (c[i].get<std::uint64_t>()) add(static_cast<double>(i), c[i].get<std::uint64_t>());
   }
   if (j.contains("bins") && j["bins"].is_object())
-    for (const auto& [k, v] : j["bins"].items()) add(std::strtod(k.c_str(), nullptr), v.get<std::uint64_t>());
+    for (const auto& [k, v] : j["bins"].items())
+      add(std::strtod(k.c_str(), nullptr), v.get<std::uint64_t>());
   if (j.contains("bins") && j["bins"].is_array())  // weldctl's sparse form: [[index, count], ...]
     for (const json& pair : j["bins"])
-      if (pair.is_array() && pair.size() == 2) add(pair[0].get<double>(), pair[1].get<std::uint64_t>());
+      if (pair.is_array() && pair.size() == 2)
+        add(pair[0].get<double>(), pair[1].get<std::uint64_t>());
   h.overflow = j.value("overflow", std::uint64_t{0});
   std::uint64_t in_bins = 0;
   for (std::uint64_t n : h.bins) in_bins += n;
@@ -122,15 +124,20 @@ Hist read_weldctl_hist(const json& j) {
 
 json summary(const Hist& h) {
   if (!h.valid) return nullptr;
-  return {{"count", h.count},       {"p50_us", h.percentile(0.50)}, {"p99_us", h.percentile(0.99)},
-          {"p99_9_us", h.percentile(0.999)}, {"max_us", h.max_us}, {"overflow", h.overflow}};
+  return {{"count", h.count},
+          {"p50_us", h.percentile(0.50)},
+          {"p99_us", h.percentile(0.99)},
+          {"p99_9_us", h.percentile(0.999)},
+          {"max_us", h.max_us},
+          {"overflow", h.overflow}};
 }
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: arcsym_bench_timing_report --period-us P --seconds S --cpu C --priority N\n"
-               "         --cyclictest-hist FILE [--cyclictest-json FILE] [--cyclictest-policy TEXT]\n"
-               "         [--weldctl-json FILE | --weldctl-missing REASON] --out FILE [--dat FILE]\n");
+  std::fprintf(
+      stderr,
+      "usage: arcsym_bench_timing_report --period-us P --seconds S --cpu C --priority N\n"
+      "         --cyclictest-hist FILE [--cyclictest-json FILE] [--cyclictest-policy TEXT]\n"
+      "         [--weldctl-json FILE | --weldctl-missing REASON] --out FILE [--dat FILE]\n");
   return 2;
 }
 
@@ -188,19 +195,22 @@ int main(int argc, char** argv) {
     if (raw.is_discarded() || !raw.is_object()) {
       wj = {{"status", "unreadable"}, {"file", a["weldctl-json"]}};
     } else {
-      wl = read_weldctl_hist(raw.contains("latency") ? raw["latency"] : raw.value("wakeup_latency", json()));
-      wc = read_weldctl_hist(raw.contains("compute") ? raw["compute"] : raw.value("compute_time", json()));
+      wl = read_weldctl_hist(raw.contains("latency") ? raw["latency"]
+                                                     : raw.value("wakeup_latency", json()));
+      wc = read_weldctl_hist(raw.contains("compute") ? raw["compute"]
+                                                     : raw.value("compute_time", json()));
       wj = {{"status", wl.valid ? "measured" : "no wakeup_latency histogram"},
             {"wakeup_latency", summary(wl)},
             {"compute_time", summary(wc)}};
-      for (const char* k : {"program", "cycles", "overruns", "sched_fifo", "policy", "priority",
-                            "cpu", "pinned", "drive_cpu", "drives", "memory_locked", "mlockall",
-                            "heap_allocations", "period_ns", "period_us", "duration_s", "state",
-                            "last_stop"})
+      for (const char* k :
+           {"program", "cycles", "overruns", "sched_fifo", "policy", "priority", "cpu", "pinned",
+            "drive_cpu", "drives", "memory_locked", "mlockall", "heap_allocations", "period_ns",
+            "period_us", "duration_s", "state", "last_stop"})
         if (raw.contains(k)) wj[k] = raw[k];
     }
   } else {
-    wj = {{"status", "missing"}, {"reason", a.count("weldctl-missing") ? a["weldctl-missing"] : ""}};
+    wj = {{"status", "missing"},
+          {"reason", a.count("weldctl-missing") ? a["weldctl-missing"] : ""}};
   }
   out["weldctl"] = wj;
 
@@ -226,7 +236,8 @@ int main(int argc, char** argv) {
     // us | fraction per 1 us bin: cyclictest, weldctl wake-up, weldctl compute | the same as
     // complementary CDF (fraction of samples at or above the bin; the overflow counts as above)
     std::ofstream d(a["dat"]);
-    d << "# us cyclictest weldctl_wakeup weldctl_compute ccdf_cyclictest ccdf_wakeup ccdf_compute\n";
+    d << "# us cyclictest weldctl_wakeup weldctl_compute ccdf_cyclictest ccdf_wakeup "
+         "ccdf_compute\n";
     // Dense up to the last non-empty bin, so empty bins plot as gaps, not as flat steps.
     auto last = [](const Hist& h) {
       std::size_t n = 0;
@@ -236,11 +247,15 @@ int main(int argc, char** argv) {
     };
     const std::size_t n = std::min<std::size_t>(std::max({last(ct), last(wl), last(wc)}), 20001);
     auto frac = [](const Hist& h, std::size_t i) {
-      return h.valid && i < h.bins.size() ? static_cast<double>(h.bins[i]) / static_cast<double>(h.count) : 0.0;
+      return h.valid && i < h.bins.size()
+                 ? static_cast<double>(h.bins[i]) / static_cast<double>(h.count)
+                 : 0.0;
     };
     std::uint64_t seen_ct = 0, seen_wl = 0, seen_wc = 0;  // samples below bin i, exact
     auto ccdf = [](const Hist& h, std::uint64_t seen) {
-      return h.valid ? static_cast<double>(h.count - std::min(seen, h.count)) / static_cast<double>(h.count) : 0.0;
+      return h.valid ? static_cast<double>(h.count - std::min(seen, h.count)) /
+                           static_cast<double>(h.count)
+                     : 0.0;
     };
     auto bin = [](const Hist& h, std::size_t i) { return i < h.bins.size() ? h.bins[i] : 0; };
     for (std::size_t i = 0; i < n; ++i) {

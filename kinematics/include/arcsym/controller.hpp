@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "arcsym/redundancy.hpp"
 #include "arcsym/path_sample.hpp"
+#include "arcsym/redundancy.hpp"
 #include "arcsym/robot_model.hpp"
 
 namespace arcsym {
@@ -22,11 +22,11 @@ struct ControllerConfig {
   Strategy strategy = Strategy::mid;
   Vec6 theta_bar = puma560_welding_torch().theta_R;  ///< theta_R (mid) or theta_Lambda (mean)
   Vec6 allowable_deviation = half_ranges(puma560_limits());  ///< W_ii = 1 / dev_i^2
-  double k_null = 1.0;        ///< h = -k grad z [rad^2/s]
-  double feedback_gain = 0.0; ///< K of t = t_d + K e [1/s]; 0 means 1/dt (dead-beat)
-  double dt = 0.004;          ///< cycle period [s]
-  double pivot_floor = 1e-6;  ///< LQ pivot floor (singularity guard), units of J
-  double min_rcond = 1e-3;    ///< below this conditioning the cycle reports near_singular
+  double k_null = 1.0;                                       ///< h = -k grad z [rad^2/s]
+  double feedback_gain = 0.0;  ///< K of t = t_d + K e [1/s]; 0 means 1/dt (dead-beat)
+  double dt = 0.004;           ///< cycle period [s]
+  double pivot_floor = 1e-6;   ///< LQ pivot floor (singularity guard), units of J
+  double min_rcond = 1e-3;     ///< below this conditioning the cycle reports near_singular
 };
 
 /// Everything derived from the configuration once, so the cycle does no set-up work.

@@ -9,9 +9,9 @@ namespace arcsym {
 
 struct IkOptions {
   int max_iterations = 500;
-  double tolerance = 1e-12;   ///< on |pose error| (m and rad mixed, as the twist)
-  double max_step = 0.3;      ///< largest joint change per iteration [rad]
-  double null_step = 0.5;     ///< fraction of the null-space descent of z taken per iteration
+  double tolerance = 1e-12;  ///< on |pose error| (m and rad mixed, as the twist)
+  double max_step = 0.3;     ///< largest joint change per iteration [rad]
+  double null_step = 0.5;    ///< fraction of the null-space descent of z taken per iteration
 };
 
 struct IkResult {

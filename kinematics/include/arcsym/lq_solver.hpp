@@ -24,11 +24,11 @@ namespace arcsym {
 
 template <int N>
 struct LqSolution {
-  Eigen::Matrix<double, N, 1> x;      ///< minimum-norm (or damped, see `damped`) solution
-  Eigen::Matrix<double, N, 1> null;   ///< unit null-space direction (zero when N == 6)
-  double rcond = 0.0;                 ///< min|l_ii| / max|l_ii|: conditioning figure of L
-  double min_pivot = 0.0;             ///< min|l_ii|, in the units of J
-  bool damped = false;                ///< true when a pivot fell below the floor
+  Eigen::Matrix<double, N, 1> x;     ///< minimum-norm (or damped, see `damped`) solution
+  Eigen::Matrix<double, N, 1> null;  ///< unit null-space direction (zero when N == 6)
+  double rcond = 0.0;                ///< min|l_ii| / max|l_ii|: conditioning figure of L
+  double min_pivot = 0.0;            ///< min|l_ii|, in the units of J
+  bool damped = false;               ///< true when a pivot fell below the floor
 };
 
 /// Minimum-norm solution of J x = t and the null-space direction of J. pivot_floor > 0.

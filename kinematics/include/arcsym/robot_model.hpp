@@ -11,8 +11,8 @@ struct JointLimits {
 };
 
 struct RobotModel {
-  DhChain chain;       ///< seven rows; row 7 is the virtual joint about the electrode axis
-  JointLimits limits;  ///< robot joints only; the virtual joint has none
+  DhChain chain;                ///< seven rows; row 7 is the virtual joint about the electrode axis
+  JointLimits limits;           ///< robot joints only; the virtual joint has none
   Vec6 theta_R = Vec6::Zero();  ///< mid-joint position used as theta-bar by the "mid" strategy
 };
 

@@ -76,21 +76,22 @@ TEST_P(BadConfig, IsRefusedWithLineAndReason) {
 
 INSTANTIATE_TEST_SUITE_P(
     Mistakes, BadConfig,
-    ::testing::Values(Bad{"[controller]\ncycle_ms = -4\n", "cycle_ms must be in", 2},
-                      Bad{"[controller]\n\nk_nul = 1\n", "unknown key controller.k_nul", 3},
-                      Bad{"[controler]\ncycle_ms = 4\n", "unknown section [controler]", 1},
-                      Bad{"[controller]\nstrategy = \"best\"\n", "strategy must be none, mid or mean", 2},
-                      Bad{"[controller]\nstrategy = \"mean\"\n", "needs controller.theta_bar", 1},
-                      Bad{"[bus]\nnode_ids = [1, 2, 3]\n", "node_ids must be an array of 6", 2},
-                      Bad{"[bus]\nnode_ids = [1, 2, 3, 4, 5, 300]\n", "node id 1..127", 2},
-                      Bad{"[server]\nport = \"x\"\n", "port must be an integer", 2},
-                      Bad{"[supervision]\nmax_velocity = [1, 1, 1, 1, 1, 0]\n", "max_velocity[5]", 2},
-                      Bad{"[controller]\ncycle_ms = 4 4\n", "", 2}));
+    ::testing::Values(
+        Bad{"[controller]\ncycle_ms = -4\n", "cycle_ms must be in", 2},
+        Bad{"[controller]\n\nk_nul = 1\n", "unknown key controller.k_nul", 3},
+        Bad{"[controler]\ncycle_ms = 4\n", "unknown section [controler]", 1},
+        Bad{"[controller]\nstrategy = \"best\"\n", "strategy must be none, mid or mean", 2},
+        Bad{"[controller]\nstrategy = \"mean\"\n", "needs controller.theta_bar", 1},
+        Bad{"[bus]\nnode_ids = [1, 2, 3]\n", "node_ids must be an array of 6", 2},
+        Bad{"[bus]\nnode_ids = [1, 2, 3, 4, 5, 300]\n", "node id 1..127", 2},
+        Bad{"[server]\nport = \"x\"\n", "port must be an integer", 2},
+        Bad{"[supervision]\nmax_velocity = [1, 1, 1, 1, 1, 0]\n", "max_velocity[5]", 2},
+        Bad{"[controller]\ncycle_ms = 4 4\n", "", 2}));
 
 TEST(TimingHistogram, PercentilesComeFromTheBins) {
   TimingHistogram h;
   for (int i = 1; i <= 1000; ++i) h.record(i * 1000);  // 1 us .. 1000 us
-  h.record(50'000'000);                                  // 50 ms: overflow
+  h.record(50'000'000);                                // 50 ms: overflow
   EXPECT_EQ(h.count(), 1001u);
   EXPECT_EQ(h.overflow(), 1u);
   EXPECT_EQ(h.max_ns(), 50'000'000u);

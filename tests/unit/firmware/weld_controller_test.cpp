@@ -158,9 +158,15 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
       cfg.home = probe.start.head<6>();
       break;
     }
-    case StopReason::velocity_limit: cfg.supervision.max_velocity.setConstant(1e-3); break;
-    case StopReason::acceleration_limit: cfg.supervision.max_acceleration.setConstant(1e-3); break;
-    case StopReason::singularity: cfg.supervision.min_rcond = 0.99; break;
+    case StopReason::velocity_limit:
+      cfg.supervision.max_velocity.setConstant(1e-3);
+      break;
+    case StopReason::acceleration_limit:
+      cfg.supervision.max_acceleration.setConstant(1e-3);
+      break;
+    case StopReason::singularity:
+      cfg.supervision.min_rcond = 0.99;
+      break;
     case StopReason::following_error:
       tau = 0.5;  // sluggish drives
       cfg.supervision.max_following_error_rad = 1e-4;
@@ -169,7 +175,8 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
       declared = 5000;
       last = false;
       break;
-    default: break;
+    default:
+      break;
   }
   Rig rig(cfg, tau);
   rig.start_pipe_bride(pushed, declared, last);
@@ -189,7 +196,8 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
   EXPECT_EQ(rig.state(), c.quick ? ControllerState::fault : ControllerState::idle) << c.name;
   EXPECT_EQ(rig.quick_stopped, c.quick) << c.name;
   // The command never left the band.
-  const JointBand band = command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad);
+  const JointBand band =
+      command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad);
   for (int i = 0; i < 6; ++i) {
     EXPECT_GE(rig.ctl->status().theta[i], band.lo(i) - 1e-12) << c.name;
     EXPECT_LE(rig.ctl->status().theta[i], band.hi(i) + 1e-12) << c.name;

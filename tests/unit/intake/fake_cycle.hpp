@@ -52,7 +52,8 @@ class FakeCycle {
       if (status_.state == ControllerState::running) {
         RingSample rs;
         if (!ring_.pop(rs)) {
-          const bool complete = status_.path_length != 0 && status_.path_index >= status_.path_length;
+          const bool complete =
+              status_.path_length != 0 && status_.path_index >= status_.path_length;
           end(complete ? StopReason::path_complete : StopReason::path_underrun);
         } else {
           ++executed;

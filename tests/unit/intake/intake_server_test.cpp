@@ -226,7 +226,7 @@ TEST_F(FiveDofIntakeTest, NaNSampleIsRejectedNamingItAndNothingStarts) {
   const std::string why = error_text(*c, ErrorCode::path_rejected);
   EXPECT_NE(why.find("sample 92"), std::string::npos) << why;
   EXPECT_NE(why.find("finite"), std::string::npos) << why;
-    c->send(MsgType::start, Token{1});
+  c->send(MsgType::start, Token{1});
   error_text(*c, ErrorCode::no_path);
   EXPECT_EQ(cycle->starts.load(), 0u);
   // And the server still takes a good path on the same connection.
@@ -273,7 +273,8 @@ TEST_F(IntakeServerTest, BadFramesGetErrorsAndTheConnectionKeepsWorking) {
   std::uint8_t frame[kMaxFrame];
   std::uint8_t none[1] = {0};
   // Unknown version: a well-formed frame with version byte 2 (CRC recomputed).
-  std::size_t n = encode_frame(MsgType::status_req, c->next_sequence(), none, 0, frame, sizeof frame);
+  std::size_t n =
+      encode_frame(MsgType::status_req, c->next_sequence(), none, 0, frame, sizeof frame);
   frame[4] = 2;
   const std::uint32_t crc = crc32(frame, kHeaderSize);
   std::memcpy(frame + kHeaderSize, &crc, 4);  // little-endian host

@@ -55,31 +55,38 @@ TEST(CsvPath, ReadsNormalisesAndResamplesToTheCycle) {
 }
 
 TEST(CsvPath, KeepsTheLastPointWhenTheCycleDoesNotDivideTheDuration) {
-  const std::string f = write("odd.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1.1,0.011,0,0,0,0,1\n");
+  const std::string f =
+      write("odd.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1.1,0.011,0,0,0,0,1\n");
   const auto s = resample(read_csv_path(f), 0.5);
   ASSERT_EQ(s.size(), 4u);  // 0, 0.5, 1.0 and the end at 1.1
   EXPECT_NEAR(s.back().p.x(), 0.011, 1e-15);
 }
 
 TEST(CsvPath, BadFilesNameTheLine) {
-  EXPECT_NE(error_of([&] { read_csv_path(write("h.csv", "time,x,y,z,i,j,k\n")); }).find("h.csv:1: header"),
-            std::string::npos);
   EXPECT_NE(error_of([&] {
-              read_csv_path(write("n.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1,0,nan,0,0,0,1\n"));
-            }).find("n.csv:3: 'nan' is not a finite number"),
+              read_csv_path(write("h.csv", "time,x,y,z,i,j,k\n"));
+            }).find("h.csv:1: header"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_csv_path(write("c.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,1\n")); })
-                .find("c.csv:2: expected 7 values, got 6"),
+  EXPECT_NE(
+      error_of([&] {
+        read_csv_path(write("n.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1,0,nan,0,0,0,1\n"));
+      }).find("n.csv:3: 'nan' is not a finite number"),
+      std::string::npos);
+  EXPECT_NE(error_of([&] {
+              read_csv_path(write("c.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,1\n"));
+            }).find("c.csv:2: expected 7 values, got 6"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
               read_csv_path(write("t.csv", "t,px,py,pz,qx,qy,qz\n1,0,0,0,0,0,1\n1,0,0,0,0,0,1\n"));
             }).find("t.csv:3: time 1 does not increase"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_csv_path(write("q.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,0\n")); })
-                .find("q.csv:2: tool axis"),
+  EXPECT_NE(error_of([&] {
+              read_csv_path(write("q.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,0\n"));
+            }).find("q.csv:2: tool axis"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_csv_path(write("e.csv", "t,px,py,pz,qx,qy,qz\n")); }).find("no rows"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_csv_path(write("e.csv", "t,px,py,pz,qx,qy,qz\n")); }).find("no rows"),
+      std::string::npos);
 }
 
 TEST(AptPath, ReadsGotoInMillimetresAndHonoursUnits) {
@@ -107,16 +114,22 @@ TEST(AptPath, ReadsGotoInMillimetresAndHonoursUnits) {
 }
 
 TEST(AptPath, BadFilesNameTheLine) {
-  EXPECT_NE(error_of([&] { read_aptcl(write("a.apt", "FEDRAT/100\nGOTO/1,2\n")); }).find("a.apt:2: GOTO needs"),
+  EXPECT_NE(error_of([&] {
+              read_aptcl(write("a.apt", "FEDRAT/100\nGOTO/1,2\n"));
+            }).find("a.apt:2: GOTO needs"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_aptcl(write("b.apt", "GOTO/1,2,3\n")); }).find("b.apt:1: GOTO/x,y,z without a tool axis"),
+  EXPECT_NE(error_of([&] {
+              read_aptcl(write("b.apt", "GOTO/1,2,3\n"));
+            }).find("b.apt:1: GOTO/x,y,z without a tool axis"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_aptcl(write("c.apt", "UNITS/FEET\n")); }).find("c.apt:1: UNITS/FEET"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_aptcl(write("c.apt", "UNITS/FEET\n")); }).find("c.apt:1: UNITS/FEET"),
+      std::string::npos);
   EXPECT_NE(error_of([&] { read_aptcl(write("d.apt", "GOTO/1,2,x,0,0,1\n")); }).find("d.apt:1:"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_aptcl(write("e.apt", "GOTO/1,2,3,0,0,1 $\n")); }).find("ends inside"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { read_aptcl(write("e.apt", "GOTO/1,2,3,0,0,1 $\n")); }).find("ends inside"),
+      std::string::npos);
   EXPECT_NE(error_of([&] { read_aptcl(write("f.apt", "$$ nothing\nFINI\n")); }).find("no GOTO"),
             std::string::npos);
 }
@@ -137,7 +150,8 @@ TEST(Polyline, TimedBySpeedWithRampsFromRestToRest) {
   EXPECT_LT((s[1].p - s[0].p).norm() / dt, 1e-4);
   EXPECT_LT((s.back().p - s[s.size() - 2].p).norm() / dt, 1e-4);
   EXPECT_NEAR((s[1376].p - s[1375].p).norm() / dt, 0.01, 1e-9);
-  for (std::size_t k = 1; k < s.size(); ++k) EXPECT_LE((s[k].p - s[k - 1].p).norm() / dt, 0.01 + 1e-9);
+  for (std::size_t k = 1; k < s.size(); ++k)
+    EXPECT_LE((s[k].p - s[k - 1].p).norm() / dt, 0.01 + 1e-9);
 }
 
 TEST(Polyline, AReorientationAtOnePointStillTakesTime) {
@@ -156,7 +170,8 @@ TEST(SampledPath, ClosedWhenTheLastSampleRepeatsTheFirst) {
   std::vector<PathPoint> ring;
   for (int k = 0; k <= 100; ++k) {
     const double a = 2 * 3.141592653589793 * k / 100;
-    ring.push_back({arcsym::Vec3(0.1 * std::cos(a), 0.6 + 0.1 * std::sin(a), -0.59), arcsym::Vec3::UnitZ()});
+    ring.push_back(
+        {arcsym::Vec3(0.1 * std::cos(a), 0.6 + 0.1 * std::sin(a), -0.59), arcsym::Vec3::UnitZ()});
   }
   ring.back() = ring.front();
   const auto p = make_sampled_path(ring, 0.04, "ring");

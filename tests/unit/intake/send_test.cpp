@@ -98,7 +98,8 @@ TEST_F(SendTest, UnreachableServerIsAOneLineError) {
     run_send(args);
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot connect to 127.0.0.1:1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot connect to 127.0.0.1:1"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -20,11 +20,21 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   std::abort();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 #if !defined(__SANITIZE_ADDRESS__)
 // malloc itself, through glibc's internal entry points (ASan owns malloc in sanitizer builds).
@@ -66,8 +76,8 @@ int main() {
   const Controller c = make_controller(cfg);
   const PipeBride path;
   Vec7 seed;
-  seed << std::numbers::pi / 2, -std::numbers::pi / 3, std::numbers::pi, 0, std::numbers::pi / 3,
-      0, 0;
+  seed << std::numbers::pi / 2, -std::numbers::pi / 3, std::numbers::pi, 0, std::numbers::pi / 3, 0,
+      0;
   Vec7 theta = solve_initial_configuration(c, pipe_bride_sample(path, 0).pose, seed).theta;
   double checksum = 0.0;
   g_counting = true;

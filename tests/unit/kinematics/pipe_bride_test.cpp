@@ -17,9 +17,9 @@ TEST(PipeBride, RotationIsOrthonormalAndIsRzAlphaRxBeta) {
     EXPECT_LT((R * R.transpose() - Mat3::Identity()).norm(), 1e-15) << t;
     EXPECT_NEAR(R.determinant(), 1.0, 1e-15);
     const double alpha = std::numbers::pi / 2 + 2 * std::numbers::pi / 280.0 * t;
-    const Mat3 ref = (Eigen::AngleAxisd(alpha, Vec3::UnitZ()) *
-                      Eigen::AngleAxisd(p.beta, Vec3::UnitX()))
-                         .toRotationMatrix();
+    const Mat3 ref =
+        (Eigen::AngleAxisd(alpha, Vec3::UnitZ()) * Eigen::AngleAxisd(p.beta, Vec3::UnitX()))
+            .toRotationMatrix();
     EXPECT_LT((R - ref).norm(), 1e-15);
   }
 }
@@ -90,7 +90,9 @@ TEST(PipeBrideRun, StartsAndEndsAtRestAndCoversTheTurns) {
   EXPECT_TRUE(pipe_bride_run_sample(run, 0.0).twist.isZero());
   EXPECT_LT(pipe_bride_run_sample(run, total).twist.norm(), 1e-15);
   // Ends where it started (two whole turns) and is the plain path in the middle.
-  EXPECT_LT((pipe_bride_run_sample(run, total).pose.p - pipe_bride_sample(run.path, 0).pose.p).norm(), 1e-12);
+  EXPECT_LT(
+      (pipe_bride_run_sample(run, total).pose.p - pipe_bride_sample(run.path, 0).pose.p).norm(),
+      1e-12);
   const PathSample mid = pipe_bride_run_sample(run, 30.5);
   EXPECT_LT((mid.pose.p - pipe_bride_sample(run.path, 30.0).pose.p).norm(), 1e-15);
   // The twist is the derivative of the pose everywhere, ramps included.

@@ -65,7 +65,8 @@ TEST(Placement, ObjectiveIsTheWeightedDistanceOfTheSimulatedThetaLambda) {
   // theta_R joint by joint (eq. 11).
   const arcsym::Vec6 dev = o.controller.allowable_deviation;
   for (int i = 0; i < 6; ++i)
-    EXPECT_LE(std::abs(e.theta_lambda(i) - o.controller.model.theta_R(i)), e.objective * dev(i) + 1e-12);
+    EXPECT_LE(std::abs(e.theta_lambda(i) - o.controller.model.theta_R(i)),
+              e.objective * dev(i) + 1e-12);
   // The simulation, seeded with the reported theta_Lambda, lands on the same fixed point and
   // the same margins (the branch choice is a real run, not a relabelling).
   SimulationOptions so = placement_simulation_options(o, p, o.search_cycle_s, o.check_turns, 1e-9);

@@ -22,8 +22,8 @@ void append_crc(std::vector<std::uint8_t>& f) {
 
 /// START, sequence 0x01020304, payload = token 0x0A0B0C0D, written out byte by byte.
 std::vector<std::uint8_t> hand_built_start() {
-  auto f = bytes({'A', 'W', 'L', 'D', 1, 0x06, 0x04, 0x03, 0x02, 0x01, 0x04, 0x00,
-                  0x0D, 0x0C, 0x0B, 0x0A});
+  auto f = bytes(
+      {'A', 'W', 'L', 'D', 1, 0x06, 0x04, 0x03, 0x02, 0x01, 0x04, 0x00, 0x0D, 0x0C, 0x0B, 0x0A});
   append_crc(f);
   return f;
 }

@@ -53,14 +53,16 @@ TurnsReport turns_possible(const WeldPath& path, const fw::WeldctlConfig& cfg, i
 }  // namespace
 
 void add_check_command(CLI::App& app, CheckArgs& a) {
-  CLI::App* s = app.add_subcommand("check", "validate and dry-run a weld path offline, as weldctl would");
+  CLI::App* s =
+      app.add_subcommand("check", "validate and dry-run a weld path offline, as weldctl would");
   s->add_option("path", a.path, "pipe-bride, a CSV file (t,px,py,pz,qx,qy,qz) or an APT-CL file")
       ->required();
   s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
-  s->add_option("--placement", a.placement,
-                "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json");
+  s->add_option(
+      "--placement", a.placement,
+      "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json");
   s->add_option("--strategy", a.strategy, "none | mid | mean")
       ->check(CLI::IsMember({"none", "mid", "mean"}))
       ->capture_default_str();
@@ -68,7 +70,8 @@ void add_check_command(CLI::App& app, CheckArgs& a) {
   s->add_option("--speed", a.speed, "APT-CL travel speed [m/s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  s->add_option("--ramp-s", a.ramp_s, "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
+  s->add_option("--ramp-s", a.ramp_s,
+                "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -139,8 +142,9 @@ int run_check(const CheckArgs& a) {
     const long steps = std::lround(run.path.period_s / dt);
     for (long k = 0; k < count && !v.rejected(); ++k) {
       const arcsym::PathSample s =
-          run.ramp_s > 0.0 ? arcsym::pipe_bride_run_sample(run, static_cast<double>(k) * dt)
-                           : arcsym::pipe_bride_sample(run.path, static_cast<double>(k % steps) * dt);
+          run.ramp_s > 0.0
+              ? arcsym::pipe_bride_run_sample(run, static_cast<double>(k) * dt)
+              : arcsym::pipe_bride_sample(run.path, static_cast<double>(k % steps) * dt);
       v.push_complete(s, rs);
     }
   } else {
@@ -168,10 +172,10 @@ int run_check(const CheckArgs& a) {
     print_row("  limit [deg/s]", cfg.supervision.max_velocity, kDeg);
     print_row("max joint accel [deg/s2]", f.max_acceleration, kDeg, " %8.1f");
     print_row("  limit [deg/s2]", cfg.supervision.max_acceleration, kDeg, " %8.1f");
-    std::printf("  max tip error %.3g m, axis error %.3g rad, min rcond %.3g; largest step %.3g m, "
-                "%.3g rad\n",
-                f.max_position_error, f.max_axis_error, f.min_rcond, f.max_position_step,
-                f.max_axis_step);
+    std::printf(
+        "  max tip error %.3g m, axis error %.3g rad, min rcond %.3g; largest step %.3g m, "
+        "%.3g rad\n",
+        f.max_position_error, f.max_axis_error, f.min_rcond, f.max_position_step, f.max_axis_step);
   }
   if (closed_path)
     std::printf("  turns possible within the limits minus the margin: %d of %d tried%s\n",

@@ -10,16 +10,16 @@
 namespace weldpath {
 
 struct CheckArgs {
-  std::string path;            ///< pipe-bride, or a .csv / APT-CL file
+  std::string path;  ///< pipe-bride, or a .csv / APT-CL file
   double cycle_ms = 4.0;
   std::string placement;
   std::string strategy = "mid";
-  double margin = -1.0;        ///< < 0: weldctl's default supervision margin
-  double speed = 0.01;         ///< APT-CL travel speed [m/s]
-  double ramp_s = -1.0;        ///< < 0: 0 for the pipe-bride (the paper's run), 0.5 s for files
-  double period_s = 280.0;     ///< pipe-bride: one turn [s]
-  int turns = 1;               ///< pipe-bride: turns in the run
-  int max_turns = 3;           ///< closed paths: turns tried for "turns possible"
+  double margin = -1.0;     ///< < 0: weldctl's default supervision margin
+  double speed = 0.01;      ///< APT-CL travel speed [m/s]
+  double ramp_s = -1.0;     ///< < 0: 0 for the pipe-bride (the paper's run), 0.5 s for files
+  double period_s = 280.0;  ///< pipe-bride: one turn [s]
+  int turns = 1;            ///< pipe-bride: turns in the run
+  int max_turns = 3;        ///< closed paths: turns tried for "turns possible"
 };
 
 void add_check_command(CLI::App& app, CheckArgs& args);

@@ -11,7 +11,8 @@ namespace weldpath {
 
 /// "a,b,c" -> {a, b, c}; throws std::runtime_error naming `what` on a bad or non-finite number
 /// or a wrong count.
-std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& what);
+std::vector<double> parse_numbers(const std::string& text, std::size_t count,
+                                  const std::string& what);
 
 arcsym::Vec6 parse_vec6(const std::string& text, const std::string& what);
 

@@ -19,7 +19,8 @@ template <class M>
 M Frame::as() const {
   M m;
   if (!proto::decode(payload.data(), payload.size(), m))
-    throw std::runtime_error(std::string("malformed ") + proto::to_string(type) + " from the server");
+    throw std::runtime_error(std::string("malformed ") + proto::to_string(type) +
+                             " from the server");
   return m;
 }
 
@@ -102,7 +103,8 @@ void IntakeClient::send_payload(proto::MsgType type, const std::uint8_t* p, std:
   while (off < len) {
     const ssize_t s = ::send(fd_, frame.data() + off, len - off, MSG_NOSIGNAL);
     if (s < 0 && errno == EINTR) continue;
-    if (s <= 0) throw std::runtime_error("connection to " + peer_ + " lost: " + std::strerror(errno));
+    if (s <= 0)
+      throw std::runtime_error("connection to " + peer_ + " lost: " + std::strerror(errno));
     off += static_cast<std::size_t>(s);
   }
 }
@@ -119,9 +121,11 @@ bool IntakeClient::receive(Frame& f, int timeout_ms) {
       return true;
     }
     if (d.status != proto::DecodeStatus::need_more)
-      throw std::runtime_error(std::string("bad frame from the server: ") + proto::to_string(d.status));
+      throw std::runtime_error(std::string("bad frame from the server: ") +
+                               proto::to_string(d.status));
     const long left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          deadline - std::chrono::steady_clock::now()).count();
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0) return false;
     pollfd p{fd_, POLLIN, 0};
     const int r = ::poll(&p, 1, static_cast<int>(left));
@@ -143,7 +147,8 @@ Frame IntakeClient::reply(int timeout_ms) {
   Frame f;
   for (;;) {
     const long left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          deadline - std::chrono::steady_clock::now()).count();
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0 || !receive(f, static_cast<int>(left)))
       throw std::runtime_error("no answer from weldctl at " + peer_ + " within " +
                                std::to_string(timeout_ms) + " ms");

@@ -46,7 +46,8 @@ std::vector<CsvRow> read_csv(const std::string& file, const std::string& header_
       char* end = nullptr;
       const double x = std::strtod(field.c_str(), &end);
       if (end == field.c_str() || !std::isfinite(x))
-        throw std::runtime_error(file + ":" + std::to_string(n) + ": '" + field + "' is not a number");
+        throw std::runtime_error(file + ":" + std::to_string(n) + ": '" + field +
+                                 "' is not a number");
       r.v.push_back(x);
     }
     if (r.v.size() < columns)
@@ -61,7 +62,8 @@ std::vector<CsvRow> read_csv(const std::string& file, const std::string& header_
 }  // namespace
 
 void add_compare_command(CLI::App& app, CompareArgs& a) {
-  CLI::App* c = app.add_subcommand("compare", "an executed run (weldctl --record) against the offline prediction");
+  CLI::App* c = app.add_subcommand(
+      "compare", "an executed run (weldctl --record) against the offline prediction");
   c->add_option("--predicted", a.predicted, "trajectory.csv of weldpath simulate")->required();
   c->add_option("--executed", a.executed, "the CSV weldctl --record wrote")->required();
   c->add_option("--out", a.out, "output directory")->required();
@@ -70,10 +72,12 @@ void add_compare_command(CLI::App& app, CompareArgs& a) {
 }
 
 int run_compare(const CompareArgs& a) {
-  // predicted: t, theta1..7, p, q (14 numbers); executed: t, theta1..7, actual1..6, path_index, state.
+  // predicted: t, theta1..7, p, q (14 numbers); executed: t, theta1..7, actual1..6, path_index,
+  // state.
   const std::vector<CsvRow> pred = read_csv(a.predicted, "t,theta1", 14);
   const std::vector<CsvRow> exec = read_csv(a.executed, "t,theta1", 15);
-  if (pred.empty() || exec.empty()) throw std::runtime_error("nothing to compare: a file has no rows");
+  if (pred.empty() || exec.empty())
+    throw std::runtime_error("nothing to compare: a file has no rows");
   const arcsym::RobotModel model = arcsym::puma560_welding_torch();
   const auto encoders = arcsym::hal::puma560_encoders();
 
@@ -133,9 +137,10 @@ int run_compare(const CompareArgs& a) {
                 model.limits, model.theta_R, "executed run vs offline prediction",
                 a.out + "/joints.png");
 
-  std::printf("compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "
-              "of the predicted tip; final position %.2f counts from the command\n",
-              compared, complete ? "complete" : "NOT complete", max_dtheta, max_tip, worst_counts);
+  std::printf(
+      "compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "
+      "of the predicted tip; final position %.2f counts from the command\n",
+      compared, complete ? "complete" : "NOT complete", max_dtheta, max_tip, worst_counts);
   return complete ? 0 : 1;
 }
 

@@ -4,8 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "compare_command.hpp"
 #include "check_command.hpp"
+#include "compare_command.hpp"
 #include "place_command.hpp"
 #include "send_command.hpp"
 #include "simulate_command.hpp"

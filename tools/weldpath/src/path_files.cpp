@@ -121,7 +121,8 @@ class SampledPath final : public WeldPath {
     }
     for (std::size_t k = 0; k + 1 < n; ++k)
       frames_[k].twist = arcsym::twist_between(frames_[k].pose, frames_[k + 1].pose, dt);
-    if (closed && n > 1) frames_[n - 1].twist = arcsym::twist_between(frames_[n - 1].pose, frames_[0].pose, dt);
+    if (closed && n > 1)
+      frames_[n - 1].twist = arcsym::twist_between(frames_[n - 1].pose, frames_[0].pose, dt);
   }
   arcsym::PathSample sample(double t) const override {
     const auto n = static_cast<long>(frames_.size());

@@ -19,7 +19,9 @@ class PipeBridePath final : public WeldPath {
 class PipeBrideRunPath final : public WeldPath {
  public:
   explicit PipeBrideRunPath(const arcsym::PipeBrideRun& r) : r_(r) {}
-  arcsym::PathSample sample(double t) const override { return arcsym::pipe_bride_run_sample(r_, t); }
+  arcsym::PathSample sample(double t) const override {
+    return arcsym::pipe_bride_run_sample(r_, t);
+  }
   double duration() const override { return arcsym::pipe_bride_run_duration(r_); }
   bool closed() const override { return false; }  // one pass; its turns are inside it
   std::string name() const override {

@@ -101,13 +101,19 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
     << "set ylabel 'y [m]'\nset cblabel 'objective'\nset size ratio -1\n"
     << "set palette rgbformulae 33,13,10\nset key below\n"
     << "dx = " << (o.bounds.hi.x - o.bounds.lo.x) / std::max(1, nx - 1) / 2.0 << "\n"
-    << "dy = " << (o.bounds.hi.y - o.bounds.lo.y) / std::max(1, static_cast<int>(grid.size()) / nx - 1) / 2.0 << "\n"
+    << "dy = "
+    << (o.bounds.hi.y - o.bounds.lo.y) / std::max(1, static_cast<int>(grid.size()) / nx - 1) / 2.0
+    << "\n"
     << "set style fill solid 1.0 noborder\n"
     << "set xrange [" << o.bounds.lo.x << "-dx:" << o.bounds.hi.x << "+dx]\n"
     << "set yrange [" << o.bounds.lo.y << "-dy:" << o.bounds.hi.y << "+dy]\n"
-    << "plot " << gnuplot_quote(csv) << " every ::1 using 1:2:(dx):(dy):3 with boxxyerror fc palette notitle, "
-    << gnuplot_quote(csv) << " every ::1 using 1:2:($5 == 0 && $3 == $3 ? 1 : 1/0) with points pt 2 ps 1.2 lc rgb 'black' title 'infeasible', "
-    << gnuplot_quote(csv) << " every ::1 using 1:2:($3 != $3 ? 1 : 1/0) with points pt 6 ps 1.2 lc rgb 'gray50' title 'unreachable', "
+    << "plot " << gnuplot_quote(csv)
+    << " every ::1 using 1:2:(dx):(dy):3 with boxxyerror fc palette notitle, " << gnuplot_quote(csv)
+    << " every ::1 using 1:2:($5 == 0 && $3 == $3 ? 1 : 1/0) with points pt 2 ps 1.2 lc rgb "
+       "'black' title 'infeasible', "
+    << gnuplot_quote(csv)
+    << " every ::1 using 1:2:($3 != $3 ? 1 : 1/0) with points pt 6 ps 1.2 lc rgb 'gray50' title "
+       "'unreachable', "
     << "'-' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'white' title 'best', "
     << "'-' using 1:2 with points pt 8 ps 2.5 lw 2 lc rgb 'magenta' title 'paper (0, 0)'\n"
     << b.x << "," << b.y << "\ne\n0,0\ne\n";
@@ -117,15 +123,17 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
 void write_history(const PlaceResult& r, const std::string& dir) {
   std::ofstream f(dir + "/history.csv");
   if (!f) throw std::runtime_error("cannot write " + dir + "/history.csv");
-  f << "evaluation,x,y,z,yaw,roll,pitch,objective,value,feasible,min_margin_rad,turns_within_limits,reason\n";
+  f << "evaluation,x,y,z,yaw,roll,pitch,objective,value,feasible,min_margin_rad,turns_within_"
+       "limits,reason\n";
   for (std::size_t i = 0; i < r.history.size(); ++i) {
     const PlacementEvaluation& e = r.history[i];
     std::string reason = e.reason;
     std::replace(reason.begin(), reason.end(), ',', ';');
     char line[400];
-    std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%d,", i + 1,
-                  e.params.x, e.params.y, e.params.z, e.params.yaw, e.params.roll, e.params.pitch,
-                  e.objective, e.value, e.feasible ? 1 : 0, e.min_margin, e.turns_within_limits);
+    std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%d,",
+                  i + 1, e.params.x, e.params.y, e.params.z, e.params.yaw, e.params.roll,
+                  e.params.pitch, e.objective, e.value, e.feasible ? 1 : 0, e.min_margin,
+                  e.turns_within_limits);
     f << line << reason << "\n";
   }
 }
@@ -154,7 +162,8 @@ nlohmann::json placement_json(const PlaceResult& r, const PlaceOptions& o,
   j["placement"] = params_json(r.best.params);
   j["placement_arg"] = placement_text(r.best.params, o.bounds.tilt);
   j["placement_convention"] =
-      "part frame in the robot base frame: origin (x, y, z) [m], R = Rz(yaw) Ry(pitch) Rx(roll) [rad]";
+      "part frame in the robot base frame: origin (x, y, z) [m], R = Rz(yaw) Ry(pitch) Rx(roll) "
+      "[rad]";
   j["strategy"] = "mean";
   // The headline figures are the verified ones (fine cycle).
   j["theta_lambda_rad"] = array_of(v.theta_lambda);
@@ -176,8 +185,8 @@ nlohmann::json placement_json(const PlaceResult& r, const PlaceOptions& o,
   j["verify_attempts"] = r.verify_attempts;
   j["max_evals"] = o.max_evals;
   j["algorithm"] = r.algorithm;
-  j["bounds"] = {{"lo", params_json(o.bounds.lo)}, {"hi", params_json(o.bounds.hi)},
-                 {"tilt", o.bounds.tilt}};
+  j["bounds"] = {
+      {"lo", params_json(o.bounds.lo)}, {"hi", params_json(o.bounds.hi)}, {"tilt", o.bounds.tilt}};
   j["search_cycle_ms"] = o.search_cycle_s * 1e3;
   j["verify_cycle_ms"] = o.verify_cycle_s * 1e3;
   j["rcond_floor"] = o.rcond_floor;
@@ -204,7 +213,8 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
   s->add_option("--tilt-range", a.tilt_range, "roll/pitch bound with --tilt [rad]")
       ->check(CLI::Range(0.0, 1.6))
       ->capture_default_str();
-  s->add_option("--start", a.start, "first start point x,y,z,yaw[,roll,pitch] (default: the paper's)")
+  s->add_option("--start", a.start,
+                "first start point x,y,z,yaw[,roll,pitch] (default: the paper's)")
       ->capture_default_str();
   s->add_option("--turns", a.turns, "consecutive turns each candidate must keep within limits")
       ->check(CLI::Range(2, 100))
@@ -218,7 +228,8 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
   s->add_option("--rcond-floor", a.rcond_floor, "conditioning floor along the whole run")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  s->add_option("--max-tip-error", a.max_tip_error, "tracking bound of the verify run [m] (the search's: 1e-3)")
+  s->add_option("--max-tip-error", a.max_tip_error,
+                "tracking bound of the verify run [m] (the search's: 1e-3)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   s->add_option("--max-axis-error", a.max_axis_error, "tracking bound of the verify run [rad]")
@@ -230,7 +241,9 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
   s->add_option("--heatmap", a.heatmap, "heat map cells per axis (0: no objective.png)")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
-  s->add_option("--jobs", a.jobs, "threads for the pre-scan and heat map (0: up to 4); the result does not depend on it")
+  s->add_option(
+       "--jobs", a.jobs,
+       "threads for the pre-scan and heat map (0: up to 4); the result does not depend on it")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   s->add_flag("--quiet", a.quiet, "no progress on stderr");
@@ -255,8 +268,10 @@ int run_place(const PlaceArgs& a) {
     o.bounds.tilt = true;
   }
   {
-    const std::size_t n = static_cast<std::size_t>(std::count(a.start.begin(), a.start.end(), ',')) + 1;
-    const std::vector<double> v = parse_numbers(a.start, n == 6 ? 6 : 4, "--start x,y,z,yaw[,roll,pitch]");
+    const std::size_t n =
+        static_cast<std::size_t>(std::count(a.start.begin(), a.start.end(), ',')) + 1;
+    const std::vector<double> v =
+        parse_numbers(a.start, n == 6 ? 6 : 4, "--start x,y,z,yaw[,roll,pitch]");
     o.start = {v[0], v[1], v[2], v[3], n == 6 ? v[4] : 0.0, n == 6 ? v[5] : 0.0};
   }
   o.jobs = a.jobs > 0 ? a.jobs
@@ -312,7 +327,8 @@ int run_place(const PlaceArgs& a) {
               r.best.objective);
   std::printf("  minimum joint-limit margin %.2f deg (required %.2f deg)\n", v.min_margin * kDeg,
               o.margin * kDeg);
-  std::printf("  consecutive turns within limits: %d of %d\n", v.turns_within_limits, o.check_turns);
+  std::printf("  consecutive turns within limits: %d of %d\n", v.turns_within_limits,
+              o.check_turns);
   std::printf("  cyclic error per turn [rad]:");
   for (double c : v.cyclic_errors) std::printf(" %.2g", c);
   std::printf("\n  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
@@ -321,8 +337,10 @@ int run_place(const PlaceArgs& a) {
     std::printf("  feasible: yes\n");
   else
     std::printf("  feasible: NO: %s\n", v.reason.c_str());
-  std::printf("  check: weldpath simulate --strategy mean --turns %d --margin %g --placement %s/placement.json --out DIR\n",
-              o.check_turns, o.margin, a.out.c_str());
+  std::printf(
+      "  check: weldpath simulate --strategy mean --turns %d --margin %g --placement "
+      "%s/placement.json --out DIR\n",
+      o.check_turns, o.margin, a.out.c_str());
   std::printf("  wrote %s/{placement.json,history.csv%s}\n", a.out.c_str(),
               grid.empty() ? "" : ",objective.csv,objective.png");
   return v.feasible ? 0 : 3;

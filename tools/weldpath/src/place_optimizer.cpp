@@ -41,8 +41,9 @@ PlacementBounds parse_bounds(const std::string& text) {
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
   if (parts.size() != 4 && parts.size() != 6)
-    throw std::runtime_error("--bounds: expected x0:x1,y0:y1,z0:z1,yaw0:yaw1[,roll0:roll1,pitch0:pitch1], got " +
-                             std::to_string(parts.size()) + " ranges");
+    throw std::runtime_error(
+        "--bounds: expected x0:x1,y0:y1,z0:z1,yaw0:yaw1[,roll0:roll1,pitch0:pitch1], got " +
+        std::to_string(parts.size()) + " ranges");
   std::array<double, 6> lo{}, hi{};
   for (std::size_t i = 0; i < parts.size(); ++i) {
     std::string r = parts[i];
@@ -104,8 +105,7 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
   SimulationResult r;
   try {
     SimulationOptions so = placement_simulation_options(
-        o, p, e.cycle_s, o.check_turns,
-        verify ? o.verify_mean_tolerance : o.search_mean_tolerance);
+        o, p, e.cycle_s, o.check_turns, verify ? o.verify_mean_tolerance : o.search_mean_tolerance);
     if (first_guess) so.theta_bar = *first_guess;
     r = simulate(path, so);
   } catch (const std::runtime_error& ex) {
@@ -179,8 +179,8 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
     int joint = 0;
     e.joint_min_margin.minCoeff(&joint);
     why.push_back("joint " + std::to_string(joint + 1) +
-                  fmt(" comes within %.1f deg of a limit (margin %.1f deg); ",
-                      e.min_margin * kDeg, margin * kDeg) +
+                  fmt(" comes within %.1f deg of a limit (margin %.1f deg); ", e.min_margin * kDeg,
+                      margin * kDeg) +
                   std::to_string(e.turns_within_limits) + " turn(s) inside");
   }
   double worst_cyclic = 0.0;
@@ -216,9 +216,9 @@ namespace {
 
 /// Evaluates `points` on up to `jobs` threads; slot i holds point i's result, so the output does
 /// not depend on the thread count or scheduling.
-std::vector<PlacementEvaluation> evaluate_batch(const WeldPath& path, const PlaceOptions& o,
-                                                const std::vector<PlacementParams>& points,
-                                                const std::function<void(const PlacementEvaluation&)>& done) {
+std::vector<PlacementEvaluation> evaluate_batch(
+    const WeldPath& path, const PlaceOptions& o, const std::vector<PlacementParams>& points,
+    const std::function<void(const PlacementEvaluation&)>& done) {
   std::vector<PlacementEvaluation> out(points.size());
   std::atomic<std::size_t> next{0};
   std::mutex m;
@@ -254,7 +254,9 @@ PlacementParams clamp_to(const PlacementBounds& b, const PlacementParams& p) {
 }
 
 /// Lexicographic on (value, order of evaluation): the first of equal values wins.
-bool better(const PlacementEvaluation& a, const PlacementEvaluation& b) { return a.value < b.value; }
+bool better(const PlacementEvaluation& a, const PlacementEvaluation& b) {
+  return a.value < b.value;
+}
 
 }  // namespace
 
@@ -364,7 +366,8 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
         const std::vector<int>* dims;
         std::array<double, 6> base;
         std::function<void(const PlacementEvaluation&)> record;
-      } ctx{&path, &o, &dims, start, [&](const PlacementEvaluation& e) { record(e, "nelder-mead"); }};
+      } ctx{&path, &o, &dims, start,
+            [&](const PlacementEvaluation& e) { record(e, "nelder-mead"); }};
       opt.set_min_objective(
           [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
             auto* c = static_cast<Ctx*>(data);
@@ -390,9 +393,9 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
   }
   res.evaluations = static_cast<int>(res.history.size());
   if (!res.best.reachable) {
-    throw std::runtime_error(
-        "no placement in the searched box can run the path (" + std::to_string(res.evaluations) +
-        " evaluated; at the start: " + res.history.front().reason + ")");
+    throw std::runtime_error("no placement in the searched box can run the path (" +
+                             std::to_string(res.evaluations) +
+                             " evaluated; at the start: " + res.history.front().reason + ")");
   }
 
   // 3. The answer at the fine cycle: the best search point, or, when the fine cycle finds it

@@ -41,7 +41,7 @@ struct PlacementBounds {
 /// "x0:x1,y0:y1,z0:z1,yaw0:yaw1[,roll0:roll1,pitch0:pitch1]" (m, rad); throws on a bad value.
 PlacementBounds parse_bounds(const std::string& text);
 
-inline constexpr double kInfeasibleStep = 10.0;    ///< penalty floor of an infeasible placement
+inline constexpr double kInfeasibleStep = 10.0;     ///< penalty floor of an infeasible placement
 inline constexpr double kUnreachablePenalty = 1e3;  ///< value of a placement that cannot run
 
 /// The paper's theta_Lambda [pi/2, -pi/3, pi, 0, pi/3, 0] and 0 for the virtual joint: the IK
@@ -52,27 +52,28 @@ struct PlaceOptions {
   /// Controller (gains, weights, model) for every run; strategy and dt are set per run.
   arcsym::ControllerConfig controller;
   arcsym::Vec7 seed = paper_seed();  ///< IK seed of the first pose
-  double search_cycle_s = 0.040;  ///< cycle of the search's simulations (coarse)
-  double verify_cycle_s = 0.004;  ///< cycle of the final check
-  int check_turns = 10;           ///< consecutive turns simulated per candidate
-  double margin = 0.1;            ///< joint-limit margin demanded on every turn [rad]
-  double cyclic_tolerance = 1e-6; ///< cyclic error bound from the second turn on [rad]
+  double search_cycle_s = 0.040;     ///< cycle of the search's simulations (coarse)
+  double verify_cycle_s = 0.004;     ///< cycle of the final check
+  int check_turns = 10;              ///< consecutive turns simulated per candidate
+  double margin = 0.1;               ///< joint-limit margin demanded on every turn [rad]
+  double cyclic_tolerance = 1e-6;    ///< cyclic error bound from the second turn on [rad]
   /// The search demands a little more than the answer must show, since its optimum lies on a
   /// constraint and the fine cycle moves it slightly: margin + slack, cyclic tolerance / 10.
   double search_margin_slack = 0.01;
-  int verify_candidates = 3;      ///< best distinct feasible search points tried at the fine cycle
+  int verify_candidates = 3;  ///< best distinct feasible search points tried at the fine cycle
   /// Tracking bounds: coarse ones for the search cycle, the project's for the verify cycle.
   double search_max_position_error = 1e-3, search_max_axis_error = 1e-3;
   double verify_max_position_error = 1e-6, verify_max_axis_error = 1e-6;
-  double rcond_floor = 1e-3;      ///< conditioning floor (the controller's near-singular threshold)
-  int mean_max_iterations = 300;     ///< the fixed point contracts slowly at some placements (0.85 per iteration)
+  double rcond_floor = 1e-3;  ///< conditioning floor (the controller's near-singular threshold)
+  int mean_max_iterations =
+      300;  ///< the fixed point contracts slowly at some placements (0.85 per iteration)
   double search_mean_tolerance = 1e-6;  ///< theta_Lambda accuracy of the search (~1e-5 rad)
   double verify_mean_tolerance = 1e-9;  ///< and of the final check (weldpath simulate's default)
   PlacementBounds bounds;
-  PlacementParams start;          ///< the search's first start (default: the paper's placement)
-  int lattice_points = 3;         ///< per searched dimension, for the deterministic pre-scan
-  int max_evals = 200;            ///< bound on search evaluations (lattice + local search)
-  int jobs = 1;                   ///< threads for the lattice and the heat map (results do not depend on it)
+  PlacementParams start;   ///< the search's first start (default: the paper's placement)
+  int lattice_points = 3;  ///< per searched dimension, for the deterministic pre-scan
+  int max_evals = 200;     ///< bound on search evaluations (lattice + local search)
+  int jobs = 1;  ///< threads for the lattice and the heat map (results do not depend on it)
   /// Progress: (phase, evaluations so far, budget, best value so far, last evaluation).
   std::function<void(const std::string&, int, int, double, double)> on_progress;
 };
@@ -80,19 +81,19 @@ struct PlaceOptions {
 struct PlacementEvaluation {
   PlacementParams params;
   double cycle_s = 0.0;
-  bool reachable = false;      ///< the simulation ran (IK of the first pose converged)
-  std::string reason;          ///< why the placement is infeasible (empty when feasible)
+  bool reachable = false;  ///< the simulation ran (IK of the first pose converged)
+  std::string reason;      ///< why the placement is infeasible (empty when feasible)
   arcsym::Vec6 theta_lambda = arcsym::Vec6::Zero();  ///< on the chosen 2 pi branches
   arcsym::Vec6 branch_shift = arcsym::Vec6::Zero();  ///< multiples of 2 pi added per joint
-  double objective = 0.0;      ///< |W^1/2 (theta_Lambda - theta_R)|
-  double penalty = 0.0;        ///< 0 when feasible
-  double value = 0.0;          ///< objective + penalty: what the search minimises
+  double objective = 0.0;                            ///< |W^1/2 (theta_Lambda - theta_R)|
+  double penalty = 0.0;                              ///< 0 when feasible
+  double value = 0.0;  ///< objective + penalty: what the search minimises
   bool feasible = false;
   bool mean_converged = false;
   int mean_iterations = 0;
-  double min_margin = 0.0;     ///< over all joints and all checked turns [rad]
+  double min_margin = 0.0;  ///< over all joints and all checked turns [rad]
   arcsym::Vec6 joint_min_margin = arcsym::Vec6::Zero();
-  int turns_within_limits = 0; ///< consecutive turns from the start inside limits - margin
+  int turns_within_limits = 0;        ///< consecutive turns from the start inside limits - margin
   std::vector<double> cyclic_errors;  ///< per checked turn
   std::vector<double> turn_min_margins;
   /// Mean of joints 1-6 over the last checked turn: eq. 8 of the settled motion (equals
@@ -130,7 +131,7 @@ struct PlaceResult {
   PlacementEvaluation verified;  ///< the same placement at the verify cycle
   int verify_attempts = 0;       ///< search candidates checked at the fine cycle, best first
   int evaluations = 0;
-  std::string algorithm;         ///< what ran, for placement.json
+  std::string algorithm;                     ///< what ran, for placement.json
   std::vector<PlacementEvaluation> history;  ///< every search evaluation, in order
   double wall_time_s = 0.0;
 };

@@ -54,7 +54,6 @@ void run_gnuplot(const std::string& script, const std::string& out_png) {
   }
 }
 
-
 void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimits& limits,
                  const arcsym::Vec6& theta_bar, const std::string& title,
                  const std::string& out_png) {
@@ -69,7 +68,8 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
   for (int j = 0; j < 6; ++j) {
     const double lo = limits.min(j) * kDeg, hi = limits.max(j) * kDeg;
     const double span = hi - lo;
-    g << "set ylabel 'theta" << j + 1 << " [deg]'\n"
+    g << "set ylabel 'theta" << j + 1
+      << " [deg]'\n"
       // At least the limits with a little room; wider when the motion leaves them.
       << "set yrange [* < " << lo - 0.08 * span << " : " << hi + 0.08 * span << " < *]\n"
       << "plot ";

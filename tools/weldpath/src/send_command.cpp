@@ -193,8 +193,11 @@ void add_send_command(CLI::App& app, SendArgs& a) {
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s] (280 s is the paper's)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  s->add_option("--turns", a.turns, "pipe-bride: turns")->check(CLI::Range(1, 1000))->capture_default_str();
-  s->add_option("--ramp-s", a.ramp_s, "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
+  s->add_option("--turns", a.turns, "pipe-bride: turns")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  s->add_option("--ramp-s", a.ramp_s,
+                "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
   s->add_option("--speed", a.speed, "APT-CL travel speed [m/s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -260,8 +263,11 @@ int run_send(const SendArgs& a) {
   progress.update(s.end);
   progress.done();
   print_run_end(s.end);
-  if (!s.error.empty()) std::fprintf(stderr, "weldpath: the path was stopped while streaming: %s\n", s.error.c_str());
-  return s.end.status.last_stop == arcsym::firmware::StopReason::path_complete && s.error.empty() ? 0 : 1;
+  if (!s.error.empty())
+    std::fprintf(stderr, "weldpath: the path was stopped while streaming: %s\n", s.error.c_str());
+  return s.end.status.last_stop == arcsym::firmware::StopReason::path_complete && s.error.empty()
+             ? 0
+             : 1;
 }
 
 }  // namespace weldpath

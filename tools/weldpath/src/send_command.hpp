@@ -13,8 +13,8 @@ struct SendArgs {
   std::string path = "pipe-bride";  ///< pipe-bride, or a .csv / APT-CL file
   double period_s = 280.0;          ///< pipe-bride: one turn [s]
   int turns = 1;
-  double ramp_s = -1.0;             ///< < 0: pipe-bride 0, files 0.5 s
-  double speed = 0.01;              ///< APT-CL travel speed [m/s]
+  double ramp_s = -1.0;  ///< < 0: pipe-bride 0, files 0.5 s
+  double speed = 0.01;   ///< APT-CL travel speed [m/s]
   int telemetry_ms = 100;
   bool quiet = false;
 };

@@ -64,10 +64,13 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   s->add_option("--out", a.out, "output directory")->required();
-  s->add_option("--placement", a.placement, "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json of weldpath place");
+  s->add_option("--placement", a.placement,
+                "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json "
+                "of weldpath place");
   s->add_option("--theta-bar", a.theta_bar,
                 "theta-bar for mid (default theta_R) or first guess for mean [6 x rad]");
-  s->add_option("--seed", a.seed, "IK seed for the first pose [6 x rad] (default: paper's theta_Lambda)");
+  s->add_option("--seed", a.seed,
+                "IK seed for the first pose [6 x rad] (default: paper's theta_Lambda)");
   s->add_option("--k-null", a.k_null, "null-space gain k of h = -k grad z")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -77,8 +80,9 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
   s->add_option("--margin", a.margin, "joint-limit margin the check demands [rad]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  s->add_option("--mean-iterations", a.mean_iterations,
-                "bound on the eq. 8 iteration (0: use --theta-bar as theta_Lambda, as weldctl does)")
+  s->add_option(
+       "--mean-iterations", a.mean_iterations,
+       "bound on the eq. 8 iteration (0: use --theta-bar as theta_Lambda, as weldctl does)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   s->add_flag("--no-plots", a.no_plots, "skip joints.png and task.png");
@@ -131,8 +135,8 @@ int run_simulate(const SimulateArgs& a) {
     f << summary_json(r, info, cfg).dump(2) << "\n";
   }
   if (!a.no_plots) {
-    const std::string title = path->name() + ", strategy " + a.strategy + ", " +
-                              std::to_string(a.turns) + " turn(s)";
+    const std::string title =
+        path->name() + ", strategy " + a.strategy + ", " + std::to_string(a.turns) + " turn(s)";
     plot_joints({{csv, "strategy " + a.strategy}}, cfg.model.limits, r.theta_bar, title,
                 a.out + "/joints.png");
     plot_task(csv, title, a.out + "/task.png");

@@ -16,9 +16,12 @@ using arcsym::Vec7;
 
 std::string strategy_name(arcsym::Strategy s) {
   switch (s) {
-    case arcsym::Strategy::none: return "none";
-    case arcsym::Strategy::mid: return "mid";
-    case arcsym::Strategy::mean: return "mean";
+    case arcsym::Strategy::none:
+      return "none";
+    case arcsym::Strategy::mid:
+      return "mid";
+    case arcsym::Strategy::mean:
+      return "mean";
   }
   return "?";
 }
@@ -60,8 +63,8 @@ arcsym::IkResult start_configuration(const arcsym::Controller& c, const WeldPath
 
 /// Mean of joints 1-6 over one turn (eq. 8; the rectangle rule is exact for the trapezoid of
 /// a closed path since the last sample equals the first).
-Vec6 mean_over_turn(const arcsym::Controller& c, const WeldPath& path,
-                    const SimulationOptions& o, int steps) {
+Vec6 mean_over_turn(const arcsym::Controller& c, const WeldPath& path, const SimulationOptions& o,
+                    int steps) {
   const arcsym::IkResult ik = start_configuration(c, path, o);
   Vec7 theta = ik.theta;
   Vec6 sum = Vec6::Zero();

@@ -16,14 +16,14 @@ namespace weldpath {
 struct SimulationOptions {
   arcsym::ControllerConfig controller;  ///< strategy, gains, dt; theta_bar ignored for `mean`
   int turns = 1;
-  arcsym::Pose placement;               ///< part frame in the robot base frame
+  arcsym::Pose placement;                    ///< part frame in the robot base frame
   arcsym::Vec7 seed = arcsym::Vec7::Zero();  ///< initial guess for the first pose's IK
   /// theta-bar for `mid` (default: the model's theta_R) or the first guess of the `mean`
   /// iteration (default: theta_R).
   std::optional<arcsym::Vec6> theta_bar;
-  int mean_max_iterations = 60;         ///< eq. 8 fixed-point iteration bound
-  double mean_tolerance = 1e-9;         ///< stop when theta_Lambda moves less than this [rad]
-  double limit_margin = 0.0;            ///< margin the limits check demands [rad]
+  int mean_max_iterations = 60;  ///< eq. 8 fixed-point iteration bound
+  double mean_tolerance = 1e-9;  ///< stop when theta_Lambda moves less than this [rad]
+  double limit_margin = 0.0;     ///< margin the limits check demands [rad]
   /// Called after each mean-joint iteration (iteration, change) for a progress display.
   std::function<void(int, double)> on_mean_iteration;
 };
@@ -50,7 +50,7 @@ struct SimulationResult {
   arcsym::Vec6 theta_bar = arcsym::Vec6::Zero();
   int mean_iterations = 0;  ///< eq. 8 iterations used (mean strategy)
   bool mean_converged = false;
-  arcsym::IkResult start;   ///< the first pose's configuration
+  arcsym::IkResult start;           ///< the first pose's configuration
   std::vector<TrajectoryRow> rows;  ///< turns * steps + 1 rows
   int steps_per_turn = 0;
   JointFigures whole;

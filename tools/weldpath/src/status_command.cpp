@@ -19,12 +19,13 @@ void row(const char* label, const std::array<double, 6>& v) {
 }
 
 void cycle_line(const fw::ControllerStatus& s) {
-  std::printf("  cycles %llu, overruns %llu, wake-up latency p50/p99/max %.1f/%.1f/%.1f us, "
-              "compute p50/max %.1f/%.1f us\n",
-              static_cast<unsigned long long>(s.stats.cycles),
-              static_cast<unsigned long long>(s.stats.overruns), s.stats.latency_p50_ns * 1e-3,
-              s.stats.latency_p99_ns * 1e-3, s.stats.latency_max_ns * 1e-3,
-              s.stats.compute_p50_ns * 1e-3, s.stats.compute_max_ns * 1e-3);
+  std::printf(
+      "  cycles %llu, overruns %llu, wake-up latency p50/p99/max %.1f/%.1f/%.1f us, "
+      "compute p50/max %.1f/%.1f us\n",
+      static_cast<unsigned long long>(s.stats.cycles),
+      static_cast<unsigned long long>(s.stats.overruns), s.stats.latency_p50_ns * 1e-3,
+      s.stats.latency_p99_ns * 1e-3, s.stats.latency_max_ns * 1e-3, s.stats.compute_p50_ns * 1e-3,
+      s.stats.compute_max_ns * 1e-3);
   std::printf("  heap allocations during the run: %llu, ring underruns %llu\n",
               static_cast<unsigned long long>(s.heap_allocations),
               static_cast<unsigned long long>(s.ring_underruns));
@@ -47,10 +48,11 @@ void print_status(const std::string& peer, const fw::protocol::StatusMessage& m)
   row("joints [deg]", s.theta);
   row("feedback [deg]", s.actual);
   row("limit margins [deg]", s.margin);
-  std::printf("  virtual joint %.2f deg; tip error %.2e m (max %.2e m), axis error %.2e rad, "
-              "rcond %.3g\n",
-              s.virtual_joint * 180.0 / std::numbers::pi, s.position_error_m,
-              s.max_position_error_m, s.axis_error_rad, s.rcond);
+  std::printf(
+      "  virtual joint %.2f deg; tip error %.2e m (max %.2e m), axis error %.2e rad, "
+      "rcond %.3g\n",
+      s.virtual_joint * 180.0 / std::numbers::pi, s.position_error_m, s.max_position_error_m,
+      s.axis_error_rad, s.rcond);
   cycle_line(s);
 }
 
@@ -66,7 +68,8 @@ void print_run_end(const fw::protocol::StatusMessage& m) {
 }
 
 void add_status_command(CLI::App& app, StatusArgs& a) {
-  CLI::App* s = app.add_subcommand("status", "print weldctl's state, joints, margins and cycle statistics");
+  CLI::App* s =
+      app.add_subcommand("status", "print weldctl's state, joints, margins and cycle statistics");
   s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
 }
 
@@ -75,8 +78,10 @@ int run_status(const StatusArgs& a) {
   c.hello();
   c.send_payload(fw::protocol::MsgType::status_req, nullptr, 0);
   const Frame f = c.reply(5000);
-  if (f.type == fw::protocol::MsgType::error) throw std::runtime_error(describe(f.as<fw::protocol::Error>()));
-  if (f.type != fw::protocol::MsgType::status) throw std::runtime_error("expected STATUS from weldctl");
+  if (f.type == fw::protocol::MsgType::error)
+    throw std::runtime_error(describe(f.as<fw::protocol::Error>()));
+  if (f.type != fw::protocol::MsgType::status)
+    throw std::runtime_error("expected STATUS from weldctl");
   print_status(a.to, f.as<fw::protocol::StatusMessage>());
   return 0;
 }

@@ -45,11 +45,11 @@ bool needs_quick_stop(StopReason r);
 
 struct CycleStats {
   std::uint64_t cycles = 0;
-  std::uint64_t overruns = 0;       ///< cycles whose work ran past the next deadline
-  std::uint32_t latency_p50_ns = 0; ///< wake-up latency percentiles from the histogram
+  std::uint64_t overruns = 0;        ///< cycles whose work ran past the next deadline
+  std::uint32_t latency_p50_ns = 0;  ///< wake-up latency percentiles from the histogram
   std::uint32_t latency_p99_ns = 0;
   std::uint32_t latency_max_ns = 0;
-  std::uint32_t compute_p50_ns = 0; ///< cycle work (feedback to publish)
+  std::uint32_t compute_p50_ns = 0;  ///< cycle work (feedback to publish)
   std::uint32_t compute_max_ns = 0;
 };
 
@@ -69,9 +69,9 @@ struct ControllerStatus {
   double axis_error_rad = 0.0;
   double rcond = 0.0;
   CycleStats stats;
-  std::uint64_t heap_allocations = 0; ///< since the cycle started (must stay 0)
+  std::uint64_t heap_allocations = 0;  ///< since the cycle started (must stay 0)
   std::uint64_t ring_underruns = 0;
-  std::uint32_t last_token = 0;       ///< token of the last command the cycle took
+  std::uint32_t last_token = 0;  ///< token of the last command the cycle took
 };
 
 /// Single writer (the cycle), many readers; a reader retries while a write is in progress.

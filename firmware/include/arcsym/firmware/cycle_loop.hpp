@@ -17,9 +17,9 @@ namespace arcsym::firmware {
 extern std::atomic<std::uint64_t> g_heap_calls;  ///< heap_counter.cpp (weldctl only)
 
 struct LoopTiming {
-  TimingHistogram latency;  ///< wake-up minus deadline
-  TimingHistogram compute;  ///< wake-up to the end of the cycle's work
-  std::uint64_t overruns = 0;  ///< cycles whose work ended past the next deadline
+  TimingHistogram latency;            ///< wake-up minus deadline
+  TimingHistogram compute;            ///< wake-up to the end of the cycle's work
+  std::uint64_t overruns = 0;         ///< cycles whose work ended past the next deadline
   std::uint64_t missed_releases = 0;  ///< deadlines skipped after overruns
   std::uint64_t cycles = 0;
 };

@@ -132,23 +132,23 @@ class IntakeServer {
   // The path being loaded or run.
   PathKind kind_ = PathKind::none;
   protocol::IntakeState intake_ = protocol::IntakeState::empty;
-  int owner_ = -1;                 ///< client slot that loads the path (-1: none)
-  std::uint32_t total_ = 0;        ///< samples announced (0: streamed until PATH_END)
-  std::uint32_t received_ = 0;     ///< samples received (samples path)
-  bool input_done_ = false;        ///< PATH_END seen, or the generator finished
-  PipeBrideRun pipe_;              ///< generated path (pipe_bride); ramp_s 0: no ramps
-  std::uint32_t steps_ = 0;        ///< generator: samples per turn
-  std::uint32_t generated_ = 0;    ///< generator: samples produced
-  RingSample held_{};              ///< a validated sample waiting for ring space
+  int owner_ = -1;               ///< client slot that loads the path (-1: none)
+  std::uint32_t total_ = 0;      ///< samples announced (0: streamed until PATH_END)
+  std::uint32_t received_ = 0;   ///< samples received (samples path)
+  bool input_done_ = false;      ///< PATH_END seen, or the generator finished
+  PipeBrideRun pipe_;            ///< generated path (pipe_bride); ramp_s 0: no ramps
+  std::uint32_t steps_ = 0;      ///< generator: samples per turn
+  std::uint32_t generated_ = 0;  ///< generator: samples produced
+  RingSample held_{};            ///< a validated sample waiting for ring space
   bool have_held_ = false;
 
   // The run.
   bool run_active_ = false;
   bool run_seen_running_ = false;
-  bool stop_pending_ = false;      ///< a STOP to post as soon as the mailbox is free
+  bool stop_pending_ = false;  ///< a STOP to post as soon as the mailbox is free
   int run_client_ = -1;
-  std::uint32_t run_token_ = 0;    ///< the token the intake posted START with
-  std::uint32_t client_token_ = 0; ///< the token the client sent
+  std::uint32_t run_token_ = 0;     ///< the token the intake posted START with
+  std::uint32_t client_token_ = 0;  ///< the token the client sent
   std::uint32_t next_token_ = 1;
 
   protocol::PathSamples batch_{};  ///< decode scratch (too big for the stack of a poll loop)

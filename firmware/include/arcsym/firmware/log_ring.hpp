@@ -11,11 +11,11 @@
 namespace arcsym::firmware {
 
 enum class LogKind : std::uint8_t {
-  state_change,  ///< a = old state, b = new state
-  stop,          ///< a = stop reason, b = axis (0xFF: none), value = the offending figure
-  drive_fault,   ///< a = node, code = EMCY code, b = fault kind
-  path_started,  ///< code = path length
-  path_done,     ///< code = samples executed, value = max tip error [m]
+  state_change,     ///< a = old state, b = new state
+  stop,             ///< a = stop reason, b = axis (0xFF: none), value = the offending figure
+  drive_fault,      ///< a = node, code = EMCY code, b = fault kind
+  path_started,     ///< code = path length
+  path_done,        ///< code = samples executed, value = max tip error [m]
   command_refused,  ///< a = command, b = state it came in
 };
 

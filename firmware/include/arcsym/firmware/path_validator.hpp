@@ -29,18 +29,18 @@ struct PartSample {
 
 enum class PathFault : std::uint8_t {
   none,
-  not_finite,         ///< NaN or infinity in a sample
-  zero_axis,          ///< tool axis of (near) zero length
-  position_jump,      ///< tip step beyond supervision.max_position_jump_m
-  axis_jump,          ///< tool-axis step beyond supervision.max_axis_jump_rad
-  unreachable,        ///< the start configuration solve did not reach the first pose
-  start_outside_band, ///< the start configuration is within the margin of a joint limit
-  joint_limit,        ///< the dry run comes within the margin of a joint limit
+  not_finite,          ///< NaN or infinity in a sample
+  zero_axis,           ///< tool axis of (near) zero length
+  position_jump,       ///< tip step beyond supervision.max_position_jump_m
+  axis_jump,           ///< tool-axis step beyond supervision.max_axis_jump_rad
+  unreachable,         ///< the start configuration solve did not reach the first pose
+  start_outside_band,  ///< the start configuration is within the margin of a joint limit
+  joint_limit,         ///< the dry run comes within the margin of a joint limit
   velocity_limit,
   acceleration_limit,
-  singularity,        ///< conditioning below supervision.min_rcond
-  tracking_error,     ///< the core cannot follow: tip or axis error beyond the tolerance
-  empty,              ///< a path without samples
+  singularity,     ///< conditioning below supervision.min_rcond
+  tracking_error,  ///< the core cannot follow: tip or axis error beyond the tolerance
+  empty,           ///< a path without samples
 };
 
 const char* to_string(PathFault f);
@@ -54,8 +54,8 @@ struct ValidationFigures {
   double max_position_error = 0.0;        ///< core tip error [m]
   double max_axis_error = 0.0;            ///< core axis error [rad]
   double min_rcond = 1e9;
-  double max_position_step = 0.0;         ///< largest tip step between samples [m]
-  double max_axis_step = 0.0;             ///< largest tool-axis step between samples [rad]
+  double max_position_step = 0.0;  ///< largest tip step between samples [m]
+  double max_axis_step = 0.0;      ///< largest tool-axis step between samples [rad]
 };
 
 struct ValidatorTolerances {
@@ -120,17 +120,17 @@ class PathValidator {
 
   // Per path.
   Vec7 current_ = Vec7::Zero();
-  Vec7 seed_ = Vec7::Zero();      ///< where the start solve begins
+  Vec7 seed_ = Vec7::Zero();  ///< where the start solve begins
   Vec7 start_theta_ = Vec7::Zero();
-  bool started_ = false;          ///< the start configuration is solved
-  bool have_pending_ = false;     ///< push(): a sample waits for its successor
-  Pose pending_;                  ///< part frame
-  Vec3 last_p_ = Vec3::Zero();    ///< previous input sample (jump checks)
+  bool started_ = false;        ///< the start configuration is solved
+  bool have_pending_ = false;   ///< push(): a sample waits for its successor
+  Pose pending_;                ///< part frame
+  Vec3 last_p_ = Vec3::Zero();  ///< previous input sample (jump checks)
   Vec3 last_q_ = Vec3::UnitZ();
   bool have_last_ = false;
-  Vec3 x_hint_ = Vec3::UnitX();   ///< previous frame's x axis (parallel transport)
-  std::uint32_t inputs_ = 0;      ///< samples received
-  Vec6 theta_ = Vec6::Zero();     ///< dry run state, as WeldController keeps it
+  Vec3 x_hint_ = Vec3::UnitX();  ///< previous frame's x axis (parallel transport)
+  std::uint32_t inputs_ = 0;     ///< samples received
+  Vec6 theta_ = Vec6::Zero();    ///< dry run state, as WeldController keeps it
   double virtual_ = 0.0;
   Vec6 rate_ = Vec6::Zero();
   ValidationFigures figures_;

@@ -69,9 +69,9 @@ const char* to_string(DecodeStatus s);
 
 struct Decoded {
   DecodeStatus status = DecodeStatus::need_more;
-  FrameHeader header;                  ///< valid from bad_version on (the header parsed)
+  FrameHeader header;                     ///< valid from bad_version on (the header parsed)
   const std::uint8_t* payload = nullptr;  ///< into the caller's buffer (ok only)
-  std::size_t consumed = 0;            ///< bytes the caller drops from the front of its buffer
+  std::size_t consumed = 0;               ///< bytes the caller drops from the front of its buffer
 };
 
 /// Looks at the front of `data`: one frame, or the reason there is none. Always makes progress

@@ -47,19 +47,19 @@ inline constexpr std::uint32_t kNoSample = 0xFFFFFFFFU;
 
 enum class ErrorCode : std::uint16_t {
   none = 0,
-  bad_frame = 1,       ///< magic, length or CRC
-  bad_version = 2,     ///< frame or HELLO version not supported
+  bad_frame = 1,    ///< magic, length or CRC
+  bad_version = 2,  ///< frame or HELLO version not supported
   unknown_type = 3,
-  bad_sequence = 4,    ///< not the previous sequence + 1
-  bad_payload = 5,     ///< wrong size or out-of-range field
-  not_hello = 6,       ///< a request before HELLO
-  not_idle = 7,        ///< the controller is not idle
-  no_path = 8,         ///< START without a validated path
-  path_rejected = 9,   ///< the validator refused the path (text names sample and reason)
-  busy = 10,           ///< another client owns the path intake
-  bad_period = 11,     ///< sample period differs from the controller's cycle
-  protocol_order = 12, ///< e.g. PATH_SAMPLES without PATH_BEGIN
-  command_refused = 13,///< the cycle did not take the command
+  bad_sequence = 4,      ///< not the previous sequence + 1
+  bad_payload = 5,       ///< wrong size or out-of-range field
+  not_hello = 6,         ///< a request before HELLO
+  not_idle = 7,          ///< the controller is not idle
+  no_path = 8,           ///< START without a validated path
+  path_rejected = 9,     ///< the validator refused the path (text names sample and reason)
+  busy = 10,             ///< another client owns the path intake
+  bad_period = 11,       ///< sample period differs from the controller's cycle
+  protocol_order = 12,   ///< e.g. PATH_SAMPLES without PATH_BEGIN
+  command_refused = 13,  ///< the cycle did not take the command
 };
 
 const char* to_string(ErrorCode c);
@@ -169,7 +169,7 @@ bool decode(const std::uint8_t* p, std::size_t n, StatusMessage& m);
 bool decode_u32(const std::uint8_t* p, std::size_t n, std::uint32_t& v);
 
 /// An Error with printf-style text, truncated to kMaxErrorText.
-Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt,
-                 ...) __attribute__((format(printf, 4, 5)));
+Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 
 }  // namespace arcsym::firmware::protocol

@@ -31,7 +31,6 @@ StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& 
 /// One cycle of a controlled stop: each joint's rate moves towards zero by at most
 /// decel * dt, and the command never leaves the band (the rate is cut at its edge).
 /// Returns true once every joint is at rest.
-bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta,
-                          Vec6& rate);
+bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta, Vec6& rate);
 
 }  // namespace arcsym::firmware

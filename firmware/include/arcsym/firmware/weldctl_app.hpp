@@ -15,9 +15,9 @@ struct AppOptions {
   bool check_only = false;       ///< validate configuration and bus load, then return
   bool bench = false;            ///< timing run on a streamed pipe-bride path
   double bench_duration_s = 10.0;
-  std::string json_out;          ///< bench: where the histograms go
-  std::string record_csv;        ///< executed trajectory, one row per cycle outside idle
-  bool exit_after_run = false;   ///< quit once a path run has ended (idle or fault again)
+  std::string json_out;         ///< bench: where the histograms go
+  std::string record_csv;       ///< executed trajectory, one row per cycle outside idle
+  bool exit_after_run = false;  ///< quit once a path run has ended (idle or fault again)
 };
 
 /// Exit statuses: 0 done, 2 bad configuration, 3 bus load refused, 4 bring-up failed,

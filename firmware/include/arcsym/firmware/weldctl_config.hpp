@@ -13,7 +13,7 @@ namespace arcsym::firmware {
 
 struct SupervisionLimits {
   double limit_margin_rad = 0.05;  ///< never command a joint closer than this to a limit
-  Vec6 max_velocity = (Vec6() << 2.0, 2.0, 2.0, 4.0, 4.0, 4.0).finished();        ///< [rad/s]
+  Vec6 max_velocity = (Vec6() << 2.0, 2.0, 2.0, 4.0, 4.0, 4.0).finished();            ///< [rad/s]
   Vec6 max_acceleration = (Vec6() << 10.0, 10.0, 10.0, 20.0, 20.0, 20.0).finished();  ///< [rad/s^2]
   double max_following_error_rad = 0.02;  ///< |feedback - command| beyond this is a fault
   double min_rcond = 1e-3;                ///< conditioning floor (singularity guard)
@@ -38,11 +38,12 @@ struct WeldctlConfig {
   BusSettings bus;
   std::string listen_address = "127.0.0.1";
   std::uint16_t listen_port = 5555;
-  int cpu = 0;            ///< CPU the cycle thread is pinned to (-1: no pinning)
-  int priority = 80;      ///< SCHED_FIFO priority asked for
-  Pose placement;         ///< part frame in the robot base frame
+  int cpu = 0;        ///< CPU the cycle thread is pinned to (-1: no pinning)
+  int priority = 80;  ///< SCHED_FIFO priority asked for
+  Pose placement;     ///< part frame in the robot base frame
   Vec6 home = (Vec6() << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0.0,
-               1.0471975511965976, 0.0).finished();  ///< where a sim bus starts
+               1.0471975511965976, 0.0)
+                  .finished();  ///< where a sim bus starts
 };
 
 }  // namespace arcsym::firmware
