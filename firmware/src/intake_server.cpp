@@ -272,15 +272,10 @@ bool IntakeServer::send(Client& c, MsgType type, const std::uint8_t* payload, st
 
 void IntakeServer::send_error(Client& c, std::uint32_t seq, ErrorCode code, std::uint32_t sample,
                               const char* fmt, ...) {
-  Error e;
-  e.sequence = seq;
-  e.code = code;
-  e.sample = sample;
   va_list ap;
   va_start(ap, fmt);
-  const int n = std::vsnprintf(e.text.data(), e.text.size(), fmt, ap);
+  const Error e = make_error_v(seq, code, sample, fmt, ap);
   va_end(ap);
-  e.length = static_cast<std::uint8_t>(n < 0 ? 0 : (n > 200 ? 200 : n));
   const std::size_t pn = encode(e, payload_.data(), payload_.size());
   send(c, MsgType::error, payload_.data(), pn);
 }

@@ -323,18 +323,24 @@ bool decode(const std::uint8_t* p, std::size_t n, StatusMessage& m) {
   return r.done();
 }
 
-Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt,
-                 ...) {
+Error make_error_v(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt,
+                   va_list ap) {
   Error e;
   e.sequence = sequence;
   e.code = code;
   e.sample = sample;
-  va_list ap;
-  va_start(ap, fmt);
   const int n = std::vsnprintf(e.text.data(), e.text.size(), fmt, ap);
-  va_end(ap);
   e.length = static_cast<std::uint8_t>(
       n < 0 ? 0 : (n > static_cast<int>(kMaxErrorText) ? kMaxErrorText : n));
+  return e;
+}
+
+Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt,
+                 ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  const Error e = make_error_v(sequence, code, sample, fmt, ap);
+  va_end(ap);
   return e;
 }
 

@@ -32,6 +32,7 @@
 #pragma once
 
 #include <array>
+#include <cstdarg>
 #include <cstddef>
 #include <cstdint>
 
@@ -171,5 +172,8 @@ bool decode_u32(const std::uint8_t* p, std::size_t n, std::uint32_t& v);
 /// An Error with printf-style text, truncated to kMaxErrorText.
 Error make_error(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt, ...)
     __attribute__((format(printf, 4, 5)));
+/// make_error with the arguments as a va_list (for callers that are variadic themselves).
+Error make_error_v(std::uint32_t sequence, ErrorCode code, std::uint32_t sample, const char* fmt,
+                   va_list ap);
 
 }  // namespace arcsym::firmware::protocol
