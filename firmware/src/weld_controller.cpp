@@ -6,6 +6,14 @@
 
 namespace arcsym::firmware {
 
+std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to) {
+  // Cosine profile: peak speed pi/2 times the mean; sized so the peak is the approach speed.
+  const double distance = (to - from).cwiseAbs().maxCoeff();
+  const double duration =
+      0.5 * std::numbers::pi * distance / std::max(cfg.supervision.approach_speed, 1e-3);
+  return static_cast<std::uint32_t>(std::ceil(duration / cfg.controller.dt));
+}
+
 WeldController::WeldController(const WeldctlConfig& cfg, WeldPathRing& ring,
                                CommandMailbox& mailbox, WeldLogRing& log)
     : cfg_(cfg),
@@ -59,13 +67,11 @@ void WeldController::handle_command(const CommandRequest& c) {
     approach_from_.head<6>() = theta_;
     approach_from_(6) = virtual_;
     approach_to_ = c.start_theta;
-    // Cosine profile: peak speed pi/2 times the mean; sized so the peak is the approach speed.
-    const double distance = (approach_to_.head<6>() - theta_).cwiseAbs().maxCoeff();
-    const double duration =
-        0.5 * std::numbers::pi * distance / std::max(cfg_.supervision.approach_speed, 1e-3);
-    approach_steps_ = static_cast<std::uint32_t>(std::ceil(duration / cfg_.controller.dt));
+    approach_steps_ = approach_cycles(cfg_, theta_, approach_to_.head<6>());
     approach_k_ = 0;
     phase_ = Phase::approach;
+    status_.approach_cycles = 0;
+    status_.path_cycles = 0;
     status_.path_index = 0;
     status_.path_length = c.path_length;
     status_.max_position_error_m = 0.0;
@@ -90,6 +96,7 @@ void WeldController::step_approach() {
     return;
   }
   ++approach_k_;
+  ++status_.approach_cycles;
   const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * approach_k_ / approach_steps_);
   const Vec6 next =
       approach_from_.head<6>() + s * (approach_to_.head<6>() - approach_from_.head<6>());
@@ -98,6 +105,7 @@ void WeldController::step_approach() {
 }
 
 void WeldController::step_path() {
+  ++status_.path_cycles;
   RingSample rs;
   if (!ring_.pop(rs)) {
     const bool complete = status_.path_length != 0 && status_.path_index >= status_.path_length;

@@ -60,6 +60,8 @@ struct ControllerStatus {
   std::uint16_t fault_code = 0;       ///< its EMCY code
   std::uint32_t path_index = 0;       ///< samples executed of the current / last path
   std::uint32_t path_length = 0;      ///< samples in it (0 when streaming without a length)
+  std::uint32_t approach_cycles = 0;  ///< cycles of the current / last run's move to its start
+  std::uint32_t path_cycles = 0;      ///< cycles of it that followed (or tried) a path sample
   std::array<double, 6> theta{};      ///< commanded joint positions [rad]
   std::array<double, 6> actual{};     ///< drive feedback [rad]
   std::array<double, 6> margin{};     ///< distance of the command to the nearer limit [rad]

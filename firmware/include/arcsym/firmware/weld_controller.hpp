@@ -23,6 +23,10 @@ struct TickOutput {
   bool quick_stop = false;  ///< tell every drive to quick-stop (once, on entering fault)
 };
 
+/// Cycles of the joint-space move to a path's start from `from` to `to`: a cosine profile whose
+/// peak speed, on the joint that moves furthest, is the configured approach speed.
+std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to);
+
 class WeldController {
  public:
   WeldController(const WeldctlConfig& cfg, WeldPathRing& ring, CommandMailbox& mailbox,
