@@ -1,7 +1,9 @@
 #include "arcsym/firmware/weldctl_app.hpp"
 
+#include <chrono>
 #include <cinttypes>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <memory>
 #include <numbers>
@@ -120,6 +122,150 @@ void feed_pipe_bride(WeldPathRing& ring, const WeldctlConfig& cfg, const std::at
   }
 }
 
+/// The configuration at the pipe-bride's first sample at the configured placement, solved from
+/// the configured home pose (virtual joint 0); false when it is unreachable.
+bool pipe_bride_start(const WeldctlConfig& cfg, Vec7& out) {
+  const Controller core = make_controller(cfg.controller);
+  Vec7 seed;
+  seed << cfg.home, 0.0;
+  const IkResult ik = solve_initial_configuration(
+      core, to_base_frame(cfg.placement, pipe_bride_sample(PipeBride{}, 0.0)).pose, seed);
+  out = ik.theta;
+  return ik.converged;
+}
+
+/// A failure before the cycle runs: the message on stderr as ever and, in self-test mode, the
+/// verdict line the health check records. Returns `status`.
+__attribute__((format(printf, 3, 4))) int fail_start(const AppOptions& o, int status,
+                                                     const char* fmt, ...) {
+  char text[320];
+  std::va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  std::fprintf(stderr, "weldctl: %s\n", text);
+  if (o.self_test_s > 0.0) print_self_test_failure(text);
+  return status;
+}
+
+constexpr std::uint32_t kSelfTestStartToken = 1;
+constexpr std::uint32_t kSelfTestStopToken = 2;
+
+/// What the self-test's watcher saw. Written by the watcher thread, read after it is joined.
+struct SelfTestWatch {
+  std::uint32_t samples_needed = 0;
+  std::uint32_t approach_planned = 0;  ///< cycles
+  double deadline_s = 0.0;             ///< from the cycle's start
+  bool stop_posted = false;
+  bool finished = false;  ///< idle again after the start, or fault
+  bool deadline_passed = false;
+  ControllerStatus at_deadline;
+  bool interrupted = false;  ///< quit (a signal) before the run finished
+};
+
+/// The self-test's watcher, on an ordinary thread while the cycle runs (no heap, no text I/O):
+/// posts the operator stop once enough samples were followed, ends the run once the controller
+/// is idle again (or in fault), and gives up at the deadline (a stop, then at most two seconds
+/// for it).
+void watch_self_test(SelfTestWatch& w, const StatusBoard& board, CommandMailbox& mailbox,
+                     std::atomic<bool>& quit) {
+  using clock = std::chrono::steady_clock;
+  const clock::time_point t0 = clock::now();
+  const auto deadline =
+      t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(w.deadline_s));
+  const auto give_up = deadline + std::chrono::seconds(2);
+  ControllerStatus s;
+  while (!quit.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!board.read(s)) continue;
+    const bool started = s.last_token >= kSelfTestStartToken;
+    if (s.state == ControllerState::fault || (started && s.state == ControllerState::idle)) {
+      w.finished = true;
+      break;
+    }
+    const bool overdue = clock::now() > deadline;
+    if (overdue && !w.deadline_passed) {
+      w.deadline_passed = true;
+      w.at_deadline = s;
+    }
+    if (!w.stop_posted && s.state == ControllerState::running &&
+        (s.path_index >= w.samples_needed || overdue))
+      w.stop_posted = mailbox.post({Command::stop, 0, kSelfTestStopToken, Vec7::Zero()});
+    if (clock::now() > give_up) break;
+  }
+  if (!w.finished && !w.deadline_passed) {
+    w.interrupted = true;
+    return;
+  }
+  // Hold a little at rest: a fault right after the stop (a drive that cannot hold) still counts.
+  if (w.finished) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  quit.store(true);
+}
+
+/// Where in the run the controller was: "during the approach (cycle a of A)" or "during the
+/// path after N samples".
+void describe_phase(char* out, std::size_t size, const ControllerStatus& s,
+                    std::uint32_t approach_planned) {
+  if (s.path_cycles == 0)
+    std::snprintf(out, size, "during the approach (cycle %u of %u)", s.approach_cycles,
+                  approach_planned);
+  else
+    std::snprintf(out, size, "during the path after %u samples", s.path_index);
+}
+
+/// The verdict: prints the one line and returns the exit status (0, 5 or 6).
+int self_test_verdict(const WeldctlConfig& cfg, const AppOptions& opts, const SelfTestWatch& w,
+                      const ControllerStatus& st, std::uint64_t heap) {
+  const double dt = cfg.controller.dt;
+  char phase[96];
+  describe_phase(phase, sizeof phase, st, w.approach_planned);
+  char why[256];
+  int status = 6;
+  if (st.state == ControllerState::fault) {
+    status = 5;
+    char detail[96] = "";
+    if (st.last_stop == StopReason::following_error)
+      std::snprintf(detail, sizeof detail, " beyond %.3g rad",
+                    cfg.supervision.max_following_error_rad);
+    else if (st.fault_node == 0xFF)  // the cycle's transport-error event names no node
+      std::snprintf(detail, sizeof detail, " (the bus transport failed)");
+    else if (st.fault_node != 0)
+      std::snprintf(detail, sizeof detail, " on node %u (code 0x%04x)", st.fault_node,
+                    st.fault_code);
+    std::snprintf(why, sizeof why, "controller fault: %s%s %s", to_string(st.last_stop), detail,
+                  phase);
+  } else if (w.deadline_passed) {
+    char then[96];
+    describe_phase(then, sizeof then, w.at_deadline, w.approach_planned);
+    std::snprintf(why, sizeof why,
+                  "deadline passed (%.1f s) in state %s %s, %u of %u samples followed",
+                  w.deadline_s, to_string(w.at_deadline.state), then, w.at_deadline.path_index,
+                  w.samples_needed);
+  } else if (w.interrupted) {
+    std::snprintf(why, sizeof why, "interrupted in state %s %s", to_string(st.state), phase);
+  } else if (st.state != ControllerState::idle) {
+    std::snprintf(why, sizeof why, "ended in state %s, not idle", to_string(st.state));
+  } else if (st.last_stop != StopReason::operator_stop) {
+    std::snprintf(why, sizeof why, "stopped by the supervisor: %s %s", to_string(st.last_stop),
+                  phase);
+  } else if (st.path_cycles == 0 || st.path_index < w.samples_needed) {
+    std::snprintf(why, sizeof why, "followed %u of %u samples", st.path_index, w.samples_needed);
+  } else if (heap != 0) {
+    std::snprintf(why, sizeof why, "%" PRIu64 " heap allocations during the run (must be 0)", heap);
+  } else {
+    std::printf(
+        "weldctl: self-test passed: approach %u cycles (%.2f s), path %u cycles, %u samples "
+        "followed (%.2f s of %.3g s asked), max tip error %.3g m, %" PRIu64
+        " overruns, heap allocations during the run: %" PRIu64 "\n",
+        st.approach_cycles, st.approach_cycles * dt, st.path_cycles, st.path_index,
+        st.path_index * dt, opts.self_test_s, st.max_position_error_m, st.stats.overruns, heap);
+    std::fflush(stdout);
+    return 0;
+  }
+  print_self_test_failure(why);
+  return status;
+}
+
 void write_histogram(FILE* f, const char* name, const TimingHistogram& h) {
   std::fprintf(f,
                "  \"%s\": {\"count\": %" PRIu64
@@ -161,18 +307,30 @@ bool write_json(const std::string& path, const WeldctlConfig& cfg, const LoopTim
 
 }  // namespace
 
+void print_self_test_failure(const char* reason) {
+  char line[400];
+  std::snprintf(line, sizeof line, "weldctl: self-test failed: %s", reason);
+  for (char* c = line; *c; ++c)
+    if (static_cast<unsigned char>(*c) < 0x20) *c = ' ';
+  std::printf("%s\n", line);
+  std::fflush(stdout);
+}
+
 int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic<bool>& quit) {
   WeldctlConfig cfg = cfg_in;
-  std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, listen %s:%u\n",
-              cfg.controller.strategy == Strategy::none  ? "none"
-              : cfg.controller.strategy == Strategy::mid ? "mid"
-                                                         : "mean",
-              cfg.controller.dt * 1e3, cfg.bus.interface.c_str(), cfg.listen_address.c_str(),
-              cfg.listen_port);
-  if (!check_bus_load(cfg)) {
-    std::fprintf(stderr, "weldctl: refused: the configured cycle would overload the bus\n");
-    return 3;
-  }
+  const bool self_test = opts.self_test_s > 0.0;
+  const char* strategy = cfg.controller.strategy == Strategy::none  ? "none"
+                         : cfg.controller.strategy == Strategy::mid ? "mid"
+                                                                    : "mean";
+  if (self_test)
+    std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, self-test of %.3g s\n", strategy,
+                cfg.controller.dt * 1e3, cfg.bus.interface.c_str(), opts.self_test_s);
+  else
+    std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, listen %s:%u\n", strategy,
+                cfg.controller.dt * 1e3, cfg.bus.interface.c_str(), cfg.listen_address.c_str(),
+                cfg.listen_port);
+  if (!check_bus_load(cfg))
+    return fail_start(opts, 3, "refused: the configured cycle would overload the bus");
   if (opts.check_only) {
     std::printf("weldctl: configuration OK\n");
     return 0;
@@ -184,19 +342,16 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   auto board = std::make_unique<StatusBoard>();
   CommandMailbox mailbox;
 
-  Vec7 bench_start = Vec7::Zero();
-  if (opts.bench) {
-    const Controller core = make_controller(cfg.controller);
-    Vec7 seed;
-    seed << cfg.home, 0.0;
-    const IkResult ik = solve_initial_configuration(
-        core, to_base_frame(cfg.placement, pipe_bride_sample(PipeBride{}, 0.0)).pose, seed);
-    if (!ik.converged) {
-      std::fprintf(stderr, "weldctl: bench: the pipe-bride start is unreachable\n");
-      return 2;
-    }
-    bench_start = ik.theta;
-    cfg.home = ik.theta.head<6>();  // no approach move: every cycle runs the core
+  // The bench and the self-test follow the streamed pipe-bride from its first sample.
+  Vec7 path_start = Vec7::Zero();
+  if (opts.bench || self_test) {
+    if (!pipe_bride_start(cfg, path_start))
+      return fail_start(opts, 2,
+                        "%s: the pipe-bride start is unreachable at the configured placement",
+                        self_test ? "self-test" : "bench");
+    // The bench makes no approach move: every cycle runs the core. The self-test's drives start
+    // where they are, and the approach takes them to the path.
+    if (opts.bench) cfg.home = path_start.head<6>();
   }
 
   std::unique_ptr<hal::sim::SimDriveBus> sim;
@@ -212,24 +367,22 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
     sim = std::make_unique<hal::sim::SimDriveBus>(sc);
     bus = sim.get();
-    if (bus->bring_up() != hal::BusStatus::Ok) return 4;
+    const hal::BusStatus bs = bus->bring_up();
+    if (bs != hal::BusStatus::Ok)
+      return fail_start(opts, 4, "drive bring-up failed: %s: simulated drives", hal::to_string(bs));
     bus->cycle(sc.initial_rad, fb0);
   } else {
     can = std::make_unique<hal::socketcan::SocketCanDriveBus>();
     const hal::socketcan::OpenStatus os = can->open(cfg.bus.interface.c_str(), master_config(cfg));
-    if (os != hal::socketcan::OpenStatus::Ok) {
-      std::fprintf(stderr, "weldctl: cannot open CAN interface %s: %s\n", cfg.bus.interface.c_str(),
-                   hal::socketcan::to_string(os));
-      return 4;
-    }
+    if (os != hal::socketcan::OpenStatus::Ok)
+      return fail_start(opts, 4, "cannot open CAN interface %s: %s", cfg.bus.interface.c_str(),
+                        hal::socketcan::to_string(os));
     bus = &can->master();
     std::printf("weldctl: bringing up drives on %s ...\n", cfg.bus.interface.c_str());
     const hal::BusStatus bs = bus->bring_up();
-    if (bs != hal::BusStatus::Ok) {
-      std::fprintf(stderr, "weldctl: drive bring-up failed: %s: %s\n", hal::to_string(bs),
-                   can->master().failure());
-      return 4;
-    }
+    if (bs != hal::BusStatus::Ok)
+      return fail_start(opts, 4, "drive bring-up failed: %s: %s", hal::to_string(bs),
+                        can->master().failure());
     fb0 = can->master().feedback();
     std::printf("weldctl: six drives in Operation Enabled (CSP)\n");
   }
@@ -241,10 +394,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   FILE* record = nullptr;
   if (!opts.record_csv.empty()) {
     record = std::fopen(opts.record_csv.c_str(), "w");
-    if (!record) {
-      std::fprintf(stderr, "weldctl: cannot write %s\n", opts.record_csv.c_str());
-      return 2;
-    }
+    if (!record) return fail_start(opts, 2, "cannot write %s", opts.record_csv.c_str());
     std::fputs(
         "t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
         "actual1,actual2,actual3,actual4,actual5,actual6,path_index,state\n",
@@ -259,10 +409,10 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   keep_off_cpu(cfg.cpu);  // the threads made from here on, but the cycle, use the other CPUs
 
   std::atomic<bool> helpers_stop{false};
-  // The path intake (not in the timing bench, which streams its own path).
+  // The path intake (not in the timing bench or the self-test, which stream their own path).
   std::unique_ptr<IntakeServer> intake;
   std::thread intake_thread;
-  if (!opts.bench) {
+  if (!opts.bench && !self_test) {
     intake = std::make_unique<IntakeServer>(cfg, *ring, mailbox, *board);
     char err[160];
     if (!intake->listen(err, sizeof err)) {
@@ -274,11 +424,11 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     intake_thread = std::thread([&] { intake->run(helpers_stop); });
   }
   std::thread feeder;
-  if (opts.bench) {
+  if (opts.bench || self_test) {
     feeder = std::thread([&] { feed_pipe_bride(*ring, cfg, helpers_stop); });
     while (ring->size() < WeldPathRing::capacity() / 2)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    mailbox.post({Command::start, 0, 1, bench_start});
+    mailbox.post({Command::start, 0, kSelfTestStartToken, path_start});
   }
   std::thread logger([&] {
     LogRecord r;
@@ -315,6 +465,25 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       }
     });
   }
+  // The self-test's watcher; its deadline: the approach, the path time, and a margin of 5 s plus
+  // a quarter (the missed releases of a stalling guest make the cycles slower than the clock).
+  SelfTestWatch watch;
+  std::thread self_test_watcher;
+  if (self_test) {
+    Vec6 from;
+    for (int i = 0; i < 6; ++i) from(i) = fb0.axes[static_cast<std::size_t>(i)].position_rad;
+    const double dt = cfg.controller.dt;
+    watch.approach_planned = approach_cycles(cfg, from, path_start.head<6>());
+    watch.samples_needed = static_cast<std::uint32_t>(std::ceil(opts.self_test_s / dt - 1e-9));
+    const double planned = watch.approach_planned * dt + opts.self_test_s;
+    watch.deadline_s = planned + 5.0 + 0.25 * planned;
+    std::printf(
+        "weldctl: self-test: approach of %u cycles (%.2f s) to the pipe-bride start, then %u path "
+        "samples (%.3g s), then stop; deadline %.1f s\n",
+        watch.approach_planned, watch.approach_planned * dt, watch.samples_needed, opts.self_test_s,
+        watch.deadline_s);
+    self_test_watcher = std::thread([&] { watch_self_test(watch, *board, mailbox, quit); });
+  }
   std::atomic<bool> rt_ready{false};
   std::thread cycle([&] {
     make_thread_realtime(rt, cfg.cpu, cfg.priority);
@@ -331,6 +500,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   cycle.join();
   quit.store(true);
   if (watcher.joinable()) watcher.join();
+  if (self_test_watcher.joinable()) self_test_watcher.join();
   helpers_stop.store(true);
   if (feeder.joinable()) feeder.join();
   if (intake_thread.joinable()) intake_thread.join();
@@ -357,6 +527,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     std::fprintf(stderr, "weldctl: cannot write %s\n", opts.json_out.c_str());
     return 1;
   }
+  if (self_test) return self_test_verdict(cfg, opts, watch, st, loop.heap_calls_during_run());
   return st.state == ControllerState::fault ? 5 : 0;
 }
 

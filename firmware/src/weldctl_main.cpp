@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -45,11 +46,33 @@ struct Args {
   const char* json = nullptr;
   const char* record = nullptr;
   bool exit_after_run = false;
+  double self_test_s = 0.0;  // > 0: --self-test
 };
+
+/// The last command-line error, for the self-test's verdict line.
+char g_arg_error[256] = "";
+
+/// Prints a command-line error and keeps its text; returns false.
+__attribute__((format(printf, 1, 2))) bool arg_error(const char* fmt, ...) {
+  std::va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(g_arg_error, sizeof g_arg_error, fmt, ap);
+  va_end(ap);
+  std::fprintf(stderr, "weldctl: error: %s\n", g_arg_error);
+  return false;
+}
+
+/// --self-test anywhere on the command line (for the verdict line of an early failure).
+bool self_test_asked(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--self-test")) return true;
+  return false;
+}
 
 void usage(FILE* f) {
   std::fputs(
       "usage: weldctl --config FILE [--check-config] [--sim] [--cycles N]\n"
+      "       weldctl --config FILE [--sim] --self-test [SECONDS]\n"
       "       weldctl --bench-cycle [--config FILE] [--period-us P] [--duration-s S]\n"
       "               [--cpu C] [--priority N] [--json OUT]\n"
       "  --config FILE    weldctl.toml (controller, limits, supervision, bus, server, ...)\n"
@@ -58,6 +81,14 @@ void usage(FILE* f) {
       "  --cycles N       stop after N cycles (default: run until SIGINT/SIGTERM)\n"
       "  --record FILE    write the executed trajectory (commanded and actual joints) as CSV\n"
       "  --exit-after-run exit once a path run has ended (tests, the demo)\n"
+      "  --self-test [SECONDS]\n"
+      "                   post-update health check (default 2 s, 0.1 to 60): bring the drives up\n"
+      "                   as a normal run does, then without the path intake move them from where\n"
+      "                   they are to the pipe-bride start at the configured placement, follow\n"
+      "                   the streamed pipe-bride for SECONDS, stop, and wait for idle, within a\n"
+      "                   deadline. Prints one line 'weldctl: self-test passed: ...' (exit 0) or\n"
+      "                   'weldctl: self-test failed: REASON' on stdout; exit 5 if the controller\n"
+      "                   entered fault, 6 for any other self-test failure (2, 3, 4 as ever)\n"
       "  --bench-cycle    timing run: the real cycle following a streamed pipe-bride path on\n"
       "                   simulated drives; histograms of wake-up latency and compute time\n",
       f);
@@ -68,7 +99,7 @@ bool parse_args(int argc, char** argv, Args& a) {
     const char* s = argv[i];
     auto value = [&](const char* name) -> const char* {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "weldctl: error: %s needs a value\n", name);
+        arg_error("%s needs a value", name);
         return nullptr;
       }
       return argv[++i];
@@ -79,7 +110,7 @@ bool parse_args(int argc, char** argv, Args& a) {
       char* end = nullptr;
       out = std::strtod(v, &end);
       if (end == v || *end != '\0') {
-        std::fprintf(stderr, "weldctl: error: %s: '%s' is not a number\n", name, v);
+        arg_error("%s: '%s' is not a number", name, v);
         return false;
       }
       return true;
@@ -98,7 +129,7 @@ bool parse_args(int argc, char** argv, Args& a) {
       a.bench = true;
     } else if (!std::strcmp(s, "--period-us")) {
       if (!number(s, a.period_us) || a.period_us < 100 || a.period_us > 100000) {
-        std::fprintf(stderr, "weldctl: error: --period-us must be in [100, 100000]\n");
+        arg_error("--period-us must be in [100, 100000]");
         return false;
       }
     } else if (!std::strcmp(s, "--duration-s")) {
@@ -113,18 +144,39 @@ bool parse_args(int argc, char** argv, Args& a) {
       if (!(a.record = value(s))) return false;
     } else if (!std::strcmp(s, "--exit-after-run")) {
       a.exit_after_run = true;
+    } else if (!std::strcmp(s, "--self-test")) {
+      a.self_test_s = 2.0;
+      // The value is optional: a following word that is a number is it.
+      if (i + 1 < argc) {
+        char* end = nullptr;
+        const double v = std::strtod(argv[i + 1], &end);
+        if (end != argv[i + 1] && *end == '\0') {
+          a.self_test_s = v;
+          ++i;
+        }
+      }
+      if (!(a.self_test_s >= 0.1 && a.self_test_s <= 60.0)) {
+        arg_error("--self-test SECONDS must be in [0.1, 60]");
+        return false;
+      }
     } else if (!std::strcmp(s, "--json")) {
       if (!(a.json = value(s))) return false;
     } else if (!std::strcmp(s, "-h") || !std::strcmp(s, "--help")) {
       usage(stdout);
       std::exit(0);
     } else {
-      std::fprintf(stderr, "weldctl: error: unknown argument '%s' (see weldctl --help)\n", s);
+      arg_error("unknown argument '%s' (see weldctl --help)", s);
       return false;
     }
   }
   if (!a.config && !a.bench) {
-    std::fprintf(stderr, "weldctl: error: --config FILE is required (see weldctl --help)\n");
+    arg_error("--config FILE is required (see weldctl --help)");
+    return false;
+  }
+  if (a.self_test_s > 0.0 && (a.bench || a.check_config || a.cycles || a.exit_after_run)) {
+    arg_error(
+        "--self-test does not go with --bench-cycle, --check-config, --cycles or "
+        "--exit-after-run");
     return false;
   }
   return true;
@@ -134,13 +186,23 @@ bool parse_args(int argc, char** argv, Args& a) {
 
 int main(int argc, char** argv) {
   Args args;
-  if (!parse_args(argc, argv, args)) return 2;
+  if (!parse_args(argc, argv, args)) {
+    if (self_test_asked(argc, argv)) {
+      char why[300];
+      std::snprintf(why, sizeof why, "bad command line: %s",
+                    g_arg_error[0] ? g_arg_error : "see weldctl --help");
+      print_self_test_failure(why);
+    }
+    return 2;
+  }
 
   WeldctlConfig cfg;
   if (args.config) {
     ConfigResult r = load_config_file(args.config);
     if (!r.ok) {
       std::fprintf(stderr, "weldctl: configuration rejected: %s\n", r.error.c_str());
+      if (args.self_test_s > 0.0)
+        print_self_test_failure(("configuration rejected: " + r.error).c_str());
       return 2;
     }
     cfg = r.config;
@@ -158,6 +220,7 @@ int main(int argc, char** argv) {
   opts.json_out = args.json ? args.json : "";
   opts.record_csv = args.record ? args.record : "";
   opts.exit_after_run = args.exit_after_run;
+  opts.self_test_s = args.self_test_s;
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
