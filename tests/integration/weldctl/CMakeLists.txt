@@ -5,3 +5,15 @@ foreach(case weld reject kill)
   set_tests_properties(weldctl.target.${case} PROPERTIES LABELS "target;weldctl" TIMEOUT 400
                        FIXTURES_REQUIRED arcsym_target_image RUN_SERIAL TRUE)
 endforeach()
+
+# weldctl --self-test on the host (simulated drives; label "weldctl"): the passing run, a fault
+# the supervisor finds in the approach, a rejected configuration, a missing CAN interface.
+if(TARGET weldctl)
+  foreach(case pass fault badconfig nocan)
+    add_test(NAME weldctl.self_test.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_test_case.sh $<TARGET_FILE:weldctl>
+                     ${PROJECT_SOURCE_DIR}/firmware/config/weldctl.toml
+                     ${CMAKE_CURRENT_BINARY_DIR}/self_test.${case} ${case})
+    set_tests_properties(weldctl.self_test.${case} PROPERTIES LABELS weldctl TIMEOUT 90)
+  endforeach()
+endif()
