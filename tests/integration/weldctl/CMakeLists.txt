@@ -17,3 +17,17 @@ if(TARGET weldctl)
     set_tests_properties(weldctl.self_test.${case} PROPERTIES LABELS weldctl TIMEOUT 90)
   endforeach()
 endif()
+
+# weldctl --self-test 1 on the Linux target with puma-drives on vcan0, as the post-update health
+# check runs it: passes, no heap allocation in the cycle.
+if(COMMAND arcsym_add_target_test)
+  arcsym_add_target_test(NAME weldctl.target.self_test
+    FILES ${CMAKE_CURRENT_SOURCE_DIR}/self_test_guest.sh
+          ${PROJECT_SOURCE_DIR}/firmware/config/weldctl.toml
+    COMMAND sh /files/self_test_guest.sh
+    TIMEOUT 120
+    EXPECT_OUTPUT "^weldctl: self-test passed: .*heap allocations during the run: 0$"
+    TARGET_RUN_ARGS --cpus 2
+    LABELS weldctl)
+  set_tests_properties(weldctl.target.self_test PROPERTIES RUN_SERIAL TRUE)
+endif()
