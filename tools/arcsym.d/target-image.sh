@@ -77,7 +77,8 @@ cmd_target_image() {
   for tool in "${TARGET_CAN_UTILS[@]}"; do
     prog=$(command -v "$tool") && base_inputs+=("$prog")
   done
-  local -a project_inputs=("$manifest" "$ARCSYM_ROOT/firmware/target/init")
+  local -a project_inputs=("$manifest" "$ARCSYM_ROOT/firmware/target/init"
+    "$ARCSYM_ROOT/firmware/target/health-check" "$ARCSYM_ROOT/firmware/target/weldctl.toml")
   while IFS= read -r prog; do
     [ -n "$prog" ] && project_inputs+=("$prog")
   done <"$manifest"

@@ -27,6 +27,10 @@ usage: tools/arcsym target-run [options] -- CMD [ARGS...]
   --cpus N             virtual CPUs (default 1: under TCG a second one adds ~0.8 s of boot)
   --kernel-args ARGS   extra kernel command line (e.g. 'loglevel=7' with -v to debug bring-up)
   --memory SIZE        guest memory (default 512M)
+  --kernel FILE        boot this kernel instead of build/target/kernel
+  --image FILE         boot this root file system (initramfs) instead of the build's; with
+                       --kernel, the build's image is not made (the boot loader gave both)
+  --disk FILE          attach FILE as the target's virtio disk /dev/vda (raw)
   -v, --verbose        print the whole console (kernel, init) live on stderr
   --log FILE           also copy the console log to FILE
 
@@ -46,6 +50,7 @@ target_shell_quote() {
 
 cmd_target_run() {
   local timeout=120 share="" cwd="" cpus=1 kargs="" memory=512M verbose=0 copy_log=""
+  local kernel_file="" image_file="" disk_file=""
   local -a fwds=() files=()
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -58,6 +63,9 @@ cmd_target_run() {
       --kernel-args) kargs=${2?--kernel-args needs an argument}; shift ;;
       --memory) memory=${2:?--memory needs a size}; shift ;;
       --log) copy_log=${2:?--log needs a file}; shift ;;
+      --kernel) kernel_file=${2:?--kernel needs a file}; shift ;;
+      --image) image_file=${2:?--image needs a file}; shift ;;
+      --disk) disk_file=${2:?--disk needs a file}; shift ;;
       -v|--verbose) verbose=1 ;;
       -h|--help) target_run_usage; return 0 ;;
       --) shift; break ;;
@@ -76,9 +84,16 @@ cmd_target_run() {
     netdev+=",hostfwd=tcp:127.0.0.1:${BASH_REMATCH[1]}-:${BASH_REMATCH[2]}"
   done
 
-  cmd_target_image
+  local f2
+  for f2 in "$kernel_file" "$image_file" "$disk_file"; do
+    [ -z "$f2" ] || [ -f "$f2" ] || die "target-run: $f2: no such file"
+  done
+  [ -n "$kernel_file" ] && [ -n "$image_file" ] || cmd_target_image
   local out
   out=$(target_out_dir)
+  mkdir -p "$out"
+  [ -n "$kernel_file" ] || kernel_file="$out/kernel"
+  [ -n "$image_file" ] || image_file="$out/initramfs.cpio.gz"
 
   local run
   mkdir -p "$out/runs" "$out/logs"
@@ -117,14 +132,20 @@ cmd_target_run() {
   } >"$run/root/etc/arcsym/run.env"
   # An uncompressed archive must come first: the kernel cannot find one after a gzip stream.
   (cd "$run/root" && find . | LC_ALL=C sort | cpio --create --format=newc --owner=0:0 --quiet) >"$run/initrd"
-  cat "$out/initramfs.cpio.gz" >>"$run/initrd"
+  cat "$image_file" >>"$run/initrd"
 
   # shellcheck disable=SC2054 # the commas are qemu's option syntax
   local -a qemu=(qemu-system-x86_64 -nodefaults -no-user-config -machine q35 -accel tcg
     -smp "$cpus" -m "$memory" -display none -monitor none -serial stdio -no-reboot
-    -kernel "$out/kernel" -initrd "$run/initrd"
+    -kernel "$kernel_file" -initrd "$run/initrd"
     -append "console=ttyS0 quiet loglevel=3 panic=-1 8250.nr_uarts=1${kargs:+ $kargs}"
     -netdev "$netdev" -device e1000,netdev=n0,romfile=)
+  if [ -n "$disk_file" ]; then
+    local diskpath
+    diskpath=$(realpath "$disk_file")
+    # cache=writethrough: what the target syncs is in the file when it says so.
+    qemu+=(-drive "file=${diskpath//,/,,},format=raw,if=virtio,cache=writethrough")
+  fi
   if [ -n "$share" ]; then
     mkdir -p "$share"
     local sharepath
@@ -164,9 +185,23 @@ cmd_target_run() {
   fi
   [ -z "$copy_log" ] || cp "$log" "$copy_log"
 
+  # For a caller that boots in a loop (target-boot): what this boot said about itself.
+  if [ -n "${ARCSYM_TARGET_RUN_REPORT:-}" ]; then
+    local k
+    : >"$ARCSYM_TARGET_RUN_REPORT"
+    for k in slot health reboot boot exit init-error; do
+      [ -f "$run/$k" ] && printf '%s %s\n' "$k" "$(cat "$run/$k")" >>"$ARCSYM_TARGET_RUN_REPORT"
+    done
+    printf 'log %s\n' "$log" >>"$ARCSYM_TARGET_RUN_REPORT"
+  fi
   if [ "$interrupted" = 1 ]; then
     log "target-run: interrupted; qemu stopped (console log: $log)"
     return 130
   fi
-  target_run_verdict "$run" "$log" "$qemu_status" "$timeout"
+  local verdict=0
+  target_run_verdict "$run" "$log" "$qemu_status" "$timeout" || verdict=$?
+  # Callers that boot more than once (target-boot) must not pile up run directories.
+  rm -rf "$run"
+  trap - EXIT
+  return "$verdict"
 }

@@ -7,6 +7,9 @@
 #   boot        seconds from qemu start to CMD start, and the guest's uptime then
 #   exit        CMD's exit status
 #   init-error  what bring-up step failed
+#   slot        slot and version, when booted from a target disk's slot
+#   health      the post-update health check's verdict ("ok ..." or "failed <reason>")
+#   reboot      why the target rebooted (instead of running the command)
 
 # Microseconds since the epoch (EPOCHREALTIME's decimal point follows the locale).
 target_now_us() {
@@ -37,6 +40,19 @@ target_console_reader() {
         printf '%s\n' "${line##*exit=}" >"$run/exit"
         state=finished
         ;;
+      *"ARCSYM:$token:slot="*)
+        printf '%s\n' "${line##*slot=}" >"$run/slot"
+        log "target-run: booted slot ${line##*slot=}"
+        ;;
+      *"ARCSYM:$token:health="*)
+        printf '%s\n' "${line##*health=}" >"$run/health"
+        log "target-run: health check: ${line##*health=}"
+        ;;
+      *"ARCSYM:$token:reboot="*)
+        printf '%s\n' "${line##*reboot=}" >"$run/reboot"
+        log "target-run: target reboots: ${line##*reboot=}"
+        state=finished
+        ;;
       *"ARCSYM:$token:init-error="*)
         printf '%s\n' "${line##*init-error=}" >"$run/init-error"
         state=finished
@@ -62,6 +78,10 @@ target_run_verdict() {
     code=$(cat "$run/exit")
     [ "$code" = 0 ] || log "target-run: command exited with status $code (console log: $log)"
     return "$code"
+  fi
+  if [ -f "$run/reboot" ]; then
+    log "target-run: the target rebooted before the command ran: $(cat "$run/reboot") (console log: $log)"
+    return 75
   fi
   if [ -f "$run/init-error" ]; then
     log "target-run: target bring-up failed: $(cat "$run/init-error") (console log: $log); last console lines:"

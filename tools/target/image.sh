@@ -5,10 +5,12 @@
 # the target needs no disk. Static programs go in as they are; dynamically linked ones (Debian's
 # can-utils) bring the shared libraries that ldd names, at the same paths as on the host.
 
-# The modules the target always loads (order is resolved from their dependencies), and those it
-# loads only for a --share (virtio-9p; virtio_pci is a module in Debian's kernel).
+# The modules the target always loads (order is resolved from their dependencies), those it
+# loads only for a --share (virtio-9p; virtio_pci is a module in Debian's kernel), and those for
+# a boot from a slot of a target disk (virtio-blk: the disk holds the boot-selection record).
 TARGET_MODULES_BASE=(can can-raw vcan e1000)
 TARGET_MODULES_SHARE=(virtio_pci 9pnet_virtio 9p)
+TARGET_MODULES_DISK=(virtio_pci virtio_blk)
 
 # can-utils programs worth having on a CANopen bench; any that this host lacks are skipped.
 TARGET_CAN_UTILS=(candump cansend cangen canbusload canplayer cansniffer cansequence cangw
@@ -65,6 +67,7 @@ target_populate_base() {
   local moddir="$kroot/lib/modules/$krel"
   target_install_modules "$root" "$moddir" "$krel" base "${TARGET_MODULES_BASE[@]}"
   target_install_modules "$root" "$moddir" "$krel" share "${TARGET_MODULES_SHARE[@]}"
+  target_install_modules "$root" "$moddir" "$krel" disk "${TARGET_MODULES_DISK[@]}"
 
   printf 'arcsym-target\n' >"$root/etc/hostname"
   printf 'root:x:0:0:root:/root:/bin/sh\n' >"$root/etc/passwd"
@@ -72,11 +75,14 @@ target_populate_base() {
   printf '%s\n' "$krel" >"$root/etc/arcsym/kernel-release"
 }
 
-# Add the project's part to root $1: the init script and the static programs that the build
-# registered in manifest $2, into /bin.
+# Add the project's part to root $1: the init script, the post-update health check with the
+# emulated cell's weldctl configuration, and the static programs that the build registered in
+# manifest $2, into /bin.
 target_add_project() {
   local root=$1 manifest=$2
   install -m 0755 "$ARCSYM_ROOT/firmware/target/init" "$root/init"
+  install -m 0755 "$ARCSYM_ROOT/firmware/target/health-check" "$root/etc/arcsym/health-check"
+  install -m 0644 "$ARCSYM_ROOT/firmware/target/weldctl.toml" "$root/etc/arcsym/weldctl.toml"
   local prog
   while IFS= read -r prog; do
     [ -n "$prog" ] || continue

@@ -1,0 +1,40 @@
+# help: write a signed bundle to a target disk's inactive slot and switch to it (deploy --help)
+# shellcheck shell=bash
+# shellcheck source=tools/target/fwupdate.sh
+source "$ARCSYM_ROOT/tools/target/fwupdate.sh"
+
+deploy_usage() {
+  cat <<'EOF'
+usage: tools/arcsym deploy BUNDLE --disk DISK [--force] [--tries N] [--progress auto|bar|lines|none]
+
+Checks everything before writing anything: the signature against the key the disk was made
+with, every part's SHA-256, the target, the version (no downgrade without --force) and the
+size. Then marks the inactive slot as being written, writes it (synced chunk by chunk, with a
+progress bar on a terminal), reads it back past the page cache and verifies it as the boot
+loader will, and only then switches the record to try the new slot for N boots (default 3).
+The new slot becomes the good one when its health check passes on the target
+(tools/arcsym target-boot); otherwise the loader returns to the good slot.
+Exit status: 0 written, 2 usage, 3 refused (nothing written), 4 I/O failure.
+EOF
+}
+
+cmd_deploy() {
+  local bundle="" disk=""
+  local -a args=()
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --disk) disk=${2:?--disk needs a file}; shift ;;
+      --force) args+=(--force) ;;
+      --tries) args+=(--tries "${2:?--tries needs a number}"); shift ;;
+      --progress) args+=(--progress "${2:?--progress needs auto|bar|lines|none}"); shift ;;
+      -h|--help) deploy_usage; return 0 ;;
+      -*) die "deploy: unknown option '$1' (see deploy --help)" ;;
+      *) [ -z "$bundle" ] || die "deploy: one bundle at a time ('$bundle' and '$1')"; bundle=$1 ;;
+    esac
+    shift
+  done
+  [ -n "$bundle" ] && [ -n "$disk" ] || die "deploy: usage: tools/arcsym deploy BUNDLE --disk DISK"
+  local rc=0
+  "$(fw_tool)" deploy "$bundle" --disk "$disk" "${args[@]}" || rc=$?
+  return "$rc"
+}

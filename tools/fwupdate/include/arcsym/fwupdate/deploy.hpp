@@ -1,0 +1,52 @@
+#pragma once
+// The host side of a flash-style update, as RAUC's `install` or SWUpdate do it, with the target
+// disk reached as a file: provision a disk, write a bundle to the inactive slot, and play the
+// boot loader's part before each boot.
+
+#include <cstdint>
+#include <string>
+
+#include "arcsym/fwupdate/progress.hpp"
+
+namespace arcsym::fwupdate {
+
+/// Exit statuses of the tools: refusals are not I/O failures.
+enum class Outcome { ok = 0, usage = 2, refused = 3, io_error = 4 };
+
+struct Result {
+  Outcome outcome = Outcome::ok;
+  std::string message;  ///< one line: what was done, or why not
+};
+
+struct DiskOptions {
+  std::string out_path;
+  std::string pubkey_path;
+  std::string compatible;
+  std::uint64_t slot_size = 64ull << 20;
+  bool force = false;          ///< overwrite an existing file
+  std::string initial_bundle;  ///< written to slot A and marked good (factory provisioning)
+};
+
+/// Makes a new target disk: keyring, record, two empty slots, optionally a first bundle in A.
+Result create_disk(const DiskOptions& o);
+
+struct DeployOptions {
+  bool force = false;  ///< allow a downgrade
+  int tries = 3;       ///< trial boots before the loader gives the new slot up
+  ProgressStyle progress = ProgressStyle::automatic;
+};
+
+/// Verifies `bundle_path` (signature against the disk's keyring, every part's hash, target,
+/// version, size) before writing anything; then writes the inactive slot, reads it back, and
+/// only then switches the record to try it.
+Result deploy(const std::string& bundle_path, const std::string& disk_path, const DeployOptions& o);
+
+/// The boot loader's step: chooses the slot (decrementing its tries), verifies its bundle as
+/// the bundle was verified at deploy, and extracts the kernel and rootfs into `extract_dir`.
+/// On success `message` is "slot <X> version <V> trial <yes|no> tries-left <n>".
+Result boot_select(const std::string& disk_path, const std::string& extract_dir);
+
+/// The record in readable form (`raw`: the record's own text).
+Result disk_status(const std::string& disk_path, bool raw);
+
+}  // namespace arcsym::fwupdate

@@ -1,0 +1,304 @@
+#include "arcsym/fwupdate/deploy.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "arcsym/fwupdate/boot_policy.hpp"
+#include "arcsym/fwupdate/bundle.hpp"
+#include "arcsym/fwupdate/crypto.hpp"
+#include "arcsym/fwupdate/disk.hpp"
+
+namespace arcsym::fwupdate {
+
+namespace {
+
+constexpr std::size_t kWriteChunk = 256 * 1024;
+
+Result refused(std::string m) {
+  return {Outcome::refused, std::move(m)};
+}
+Result io_error(std::string m) {
+  return {Outcome::io_error, std::move(m)};
+}
+
+std::string mib(std::uint64_t bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return b;
+}
+
+/// An open bundle file and its size.
+struct BundleFile {
+  int fd = -1;
+  std::uint64_t size = 0;
+  ~BundleFile() {
+    if (fd >= 0) ::close(fd);
+  }
+  bool open(const std::string& path, std::string& why) {
+    fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd < 0 || ::fstat(fd, &st) != 0) {
+      why = path + ": " + std::strerror(errno);
+      return false;
+    }
+    if (!S_ISREG(st.st_mode)) {
+      why = path + ": not a regular file";
+      return false;
+    }
+    size = static_cast<std::uint64_t>(st.st_size);
+    return true;
+  }
+};
+
+/// SHA-256 of `length` bytes of the disk from `offset`, read past the page cache.
+std::optional<std::string> read_back_sha256(Disk& disk, std::uint64_t offset,
+                                            std::uint64_t length) {
+  disk.drop_cache(offset, length);
+  std::vector<char> buf(kWriteChunk);
+  Sha256 h;
+  for (std::uint64_t pos = 0; pos < length;) {
+    const std::size_t n =
+        static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), length - pos));
+    if (!disk.read_at(offset + pos, std::span<char>(buf.data(), n))) return std::nullopt;
+    h.update(buf.data(), n);
+    pos += n;
+  }
+  return h.hex();
+}
+
+/// The checks of `deploy` that need no writing: refusal text, or "" when the bundle may go in.
+std::string vet_bundle(const BundleContents& b, const BootRecord& r, std::uint64_t bundle_size,
+                       bool force) {
+  const Manifest& m = b.manifest;
+  if (m.compatible != r.compatible)
+    return "bundle is for target '" + m.compatible + "'; this disk is '" + r.compatible + "'";
+  if (bundle_size > r.slot_size)
+    return "bundle of " + mib(bundle_size) + " does not fit a slot of " + mib(r.slot_size);
+  if (r.good_slot >= 0) {
+    const std::string& running = r.slot[static_cast<std::size_t>(r.good_slot)].version;
+    if (valid_version(running) && compare_versions(m.version, running) < 0 && !force)
+      return "bundle " + m.version + " is older than the good slot's " + running +
+             " (--force to downgrade)";
+  }
+  return "";
+}
+
+}  // namespace
+
+Result create_disk(const DiskOptions& o) {
+  std::ifstream pub(o.pubkey_path);
+  if (!pub) return {Outcome::usage, o.pubkey_path + ": cannot read the public key"};
+  std::stringstream pem;
+  pem << pub.rdbuf();
+  if (!key_fingerprint(pem.str()))
+    return refused(o.pubkey_path +
+                   ": not a public key in PEM (make one with `tools/arcsym keygen`)");
+  if (o.slot_size < (1u << 20) || o.slot_size % 4096)
+    return {Outcome::usage, "slot size must be a multiple of 4 KiB and at least 1 MiB"};
+  const int flags = O_RDWR | O_CREAT | O_CLOEXEC | (o.force ? O_TRUNC : O_EXCL);
+  const int fd = ::open(o.out_path.c_str(), flags, 0644);
+  if (fd < 0)
+    return io_error(o.out_path + ": " + std::strerror(errno) +
+                    (errno == EEXIST ? " (--force to replace it)" : ""));
+  const std::uint64_t total = kFirstSlotOffset + kSlots * o.slot_size;
+  const bool sized = ::ftruncate(fd, static_cast<off_t>(total)) == 0;
+  ::close(fd);
+  if (!sized) return io_error(o.out_path + ": cannot size the disk: " + std::strerror(errno));
+
+  Disk disk;
+  if (!disk.open(o.out_path, true)) return io_error(disk.error());
+  BootRecord r;
+  r.compatible = o.compatible;
+  r.slot_size = o.slot_size;
+  for (int i = 0; i < kSlots; ++i)
+    r.slot[static_cast<std::size_t>(i)].offset =
+        kFirstSlotOffset + static_cast<std::uint64_t>(i) * o.slot_size;
+  if (!disk.write_keyring(pem.str()) || !disk.write_record(r)) return io_error(disk.error());
+  std::string done = "disk " + o.out_path + ": " + mib(total) + ", slots A and B of " +
+                     mib(o.slot_size) + ", target '" + o.compatible + "'";
+  if (o.initial_bundle.empty()) return {Outcome::ok, done + "; both slots empty"};
+
+  DeployOptions d;
+  d.tries = 0;
+  d.progress = ProgressStyle::none;
+  Result w = deploy(o.initial_bundle, o.out_path, d);
+  if (w.outcome != Outcome::ok) return w;
+  // Factory provisioning: the first image is good by decree, as a board leaves the factory.
+  auto rec = disk.read_record();
+  if (!rec) return io_error(disk.error());
+  SlotInfo& a = rec->slot[0];
+  a.state = SlotState::good;
+  a.tries_left = 0;
+  a.reason = "provisioned by target-disk";
+  rec->good_slot = 0;
+  rec->try_slot = -1;
+  if (!disk.write_record(*rec)) return io_error(disk.error());
+  return {Outcome::ok, done + "; slot A holds " + a.version + " (good)"};
+}
+
+Result deploy(const std::string& bundle_path, const std::string& disk_path,
+              const DeployOptions& o) {
+  Disk disk;
+  if (!disk.open(disk_path, true)) return io_error(disk.error());
+  auto record = disk.read_record();
+  if (!record) return io_error(disk.error());
+  auto keyring = disk.read_keyring();
+  if (!keyring) return io_error(disk.error());
+
+  BundleFile bundle;
+  std::string why;
+  if (!bundle.open(bundle_path, why)) return io_error(why);
+  // Everything is checked before the first byte is written.
+  auto contents = read_bundle({bundle.fd, 0, bundle.size}, *keyring, "", &why);
+  if (!contents) return refused("refused " + bundle_path + ": " + why + "; nothing written");
+  const std::string policy = vet_bundle(*contents, *record, bundle.size, o.force);
+  if (!policy.empty())
+    return refused("refused " + bundle_path + ": " + policy + "; nothing written");
+  Sha256 whole;
+  {
+    std::vector<char> buf(kWriteChunk);
+    for (std::uint64_t pos = 0; pos < bundle.size;) {
+      const ssize_t n = ::pread(bundle.fd, buf.data(), buf.size(), static_cast<off_t>(pos));
+      if (n <= 0) return io_error(bundle_path + ": read error");
+      whole.update(buf.data(), static_cast<std::size_t>(n));
+      pos += static_cast<std::uint64_t>(n);
+    }
+  }
+  const std::string bundle_sha = whole.hex();
+  const Manifest& m = contents->manifest;
+
+  const int target = inactive_slot(*record);
+  SlotInfo& slot = record->slot[static_cast<std::size_t>(target)];
+  const std::uint64_t offset = slot.offset;
+  // First say on the disk that this slot is being overwritten: a power cut from here on leaves
+  // a record that never offers the slot to the loader.
+  slot = SlotInfo{SlotState::writing,
+                  m.version,
+                  offset,
+                  bundle.size,
+                  bundle_sha,
+                  0,
+                  "deploy interrupted while writing"};
+  if (record->try_slot == target) record->try_slot = -1;
+  if (!disk.write_record(*record)) return io_error(disk.error());
+
+  std::fprintf(stderr, "deploy: writing %s (%s, %s) to slot %s of %s\n", m.version.c_str(),
+               m.build_id.c_str(), mib(bundle.size).c_str(), slot_name(target), disk_path.c_str());
+  Progress progress(o.progress, std::string("slot ") + slot_name(target), bundle.size);
+  std::vector<char> buf(kWriteChunk);
+  for (std::uint64_t pos = 0; pos < bundle.size;) {
+    const ssize_t n = ::pread(bundle.fd, buf.data(), buf.size(), static_cast<off_t>(pos));
+    if (n <= 0) return io_error(bundle_path + ": read error while writing");
+    // Synced chunk by chunk: the bar counts bytes on the medium, not in the page cache.
+    if (!disk.write_at(offset + pos,
+                       std::span<const char>(buf.data(), static_cast<std::size_t>(n))) ||
+        !disk.sync())
+      return io_error(disk.error());
+    pos += static_cast<std::uint64_t>(n);
+    progress.update(pos);
+  }
+  progress.finish();
+
+  // Read back what the medium holds, and check it as the boot loader will.
+  auto back = read_back_sha256(disk, offset, bundle.size);
+  std::string slot_why;
+  const bool back_ok = back && *back == bundle_sha &&
+                       read_bundle({disk.fd(), offset, bundle.size}, *keyring, "", &slot_why);
+  record = disk.read_record();
+  if (!record) return io_error(disk.error());
+  SlotInfo& s = record->slot[static_cast<std::size_t>(target)];
+  if (!back_ok) {
+    s.state = SlotState::bad;
+    s.reason = back ? "read-back differs from the bundle" : "read-back failed";
+    disk.write_record(*record);
+    return io_error("slot " + std::string(slot_name(target)) + ": " + s.reason +
+                    "; the record still boots the old slot");
+  }
+  s.state = SlotState::installed;
+  s.tries_left = o.tries;
+  s.reason = "";
+  record->try_slot = o.tries > 0 ? target : -1;
+  if (!disk.write_record(*record)) return io_error(disk.error());
+  return {Outcome::ok, "slot " + std::string(slot_name(target)) + " holds " + m.version +
+                           ", read back and verified; the next boot tries it (" +
+                           std::to_string(o.tries) +
+                           " attempts); its health check makes it the good slot"};
+}
+
+Result boot_select(const std::string& disk_path, const std::string& extract_dir) {
+  Disk disk;
+  if (!disk.open(disk_path, true)) return io_error(disk.error());
+  auto keyring = disk.read_keyring();
+  if (!keyring) return io_error(disk.error());
+  // Two rounds at most: the chosen slot, then the fallback if the chosen one fails to verify.
+  for (int round = 0; round < kSlots; ++round) {
+    auto record = disk.read_record();
+    if (!record) return io_error(disk.error());
+    const BootChoice c = choose_boot(*record);
+    if (!disk.write_record(*record)) return io_error(disk.error());
+    std::fprintf(stderr, "boot: %s\n", c.note.c_str());
+    if (c.slot < 0) return refused("nothing to boot: " + c.note);
+    const SlotInfo& s = record->slot[static_cast<std::size_t>(c.slot)];
+    std::string why;
+    auto b = read_bundle({disk.fd(), s.offset, s.bundle_size}, *keyring, extract_dir, &why);
+    if (b) {
+      return {Outcome::ok, std::string("slot ") + slot_name(c.slot) + " version " +
+                               b->manifest.version + " trial " + (c.trial ? "yes" : "no") +
+                               " tries-left " + std::to_string(c.tries_left)};
+    }
+    std::fprintf(stderr, "boot: slot %s does not verify: %s\n", slot_name(c.slot), why.c_str());
+    record = disk.read_record();
+    if (!record) return io_error(disk.error());
+    give_up_slot(*record, c.slot, "failed verification at boot: " + why);
+    if (!disk.write_record(*record)) return io_error(disk.error());
+  }
+  return refused("no slot verifies");
+}
+
+Result disk_status(const std::string& disk_path, bool raw) {
+  Disk disk;
+  if (!disk.open(disk_path, false)) return io_error(disk.error());
+  auto r = disk.read_record();
+  if (!r) return io_error(disk.error());
+  RecordBlock block{};
+  encode_record(*r, block);
+  if (raw) return {Outcome::ok, std::string(block.data())};
+  auto key = disk.read_keyring();
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "disk %s: target '%s', record #%llu, %llu boots; try %s, good %s, booted %s\n",
+                disk_path.c_str(), r->compatible.c_str(),
+                static_cast<unsigned long long>(r->sequence),
+                static_cast<unsigned long long>(r->boot_count), slot_name(r->try_slot),
+                slot_name(r->good_slot), slot_name(r->booted_slot));
+  out += line;
+  const auto fp = key ? key_fingerprint(*key) : std::nullopt;
+  out += "  trusted key sha256:" + (fp ? fp->substr(0, 16) : std::string("(none)")) + "\n";
+  out += "  slot  state      version   tries  bundle\n";
+  for (int i = 0; i < kSlots; ++i) {
+    const SlotInfo& s = r->slot[static_cast<std::size_t>(i)];
+    std::snprintf(
+        line, sizeof line, "  %-4s  %-9s  %-8s  %5d  %s%s%s\n", slot_name(i), to_string(s.state),
+        s.version.empty() ? "-" : s.version.c_str(), s.tries_left,
+        s.bundle_size ? mib(s.bundle_size).c_str() : "-",
+        s.bundle_sha256.empty() ? "" : (" sha256:" + s.bundle_sha256.substr(0, 12)).c_str(),
+        i == r->good_slot  ? "  <- good"
+        : i == r->try_slot ? "  <- on trial"
+                           : "");
+    out += line;
+    if (!s.reason.empty()) out += "        " + std::string(slot_name(i)) + ": " + s.reason + "\n";
+  }
+  if (!out.empty() && out.back() == '\n') out.pop_back();
+  return {Outcome::ok, out};
+}
+
+}  // namespace arcsym::fwupdate

@@ -1,0 +1,31 @@
+# Sourced by the flash-style update commands (keygen, release, target-disk, deploy, target-boot,
+# disk-status): where the signing key lives, what the target is called, and the arcsym-fw program.
+# shellcheck shell=bash
+
+# The one target these bundles are for: a bundle naming another is refused by deploy.
+FW_COMPATIBLE=arcsym-puma560-qemu-x86_64
+
+# Default key prefix: PREFIX.key (private) and PREFIX.pub, outside the repository.
+fw_key_prefix() {
+  if [ -n "${ARCSYM_SIGNING_KEY:-}" ]; then
+    printf '%s\n' "${ARCSYM_SIGNING_KEY%.key}"
+  elif [ -n "${XDG_CONFIG_HOME:-}" ]; then
+    printf '%s\n' "$XDG_CONFIG_HOME/arcsym/signing"
+  elif [ -n "${HOME:-}" ]; then
+    printf '%s\n' "$HOME/.config/arcsym/signing"
+  else
+    die "no HOME: set ARCSYM_SIGNING_KEY=/path/to/key.key"
+  fi
+}
+
+# Path of arcsym-fw, built first if the release build lacks it.
+fw_tool() {
+  local exe="$ARCSYM_ROOT/build/release/tools/fwupdate/arcsym-fw"
+  if [ ! -x "$exe" ]; then
+    log "building arcsym-fw (release preset)"
+    cmd_setup >&2
+    cmake --preset release >/dev/null
+    cmake --build build/release --target arcsym-fw >&2 || die "arcsym-fw did not build"
+  fi
+  printf '%s\n' "$exe"
+}
