@@ -1,0 +1,202 @@
+#!/usr/bin/env bash
+# One case of the flash-style deploy tests (see CMakeLists.txt beside this file).
+# usage: deploy_case.sh SOURCE_ROOT ARTIFACT_DIR CASE
+#   bundles          the fixture: a test key and the bundles the cases use
+#   reproducible     the same source, released twice, gives byte-identical bundles
+#   tampered         a changed byte (image, manifest), a wrong key, another target, an older
+#                    version, a bundle too big for a slot: each refused, the disk unchanged
+#   good_update      v1 -> v2: the target comes up on v2, reports it, the slot becomes good
+#   power_cut        the writer killed at random offsets, three times: the disk boots v1 each
+#                    time; an uninterrupted deploy afterwards still works
+#   health_rollback  v2 naming a missing CAN interface fails its health check and is rolled
+#                    back to v1 automatically; the record says why
+#   boot_count       v2 that cannot boot (its init dies: kernel panic) uses up its tries and
+#                    the loader falls back to v1
+set -uo pipefail
+root=$1 dir=$2 case=$3
+arcsym="$root/tools/arcsym"
+fw="$root/build/release/tools/fwupdate/arcsym-fw"
+fix="$dir/fixture"
+export ARCSYM_SIGNING_KEY="$fix/key"
+out="$dir/$case"
+fail=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+finish() { [ $fail -eq 0 ] && echo "deploy.$case: passed" || echo "deploy.$case: FAILED (artifacts: $out)"; exit $fail; }
+status_raw() { "$fw" status --disk "$1" --raw; }
+record_has() { status_raw "$1" | grep -qxF -- "$2"; }
+fresh_disk() { # fresh_disk NAME: a disk with v1 in slot A, good
+  "$arcsym" target-disk --out "$out/$1" --bundle "$fix/v1.bundle" --force >/dev/null
+}
+
+if [ "$case" = bundles ]; then
+  rm -rf "$fix" && mkdir -p "$fix"
+  "$arcsym" keygen --out "$fix/key" && "$arcsym" keygen --out "$fix/other-key" || exit 1
+  "$arcsym" release --version 1.0.0 --out "$fix/v1.bundle" || exit 1
+  "$arcsym" release --version 1.0.0 --out "$fix/v1-again.bundle" || exit 1
+  "$arcsym" release --version 2.0.0 --out "$fix/v2.bundle" || exit 1
+  "$arcsym" release --version 0.9.0 --out "$fix/v0.9.bundle" || exit 1
+  sed 's|^interface = .*|interface = "can7"      # no such interface on the target|' \
+    "$root/firmware/target/weldctl.toml" >"$fix/badcan.toml"
+  "$arcsym" release --version 2.0.0 --config "$fix/badcan.toml" --out "$fix/v2-badcan.bundle" || exit 1
+  # Hand-made bundles, signed with the same key: one whose init dies at once (the kernel
+  # panics and reboots), one for another target.
+  mkdir -p "$fix/parts" && tar -xf "$fix/v1.bundle" -C "$fix/parts" kernel rootfs || exit 1
+  mkdir -p "$fix/panic-root"
+  (cd "$fix/panic-root" && gzip -dc "$fix/parts/rootfs" | cpio -id --quiet 2>/dev/null)
+  printf '#!/bin/sh\necho "arcsym-init: broken on purpose"\nexit 1\n' >"$fix/panic-root/init"
+  (cd "$fix/panic-root" && find . | LC_ALL=C sort | cpio -o -H newc --owner 0:0 --quiet | gzip -n) \
+    >"$fix/panic-rootfs.cpio.gz"
+  rm -rf "$fix/panic-root"
+  common=(--kernel "$fix/parts/kernel" --build-id test --created 0 --key "$fix/key.key")
+  "$fw" bundle "${common[@]}" --rootfs "$fix/panic-rootfs.cpio.gz" --version 2.0.0 \
+    --compatible arcsym-puma560-qemu-x86_64 --out "$fix/v2-panic.bundle" || exit 1
+  "$fw" bundle "${common[@]}" --rootfs "$fix/parts/rootfs" --version 3.0.0 \
+    --compatible some-other-board --out "$fix/other-target.bundle" || exit 1
+  ls -l "$fix"/*.bundle
+  exit 0
+fi
+
+rm -rf "$out" && mkdir -p "$out"
+case $case in
+  reproducible)
+    a=$(sha256sum <"$fix/v1.bundle") b=$(sha256sum <"$fix/v1-again.bundle")
+    echo "v1:       $a"
+    echo "v1 again: $b"
+    check "two releases of the same source are byte-identical" "[ '$a' = '$b' ]"
+    "$arcsym" release --version 1.0.0 --out "$out/v1-third.bundle" >/dev/null 2>&1
+    check "and a third, made now, too" "[ \"\$(sha256sum <'$out/v1-third.bundle')\" = '$a' ]"
+    check "the bundle is a plain tar: manifest, signature, kernel, rootfs" \
+      "[ \"\$(tar -tf '$fix/v1.bundle' | tr '\n' ' ')\" = 'manifest manifest.sig kernel rootfs ' ]"
+    ;;
+
+  tampered)
+    fresh_disk disk.img
+    before=$(sha256sum <"$out/disk.img")
+    # refuse NAME FILE EXPECTED-MESSAGE: deploy exits 3, says why, and the disk is unchanged.
+    refuse() {
+      local msg rc=0
+      msg=$("$fw" deploy "$2" --disk "$out/disk.img" --progress none 2>&1) || rc=$?
+      echo "  $1: exit $rc: $msg"
+      local said=1
+      [ $rc -eq 3 ] && grep -qF -- "$3" <<<"$msg" && said=0
+      check "$1: refused (exit 3) with a reason" "[ $said -eq 0 ]"
+      check "$1: the disk is byte-identical" "[ \"\$(sha256sum <'$out/disk.img')\" = '$before' ]"
+    }
+    # One byte in the image (the rootfs part's data), found by its offset inside the tar.
+    cp "$fix/v2.bundle" "$out/image-byte.bundle"
+    off=$(python3 - "$out/image-byte.bundle" <<'PY'
+import sys, tarfile
+with tarfile.open(sys.argv[1]) as t:
+    m = t.getmember("rootfs")
+    print(m.offset_data + m.size // 2)
+PY
+)
+    printf '\xff' | dd of="$out/image-byte.bundle" bs=1 seek="$off" conv=notrunc status=none
+    refuse "one byte changed in the rootfs" "$out/image-byte.bundle" "does not match its SHA-256"
+    # One byte in the manifest: the version 2.0.0 -> 2.0.1 ("0" at the end of the version line).
+    cp "$fix/v2.bundle" "$out/manifest-byte.bundle"
+    moff=$(grep -abo 'version 2.0.0' "$out/manifest-byte.bundle" | head -1 | cut -d: -f1)
+    printf '1' | dd of="$out/manifest-byte.bundle" bs=1 seek=$((moff + 12)) conv=notrunc status=none
+    check "the changed manifest reads 2.0.1" "tar -xOf '$out/manifest-byte.bundle' manifest | grep -q '^version 2.0.1$'"
+    refuse "one byte changed in the manifest" "$out/manifest-byte.bundle" "signature check failed"
+    # Signed with a key the disk does not trust.
+    ARCSYM_SIGNING_KEY="$fix/other-key" "$arcsym" release --version 2.0.0 --out "$out/wrong-key.bundle" >/dev/null 2>&1
+    refuse "signed with another key" "$out/wrong-key.bundle" "signature check failed"
+    refuse "made for another target" "$fix/other-target.bundle" "is for target 'some-other-board'"
+    refuse "older than the good slot" "$fix/v0.9.bundle" "older than the good slot's 1.0.0"
+    head -c 100000 "$fix/v2.bundle" >"$out/truncated.bundle"
+    refuse "truncated" "$out/truncated.bundle" "refused"
+    "$arcsym" target-disk --out "$out/small.img" --slot-mib 8 --force >/dev/null
+    rc=0; msg=$("$fw" deploy "$fix/v2.bundle" --disk "$out/small.img" --progress none 2>&1) || rc=$?
+    echo "  too big for an 8 MiB slot: exit $rc: $msg"
+    check "too big for the slot: refused" "[ $rc -eq 3 ] && grep -q 'does not fit' <<<\"\$msg\""
+    # --force allows the downgrade, and only the downgrade.
+    rc=0; "$fw" deploy "$fix/v0.9.bundle" --disk "$out/disk.img" --force --progress none >/dev/null 2>&1 || rc=$?
+    check "--force allows the downgrade" "[ $rc -eq 0 ] && record_has '$out/disk.img' 'slot B version 0.9.0'"
+    ;;
+
+  good_update)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none | tee "$out/deploy.log"
+    check "deploy wrote slot B and put it on trial" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed'"
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    "$arcsym" disk-status "$out/disk.img"
+    check "target-boot exits 0" "[ $rc -eq 0 ]"
+    check "one boot, of slot B on trial" "[ \$(grep -c 'target-boot: boot [0-9]* of' '$out/boot.log') -eq 1 ] && grep -q 'boot 1 of 3: slot B version 2.0.0 trial yes' '$out/boot.log'"
+    check "the health check passed on B" "grep -q 'health check: ok self-test passed' '$out/boot.log'"
+    check "the target reports version 2.0.0" "grep -qx 'VERSION=2.0.0' '$out/boot.log'"
+    check "slot B is now the good slot" "record_has '$out/disk.img' 'good B' && record_has '$out/disk.img' 'slot B state good' && record_has '$out/disk.img' 'try none'"
+    check "slot A still holds 1.0.0" "record_has '$out/disk.img' 'slot A version 1.0.0'"
+    ;;
+
+  power_cut)
+    fresh_disk disk.img
+    total=$(stat -c %s "$fix/v2.bundle")
+    mkfifo "$out/progress"
+    for k in 1 2 3; do
+      # A random offset between 5 % and 95 % of the bundle.
+      at=$(( total / 20 + (RANDOM * 32768 + RANDOM) % (total * 9 / 10) ))
+      "$fw" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress lines 2>"$out/progress" >/dev/null &
+      pid=$!
+      stopped=none
+      while read -r tag done _; do
+        if [ "$tag" = progress ] && [ "$done" -ge "$at" ]; then
+          kill -KILL $pid
+          stopped=$done
+          break
+        fi
+      done <"$out/progress"
+      wait $pid
+      rc=$?
+      echo "power cut $k: writer killed (exit $rc) after $stopped of $total bytes (aimed at $at)"
+      check "cut $k: the writer died mid-write" "[ $rc -eq 137 ] && [ '$stopped' != none ]"
+      check "cut $k: the record still names A good and tries nothing" \
+        "record_has '$out/disk.img' 'good A' && record_has '$out/disk.img' 'try none' && record_has '$out/disk.img' 'slot B state writing'"
+      "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot-$k.log" 2>&1
+      rc=$?
+      grep -E 'target-boot|health check|VERSION' "$out/boot-$k.log"
+      check "cut $k: the disk boots 1.0.0 from slot A, healthy" \
+        "[ $rc -eq 0 ] && grep -q 'boot 1 of 2: slot A version 1.0.0' '$out/boot-$k.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$k.log'"
+    done
+    "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none
+    check "after the cuts, a whole deploy succeeds and puts B on trial" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed'"
+    "$arcsym" disk-status "$out/disk.img"
+    ;;
+
+  health_rollback)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2-badcan.bundle" --disk "$out/disk.img" --progress none
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    "$arcsym" disk-status "$out/disk.img"
+    check "target-boot ends healthy (exit 0)" "[ $rc -eq 0 ]"
+    check "boot 1: slot B on trial fails its health check and reboots" \
+      "grep -q 'boot 1 of 3: slot B version 2.0.0 trial yes' '$out/boot.log' && grep -q 'health check: failed .*can7' '$out/boot.log' && grep -q 'target reboots' '$out/boot.log'"
+    check "boot 2: back on slot A, 1.0.0, healthy" \
+      "grep -q 'boot 2 of 3: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record: B bad, with the reason naming can7; A good" \
+      "record_has '$out/disk.img' 'slot B state bad' && status_raw '$out/disk.img' | grep -q '^slot B reason health check failed: .*can7' && record_has '$out/disk.img' 'good A'"
+    ;;
+
+  boot_count)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2-panic.bundle" --disk "$out/disk.img" --tries 2 --progress none
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 4 --boot-timeout 120 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    "$arcsym" disk-status "$out/disk.img"
+    check "target-boot ends healthy (exit 0)" "[ $rc -eq 0 ]"
+    check "two trial boots of B, each failed" \
+      "grep -q 'boot 1 of 4: slot B version 2.0.0 trial yes tries-left 1' '$out/boot.log' && grep -q 'boot 2 of 4: slot B version 2.0.0 trial yes tries-left 0' '$out/boot.log' && [ \$(grep -c 'did not come up' '$out/boot.log') -eq 2 ]"
+    check "then the loader gives B up and boots A" \
+      "grep -q 'used up its boot attempts' '$out/boot.log' && grep -q 'boot 3 of 4: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record: B bad, attempts exhausted; A good" \
+      "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'slot B reason boot attempts exhausted: never marked good' && record_has '$out/disk.img' 'good A'"
+    ;;
+
+  *) echo "unknown case $case"; exit 2 ;;
+esac
+finish
