@@ -1,0 +1,129 @@
+#include "arcsym/fwupdate/deploy.hpp"
+
+#include "arcsym/fwupdate/disk.hpp"
+#include "fw_test_files.hpp"
+
+namespace fw = arcsym::fwupdate;
+
+namespace {
+
+class Deploy : public fwtest::ScratchDir {
+ protected:
+  void SetUp() override {
+    ScratchDir::SetUp();
+    fw::DiskOptions o;
+    o.out_path = path("disk.img");
+    o.pubkey_path = path("key.pub");
+    o.compatible = "arcsym-test";
+    o.slot_size = 1 << 20;
+    o.initial_bundle = make_bundle("v1.bundle", "1.0.0");
+    const fw::Result r = fw::create_disk(o);
+    ASSERT_EQ(r.outcome, fw::Outcome::ok) << r.message;
+  }
+  fw::BootRecord record() {
+    fw::Disk d;
+    EXPECT_TRUE(d.open(path("disk.img"), false));
+    auto r = d.read_record();
+    EXPECT_TRUE(r) << d.error();
+    return r ? *r : fw::BootRecord{};
+  }
+  fw::Result deploy(const std::string& bundle, bool force = false) {
+    fw::DeployOptions o;
+    o.force = force;
+    o.progress = fw::ProgressStyle::none;
+    return fw::deploy(bundle, path("disk.img"), o);
+  }
+  void expect_refused_untouched(const std::string& bundle, const char* reason) {
+    const std::string before = read_file(path("disk.img"));
+    const fw::Result r = deploy(bundle);
+    EXPECT_EQ(r.outcome, fw::Outcome::refused) << r.message;
+    EXPECT_NE(r.message.find(reason), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("nothing written"), std::string::npos) << r.message;
+    EXPECT_TRUE(read_file(path("disk.img")) == before) << "the disk changed";
+  }
+};
+
+}  // namespace
+
+TEST_F(Deploy, AProvisionedDiskBootsSlotA) {
+  const fw::BootRecord r = record();
+  EXPECT_EQ(r.good_slot, 0);
+  EXPECT_EQ(r.slot[0].state, fw::SlotState::good);
+  EXPECT_EQ(r.slot[0].version, "1.0.0");
+  std::filesystem::create_directory(path("boot"));
+  const fw::Result b = fw::boot_select(path("disk.img"), path("boot"));
+  ASSERT_EQ(b.outcome, fw::Outcome::ok) << b.message;
+  EXPECT_EQ(b.message, "slot A version 1.0.0 trial no tries-left 0");
+  EXPECT_EQ(read_file(path("boot/kernel")), read_file(path("v1.bundle.kernel")));
+}
+
+TEST_F(Deploy, WritesTheInactiveSlotAndPutsItOnTrial) {
+  const fw::Result r = deploy(make_bundle("v2.bundle", "2.0.0"));
+  ASSERT_EQ(r.outcome, fw::Outcome::ok) << r.message;
+  const fw::BootRecord rec = record();
+  EXPECT_EQ(rec.try_slot, 1);
+  EXPECT_EQ(rec.good_slot, 0);
+  EXPECT_EQ(rec.slot[1].state, fw::SlotState::installed);
+  EXPECT_EQ(rec.slot[1].tries_left, 3);
+  std::filesystem::create_directory(path("boot"));
+  const fw::Result b = fw::boot_select(path("disk.img"), path("boot"));
+  EXPECT_EQ(b.message, "slot B version 2.0.0 trial yes tries-left 2");
+  EXPECT_EQ(read_file(path("boot/rootfs")), read_file(path("v2.bundle.rootfs")));
+}
+
+TEST_F(Deploy, RefusesBeforeWritingAnything) {
+  expect_refused_untouched(make_bundle("other.bundle", "2.0.0", "arcsym-test", "other.key"),
+                           "signature check failed");
+  expect_refused_untouched(make_bundle("board.bundle", "2.0.0", "another-board"),
+                           "is for target 'another-board'");
+  expect_refused_untouched(make_bundle("old.bundle", "0.9.0"), "older than the good slot's 1.0.0");
+  expect_refused_untouched(make_bundle("big.bundle", "2.0.0", "arcsym-test", "key.key", 600000),
+                           "does not fit a slot");
+  // A downgrade is allowed when asked for.
+  EXPECT_EQ(deploy(path("old.bundle"), true).outcome, fw::Outcome::ok);
+}
+
+TEST_F(Deploy, ACorruptedSlotIsGivenUpAtBoot) {
+  ASSERT_EQ(deploy(make_bundle("v2.bundle", "2.0.0")).outcome, fw::Outcome::ok);
+  // Flip one byte of slot B after the deploy verified it (a failing flash cell, say).
+  fw::BootRecord rec = record();
+  {
+    fw::Disk d;
+    ASSERT_TRUE(d.open(path("disk.img"), true));
+    char c = 0;
+    const std::uint64_t at = rec.slot[1].offset + rec.slot[1].bundle_size - 2000;
+    ASSERT_TRUE(d.read_at(at, {&c, 1}));
+    c = static_cast<char>(c ^ 1);
+    ASSERT_TRUE(d.write_at(at, {&c, 1}));
+  }
+  std::filesystem::create_directory(path("boot"));
+  const fw::Result b = fw::boot_select(path("disk.img"), path("boot"));
+  ASSERT_EQ(b.outcome, fw::Outcome::ok) << b.message;
+  EXPECT_EQ(b.message, "slot A version 1.0.0 trial no tries-left 0");
+  rec = record();
+  EXPECT_EQ(rec.slot[1].state, fw::SlotState::bad);
+  EXPECT_NE(rec.slot[1].reason.find("failed verification at boot"), std::string::npos);
+}
+
+TEST_F(Deploy, RecordWritesAlternateCopiesSoATornWriteLosesOnlyItself) {
+  fw::Disk d;
+  ASSERT_TRUE(d.open(path("disk.img"), true));
+  auto r = d.read_record();
+  ASSERT_TRUE(r);
+  const std::uint64_t seq = r->sequence;
+  r->boot_count = 99;
+  ASSERT_TRUE(d.write_record(*r));
+  EXPECT_EQ(r->sequence, seq + 1);
+  // Tear the copy just written: find it (the one holding sequence seq+1) and damage it.
+  fw::RecordBlock c0{}, c1{};
+  ASSERT_TRUE(d.read_at(fw::kRecordOffset[0], c0));
+  ASSERT_TRUE(d.read_at(fw::kRecordOffset[1], c1));
+  int winner = -1;
+  ASSERT_TRUE(fw::pick_record(c0, c1, &winner));
+  char junk[100] = {};
+  ASSERT_TRUE(d.write_at(fw::kRecordOffset[winner] + 50, junk));
+  const auto back = d.read_record();
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->sequence, seq);  // the previous state, intact
+  EXPECT_NE(back->boot_count, 99u);
+}
