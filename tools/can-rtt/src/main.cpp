@@ -1,0 +1,425 @@
+// can-rtt: the per-cycle SocketCAN round trip of the project's CANopen master.
+//
+// Runs arcsym_hal's CanopenMaster on a SocketCanTransport with the master's filters and the
+// monotonic clock (what SocketCanDriveBus puts together for weldctl and drive-master), against
+// the drives on the bus (puma-drives, or real ones), brings them up to Operation Enabled (CSP)
+// and then, every cycle on absolute clock_nanosleep deadlines (CLOCK_MONOTONIC throughout):
+//
+//   t0     just before CanopenMaster::cycle() (which first drains the master's socket: the
+//          previous cycle's TPDO1s, heartbeats);
+//   t1     just before the write() of the cycle's first frame (RPDO1 of the first axis), taken
+//          by a pass-through FrameTransport between the master and the socket;
+//   t2     after cycle() returns (every RPDO1 and the SYNC written);
+//   t3     after the read that completes the set: the TPDO1 of every drive answering this SYNC,
+//          read from a second raw socket on the same interface (filtered to TPDO1 only).
+//
+// round trip = t3 - t1; send = t2 - t1 (the writes); pre = t1 - t0 (drain, checks, encoding).
+// A cycle waits for its whole set up to --max-wait-ms, so a slow answer is measured, not cut off
+// at the period; the releases that pass meanwhile are skipped (counted), as cyclictest skips
+// missed ones. A set still incomplete then counts as a timeout, and the cycle after it is
+// excluded (a late answer could be taken for the next one). The motion is a slow
+// smooth swing around the bring-up position, so the drives follow a moving target.
+//
+//   can-rtt --iface vcan0 [--nodes 1-6] [--cycle-ms 4] [--cycles 2500] [--warmup 100]
+//           [--max-wait-ms 100] [--priority 0] [--cpu -1] [--samples FILE] [--json FILE]
+//
+// Exit status: 0 ok; 1 a drive faulted or the transport failed during the run; 2 usage,
+// configuration or bring-up failure.
+#include <poll.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "arcsym/hal/canopen/cob_id.hpp"
+#include "arcsym/hal/canopen/master.hpp"
+#include "arcsym/hal/clock.hpp"
+#include "arcsym/hal/socketcan/socketcan_transport.hpp"
+
+namespace hal = arcsym::hal;
+namespace co = arcsym::hal::canopen;
+
+namespace {
+
+std::int64_t clock_ns(clockid_t c) {
+  timespec ts{};
+  clock_gettime(c, &ts);
+  return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+std::int64_t now_ns() {
+  return clock_ns(CLOCK_MONOTONIC);
+}
+
+void sleep_until(std::int64_t t) {
+  const timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
+  for (int i = 0; i < 16 && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR;
+       ++i) {
+  }
+}
+
+// "1-6", "1,3,5", "2-4,6" -> bit i set for node i+1. Returns 0 on a bad list.
+std::uint8_t parse_mask(const std::string& s) {
+  std::uint8_t m = 0;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t comma = s.find(',', pos);
+    const std::string item = s.substr(pos, comma == std::string::npos ? comma : comma - pos);
+    const std::size_t dash = item.find('-');
+    char* end = nullptr;
+    const long a = std::strtol(item.c_str(), &end, 10);
+    const long b = dash == std::string::npos ? a : std::strtol(item.c_str() + dash + 1, &end, 10);
+    if (item.empty() || *end != '\0' || a < 1 || b > 6 || a > b) return 0;
+    for (long i = a; i <= b; ++i) m |= static_cast<std::uint8_t>(1u << (i - 1));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return m;
+}
+
+// Pass-through to the socket that notes when the first frame after arm() is handed to write().
+class TimedTransport final : public hal::FrameTransport {
+ public:
+  explicit TimedTransport(hal::socketcan::SocketCanTransport& inner) : inner_(inner) {}
+  void arm() {
+    armed_ = true;
+    first_send_ns_ = -1;
+  }
+  std::int64_t first_send_ns() const { return first_send_ns_; }
+  hal::TxResult send(const co::Frame& f) override {
+    if (armed_) {
+      first_send_ns_ = now_ns();
+      armed_ = false;
+    }
+    return inner_.send(f);
+  }
+  hal::RxResult receive(co::Frame& f) override { return inner_.receive(f); }
+  hal::TransportCounters counters() const override { return inner_.counters(); }
+
+ private:
+  hal::socketcan::SocketCanTransport& inner_;
+  bool armed_ = false;
+  std::int64_t first_send_ns_ = -1;
+};
+
+struct Stats {
+  std::size_t n = 0;
+  double min = 0, p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, mean = 0;
+};
+
+// Nearest-rank percentiles of the sorted samples (ns), reported in us.
+Stats stats_us(std::vector<std::int64_t> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto rank = [&](double q) {
+    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return static_cast<double>(v[std::clamp<std::size_t>(k, 1, v.size()) - 1]) / 1e3;
+  };
+  double sum = 0;
+  for (std::int64_t x : v) sum += static_cast<double>(x);
+  s.min = static_cast<double>(v.front()) / 1e3;
+  s.p50 = rank(0.50);
+  s.p90 = rank(0.90);
+  s.p99 = rank(0.99);
+  s.p999 = rank(0.999);
+  s.max = static_cast<double>(v.back()) / 1e3;
+  s.mean = sum / static_cast<double>(v.size()) / 1e3;
+  return s;
+}
+
+void print_stats(std::FILE* f, const char* name, const Stats& s) {
+  std::fprintf(f,
+               "\"%s\": {\"count\": %zu, \"min\": %.1f, \"p50\": %.1f, \"p90\": %.1f, "
+               "\"p99\": %.1f, \"p99_9\": %.1f, \"max\": %.1f, \"mean\": %.1f}",
+               name, s.n, s.min, s.p50, s.p90, s.p99, s.p999, s.max, s.mean);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "can-rtt: per-cycle SocketCAN round trip of arcsym's CANopen master (first frame sent to "
+      "the last drive's TPDO1 received)"};
+  std::string iface, nodes = "1-6", samples_path, json_path;
+  double cycle_ms = 4.0, max_wait_ms = 100.0, swing_rad = 0.05, swing_period_s = 2.0;
+  std::size_t cycles = 2500, warmup = 100;
+  int priority = 0, cpu = -1;
+  app.add_option("--iface", iface, "CAN interface (e.g. vcan0)")->required();
+  app.add_option("--nodes", nodes, "drives on the bus: node ids, list and ranges (1-6)");
+  app.add_option("--cycle-ms", cycle_ms, "control cycle [ms]")->check(CLI::Range(0.1, 255.0));
+  app.add_option("--cycles", cycles, "measured cycles")->check(CLI::Range(1, 10'000'000));
+  app.add_option("--warmup", warmup, "cycles run before measuring");
+  app.add_option("--max-wait-ms", max_wait_ms,
+                 "wait this long for a cycle's answers before calling it a timeout [ms]")
+      ->check(CLI::Range(0.1, 10'000.0));
+  app.add_option("--swing-rad", swing_rad, "amplitude of the motion about the start [rad]");
+  app.add_option("--swing-period-s", swing_period_s, "period of the motion [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--priority", priority,
+                 "SCHED_FIFO priority with mlockall (0: keep the caller's policy)")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", cpu, "pin to this CPU (-1: no pinning)")->check(CLI::Range(-1, 1023));
+  app.add_option("--samples", samples_path,
+                 "write one line per measured cycle: rtt_ns send_ns pre_ns (rtt -1: timeout, "
+                 "0: excluded after a timeout)");
+  app.add_option("--json", json_path, "write the summary as JSON");
+  CLI11_PARSE(app, argc, argv);
+
+  co::MasterConfig cfg;
+  cfg.cycle_ns = static_cast<std::int64_t>(std::llround(cycle_ms * 1e6));
+  cfg.bus_kind = iface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
+  cfg.axis_mask = parse_mask(nodes);
+  if (cfg.axis_mask == 0) {
+    std::fprintf(stderr, "can-rtt: --nodes: a list of node ids 1..6, e.g. 1-6 or 1,3\n");
+    return 2;
+  }
+  std::uint8_t all = 0;  // bit i: the TPDO1 of axis i is expected every cycle
+  can_filter filters[hal::kAxes];
+  std::size_t nf = 0;
+  const canid_t exact = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+    if (!((cfg.axis_mask >> i) & 1u)) continue;
+    all |= static_cast<std::uint8_t>(1u << i);
+    filters[nf++] = can_filter{co::tpdo1_cob_id(cfg.node_ids[i]), exact};
+  }
+
+  if (cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0)
+      std::fprintf(stderr, "can-rtt: warning: cannot pin to CPU %d: %s\n", cpu,
+                   std::strerror(errno));
+  }
+
+  // The master's socket exactly as SocketCanDriveBus::open() sets it up.
+  static hal::socketcan::SocketCanTransport sock;
+  {
+    std::uint8_t ids[hal::kAxes];
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < hal::kAxes; ++i)
+      if ((cfg.axis_mask >> i) & 1u) ids[count++] = cfg.node_ids[i];
+    can_filter mf[4 * hal::kAxes];
+    const std::size_t n = hal::socketcan::master_filters(std::span<const std::uint8_t>(ids, count),
+                                                         mf, 4 * hal::kAxes);
+    const auto s = sock.open(iface.c_str(), std::span<const can_filter>(mf, n),
+                             hal::socketcan::kMasterErrorMask);
+    if (s != hal::socketcan::OpenStatus::Ok) {
+      std::fprintf(stderr, "can-rtt: %s: %s (%s)\n", iface.c_str(), hal::socketcan::to_string(s),
+                   std::strerror(sock.last_errno()));
+      return 2;
+    }
+  }
+  static TimedTransport timed(sock);
+  static hal::MonotonicClock clock;
+  static co::CanopenMaster m(timed, clock, cfg);  // static: large, lives for the program
+  // The observer: a second raw socket on the same interface. SocketCAN delivers every frame
+  // sent on the interface to every other socket bound to it, so it sees the drives' TPDO1s
+  // exactly as the master's own socket does, and can block on them without touching the master.
+  hal::socketcan::SocketCanTransport observer;
+  if (const auto s = observer.open(iface.c_str(), std::span<const can_filter>(filters, nf), 0);
+      s != hal::socketcan::OpenStatus::Ok) {
+    std::fprintf(stderr, "can-rtt: observer socket on %s: %s\n", iface.c_str(),
+                 hal::socketcan::to_string(s));
+    return 2;
+  }
+  if (const hal::BusStatus v = m.validate(); v != hal::BusStatus::Ok) {
+    std::fprintf(stderr, "can-rtt: %s: %s\n", hal::to_string(v), m.failure());
+    return 2;
+  }
+  bool fifo = false;
+  if (priority > 0) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+      std::fprintf(stderr, "can-rtt: warning: mlockall: %s\n", std::strerror(errno));
+    sched_param p{};
+    p.sched_priority = priority;
+    fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+    if (!fifo)
+      std::fprintf(stderr, "can-rtt: warning: SCHED_FIFO %d refused (%s); normal priority\n",
+                   priority, std::strerror(errno));
+  }
+
+  const hal::BusStatus up = m.bring_up();
+  if (up != hal::BusStatus::Ok) {
+    std::fprintf(stderr, "can-rtt: bring-up failed: %s: %s\n", hal::to_string(up), m.failure());
+    return 2;
+  }
+  hal::JointVector start{};
+  for (std::size_t i = 0; i < hal::kAxes; ++i) start[i] = m.feedback().axes[i].position_rad;
+
+  // Everything that allocates happens here; the loop only writes into these.
+  const std::size_t total = warmup + cycles;
+  std::vector<std::int64_t> rtt(cycles, 0), send(cycles, 0), pre(cycles, 0);
+  std::vector<std::uint8_t> kind(cycles, 0);  // 0 complete, 1 timeout, 2 excluded
+  std::uint64_t stale = 0, late_wakeups = 0, skipped_releases = 0, faults = 0;
+  std::uint64_t skipped_waiting = 0;  // releases passed while a cycle waited for its answers
+  const auto max_wait_ns = static_cast<std::int64_t>(max_wait_ms * 1e6);
+  std::int64_t late_max = 0;
+  bool transport_error = false, prev_timeout = false;
+  std::int64_t real_first = 0, real_last = 0;
+
+  hal::CycleFeedback fb{};
+  const double omega = 2.0 * std::numbers::pi / swing_period_s;
+  const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
+  std::int64_t next = now_ns() + cfg.cycle_ns;
+  std::printf("can-rtt: %zu drive(s) up on %s; %zu warm-up + %zu measured cycles of %.3f ms\n", nf,
+              iface.c_str(), warmup, cycles, cycle_ms);
+  std::fflush(stdout);
+  for (std::size_t k = 0; k < total; ++k) {
+    sleep_until(next);
+    const std::int64_t woke = now_ns();
+    const std::int64_t late = woke - next;
+    late_max = std::max(late_max, late);
+    if (late > cfg.cycle_ns) {  // re-anchor after a stall rather than bursting SYNCs
+      ++late_wakeups;
+      const std::int64_t missed = late / cfg.cycle_ns;
+      skipped_releases += static_cast<std::uint64_t>(missed);
+      next += missed * cfg.cycle_ns;
+    }
+    next += cfg.cycle_ns;
+
+    // Late answers to an earlier SYNC still queued: not this cycle's.
+    co::Frame f{};
+    for (int i = 0; i < 64 && observer.receive(f) == hal::RxResult::Frame; ++i) ++stale;
+
+    hal::JointVector q = start;
+    const double s = swing_rad * (1.0 - std::cos(omega * static_cast<double>(k) * dt));
+    for (std::size_t i = 0; i < hal::kAxes; ++i) q[i] += (i % 2 == 0) ? s : -s;
+
+    const bool measured = k >= warmup;
+    if (measured && real_first == 0) real_first = clock_ns(CLOCK_REALTIME);
+    timed.arm();
+    const std::int64_t t0 = now_ns();
+    const hal::BusStatus st = m.cycle(q, fb);
+    const std::int64_t t2 = now_ns();
+    const std::int64_t t1 = timed.first_send_ns() >= 0 ? timed.first_send_ns() : t2;
+    if (st == hal::BusStatus::TransportError) transport_error = true;
+    if (st == hal::BusStatus::Fault) ++faults;
+
+    std::uint8_t got = 0;
+    std::int64_t t3 = -1;
+    const std::int64_t give_up = t2 + max_wait_ns;
+    for (int polls = 0; polls < 4096 && got != all; ++polls) {
+      const std::int64_t wait = give_up - now_ns();
+      if (wait <= 0) break;
+      pollfd p{observer.fd(), POLLIN, 0};
+      const timespec ts{static_cast<time_t>(wait / 1'000'000'000),
+                        static_cast<long>(wait % 1'000'000'000)};
+      if (ppoll(&p, 1, &ts, nullptr) <= 0) continue;
+      for (int i = 0; i < 64 && got != all && observer.receive(f) == hal::RxResult::Frame; ++i) {
+        const co::CobInfo c = co::classify_cob_id(f.can_id & CAN_SFF_MASK);
+        for (std::size_t a = 0; a < hal::kAxes; ++a)
+          if (c.function == co::CobFunction::Tpdo1 && c.node == cfg.node_ids[a])
+            got |= static_cast<std::uint8_t>((1u << a) & all);
+        if (got == all) t3 = now_ns();
+      }
+    }
+    if (measured) {
+      const std::size_t j = k - warmup;
+      send[j] = t2 - t1;
+      pre[j] = t1 - t0;
+      if (got != all) {
+        kind[j] = 1;
+      } else if (prev_timeout) {
+        kind[j] = 2;
+      } else {
+        rtt[j] = t3 - t1;
+      }
+      real_last = clock_ns(CLOCK_REALTIME);
+    }
+    prev_timeout = got != all;
+    // The releases that passed while waiting are skipped, as an overrunning cycle would.
+    const std::int64_t after = now_ns();
+    for (std::int64_t i = 0; i <= max_wait_ns / cfg.cycle_ns + 1 && next <= after; ++i) {
+      next += cfg.cycle_ns;
+      ++skipped_waiting;
+    }
+    if (transport_error) break;
+  }
+  m.disable();
+
+  std::vector<std::int64_t> ok_rtt, ok_send, ok_pre;
+  std::size_t timeouts = 0, excluded = 0;
+  for (std::size_t j = 0; j < cycles; ++j) {
+    if (kind[j] == 1) ++timeouts;
+    if (kind[j] == 2) ++excluded;
+    if (kind[j] != 0) continue;
+    ok_rtt.push_back(rtt[j]);
+    ok_send.push_back(send[j]);
+    ok_pre.push_back(pre[j]);
+  }
+  const Stats sr = stats_us(ok_rtt), ss = stats_us(ok_send), sp = stats_us(ok_pre);
+  const hal::BusCounters c = m.counters();
+  std::printf(
+      "can-rtt: round trip us: p50 %.1f p99 %.1f p99.9 %.1f max %.1f (%zu cycles; %zu timeouts, "
+      "%zu excluded after one)\n",
+      sr.p50, sr.p99, sr.p999, sr.max, sr.n, timeouts, excluded);
+  std::printf(
+      "can-rtt: writes us: p50 %.1f p99 %.1f max %.1f; before the first write: p50 %.1f max %.1f; "
+      "wake-up late max %.1f us\n",
+      ss.p50, ss.p99, ss.max, sp.p50, sp.max, static_cast<double>(late_max) / 1e3);
+
+  if (!samples_path.empty()) {
+    std::FILE* f = std::fopen(samples_path.c_str(), "w");
+    if (f == nullptr) return std::perror(samples_path.c_str()), 2;
+    std::fprintf(f, "# rtt_ns send_ns pre_ns per measured cycle; rtt -1: timeout, 0: excluded\n");
+    for (std::size_t j = 0; j < cycles; ++j)
+      std::fprintf(f, "%lld %lld %lld\n",
+                   kind[j] == 1   ? -1LL
+                   : kind[j] == 2 ? 0LL
+                                  : static_cast<long long>(rtt[j]),
+                   static_cast<long long>(send[j]), static_cast<long long>(pre[j]));
+    std::fclose(f);
+  }
+  if (!json_path.empty()) {
+    std::FILE* f = std::fopen(json_path.c_str(), "w");
+    if (f == nullptr) return std::perror(json_path.c_str()), 2;
+    std::fprintf(f,
+                 "{\n  \"tool\": \"can-rtt\",\n  \"iface\": \"%s\",\n  \"drives\": %zu,\n"
+                 "  \"frames_out_per_cycle\": %zu,\n  \"frames_back_per_cycle\": %zu,\n"
+                 "  \"cycle_ns\": %lld,\n  \"warmup_cycles\": %zu,\n  \"cycles\": %zu,\n"
+                 "  \"timeouts\": %zu,\n  \"excluded_after_timeout\": %zu,\n"
+                 "  \"stale_tpdo1\": %llu,\n  \"late_wakeups\": %llu,\n"
+                 "  \"skipped_releases\": %llu,\n  \"skipped_while_waiting\": %llu,\n"
+                 "  \"max_wait_ns\": %lld,\n  \"wakeup_late_max_us\": %.1f,\n"
+                 "  \"sched_fifo\": %s,\n  \"priority\": %d,\n  \"cpu\": %d,\n"
+                 "  \"fault_cycles\": %llu,\n  \"transport_error\": %s,\n"
+                 "  \"realtime_first_ns\": %lld,\n  \"realtime_last_ns\": %lld,\n  ",
+                 iface.c_str(), nf, nf + 1, nf, static_cast<long long>(cfg.cycle_ns), warmup,
+                 cycles, timeouts, excluded, static_cast<unsigned long long>(stale),
+                 static_cast<unsigned long long>(late_wakeups),
+                 static_cast<unsigned long long>(skipped_releases),
+                 static_cast<unsigned long long>(skipped_waiting),
+                 static_cast<long long>(max_wait_ns), static_cast<double>(late_max) / 1e3,
+                 fifo ? "true" : "false", priority, cpu, static_cast<unsigned long long>(faults),
+                 transport_error ? "true" : "false", static_cast<long long>(real_first),
+                 static_cast<long long>(real_last));
+    print_stats(f, "rtt_us", sr);
+    std::fprintf(f, ",\n  ");
+    print_stats(f, "send_us", ss);
+    std::fprintf(f, ",\n  ");
+    print_stats(f, "pre_us", sp);
+    std::fprintf(f,
+                 ",\n  \"bus\": {\"frames_sent\": %llu, \"frames_unsent\": %llu, "
+                 "\"frames_received\": %llu, \"rx_dropped\": %llu, \"tpdo_missing\": %llu, "
+                 "\"heartbeat_losses\": %llu}\n}\n",
+                 static_cast<unsigned long long>(c.frames_sent),
+                 static_cast<unsigned long long>(c.frames_unsent),
+                 static_cast<unsigned long long>(c.frames_received),
+                 static_cast<unsigned long long>(c.rx_dropped),
+                 static_cast<unsigned long long>(c.tpdo_missing),
+                 static_cast<unsigned long long>(c.heartbeat_losses));
+    std::fclose(f);
+  }
+  return (transport_error || faults > 0) ? 1 : 0;
+}
