@@ -15,3 +15,8 @@ target_link_libraries(arcsym_bench_cycle PRIVATE ${orocos_kdl_LIBRARIES})
 # run and writes one comparison (JSON + gnuplot data).
 add_executable(arcsym_bench_timing_report timing_report.cpp)
 target_link_libraries(arcsym_bench_timing_report PRIVATE nlohmann_json::nlohmann_json arcsym_warnings)
+
+# The SocketCAN round trip inside the target: reads can-rtt's samples and candump's logs of one
+# boot (tools/can-rtt/guest/target-can.sh) and writes build/bench/target-can.json.
+add_executable(arcsym_bench_can_report can_report.cpp)
+target_link_libraries(arcsym_bench_can_report PRIVATE nlohmann_json::nlohmann_json arcsym_warnings)
