@@ -4,8 +4,10 @@
 # Compute: arcsym_bench_cycle (tests/bench) checks that every variant computes the same joint
 # rates, then times them per call in one process; callgrind counts instructions per call when
 # valgrind is installed. Timing: at each period, cyclictest and then weldctl --bench-cycle, at the
-# same period, priority and CPU, each for ARCSYM_BENCH_SECONDS (default 60). Raw figures go to
-# build/bench/*.json, pictures to build/bench/*.png and docs/img/bench-*.png.
+# same period, priority and CPU, each for ARCSYM_BENCH_SECONDS (default 60). Target: one boot of
+# the Linux target (qemu TCG) measuring the SocketCAN round trip per cycle of the CANopen master
+# (can-rtt against puma-drives) against cangen/canfdtest/candump baselines on the same vcan0.
+# Raw figures go to build/bench/*.json, pictures to build/bench/*.png and docs/img/bench-*.png.
 
 bench_usage() {
   cat <<'EOF'
@@ -20,6 +22,10 @@ usage: tools/arcsym bench [options]
   --no-compute     skip arcsym_bench_cycle
   --no-callgrind   skip the callgrind instruction counts
   --no-timing      skip cyclictest/weldctl
+  --no-target      skip the SocketCAN round trip inside the Linux target (qemu, ~1 min)
+  --target-cycles N   cycles (and can-utils bursts) per phase in the target (default 2500)
+  --target-cycle-ms M cycle period in the target (default 4, the classical-CAN default)
+  --target-cpus N     virtual CPUs of the target (default 1; see docs/performance.md)
 EOF
 }
 
@@ -197,6 +203,37 @@ EOF
   log "bench: pictures in $out/bench-*.png and docs/img/bench-*.png"
 }
 
+# Inside the Linux target, one boot: can-rtt (arcsym_hal's CanopenMaster over SocketCAN) against
+# puma-drives on vcan0, and the can-utils baselines (tools/can-rtt/guest/target-can.sh); the host
+# side (arcsym_bench_can_report) turns the samples and candump logs into target-can.json.
+bench_target_skip() {
+  log "bench: target SocketCAN round trip NOT measured: $2"
+  printf '{"status": "not measured", "reason": "%s"}\n' "$2" >"$1/target-can.json"
+}
+
+bench_target() {
+  local out=$1 cycles=$2 cycle_ms=$3 cpus=$4
+  local dir="$out/target-can" report="$ARCSYM_ROOT/build/release/tests/bench/arcsym_bench_can_report"
+  if ! cmake --build build/release --target can-rtt puma-drives arcsym_bench_can_report >&2; then
+    bench_target_skip "$out" "can-rtt, puma-drives or arcsym_bench_can_report did not build"
+    return 0
+  fi
+  rm -rf "$dir" && mkdir -p "$dir"
+  log "bench: target (qemu TCG, $cpus vCPU): $cycles cycles of $cycle_ms ms per phase: cangen one-way, cangen+canfdtest echo, can-rtt+puma-drives without and with candump"
+  local rc=0 t0=$SECONDS
+  "$ARCSYM_ROOT/tools/arcsym" target-run --cpus "$cpus" --timeout 300 --share "$dir" \
+    --file "$ARCSYM_ROOT/tools/can-rtt/guest/target-can.sh" \
+    -- sh /files/target-can.sh /share "$cycles" "$cycle_ms" >"$dir/console.txt" 2>&1 || rc=$?
+  log "bench: target run took $((SECONDS - t0)) s (exit $rc; its output in $dir/console.txt)"
+  if [ "$rc" -ne 0 ] || [ ! -s "$dir/master.json" ]; then
+    tail -5 "$dir/console.txt" >&2
+    bench_target_skip "$out" "the target run failed (exit $rc, see build/bench/target-can/console.txt)"
+    return 0
+  fi
+  "$report" --dir "$dir" --out "$out/target-can.json" | tee "$out/target-can.txt" >&2 ||
+    bench_target_skip "$out" "arcsym_bench_can_report failed on $dir"
+}
+
 bench_machine() {
   local out=$1 seconds=$2
   local virt="none"
@@ -220,11 +257,12 @@ EOF
 cmd_bench() {
   local seconds=${ARCSYM_BENCH_SECONDS:-60} rounds=${ARCSYM_BENCH_ROUNDS:-600}
   local periods="1000 250" cpu=1 drive_cpu=0 prio=80
-  local do_compute=1 do_callgrind=1 do_timing=1
+  local do_compute=1 do_callgrind=1 do_timing=1 do_target=1
+  local target_cycles=2500 target_cycle_ms=4 target_cpus=1
   while [ $# -gt 0 ]; do
     case "$1" in
       --seconds) seconds=${2:?}; shift ;;
-      --quick) seconds=5; rounds=100 ;;
+      --quick) seconds=5; rounds=100; target_cycles=500 ;;
       --periods) periods=${2:?}; shift ;;
       --cpu) cpu=${2:?}; shift ;;
       --drive-cpu) drive_cpu=${2:?}; shift ;;
@@ -232,6 +270,10 @@ cmd_bench() {
       --no-compute) do_compute=0 ;;
       --no-callgrind) do_callgrind=0 ;;
       --no-timing) do_timing=0 ;;
+      --no-target) do_target=0 ;;
+      --target-cycles) target_cycles=${2:?}; shift ;;
+      --target-cycle-ms) target_cycle_ms=${2:?}; shift ;;
+      --target-cpus) target_cpus=${2:?}; shift ;;
       -h|--help) bench_usage; return 0 ;;
       *) bench_usage >&2; die "bench: unknown option '$1'" ;;
     esac
@@ -257,7 +299,8 @@ cmd_bench() {
   [ $do_compute -eq 0 ] || bench_compute "$out" "$exe" "$rounds"
   [ $do_compute -eq 0 ] || [ $do_callgrind -eq 0 ] || bench_callgrind "$out" "$exe"
   [ $do_timing -eq 0 ] || bench_timing "$out" "$report" "$seconds" "$periods" "$cpu" "$drive_cpu" "$prio"
+  [ $do_target -eq 0 ] || bench_target "$out" "$target_cycles" "$target_cycle_ms" "$target_cpus"
   bench_plots "$out" "$periods"
   sed -i "s|^}\$|  ,\"loadavg_at_end\": \"$(cat /proc/loadavg)\"\n}|" "$out/machine.json"
-  log "bench: raw figures in $out/*.json (cycle.json, cycle-gbench.json, callgrind.json, timing-*.json, machine.json)"
+  log "bench: raw figures in $out/*.json (cycle.json, cycle-gbench.json, callgrind.json, timing-*.json, target-can.json, machine.json)"
 }
