@@ -113,15 +113,17 @@ Result create_disk(const DiskOptions& o) {
   ::close(fd);
   if (!sized) return io_error(o.out_path + ": cannot size the disk: " + std::strerror(errno));
 
-  Disk disk;
-  if (!disk.open(o.out_path, true)) return io_error(disk.error());
-  BootRecord r;
-  r.compatible = o.compatible;
-  r.slot_size = o.slot_size;
-  for (int i = 0; i < kSlots; ++i)
-    r.slot[static_cast<std::size_t>(i)].offset =
-        kFirstSlotOffset + static_cast<std::uint64_t>(i) * o.slot_size;
-  if (!disk.write_keyring(pem.str()) || !disk.write_record(r)) return io_error(disk.error());
+  {
+    Disk disk;
+    if (!disk.open(o.out_path, true)) return io_error(disk.error());
+    BootRecord r;
+    r.compatible = o.compatible;
+    r.slot_size = o.slot_size;
+    for (int i = 0; i < kSlots; ++i)
+      r.slot[static_cast<std::size_t>(i)].offset =
+          kFirstSlotOffset + static_cast<std::uint64_t>(i) * o.slot_size;
+    if (!disk.write_keyring(pem.str()) || !disk.write_record(r)) return io_error(disk.error());
+  }  // closed (and unlocked) before the first bundle is deployed through the normal path
   std::string done = "disk " + o.out_path + ": " + mib(total) + ", slots A and B of " +
                      mib(o.slot_size) + ", target '" + o.compatible + "'";
   if (o.initial_bundle.empty()) return {Outcome::ok, done + "; both slots empty"};
@@ -132,6 +134,8 @@ Result create_disk(const DiskOptions& o) {
   Result w = deploy(o.initial_bundle, o.out_path, d);
   if (w.outcome != Outcome::ok) return w;
   // Factory provisioning: the first image is good by decree, as a board leaves the factory.
+  Disk disk;
+  if (!disk.open(o.out_path, true)) return io_error(disk.error());
   auto rec = disk.read_record();
   if (!rec) return io_error(disk.error());
   SlotInfo& a = rec->slot[0];

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <linux/fs.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -31,6 +32,11 @@ bool Disk::open(const std::string& path, bool writable) {
   path_ = path;
   fd_ = ::open(path.c_str(), (writable ? O_RDWR : O_RDONLY) | O_CLOEXEC);
   if (fd_ < 0) return fail(std::strerror(errno));
+  // One writer at a time: two deploys, or a deploy and the boot loader's step, must not
+  // interleave their record updates. (A running qemu holds its own locks on the image.)
+  if (::flock(fd_, (writable ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0)
+    return fail(errno == EWOULDBLOCK ? "in use by another arcsym-fw or arcsym-bootctl"
+                                     : std::strerror(errno));
   struct stat st {};
   if (::fstat(fd_, &st) != 0) return fail(std::strerror(errno));
   if (S_ISBLK(st.st_mode)) {
