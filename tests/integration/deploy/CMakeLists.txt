@@ -1,6 +1,7 @@
 # Flash-style deploy to the Linux target (issue 7; label "deploy"). A fixture makes a test key
 # and the bundles once (v1, v2, a v2 whose configuration names a missing CAN interface, a v2
-# that cannot boot, one for another target, an older one); each case then makes its own disk.
+# that panics at boot, one that hangs, one for another target, an older one); each case then
+# makes its own disk.
 # The cases that boot also carry the label "target".
 set(deploy_script ${CMAKE_CURRENT_SOURCE_DIR}/deploy_case.sh)
 set(deploy_dir ${CMAKE_BINARY_DIR}/deploy-artifacts)
@@ -20,7 +21,7 @@ endforeach()
 # With boots of the target from its disk (each ~12 s idle here under TCG, more under load). One
 # qemu at a time per case's boot loop, and never two of these at once: the health check's
 # self-test is a real-time run that a doubly loaded TCG host can stall into a fault.
-foreach(case good_update power_cut health_rollback boot_count)
+foreach(case good_update power_cut health_rollback boot_count boot_hang)
   add_test(NAME deploy.${case} COMMAND bash ${deploy_script} ${PROJECT_SOURCE_DIR} ${deploy_dir} ${case})
   set_tests_properties(deploy.${case} PROPERTIES LABELS "deploy;target" TIMEOUT 600
                        FIXTURES_REQUIRED "arcsym_deploy_bundles;arcsym_target_image"

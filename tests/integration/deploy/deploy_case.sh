@@ -12,6 +12,8 @@
 #                    back to v1 automatically; the record says why
 #   boot_count       v2 that cannot boot (its init dies: kernel panic) uses up its tries and
 #                    the loader falls back to v1
+#   boot_hang        v2 whose boot hangs is killed at the boot timeout (a watchdog reset); the
+#                    next boot falls back to v1
 set -uo pipefail
 root=$1 dir=$2 case=$3
 arcsym="$root/tools/arcsym"
@@ -41,15 +43,22 @@ if [ "$case" = bundles ]; then
   # Hand-made bundles, signed with the same key: one whose init dies at once (the kernel
   # panics and reboots), one for another target.
   mkdir -p "$fix/parts" && tar -xf "$fix/v1.bundle" -C "$fix/parts" kernel rootfs || exit 1
-  mkdir -p "$fix/panic-root"
-  (cd "$fix/panic-root" && gzip -dc "$fix/parts/rootfs" | cpio -id --quiet 2>/dev/null)
-  printf '#!/bin/sh\necho "arcsym-init: broken on purpose"\nexit 1\n' >"$fix/panic-root/init"
-  (cd "$fix/panic-root" && find . | LC_ALL=C sort | cpio -o -H newc --owner 0:0 --quiet | gzip -n) \
-    >"$fix/panic-rootfs.cpio.gz"
-  rm -rf "$fix/panic-root"
+  # broken_rootfs NAME INIT-SCRIPT: the v1 root file system with another /init.
+  broken_rootfs() {
+    mkdir -p "$fix/$1-root"
+    (cd "$fix/$1-root" && gzip -dc "$fix/parts/rootfs" | cpio -id --quiet 2>/dev/null)
+    printf '%s' "$2" >"$fix/$1-root/init"
+    (cd "$fix/$1-root" && find . | LC_ALL=C sort | cpio -o -H newc --owner 0:0 --quiet | gzip -n) \
+      >"$fix/$1-rootfs.cpio.gz"
+    rm -rf "$fix/$1-root"
+  }
+  broken_rootfs panic $'#!/bin/sh\necho "arcsym-init: broken on purpose"\nexit 1\n'
+  broken_rootfs hang $'#!/bin/sh\necho "arcsym-init: hanging on purpose"\nwhile :; do sleep 1; done\n'
   common=(--kernel "$fix/parts/kernel" --build-id test --created 0 --key "$fix/key.key")
-  "$fw" bundle "${common[@]}" --rootfs "$fix/panic-rootfs.cpio.gz" --version 2.0.0 \
-    --compatible arcsym-puma560-qemu-x86_64 --out "$fix/v2-panic.bundle" || exit 1
+  for b in panic hang; do
+    "$fw" bundle "${common[@]}" --rootfs "$fix/$b-rootfs.cpio.gz" --version 2.0.0 \
+      --compatible arcsym-puma560-qemu-x86_64 --out "$fix/v2-$b.bundle" || exit 1
+  done
   "$fw" bundle "${common[@]}" --rootfs "$fix/parts/rootfs" --version 3.0.0 \
     --compatible some-other-board --out "$fix/other-target.bundle" || exit 1
   ls -l "$fix"/*.bundle
@@ -195,6 +204,22 @@ PY
       "grep -q 'used up its boot attempts' '$out/boot.log' && grep -q 'boot 3 of 4: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
     check "the record: B bad, attempts exhausted; A good" \
       "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'slot B reason boot attempts exhausted: never marked good' && record_has '$out/disk.img' 'good A'"
+    ;;
+
+  boot_hang)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2-hang.bundle" --disk "$out/disk.img" --tries 1 --progress none
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 --boot-timeout 20 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    "$arcsym" disk-status "$out/disk.img"
+    check "target-boot ends healthy (exit 0)" "[ $rc -eq 0 ]"
+    check "boot 1: B hangs and is killed at the boot timeout (the watchdog)" \
+      "grep -q 'boot 1 of 3: slot B version 2.0.0 trial yes tries-left 0' '$out/boot.log' && grep -q 'timed out after 20 s' '$out/boot.log'"
+    check "boot 2: the loader gives B up and boots A, healthy" \
+      "grep -q 'boot 2 of 3: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record: B bad, attempts exhausted; A good" \
+      "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'good A'"
     ;;
 
   *) echo "unknown case $case"; exit 2 ;;

@@ -233,8 +233,8 @@ Result deploy(const std::string& bundle_path, const std::string& disk_path,
   if (!disk.write_record(*record)) return io_error(disk.error());
   return {Outcome::ok, "slot " + std::string(slot_name(target)) + " holds " + m.version +
                            ", read back and verified; the next boot tries it (" +
-                           std::to_string(o.tries) +
-                           " attempts); its health check makes it the good slot"};
+                           std::to_string(o.tries) + (o.tries == 1 ? " attempt" : " attempts") +
+                           "); its health check makes it the good slot"};
 }
 
 Result boot_select(const std::string& disk_path, const std::string& extract_dir) {
