@@ -22,6 +22,22 @@ namespace weldpath {
 
 namespace {
 
+/// The theta-bar the predicted run used (theta_R, or theta_Lambda for the mean strategy), from
+/// the summary.json that `weldpath simulate` wrote beside its trajectory.csv; `fallback` when
+/// there is none.
+arcsym::Vec6 run_theta_bar(const std::string& predicted_csv, const arcsym::Vec6& fallback) {
+  const auto summary = std::filesystem::path(predicted_csv).parent_path() / "summary.json";
+  std::ifstream f(summary);
+  if (!f) return fallback;
+  const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
+  if (j.is_discarded() || !j.contains("theta_bar") || !j["theta_bar"].is_array() ||
+      j["theta_bar"].size() != 6)
+    return fallback;
+  arcsym::Vec6 t;
+  for (int i = 0; i < 6; ++i) t(i) = j["theta_bar"][static_cast<std::size_t>(i)].get<double>();
+  return t;
+}
+
 /// Rows of a CSV file as numbers; the first `columns` fields must parse, extra fields are kept
 /// as text in `tail`. Throws naming the file and line.
 struct CsvRow {
@@ -134,8 +150,8 @@ int run_compare(const CompareArgs& a) {
   std::ofstream(a.out + "/compare.json") << j.dump(2) << "\n";
   if (!a.no_plots)
     plot_joints({{a.predicted, "offline prediction"}, {exec_csv, "executed on the target"}},
-                model.limits, model.theta_R, "executed run vs offline prediction",
-                a.out + "/joints.png");
+                model.limits, run_theta_bar(a.predicted, model.theta_R),
+                "executed run vs offline prediction", a.out + "/joints.png");
 
   std::printf(
       "compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "
