@@ -256,6 +256,12 @@ int main(int argc, char** argv) {
   }
   hal::JointVector start{};
   for (std::size_t i = 0; i < hal::kAxes; ++i) start[i] = m.feedback().axes[i].position_rad;
+  // The answers to bring-up's SYNCs are still queued on the observer: not the loop's.
+  {
+    co::Frame f{};
+    for (int i = 0; i < 100'000 && observer.receive(f) == hal::RxResult::Frame; ++i) {
+    }
+  }
 
   // Everything that allocates happens here; the loop only writes into these.
   const std::size_t total = warmup + cycles;
