@@ -6,6 +6,7 @@ source "$ARCSYM_ROOT/tools/target/fwupdate.sh"
 deploy_usage() {
   cat <<'EOF'
 usage: tools/arcsym deploy BUNDLE --disk DISK [--force] [--tries N] [--progress auto|bar|lines|none]
+       tools/arcsym deploy BUNDLE --to ADDRESS:PORT [--force] [--tries N] [--progress ...]
 
 Checks everything before writing anything: the signature against the key the disk was made
 with, every part's SHA-256, the target, the version (no downgrade without --force) and the
@@ -14,16 +15,22 @@ progress bar on a terminal), reads it back past the page cache and verifies it a
 loader will, and only then switches the record to try the new slot for N boots (default 3).
 The new slot becomes the good one when its health check passes on the target
 (tools/arcsym target-boot); otherwise the loader returns to the good slot.
+With --to, the target is running: `arcsym-bootctl serve-install` in it (reached through a
+qemu forward, e.g. tools/arcsym target-boot --disk DISK --fwd 5556:5556 -- arcsym-bootctl
+serve-install) receives the bundle, after the host checked it against the target's own record
+and keyring; the target writes its inactive slot, reads it back and puts it on trial for its
+next boot.
 Exit status: 0 written, 2 usage, 3 refused (nothing written), 4 I/O failure.
 EOF
 }
 
 cmd_deploy() {
-  local bundle="" disk=""
+  local bundle="" disk="" to=""
   local -a args=()
   while [ $# -gt 0 ]; do
     case "$1" in
       --disk) disk=${2:?--disk needs a file}; shift ;;
+      --to) to=${2:?--to needs ADDRESS:PORT}; shift ;;
       --force) args+=(--force) ;;
       --tries) args+=(--tries "${2:?--tries needs a number}"); shift ;;
       --progress) args+=(--progress "${2:?--progress needs auto|bar|lines|none}"); shift ;;
@@ -33,8 +40,11 @@ cmd_deploy() {
     esac
     shift
   done
-  [ -n "$bundle" ] && [ -n "$disk" ] || die "deploy: usage: tools/arcsym deploy BUNDLE --disk DISK"
+  [ -n "$bundle" ] && { [ -n "$disk" ] || [ -n "$to" ]; } ||
+    die "deploy: usage: tools/arcsym deploy BUNDLE --disk DISK | --to ADDRESS:PORT"
+  [ -z "$disk" ] || [ -z "$to" ] || die "deploy: --disk or --to, not both"
+  if [ -n "$disk" ]; then args=(--disk "$disk" "${args[@]}"); else args=(--to "$to" "${args[@]}"); fi
   local rc=0
-  "$(fw_tool)" deploy "$bundle" --disk "$disk" "${args[@]}" || rc=$?
+  "$(fw_tool)" deploy "$bundle" "${args[@]}" || rc=$?
   return "$rc"
 }

@@ -14,6 +14,8 @@
 #                    the loader falls back to v1
 #   boot_hang        v2 whose boot hangs is killed at the boot timeout (a watchdog reset); the
 #                    next boot falls back to v1
+#   live_update      the target runs v1 and installs v2 sent over qemu's 127.0.0.1 forward
+#                    (unfit bundles refused before sending); its next boot runs v2
 set -uo pipefail
 root=$1 dir=$2 case=$3
 arcsym="$root/tools/arcsym"
@@ -220,6 +222,45 @@ PY
       "grep -q 'boot 2 of 3: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
     check "the record: B bad, attempts exhausted; A good" \
       "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'good A'"
+    ;;
+
+  live_update)
+    # The target is running (booted from its disk, healthy) and installs over the network.
+    fresh_disk disk.img
+    port=0
+    for _ in $(seq 1 50); do
+      port=$((20000 + RANDOM % 20000))
+      (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null || break
+    done
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 1 --fwd "$port:5556" -- \
+      arcsym-bootctl serve-install --seconds 240 >"$out/serve.log" 2>&1 &
+    target=$!
+    up=1
+    for _ in $(seq 1 240); do
+      "$fw" status --to "127.0.0.1:$port" >"$out/remote-status.txt" 2>/dev/null && { up=0; break; }
+      kill -0 $target 2>/dev/null || break
+      sleep 0.5
+    done
+    check "the running target answers STATUS through the forward" "[ $up -eq 0 ] && grep -qx 'good A' '$out/remote-status.txt'"
+    rc=0; msg=$("$fw" deploy "$fix/other-target.bundle" --to "127.0.0.1:$port" --progress none 2>&1) || rc=$?
+    echo "  another target's bundle: exit $rc: $msg"
+    check "another target's bundle: refused, nothing sent" "[ $rc -eq 3 ] && grep -q 'nothing sent' <<<\"\$msg\""
+    rc=0; msg=$("$fw" deploy "$fix/v0.9.bundle" --to "127.0.0.1:$port" --progress none 2>&1) || rc=$?
+    echo "  an older bundle: exit $rc: $msg"
+    check "an older bundle: refused, nothing sent" "[ $rc -eq 3 ] && grep -q 'older than' <<<\"\$msg\""
+    rc=0; "$arcsym" deploy "$fix/v2.bundle" --to "127.0.0.1:$port" --progress none >"$out/deploy.log" 2>&1 || rc=$?
+    cat "$out/deploy.log"
+    check "v2 sent, written, read back and put on trial by the target" "[ $rc -eq 0 ] && grep -q 'target: slot B holds 2.0.0, read back and verified' '$out/deploy.log'"
+    wait $target
+    rc=$?
+    cat "$out/serve.log"
+    check "the install service ended after the install (exit 0)" "[ $rc -eq 0 ]"
+    check "the record, after the target powered off: B on trial" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed'"
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot.log" 2>&1
+    rc=$?
+    grep -E 'target-boot|health check|VERSION' "$out/boot.log"
+    check "the next boot runs 2.0.0 from slot B, healthy, and B becomes good" \
+      "[ $rc -eq 0 ] && grep -q 'boot 1 of 2: slot B version 2.0.0 trial yes' '$out/boot.log' && grep -qx 'VERSION=2.0.0' '$out/boot.log' && record_has '$out/disk.img' 'good B'"
     ;;
 
   *) echo "unknown case $case"; exit 2 ;;

@@ -3,12 +3,15 @@
 //   arcsym-bootctl [--disk DEV] status
 //   arcsym-bootctl [--disk DEV] mark-good SLOT
 //   arcsym-bootctl [--disk DEV] mark-bad SLOT REASON...
+//   arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include "arcsym/fwupdate/boot_policy.hpp"
 #include "arcsym/fwupdate/disk.hpp"
+#include "install_server.hpp"
 
 namespace fw = arcsym::fwupdate;
 
@@ -18,7 +21,10 @@ int usage() {
   std::fprintf(
       stderr,
       "usage: arcsym-bootctl [--disk DEV] status | mark-good SLOT | mark-bad SLOT REASON...\n"
-      "  DEV defaults to /dev/vda; SLOT is A or B (the kernel's arcsym.slot=)\n");
+      "       arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]\n"
+      "  DEV defaults to /dev/vda; SLOT is A or B (the kernel's arcsym.slot=)\n"
+      "  serve-install: receive one bundle from `arcsym-fw deploy --to` (default 0.0.0.0:5556,\n"
+      "  600 s) into the inactive slot and put it on trial\n");
   return 2;
 }
 
@@ -33,6 +39,22 @@ int main(int argc, char** argv) {
   }
   if (i >= argc) return usage();
   const std::string cmd = argv[i++];
+  if (cmd == "serve-install") {
+    std::string address = "0.0.0.0";
+    int port = 5556, seconds = 600;
+    for (; i + 1 < argc; i += 2) {
+      if (!std::strcmp(argv[i], "--address"))
+        address = argv[i + 1];
+      else if (!std::strcmp(argv[i], "--port"))
+        port = std::atoi(argv[i + 1]);
+      else if (!std::strcmp(argv[i], "--seconds"))
+        seconds = std::atoi(argv[i + 1]);
+      else
+        return usage();
+    }
+    if (i != argc || port <= 0 || port > 65535 || seconds <= 0) return usage();
+    return fw::serve_install(dev, address, port, seconds);
+  }
   fw::Disk disk;
   if (!disk.open(dev, cmd != "status")) {
     std::fprintf(stderr, "arcsym-bootctl: %s\n", disk.error().c_str());

@@ -15,12 +15,12 @@
 #include "arcsym/fwupdate/bundle.hpp"
 #include "arcsym/fwupdate/crypto.hpp"
 #include "arcsym/fwupdate/disk.hpp"
+#include "arcsym/fwupdate/install_protocol.hpp"
+#include "arcsym/fwupdate/slot_writer.hpp"
 
 namespace arcsym::fwupdate {
 
 namespace {
-
-constexpr std::size_t kWriteChunk = 256 * 1024;
 
 Result refused(std::string m) {
   return {Outcome::refused, std::move(m)};
@@ -58,37 +58,10 @@ struct BundleFile {
   }
 };
 
-/// SHA-256 of `length` bytes of the disk from `offset`, read past the page cache.
-std::optional<std::string> read_back_sha256(Disk& disk, std::uint64_t offset,
-                                            std::uint64_t length) {
-  disk.drop_cache(offset, length);
-  std::vector<char> buf(kWriteChunk);
-  Sha256 h;
-  for (std::uint64_t pos = 0; pos < length;) {
-    const std::size_t n =
-        static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), length - pos));
-    if (!disk.read_at(offset + pos, std::span<char>(buf.data(), n))) return std::nullopt;
-    h.update(buf.data(), n);
-    pos += n;
-  }
-  return h.hex();
-}
-
 /// The checks of `deploy` that need no writing: refusal text, or "" when the bundle may go in.
 std::string vet_bundle(const BundleContents& b, const BootRecord& r, std::uint64_t bundle_size,
                        bool force) {
-  const Manifest& m = b.manifest;
-  if (m.compatible != r.compatible)
-    return "bundle is for target '" + m.compatible + "'; this disk is '" + r.compatible + "'";
-  if (bundle_size > r.slot_size)
-    return "bundle of " + mib(bundle_size) + " does not fit a slot of " + mib(r.slot_size);
-  if (r.good_slot >= 0) {
-    const std::string& running = r.slot[static_cast<std::size_t>(r.good_slot)].version;
-    if (valid_version(running) && compare_versions(m.version, running) < 0 && !force)
-      return "bundle " + m.version + " is older than the good slot's " + running +
-             " (--force to downgrade)";
-  }
-  return "";
+  return install_refusal(r, b.manifest.compatible, b.manifest.version, bundle_size, force);
 }
 
 }  // namespace
@@ -179,62 +152,35 @@ Result deploy(const std::string& bundle_path, const std::string& disk_path,
   const std::string bundle_sha = whole.hex();
   const Manifest& m = contents->manifest;
 
-  const int target = inactive_slot(*record);
-  SlotInfo& slot = record->slot[static_cast<std::size_t>(target)];
-  const std::uint64_t offset = slot.offset;
-  // First say on the disk that this slot is being overwritten: a power cut from here on leaves
-  // a record that never offers the slot to the loader.
-  slot = SlotInfo{SlotState::writing,
-                  m.version,
-                  offset,
-                  bundle.size,
-                  bundle_sha,
-                  0,
-                  "deploy interrupted while writing"};
-  if (record->try_slot == target) record->try_slot = -1;
-  if (!disk.write_record(*record)) return io_error(disk.error());
-
+  const int next = inactive_slot(*record);
   std::fprintf(stderr, "deploy: writing %s (%s, %s) to slot %s of %s\n", m.version.c_str(),
-               m.build_id.c_str(), mib(bundle.size).c_str(), slot_name(target), disk_path.c_str());
-  Progress progress(o.progress, std::string("slot ") + slot_name(target), bundle.size);
-  std::vector<char> buf(kWriteChunk);
-  for (std::uint64_t pos = 0; pos < bundle.size;) {
-    const ssize_t n = ::pread(bundle.fd, buf.data(), buf.size(), static_cast<off_t>(pos));
-    if (n <= 0) return io_error(bundle_path + ": read error while writing");
-    // Synced chunk by chunk: the bar counts bytes on the medium, not in the page cache.
-    if (!disk.write_at(offset + pos,
-                       std::span<const char>(buf.data(), static_cast<std::size_t>(n))) ||
-        !disk.sync())
-      return io_error(disk.error());
+               m.build_id.c_str(), mib(bundle.size).c_str(), slot_name(next), disk_path.c_str());
+  Progress progress(o.progress, std::string("slot ") + slot_name(next), bundle.size);
+  std::uint64_t pos = 0;
+  const ChunkSource source = [&](char* buf, std::size_t max, std::string& why) -> std::size_t {
+    const ssize_t n = ::pread(bundle.fd, buf, max, static_cast<off_t>(pos));
+    if (n <= 0) {
+      why = bundle_path + ": read error";
+      return 0;
+    }
     pos += static_cast<std::uint64_t>(n);
-    progress.update(pos);
-  }
-  progress.finish();
-
-  // Read back what the medium holds, and check it as the boot loader will.
-  auto back = read_back_sha256(disk, offset, bundle.size);
+    return static_cast<std::size_t>(n);
+  };
+  int target = -1;
+  const Result w =
+      write_inactive_slot(disk, {m.version, bundle.size, bundle_sha}, source, progress, target);
+  if (w.outcome != Outcome::ok) return w;
+  // The bytes read back are the bundle's; check them once more as the boot loader will.
+  const auto written = disk.read_record();
+  if (!written) return io_error(disk.error());
   std::string slot_why;
-  const bool back_ok = back && *back == bundle_sha &&
-                       read_bundle({disk.fd(), offset, bundle.size}, *keyring, "", &slot_why);
-  record = disk.read_record();
-  if (!record) return io_error(disk.error());
-  SlotInfo& s = record->slot[static_cast<std::size_t>(target)];
-  if (!back_ok) {
-    s.state = SlotState::bad;
-    s.reason = back ? "read-back differs from the bundle" : "read-back failed";
-    disk.write_record(*record);
-    return io_error("slot " + std::string(slot_name(target)) + ": " + s.reason +
-                    "; the record still boots the old slot");
+  if (!read_bundle({disk.fd(), written->slot[static_cast<std::size_t>(target)].offset, bundle.size},
+                   *keyring, "", &slot_why)) {
+    reject_slot(disk, target, "the written slot does not verify: " + slot_why);
+    return io_error(std::string("slot ") + slot_name(target) +
+                    ": the written slot does not verify: " + slot_why);
   }
-  s.state = SlotState::installed;
-  s.tries_left = o.tries;
-  s.reason = "";
-  record->try_slot = o.tries > 0 ? target : -1;
-  if (!disk.write_record(*record)) return io_error(disk.error());
-  return {Outcome::ok, "slot " + std::string(slot_name(target)) + " holds " + m.version +
-                           ", read back and verified; the next boot tries it (" +
-                           std::to_string(o.tries) + (o.tries == 1 ? " attempt" : " attempts") +
-                           "); its health check makes it the good slot"};
+  return activate_slot(disk, target, o.tries);
 }
 
 Result boot_select(const std::string& disk_path, const std::string& extract_dir) {

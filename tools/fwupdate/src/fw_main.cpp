@@ -7,6 +7,7 @@
 #include "arcsym/fwupdate/bundle.hpp"
 #include "arcsym/fwupdate/crypto.hpp"
 #include "arcsym/fwupdate/deploy.hpp"
+#include "arcsym/fwupdate/install_client.hpp"
 
 namespace fw = arcsym::fwupdate;
 
@@ -162,7 +163,12 @@ int main(int argc, char** argv) {
   auto* dep =
       app.add_subcommand("deploy", "verify a bundle, write it to the inactive slot, switch");
   dep->add_option("bundle", bundle_path)->required();
-  dep->add_option("--disk", disk_path, "target disk image")->required();
+  std::string to;
+  auto* disk_opt = dep->add_option("--disk", disk_path, "target disk image (the target is off)");
+  auto* to_opt = dep->add_option("--to", to,
+                                 "ADDRESS:PORT of a running target's `arcsym-bootctl "
+                                 "serve-install` (through qemu's 127.0.0.1 forward)");
+  disk_opt->excludes(to_opt);
   dep->add_flag("--force", deopt.force, "allow a downgrade");
   dep->add_option("--tries", deopt.tries, "trial boots before the new slot is given up (default 3)")
       ->check(CLI::Range(1, 10));
@@ -178,7 +184,10 @@ int main(int argc, char** argv) {
 
   bool raw = false;
   auto* status = app.add_subcommand("status", "print the boot-selection record");
-  status->add_option("--disk", disk_path)->required();
+  std::string status_to;
+  auto* status_disk = status->add_option("--disk", disk_path, "target disk image");
+  status->add_option("--to", status_to, "ADDRESS:PORT of a running target's serve-install")
+      ->excludes(status_disk);
   status->add_flag("--raw", raw, "the record's own key-value text");
 
   CLI11_PARSE(app, argc, argv);
@@ -191,9 +200,21 @@ int main(int argc, char** argv) {
   }
   if (*dep) {
     deopt.progress = progress_from(progress);
+    if (!to.empty()) return report(fw::deploy_remote(bundle_path, to, deopt), "deploy");
+    if (disk_path.empty()) {
+      std::fprintf(stderr, "arcsym-fw deploy: give --disk DISK or --to ADDRESS:PORT\n");
+      return 2;
+    }
     return report(fw::deploy(bundle_path, disk_path, deopt), "deploy");
   }
   if (*boot) return report(fw::boot_select(disk_path, extract_dir), "boot");
-  if (*status) return report(fw::disk_status(disk_path, raw), "status");
+  if (*status) {
+    if (!status_to.empty()) return report(fw::remote_status(status_to), "status");
+    if (disk_path.empty()) {
+      std::fprintf(stderr, "arcsym-fw status: give --disk DISK or --to ADDRESS:PORT\n");
+      return 2;
+    }
+    return report(fw::disk_status(disk_path, raw), "status");
+  }
   return 2;
 }

@@ -7,16 +7,9 @@
 #include <string>
 
 #include "arcsym/fwupdate/progress.hpp"
+#include "arcsym/fwupdate/result.hpp"
 
 namespace arcsym::fwupdate {
-
-/// Exit statuses of the tools: refusals are not I/O failures.
-enum class Outcome { ok = 0, usage = 2, refused = 3, io_error = 4 };
-
-struct Result {
-  Outcome outcome = Outcome::ok;
-  std::string message;  ///< one line: what was done, or why not
-};
 
 struct DiskOptions {
   std::string out_path;
