@@ -34,7 +34,8 @@ function(arcsym_target_binary tgt)
   if(ARCSYM_SANITIZE)
     return()
   endif()
-  target_link_options(${tgt} PRIVATE -static)
+  # -s: the image carries no debugger; symbol tables would only make it bigger (~20 %).
+  target_link_options(${tgt} PRIVATE -static -s)
   set_property(GLOBAL APPEND PROPERTY ARCSYM_TARGET_BINARIES "$<TARGET_FILE:${tgt}>")
 endfunction()
 
