@@ -95,13 +95,15 @@ case $case in
     }
     # One byte in the image (the rootfs part's data), found by its offset inside the tar.
     cp "$fix/v2.bundle" "$out/image-byte.bundle"
-    off=$(python3 - "$out/image-byte.bundle" <<'PY'
-import sys, tarfile
-with tarfile.open(sys.argv[1]) as t:
-    m = t.getmember("rootfs")
-    print(m.offset_data + m.size // 2)
-PY
-)
+    # ustar: each member is a 512-byte header and its data padded to 512 bytes; the rootfs is
+    # the fourth member, after manifest, manifest.sig and kernel.
+    pad() { echo $(( ($1 + 511) / 512 * 512 )); }
+    msize=$(tar -xOf "$out/image-byte.bundle" manifest | wc -c)
+    ksize=$(tar -xOf "$out/image-byte.bundle" manifest | awk '$1 == "part" && $2 == "kernel" { print $3 }')
+    rsize=$(tar -xOf "$out/image-byte.bundle" manifest | awk '$1 == "part" && $2 == "rootfs" { print $3 }')
+    off=$(( 512 + $(pad "$msize") + 512 + 512 + 512 + $(pad "$ksize") + 512 + rsize / 2 ))
+    check "the byte to change lies in the rootfs data" \
+      "[ \"\$(tar -xOf '$out/image-byte.bundle' rootfs | dd bs=1 skip=$((rsize / 2)) count=16 status=none | od -An -tx1)\" = \"\$(dd if='$out/image-byte.bundle' bs=1 skip=$off count=16 status=none | od -An -tx1)\" ]"
     printf '\xff' | dd of="$out/image-byte.bundle" bs=1 seek="$off" conv=notrunc status=none
     refuse "one byte changed in the rootfs" "$out/image-byte.bundle" "does not match its SHA-256"
     # One byte in the manifest: the version 2.0.0 -> 2.0.1 ("0" at the end of the version line).
