@@ -7,7 +7,7 @@ namespace arcsym {
 Pose forward_kinematics(const DhChain& chain, const Vec7& theta) {
   Pose T;
   for (int i = 0; i < kChainJoints; ++i) {
-    const Pose A = dh_transform(chain.rows[i], theta(i));
+    const Pose A = chain.transform(i, theta(i));
     T.p += T.R * A.p;
     T.R = T.R * A.R;
   }
@@ -22,7 +22,7 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   for (int i = 0; i < kChainJoints; ++i) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
-    const Pose A = dh_transform(chain.rows[i], theta(i));
+    const Pose A = chain.transform(i, theta(i));
     T.p += T.R * A.p;
     T.R = T.R * A.R;
   }

@@ -21,13 +21,13 @@ JointLimits puma560_limits() {
 RobotModel puma560_welding_torch() {
   RobotModel m;
   //              a        b        alpha
-  m.chain.rows = {{{0.0, 0.0, -kPi / 2},
-                   {0.4318, 0.0, 0.0},
-                   {-0.0203, 0.1491, kPi / 2},
-                   {0.0, 0.4330, -kPi / 2},
-                   {0.0, 0.0, kPi / 2},
-                   {0.0, 0.7294, kPi / 6},
-                   {0.0, -0.2000, 0.0}}};
+  m.chain = DhChain({{{0.0, 0.0, -kPi / 2},
+                      {0.4318, 0.0, 0.0},
+                      {-0.0203, 0.1491, kPi / 2},
+                      {0.0, 0.4330, -kPi / 2},
+                      {0.0, 0.0, kPi / 2},
+                      {0.0, 0.7294, kPi / 6},
+                      {0.0, -0.2000, 0.0}}});
   m.limits = puma560_limits();
   m.theta_R << 0.0, -kPi / 2, kPi / 2, 0.0, 0.0, 0.0;
   return m;

@@ -105,7 +105,7 @@ std::vector<State> path_states(const Controller& c, int count) {
 KDL::Chain kdl_chain(const DhChain& chain, int joints) {
   KDL::Chain c;
   for (int i = 0; i < joints; ++i) {
-    const DhRow& r = chain.rows[static_cast<std::size_t>(i)];
+    const DhRow& r = chain.rows()[static_cast<std::size_t>(i)];
     c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
                               KDL::Frame::DH(r.a, r.alpha, r.b, r.theta_offset)));
   }
@@ -223,7 +223,7 @@ struct PrecomputedChain {
   Row rows[kChainJoints];
   explicit PrecomputedChain(const DhChain& c) {
     for (int i = 0; i < kChainJoints; ++i) {
-      const DhRow& r = c.rows[static_cast<std::size_t>(i)];
+      const DhRow& r = c.rows()[static_cast<std::size_t>(i)];
       rows[i] = {r.a, r.b, r.theta_offset, std::cos(r.alpha), std::sin(r.alpha)};
     }
   }

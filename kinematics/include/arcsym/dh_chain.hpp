@@ -8,6 +8,7 @@
 
 namespace arcsym {
 
+/// One row of the table, as it is written down.
 struct DhRow {
   double a = 0.0;             ///< common-normal length along x_i [m]
   double b = 0.0;             ///< offset along z_{i-1} [m]
@@ -15,11 +16,33 @@ struct DhRow {
   double theta_offset = 0.0;  ///< added to the joint variable (0 for Table 1)
 };
 
-struct DhChain {
-  std::array<DhRow, kChainJoints> rows{};
+/// The seven rows of the augmented chain, and cos(alpha_i), sin(alpha_i) of each row's constant
+/// twist, computed once when the chain is built instead of on every transform (two of the four
+/// libm calls per row per cycle). The rows can be set only by building a chain, so the cached
+/// values always belong to the rows beside them: to change a row, copy rows(), edit the copy and
+/// build a new DhChain from it. transform(i, theta) gives the bits of dh_transform(rows()[i],
+/// theta): the same libm calls on the same values, then the same products in the same order.
+class DhChain {
+ public:
+  using Rows = std::array<DhRow, kChainJoints>;
+
+  /// Seven zero rows (alpha = 0).
+  DhChain();
+  explicit DhChain(const Rows& rows);
+
+  const Rows& rows() const { return rows_; }
+
+  /// The homogeneous transform of row i (0 <= i < kChainJoints) at joint value theta.
+  Pose transform(int i, double theta) const;
+
+ private:
+  Rows rows_{};
+  std::array<double, kChainJoints> cos_alpha_{};
+  std::array<double, kChainJoints> sin_alpha_{};
 };
 
-/// The homogeneous transform of one row, as rotation and translation.
+/// The homogeneous transform of one row, as rotation and translation (computes cos and sin of
+/// the row's alpha; a chain's transform() has them already).
 Pose dh_transform(const DhRow& row, double theta);
 
 }  // namespace arcsym

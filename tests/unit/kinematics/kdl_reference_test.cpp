@@ -20,7 +20,7 @@ constexpr double kPi = std::numbers::pi;
 KDL::Chain kdl_chain(const DhChain& chain, int joints) {
   KDL::Chain c;
   for (int i = 0; i < joints; ++i) {
-    const DhRow& r = chain.rows[i];
+    const DhRow& r = chain.rows()[i];
     c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
                               KDL::Frame::DH(r.a, r.alpha, r.b, r.theta_offset)));
   }
@@ -69,10 +69,11 @@ TEST(KdlReference, CorkeLimitsMapToTable1ByTheDocumentedShifts) {
   // Table 1's lengths, so only the conventions differ. Its wrist centre at q must be Table 1's
   // at theta = (q1, q2 - pi, q3 + pi, q4, q5, q6), seen from a base turned by pi about z.
   const RobotModel m = puma560_welding_torch();
-  DhChain corke = m.chain;
+  DhChain::Rows corke_rows = m.chain.rows();
   const double alpha[6] = {kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0};
-  for (int i = 0; i < 6; ++i) corke.rows[i].alpha = alpha[i];
-  corke.rows[2].a = 0.0203;
+  for (int i = 0; i < 6; ++i) corke_rows[i].alpha = alpha[i];
+  corke_rows[2].a = 0.0203;
+  const DhChain corke(corke_rows);
   const KDL::Chain wrist_corke = kdl_chain(corke, 4);
   const KDL::Chain wrist_table = kdl_chain(m.chain, 4);
   KDL::ChainFkSolverPos_recursive fk_c(wrist_corke), fk_t(wrist_table);

@@ -1,6 +1,8 @@
 // Forward kinematics and the geometric Jacobian against finite differences.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "arcsym/kinematics.hpp"
 #include "arcsym/path_sample.hpp"
 #include "arcsym/robot_model.hpp"
@@ -44,6 +46,57 @@ TEST(Kinematics, DhTransformIsARotationAndMatchesDefinition) {
   EXPECT_LT((T.p - (Vec3(0, 0, row.b) + Rz * Vec3(row.a, 0, 0))).norm(), 1e-15);
 }
 
+bool same_bits(const Pose& x, const Pose& y) {
+  return std::memcmp(x.R.data(), y.R.data(), sizeof(double) * 9) == 0 &&
+         std::memcmp(x.p.data(), y.p.data(), sizeof(double) * 3) == 0;
+}
+
+/// Forward kinematics as the core computed it before the chain cached cos/sin of its twists.
+Pose fk_from_rows(const DhChain& chain, const Vec7& theta) {
+  Pose T;
+  for (int i = 0; i < kChainJoints; ++i) {
+    const Pose A = dh_transform(chain.rows()[i], theta(i));
+    T.p += T.R * A.p;
+    T.R = T.R * A.R;
+  }
+  return T;
+}
+
+TEST(Kinematics, ChainTransformGivesTheBitsOfDhTransformOfItsRow) {
+  // Table 1, and a chain with arbitrary twists and offsets: the cached cos/sin of alpha must
+  // give exactly what dh_transform computes from the row, and FK exactly the old bits.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  DhChain::Rows random_rows;
+  for (DhRow& r : random_rows) r = {u(rng), u(rng), u(rng), u(rng)};
+  for (const DhChain& chain : {puma560_welding_torch().chain, DhChain(random_rows), DhChain()}) {
+    for (int trial = 0; trial < 2000; ++trial) {
+      const Vec7 q = test::random_joints(rng, 4.0);
+      for (int i = 0; i < kChainJoints; ++i)
+        ASSERT_TRUE(same_bits(chain.transform(i, q(i)), dh_transform(chain.rows()[i], q(i))))
+            << "row " << i + 1 << " trial " << trial;
+      ASSERT_TRUE(same_bits(forward_kinematics(chain, q), fk_from_rows(chain, q)));
+      ASSERT_TRUE(same_bits(chain_state(chain, q).tool, fk_from_rows(chain, q)));
+    }
+  }
+}
+
+TEST(Kinematics, ChainBuiltFromEditedRowsUsesTheirTwists) {
+  // Rows are edited on a copy and a new chain is built from it: its cached twists are the new
+  // rows', never the old chain's.
+  const DhChain table = puma560_welding_torch().chain;
+  DhChain::Rows rows = table.rows();
+  rows[5].alpha = -rows[5].alpha;
+  rows[6].alpha = 0.25;
+  const DhChain edited(rows);
+  EXPECT_EQ(edited.rows()[5].alpha, rows[5].alpha);
+  for (int i : {5, 6}) {
+    EXPECT_TRUE(same_bits(edited.transform(i, 0.3), dh_transform(rows[i], 0.3)));
+    EXPECT_FALSE(same_bits(edited.transform(i, 0.3), table.transform(i, 0.3)));
+  }
+  EXPECT_TRUE(same_bits(table.transform(5, 0.3), dh_transform(table.rows()[5], 0.3)));
+}
+
 TEST(Kinematics, TipIsTwoTenthsBelowF6AlongTheElectrodeAxis) {
   // Row 7 has b = -0.2 and alpha = 0: F_7 shares z with F_6 and sits 0.2 m back along it,
   // so z_7 points from the tip to the torch holder (the paper's q).
@@ -52,8 +105,9 @@ TEST(Kinematics, TipIsTwoTenthsBelowF6AlongTheElectrodeAxis) {
   for (int trial = 0; trial < 100; ++trial) {
     Vec7 q = test::random_joints(rng);
     const Pose tip = forward_kinematics(m.chain, q);
-    DhChain six = m.chain;
-    six.rows[6] = DhRow{};
+    DhChain::Rows rows = m.chain.rows();
+    rows[6] = DhRow{};
+    const DhChain six(rows);
     const Pose f6 = forward_kinematics(six, q);
     EXPECT_LT((tip.p - (f6.p - 0.2 * f6.R.col(2))).norm(), 1e-14);
     EXPECT_LT((tip.R.col(2) - f6.R.col(2)).norm(), 1e-14);
