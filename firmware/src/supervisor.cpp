@@ -9,18 +9,27 @@ JointBand command_band(const JointLimits& limits, double margin) {
   return {limits.min.array() + margin, limits.max.array() - margin};
 }
 
-StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
-                         const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
-                         double dt) {
-  if (core.status == CycleStatus::bad_input || !next.allFinite()) return StopReason::bad_sample;
-  if (core.rcond < s.min_rcond) return StopReason::singularity;
-  if ((next.array() < band.lo.array()).any() || (next.array() > band.hi.array()).any())
+StopReason check_motion(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
+                        const Vec6& prev_rate, const Vec6& next, double dt) {
+  // How far each joint is outside the band (<= 0: inside). A joint may leave the band only
+  // back towards it: drives parked within the margin of a limit can still approach a start.
+  const Vec6 out_prev = (band.lo - prev).cwiseMax(prev - band.hi);
+  const Vec6 out_next = (band.lo - next).cwiseMax(next - band.hi);
+  if ((out_next.array() > 0.0 && out_next.array() >= out_prev.array()).any())
     return StopReason::joint_limit;
   const Vec6 rate = (next - prev) / dt;
   if ((rate.cwiseAbs().array() > s.max_velocity.array()).any()) return StopReason::velocity_limit;
   if ((((rate - prev_rate) / dt).cwiseAbs().array() > s.max_acceleration.array()).any())
     return StopReason::acceleration_limit;
   return StopReason::none;
+}
+
+StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
+                         const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
+                         double dt) {
+  if (core.status == CycleStatus::bad_input || !next.allFinite()) return StopReason::bad_sample;
+  if (core.rcond < s.min_rcond) return StopReason::singularity;
+  return check_motion(s, band, prev, prev_rate, next, dt);
 }
 
 StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& fb,
@@ -47,8 +56,11 @@ bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& 
     double v = rate(i);
     v = v > 0.0 ? std::max(0.0, v - dv) : std::min(0.0, v + dv);
     double next = theta(i) + v * dt;
-    if (next < band.lo(i) || next > band.hi(i)) {  // the ramp would cross the band: stop at it
-      next = std::clamp(next, band.lo(i), band.hi(i));
+    // The ramp would cross the band: stop at it. A joint already outside (drives parked within
+    // the margin) goes no further out and is never pulled in with a jump.
+    const double lo = std::min(band.lo(i), theta(i)), hi = std::max(band.hi(i), theta(i));
+    if (next < lo || next > hi) {
+      next = std::clamp(next, lo, hi);
       v = 0.0;
     }
     rate(i) = v;

@@ -7,10 +7,18 @@
 namespace arcsym::firmware {
 
 std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to) {
-  // Cosine profile: peak speed pi/2 times the mean; sized so the peak is the approach speed.
-  const double distance = (to - from).cwiseAbs().maxCoeff();
-  const double duration =
-      0.5 * std::numbers::pi * distance / std::max(cfg.supervision.approach_speed, 1e-3);
+  // Cosine profile over T: peak speed pi/2 times the mean, pi D / (2 T), sized so the peak is
+  // the approach speed on the joint that moves furthest; peak acceleration pi^2 D_i / (2 T^2),
+  // which on a short move would exceed the joint's limit at that speed, so T is also long enough
+  // for every joint's acceleration limit. The supervisor checks the approach's commands as it
+  // checks the path's; sampled every cycle, the profile stays below both peaks.
+  const Vec6 distance = (to - from).cwiseAbs();
+  double duration =
+      0.5 * std::numbers::pi * distance.maxCoeff() / std::max(cfg.supervision.approach_speed, 1e-3);
+  for (int i = 0; i < 6; ++i)
+    duration =
+        std::max(duration, std::numbers::pi *
+                               std::sqrt(0.5 * distance(i) / cfg.supervision.max_acceleration(i)));
   return static_cast<std::uint32_t>(std::ceil(duration / cfg.controller.dt));
 }
 
@@ -42,9 +50,14 @@ void WeldController::enable(const hal::CycleFeedback& fb) {
   enter(ControllerState::idle);
 }
 
+RunPhase WeldController::run_phase() const {
+  if (status_.state != ControllerState::running) return RunPhase::none;
+  return phase_ == Phase::approach ? RunPhase::approach : RunPhase::path;
+}
+
 void WeldController::begin_stop(StopReason r, double value) {
   status_.last_stop = r;
-  log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), 0xFF, 0, value});
+  log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), 0xFF, 0, value, run_phase()});
   if (r == StopReason::path_complete)
     log_.push({cycle_, LogKind::path_done, 0, 0, status_.path_index, status_.max_position_error_m});
   enter(ControllerState::stopping);
@@ -54,7 +67,7 @@ void WeldController::enter_fault(StopReason r, std::uint8_t node, std::uint16_t 
   status_.last_stop = r;
   status_.fault_node = node;
   status_.fault_code = code;
-  log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), node, code, 0.0});
+  log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), node, code, 0.0, run_phase()});
   rate_.setZero();
   enter(ControllerState::fault);
 }
@@ -100,6 +113,15 @@ void WeldController::step_approach() {
   const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * approach_k_ / approach_steps_);
   const Vec6 next =
       approach_from_.head<6>() + s * (approach_to_.head<6>() - approach_from_.head<6>());
+  // The same joint band, velocity and acceleration checks as the path's commands: a start
+  // outside the band, or an approach too fast for the limits, stops here.
+  const StopReason why = next.allFinite() ? check_motion(cfg_.supervision, band_, theta_, rate_,
+                                                         next, cfg_.controller.dt)
+                                          : StopReason::bad_sample;
+  if (why != StopReason::none) {
+    begin_stop(why, 0.0);  // the offending command is never published
+    return;
+  }
   rate_ = (next - theta_) / cfg_.controller.dt;
   theta_ = next;
 }

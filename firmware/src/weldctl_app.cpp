@@ -63,14 +63,15 @@ void print_log(const LogRecord& r, double dt) {
                    to_string(static_cast<ControllerState>(r.a)),
                    to_string(static_cast<ControllerState>(r.b)));
       break;
-    case LogKind::stop:
+    case LogKind::stop: {
+      const auto why = static_cast<StopReason>(r.a);
+      char detail[80] = "";
       if (r.b != 0xFF && r.b != 0)
-        std::fprintf(stderr, "weldctl: [%9.3f s] stop: %s (node %u, code 0x%04x)\n", t,
-                     to_string(static_cast<StopReason>(r.a)), r.b, r.code);
-      else
-        std::fprintf(stderr, "weldctl: [%9.3f s] stop: %s\n", t,
-                     to_string(static_cast<StopReason>(r.a)));
+        std::snprintf(detail, sizeof detail, " (node %u, code 0x%04x)", r.b, r.code);
+      std::fprintf(stderr, "weldctl: [%9.3f s] stop: %s%s%s\n", t, to_string(why), detail,
+                   r.phase == RunPhase::approach ? " during the approach" : "");
       break;
+    }
     case LogKind::drive_fault:
       std::fprintf(stderr, "weldctl: [%9.3f s] drive fault: node %u code 0x%04x\n", t, r.a, r.code);
       break;

@@ -3,9 +3,10 @@
 # on in-process simulated drives unless the case says otherwise:
 #   pass       the example configuration: exit 0, one `self-test passed:` line, at least a
 #              second of samples followed, no heap allocation in the cycle
-#   fault      the example configuration with approach_speed = 8 rad/s: the approach commands
-#              joints faster than the drives can move (2 rad/s), the supervisor's following-error
-#              check trips during the approach; exit 5, one `self-test failed: controller fault:
+#   fault      the example configuration with supervision limits the drives cannot meet
+#              (max_velocity 8 rad/s, approach_speed 8 rad/s): the approach commands joints
+#              faster than the drives can move (2 rad/s), the supervisor's following-error check
+#              trips during the approach; exit 5, one `self-test failed: controller fault:
 #              following error` line
 #   badconfig  a configuration value out of range: exit 2, `self-test failed: configuration
 #              rejected`, nothing run
@@ -22,7 +23,11 @@ cfg="$out/weldctl.toml"
 sim=--sim
 case $case in
   pass) cp "$example" "$cfg" ;;
-  fault) sed -e 's|^approach_speed = .*|approach_speed = 8.0|' "$example" >"$cfg" ;;
+  fault)
+    sed -e 's|^approach_speed = .*|approach_speed = 8.0|' \
+        -e 's|^max_velocity = .*|max_velocity = [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]|' \
+        -e 's|^max_acceleration = .*|max_acceleration = [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0]|' \
+        "$example" >"$cfg" ;;
   badconfig) sed -e 's|^approach_speed = .*|approach_speed = 50.0|' "$example" >"$cfg" ;;
   nocan) sed -e 's|^interface = .*|interface = "arcsym-nocan0"|' "$example" >"$cfg"; sim= ;;
   *) echo "unknown case $case"; exit 2 ;;

@@ -1,9 +1,11 @@
 // The state machine and supervisor on simulated drives: a path to its end, and every stop
-// reason the cycle can give, each with its reaction (controlled stop or quick stop).
+// reason the cycle can give, each with its reaction (controlled stop or quick stop); the
+// approach supervised as the path is.
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "arcsym/firmware/weld_controller.hpp"
 #include "arcsym/hal/sim/sim_drive_bus.hpp"
@@ -25,6 +27,8 @@ struct Rig {
   hal::JointVector targets{};
   bool quick_stopped = false;
   Vec7 start = Vec7::Zero();
+  std::vector<hal::JointVector> published;  ///< the targets of every cycle run
+  std::vector<std::uint32_t> path_cycles;   ///< status().path_cycles after each
 
   explicit Rig(WeldctlConfig c = {}, double tau = 0.0) : cfg(c) {
     hal::sim::SimConfig sc;
@@ -68,7 +72,37 @@ struct Rig {
         quick_stopped = true;
       }
       targets = out.targets;
+      published.push_back(targets);
+      path_cycles.push_back(ctl->status().path_cycles);
     }
+  }
+
+  /// Largest |rate| and |acceleration| per joint of the published targets while approaching
+  /// (the cycles before the first path cycle), from the rest before the start.
+  void approach_motion(Vec6& max_rate, Vec6& max_accel) const {
+    max_rate.setZero();
+    max_accel.setZero();
+    const double dt = cfg.controller.dt;
+    Vec6 prev, rate = Vec6::Zero();
+    for (int i = 0; i < 6; ++i) prev(i) = cfg.home(i);
+    for (std::size_t k = 0; k < published.size() && path_cycles[k] == 0; ++k) {
+      Vec6 next;
+      for (int i = 0; i < 6; ++i) next(i) = published[k][static_cast<std::size_t>(i)];
+      const Vec6 r = (next - prev) / dt;
+      max_rate = max_rate.cwiseMax(r.cwiseAbs());
+      max_accel = max_accel.cwiseMax(((r - rate) / dt).cwiseAbs());
+      rate = r;
+      prev = next;
+    }
+  }
+
+  /// The stop records the controller logged (the log is drained).
+  std::vector<LogRecord> stops() {
+    std::vector<LogRecord> out;
+    LogRecord r;
+    while (log.pop(r))
+      if (r.kind == LogKind::stop) out.push_back(r);
+    return out;
   }
 
   /// Run until idle or fault, at most `limit` cycles; returns cycles used.
@@ -159,11 +193,18 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
       break;
     }
     case StopReason::velocity_limit:
-      cfg.supervision.max_velocity.setConstant(1e-3);
+    case StopReason::acceleration_limit: {
+      // The path's own motion, so the robot starts at the path's start (no approach; the
+      // approach's checks have tests of their own).
+      Rig probe;
+      probe.start_pipe_bride(1, 1);
+      cfg.home = probe.start.head<6>();
+      if (c.expected == StopReason::velocity_limit)
+        cfg.supervision.max_velocity.setConstant(1e-3);
+      else
+        cfg.supervision.max_acceleration.setConstant(1e-3);
       break;
-    case StopReason::acceleration_limit:
-      cfg.supervision.max_acceleration.setConstant(1e-3);
-      break;
+    }
     case StopReason::singularity:
       cfg.supervision.min_rcond = 0.99;
       break;
@@ -209,6 +250,9 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
   if (c.expected == StopReason::heartbeat_lost) {
     EXPECT_EQ(rig.ctl->status().fault_node, 5);
   }
+  if (c.expected == StopReason::velocity_limit || c.expected == StopReason::acceleration_limit) {
+    EXPECT_GT(rig.ctl->status().path_cycles, 0u) << c.name << ": not the path's own motion";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -223,6 +267,133 @@ INSTANTIATE_TEST_SUITE_P(
                       ReasonCase{"drive_fault", StopReason::drive_fault, true},
                       ReasonCase{"heartbeat", StopReason::heartbeat_lost, true}),
     [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace arcsym::firmware
+
+namespace arcsym::firmware {
+namespace {
+
+// --- The approach (the cosine move from where the drives are to the path's start) is
+// supervised as the path is: joint band, velocity, acceleration.
+
+TEST(Approach, FasterThanTheVelocityLimitStopsDuringTheApproach) {
+  // The approach peaks at approach_speed (0.5 rad/s) on joint 6, which moves furthest; the
+  // limits allow 0.3 (a configuration file may not say so, but the cycle must not rely on it).
+  WeldctlConfig cfg;
+  cfg.supervision.max_velocity.setConstant(0.3);
+  Rig rig(cfg);
+  rig.start_pipe_bride(500, 500);
+  const std::uint32_t planned = approach_cycles(cfg, cfg.home, rig.start.head<6>());
+  rig.run_until_rest(20000);
+  const ControllerStatus& st = rig.ctl->status();
+  EXPECT_EQ(rig.stop(), StopReason::velocity_limit) << to_string(rig.stop());
+  EXPECT_EQ(rig.state(), ControllerState::idle);  // a controlled stop
+  EXPECT_FALSE(rig.quick_stopped);
+  EXPECT_EQ(st.path_cycles, 0u) << "the stop came after the approach";
+  EXPECT_GT(st.approach_cycles, 0u);
+  EXPECT_LT(st.approach_cycles, planned);
+  // No published command moved a joint faster than its limit (the offending one was held back).
+  Vec6 rate, accel;
+  rig.approach_motion(rate, accel);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_LE(rate(i), cfg.supervision.max_velocity(i) + 1e-9) << "joint " << i + 1;
+  // The log says it happened during the approach.
+  bool logged = false;
+  for (const LogRecord& r : rig.stops())
+    logged = logged || (static_cast<StopReason>(r.a) == StopReason::velocity_limit &&
+                        r.phase == RunPhase::approach);
+  EXPECT_TRUE(logged);
+}
+
+TEST(Approach, ToAStartOutsideTheJointBandStopsAtTheBand) {
+  // Joint 1 moves from 1.571 (home) down to about 0.978 (the pipe-bride start); its band now
+  // ends at 1.2, so the approach would carry it out of the band.
+  WeldctlConfig cfg;
+  cfg.controller.model.limits.min(0) = 1.2 - cfg.supervision.limit_margin_rad;
+  Rig rig(cfg);
+  rig.start_pipe_bride(500, 500);
+  ASSERT_LT(rig.start(0), 1.2);
+  rig.run_until_rest(20000);
+  const ControllerStatus& st = rig.ctl->status();
+  EXPECT_EQ(rig.stop(), StopReason::joint_limit) << to_string(rig.stop());
+  EXPECT_EQ(rig.state(), ControllerState::idle);
+  EXPECT_EQ(st.path_cycles, 0u);
+  double lowest = 1e9;
+  for (const hal::JointVector& t : rig.published) lowest = std::min(lowest, t[0]);
+  EXPECT_GE(lowest, 1.2 - 1e-12) << "joint 1 was commanded out of its band";
+  bool logged = false;
+  for (const LogRecord& r : rig.stops())
+    logged = logged || (static_cast<StopReason>(r.a) == StopReason::joint_limit &&
+                        r.phase == RunPhase::approach);
+  EXPECT_TRUE(logged);
+}
+
+TEST(Approach, ShortMoveStaysWithinTheAccelerationLimits) {
+  // 2 mrad to go on joint 6: at 0.5 rad/s peak the cosine would take two cycles and accelerate
+  // at about 60 rad/s^2; the approach is stretched to the acceleration limit instead, and the
+  // (now supervised) approach reaches the path.
+  Rig probe;
+  probe.start_pipe_bride(1, 1);
+  WeldctlConfig cfg;
+  cfg.home = probe.start.head<6>();
+  cfg.home(5) += 0.002;
+  Rig rig(cfg);
+  rig.start_pipe_bride(250, 250);
+  rig.run_until_rest(20000);
+  EXPECT_EQ(rig.stop(), StopReason::path_complete) << to_string(rig.stop());
+  EXPECT_GT(rig.ctl->status().approach_cycles, 2u);
+  Vec6 rate, accel;
+  rig.approach_motion(rate, accel);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LE(rate(i), cfg.supervision.approach_speed + 1e-9) << "joint " << i + 1;
+    EXPECT_LE(accel(i), cfg.supervision.max_acceleration(i)) << "joint " << i + 1;
+  }
+}
+
+TEST(Approach, FromDrivesParkedWithinTheMarginMovesBackIntoTheBand) {
+  // Joint 1 rests 0.03 rad inside its limit's margin (outside the band); the approach moves it
+  // down, back into the band, and the path runs.
+  WeldctlConfig cfg;
+  cfg.controller.model.limits.max(0) = cfg.home(0) + 0.02;
+  Rig rig(cfg);
+  rig.start_pipe_bride(250, 250);
+  rig.run_until_rest(20000);
+  EXPECT_EQ(rig.stop(), StopReason::path_complete) << to_string(rig.stop());
+}
+
+TEST(Supervisor, AJointOutsideTheBandMayOnlyMoveBackTowardsIt) {
+  const SupervisionLimits s;
+  JointBand band;
+  band.lo.setConstant(-1.0);
+  band.hi.setConstant(1.0);
+  const double dt = 0.004;
+  Vec6 prev = Vec6::Zero();
+  prev(0) = 1.02;  // parked in the margin
+  Vec6 in = prev, out = prev, hold = prev;
+  in(0) -= 0.001;
+  out(0) += 0.001;
+  const Vec6 moving = (in - prev) / dt;  // already on its way in (0.25 rad/s)
+  EXPECT_EQ(check_motion(s, band, prev, moving, in, dt), StopReason::none);
+  EXPECT_EQ(check_motion(s, band, prev, Vec6::Zero(), out, dt), StopReason::joint_limit);
+  EXPECT_EQ(check_motion(s, band, prev, Vec6::Zero(), hold, dt), StopReason::joint_limit);
+  // From inside, leaving the band is a joint limit as ever.
+  Vec6 inside = Vec6::Zero(), across = Vec6::Zero();
+  inside(1) = 0.9995;
+  across(1) = 1.0005;
+  EXPECT_EQ(check_motion(s, band, inside, Vec6::Zero(), across, dt), StopReason::joint_limit);
+  // A controlled stop of a joint outside the band holds it there: no jump back to the edge.
+  Vec6 theta = prev, rate = Vec6::Zero();
+  rate(0) = -0.01;
+  controlled_stop_step(band, 2.0, dt, theta, rate);
+  EXPECT_NEAR(theta(0), 1.02, 1e-3);
+  rate.setZero();
+  rate(0) = 0.1;  // moving further out: stopped where it is
+  theta = prev;
+  controlled_stop_step(band, 2.0, dt, theta, rate);
+  EXPECT_DOUBLE_EQ(theta(0), 1.02);
+  EXPECT_EQ(rate(0), 0.0);
+}
 
 }  // namespace
 }  // namespace arcsym::firmware

@@ -11,13 +11,18 @@
 namespace arcsym::firmware {
 
 enum class LogKind : std::uint8_t {
-  state_change,     ///< a = old state, b = new state
-  stop,             ///< a = stop reason, b = axis (0xFF: none), value = the offending figure
+  state_change,  ///< a = old state, b = new state
+  /// a = stop reason; b = node of a drive fault or lost heartbeat (0 or 0xFF: none); code = its
+  /// EMCY code; value = the offending figure; phase = where the run was
+  stop,
   drive_fault,      ///< a = node, code = EMCY code, b = fault kind
   path_started,     ///< code = path length
   path_done,        ///< code = samples executed, value = max tip error [m]
   command_refused,  ///< a = command, b = state it came in
 };
+
+/// Where a run was when a record was made (stop records say whether it was the approach).
+enum class RunPhase : std::uint8_t { none, approach, path };
 
 struct LogRecord {
   std::uint64_t cycle = 0;
@@ -26,6 +31,7 @@ struct LogRecord {
   std::uint8_t b = 0;
   std::uint32_t code = 0;
   double value = 0.0;
+  RunPhase phase = RunPhase::none;
 };
 
 /// Single producer, single consumer, fixed capacity; a full ring counts a drop.

@@ -17,7 +17,14 @@ struct JointBand {
 };
 JointBand command_band(const JointLimits& limits, double margin);
 
-/// Checks of a new command `next` after `prev` (commanded a cycle ago) moving at `prev_rate`.
+/// Checks of any commanded motion, the path's and the approach's alike: the new command `next`
+/// after `prev` (commanded a cycle ago) moving at `prev_rate`. Order: joint band (a joint
+/// outside it, where the drives were parked, may only move back towards it), velocity,
+/// acceleration.
+StopReason check_motion(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
+                        const Vec6& prev_rate, const Vec6& next, double dt);
+
+/// Checks of a new path command: the core's result, then check_motion.
 /// Order: bad sample, singularity, joint band, velocity, acceleration.
 StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
                          const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
@@ -29,7 +36,8 @@ StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& 
                           const Vec6& commanded);
 
 /// One cycle of a controlled stop: each joint's rate moves towards zero by at most
-/// decel * dt, and the command never leaves the band (the rate is cut at its edge).
+/// decel * dt, and the command never leaves the band (the rate is cut at its edge; a joint
+/// already outside it moves no further out).
 /// Returns true once every joint is at rest.
 bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta, Vec6& rate);
 

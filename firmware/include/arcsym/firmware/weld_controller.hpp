@@ -4,6 +4,9 @@
 //   boot -> configured -> (bus up) idle -> running (approach, then path) -> stopping -> idle
 //                                       any state -> fault (quick stop) on a drive fault
 //
+// Every command is supervised before it is published, the approach's as the path's: a joint
+// band, velocity or acceleration violation stops the run (a controlled stop) with its reason.
+//
 // Each tick takes the drive feedback of this cycle and returns the joint targets to publish at
 // the next one. A path starts only from idle; it ends in a controlled stop to rest, after which
 // the robot holds position. Every loop is bounded; nothing allocates.
@@ -24,7 +27,9 @@ struct TickOutput {
 };
 
 /// Cycles of the joint-space move to a path's start from `from` to `to`: a cosine profile whose
-/// peak speed, on the joint that moves furthest, is the configured approach speed.
+/// peak speed, on the joint that moves furthest, is the configured approach speed, and no
+/// shorter than every joint's acceleration limit allows (short moves). The supervisor checks
+/// the approach's commands (band, velocity, acceleration) as it checks the path's.
 std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to);
 
 class WeldController {
@@ -45,6 +50,7 @@ class WeldController {
   enum class Phase : std::uint8_t { approach, path };
 
   void enter(ControllerState s);
+  RunPhase run_phase() const;
   void begin_stop(StopReason r, double value);
   void enter_fault(StopReason r, std::uint8_t node, std::uint16_t code);
   void handle_command(const CommandRequest& c);
