@@ -103,12 +103,13 @@ class Reader {
     return t ? t->get(key) : nullptr;
   }
 
- private:
   static std::string num(double v) {
     std::ostringstream s;
     s << v;
     return s.str();
   }
+
+ private:
   const toml::table& root_;
   std::string source_;
   std::string error_;
@@ -170,6 +171,19 @@ void read(Reader& r, const toml::table& root, WeldctlConfig& c) {
     r.number(t, "supervision", "min_rcond", s.min_rcond, 0.0, 1.0);
     r.number(t, "supervision", "stop_deceleration", s.stop_deceleration, 1e-3, 1e4);
     r.number(t, "supervision", "approach_speed", s.approach_speed, 1e-3, 10.0);
+    // The approach's cosine profile peaks at approach_speed on the joint that moves furthest
+    // (weld_controller.cpp, approach_cycles), which may be any joint: it must be a speed the
+    // slowest joint may take, or the supervisor stops every approach that moves that joint most.
+    Vec6::Index slowest = 0;
+    const double vmin = s.max_velocity.minCoeff(&slowest);
+    if (s.approach_speed > vmin) {
+      const toml::node* at = r.node(t, "approach_speed");
+      r.fail(at ? at : r.node(t, "max_velocity"),
+             "supervision.approach_speed (" + Reader::num(s.approach_speed) +
+                 " rad/s, the approach's peak joint speed) exceeds the smallest "
+                 "supervision.max_velocity (" +
+                 Reader::num(vmin) + " rad/s, joint " + std::to_string(slowest + 1) + ")");
+    }
     r.number(t, "supervision", "max_position_jump_m", s.max_position_jump_m, 1e-6, 1.0);
     r.number(t, "supervision", "max_axis_jump_rad", s.max_axis_jump_rad, 1e-6, 3.2);
   }

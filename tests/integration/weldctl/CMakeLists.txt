@@ -7,9 +7,10 @@ foreach(case weld reject kill)
 endforeach()
 
 # weldctl --self-test on the host (simulated drives; label "weldctl"): the passing run, a fault
-# the supervisor finds in the approach, a rejected configuration, a missing CAN interface.
+# the supervisor finds in the approach, an approach speed above the velocity limits and another
+# rejected configuration, a missing CAN interface.
 if(TARGET weldctl)
-  foreach(case pass fault badconfig nocan)
+  foreach(case pass fault fastapproach badconfig nocan)
     add_test(NAME weldctl.self_test.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_test_case.sh $<TARGET_FILE:weldctl>
                      ${PROJECT_SOURCE_DIR}/firmware/config/weldctl.toml

@@ -8,6 +8,9 @@
 #              faster than the drives can move (2 rad/s), the supervisor's following-error check
 #              trips during the approach; exit 5, one `self-test failed: controller fault:
 #              following error` line
+#   fastapproach  approach_speed = 8 rad/s above max_velocity (2 rad/s): the configuration is
+#              refused (the approach is supervised as the path is); exit 2, the reason names
+#              approach_speed and max_velocity with the line, nothing run
 #   badconfig  a configuration value out of range: exit 2, `self-test failed: configuration
 #              rejected`, nothing run
 #   nocan      a CAN interface that does not exist: exit 4, `self-test failed: cannot open CAN
@@ -28,6 +31,7 @@ case $case in
         -e 's|^max_velocity = .*|max_velocity = [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]|' \
         -e 's|^max_acceleration = .*|max_acceleration = [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0]|' \
         "$example" >"$cfg" ;;
+  fastapproach) sed -e 's|^approach_speed = .*|approach_speed = 8.0|' "$example" >"$cfg" ;;
   badconfig) sed -e 's|^approach_speed = .*|approach_speed = 50.0|' "$example" >"$cfg" ;;
   nocan) sed -e 's|^interface = .*|interface = "arcsym-nocan0"|' "$example" >"$cfg"; sim= ;;
   *) echo "unknown case $case"; exit 2 ;;
@@ -58,6 +62,13 @@ case $case in
     check "the verdict names the following error during the approach" \
       "[[ \"\$line\" == 'weldctl: self-test failed: controller fault: following error'*'during the approach'* ]]"
     check "the controller logged the fault" "grep -q 'state running -> fault' '$out/stderr.log'"
+    ;;
+  fastapproach)
+    line_no=$(grep -n '^approach_speed' "$cfg" | cut -d: -f1)
+    check "exit 2 (got $rc)" "[ $rc -eq 2 ]"
+    check "the verdict names approach_speed, max_velocity and the line" \
+      "[[ \"\$line\" == 'weldctl: self-test failed: configuration rejected: '*\"weldctl.toml:$line_no: supervision.approach_speed (8 rad/s\"*'exceeds the smallest supervision.max_velocity (2 rad/s'* ]]"
+    check "nothing ran" "! grep -q 'cycle running' '$out/stdout.log'"
     ;;
   badconfig)
     check "exit 2 (got $rc)" "[ $rc -eq 2 ]"

@@ -86,7 +86,25 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"[bus]\nnode_ids = [1, 2, 3, 4, 5, 300]\n", "node id 1..127", 2},
         Bad{"[server]\nport = \"x\"\n", "port must be an integer", 2},
         Bad{"[supervision]\nmax_velocity = [1, 1, 1, 1, 1, 0]\n", "max_velocity[5]", 2},
-        Bad{"[controller]\ncycle_ms = 4 4\n", "", 2}));
+        Bad{"[controller]\ncycle_ms = 4 4\n", "", 2},
+        // The approach's peak joint speed above the slowest joint's velocity limit.
+        Bad{"[supervision]\nmax_velocity = [2, 2, 2, 4, 4, 4]\napproach_speed = 3.0\n",
+            "supervision.approach_speed (3 rad/s, the approach's peak joint speed) exceeds the "
+            "smallest supervision.max_velocity (2 rad/s, joint 1)",
+            3},
+        Bad{"[supervision]\napproach_speed = 8\n", "exceeds the smallest supervision.max_velocity",
+            2},
+        Bad{"[supervision]\nmax_velocity = [2, 2, 2, 0.4, 4, 4]\n",  // the default 0.5
+            "approach_speed (0.5 rad/s, the approach's peak joint speed) exceeds the smallest "
+            "supervision.max_velocity (0.4 rad/s, joint 4)",
+            2}));
+
+TEST(ConfigFile, ApproachSpeedUpToTheSlowestJointsLimitIsAccepted) {
+  const ConfigResult r = parse_config(
+      "[supervision]\nmax_velocity = [3, 2.5, 3, 4, 4, 4]\napproach_speed = 2.5\n", "ok.toml");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_DOUBLE_EQ(r.config.supervision.approach_speed, 2.5);
+}
 
 TEST(TimingHistogram, PercentilesComeFromTheBins) {
   TimingHistogram h;
