@@ -46,7 +46,7 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
     bool have = bus_.next_fault(ev);
     if (bs == hal::BusStatus::TransportError && !bus_failed) {
       bus_failed = true;
-      ev = hal::FaultEvent{hal::FaultKind::BusError, 0xFF, 0, 0, 0, 0, woke};
+      ev = transport_failure_event(woke);  // the controller's bus_error, naming no drive
       have = true;
     }
     const TickOutput out = ctl_.tick(fb, have ? &ev : nullptr);

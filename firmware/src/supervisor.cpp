@@ -49,6 +49,27 @@ StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& 
   return StopReason::none;
 }
 
+StopReason fault_stop_reason(const hal::FaultEvent& e) {
+  switch (e.kind) {
+    case hal::FaultKind::HeartbeatLost:
+      return StopReason::heartbeat_lost;
+    case hal::FaultKind::BusError:
+      return StopReason::bus_error;
+    default:
+      return StopReason::drive_fault;
+  }
+}
+
+hal::FaultEvent transport_failure_event(std::int64_t time_ns) {
+  hal::FaultEvent e;
+  e.kind = hal::FaultKind::BusError;
+  e.axis = 0xFF;
+  e.node = 0;
+  e.detail = 0;
+  e.time_ns = time_ns;
+  return e;
+}
+
 bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta, Vec6& rate) {
   const double dv = decel * dt;
   bool at_rest = true;

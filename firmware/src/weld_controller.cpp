@@ -171,9 +171,11 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
 
   if (before != ControllerState::fault && before != ControllerState::configured) {
     if (fault != nullptr) {
-      enter_fault(fault->kind == hal::FaultKind::HeartbeatLost ? StopReason::heartbeat_lost
-                                                               : StopReason::drive_fault,
-                  fault->node, fault->emcy_code);
+      // A bus error names no drive: its code is the CAN error class (0: the transport failed).
+      const StopReason why = fault_stop_reason(*fault);
+      enter_fault(why, fault->node,
+                  why == StopReason::bus_error ? static_cast<std::uint16_t>(fault->detail)
+                                               : fault->emcy_code);
     } else {
       const StopReason why = check_feedback(cfg_.supervision, fb, theta_);
       if (why != StopReason::none) {

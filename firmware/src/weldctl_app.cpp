@@ -9,6 +9,8 @@
 #include <numbers>
 #include <thread>
 
+#include <linux/can/error.h>
+
 #include "arcsym/firmware/cycle_loop.hpp"
 #include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/firmware/realtime_setup.hpp"
@@ -55,6 +57,16 @@ bool check_bus_load(const WeldctlConfig& c) {
   return load.acceptable;
 }
 
+/// " (the CAN transport failed)" or " (CAN error frame: bus-off, class 0x...)" for a bus
+/// error's code (the CAN error class; 0: the transport itself).
+void describe_bus_error(char* out, std::size_t size, std::uint32_t error_class) {
+  if (error_class == 0)
+    std::snprintf(out, size, " (the CAN transport failed)");
+  else
+    std::snprintf(out, size, " (CAN error frame%s, class 0x%03x)",
+                  (error_class & CAN_ERR_BUSOFF) ? ": bus-off" : "", error_class);
+}
+
 void print_log(const LogRecord& r, double dt) {
   const double t = static_cast<double>(r.cycle) * dt;
   switch (r.kind) {
@@ -66,7 +78,9 @@ void print_log(const LogRecord& r, double dt) {
     case LogKind::stop: {
       const auto why = static_cast<StopReason>(r.a);
       char detail[80] = "";
-      if (r.b != 0xFF && r.b != 0)
+      if (why == StopReason::bus_error)
+        describe_bus_error(detail, sizeof detail, r.code);
+      else if (r.b != 0xFF && r.b != 0)
         std::snprintf(detail, sizeof detail, " (node %u, code 0x%04x)", r.b, r.code);
       std::fprintf(stderr, "weldctl: [%9.3f s] stop: %s%s%s\n", t, to_string(why), detail,
                    r.phase == RunPhase::approach ? " during the approach" : "");
@@ -228,8 +242,8 @@ int self_test_verdict(const WeldctlConfig& cfg, const AppOptions& opts, const Se
     if (st.last_stop == StopReason::following_error)
       std::snprintf(detail, sizeof detail, " beyond %.3g rad",
                     cfg.supervision.max_following_error_rad);
-    else if (st.fault_node == 0xFF)  // the cycle's transport-error event names no node
-      std::snprintf(detail, sizeof detail, " (the bus transport failed)");
+    else if (st.last_stop == StopReason::bus_error)  // names no drive
+      describe_bus_error(detail, sizeof detail, st.fault_code);
     else if (st.fault_node != 0)
       std::snprintf(detail, sizeof detail, " on node %u (code 0x%04x)", st.fault_node,
                     st.fault_code);

@@ -1,18 +1,27 @@
 // The state machine and supervisor on simulated drives: a path to its end, and every stop
 // reason the cycle can give, each with its reaction (controlled stop or quick stop); the
-// approach supervised as the path is.
+// approach supervised as the path is; a bus failure as a bus error, through the real cycle loop.
 #include <gtest/gtest.h>
 
+#include <linux/can/error.h>
+
+#include <atomic>
 #include <memory>
 #include <numbers>
 #include <vector>
 
+#include "arcsym/firmware/cycle_loop.hpp"
 #include "arcsym/firmware/weld_controller.hpp"
 #include "arcsym/hal/sim/sim_drive_bus.hpp"
 #include "arcsym/initial_configuration.hpp"
 #include "arcsym/pipe_bride.hpp"
 
 namespace arcsym::firmware {
+
+// cycle_loop.cpp reads weldctl's heap counter (heap_counter.cpp, which needs weldctl's
+// -Wl,--wrap link); the tests give it one that nothing counts into.
+std::atomic<std::uint64_t> g_heap_calls{0};
+
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -393,6 +402,92 @@ TEST(Supervisor, AJointOutsideTheBandMayOnlyMoveBackTowardsIt) {
   controlled_stop_step(band, 2.0, dt, theta, rate);
   EXPECT_DOUBLE_EQ(theta(0), 1.02);
   EXPECT_EQ(rate(0), 0.0);
+}
+
+// --- A bus-level failure is a bus error (quick stop), not a drive fault.
+
+TEST(BusError, TheCyclesTransportFailureEventIsABusErrorNamingNoDrive) {
+  Rig rig;
+  rig.start_pipe_bride(3000, 3000);
+  rig.run(100);
+  ASSERT_EQ(rig.state(), ControllerState::running);
+  hal::CycleFeedback fb;
+  rig.bus->cycle(rig.targets, fb);
+  const hal::FaultEvent ev = transport_failure_event(0);
+  const TickOutput out = rig.ctl->tick(fb, &ev);
+  const ControllerStatus& st = rig.ctl->status();
+  EXPECT_TRUE(out.quick_stop);
+  EXPECT_EQ(st.state, ControllerState::fault);
+  EXPECT_EQ(st.last_stop, StopReason::bus_error) << to_string(st.last_stop);
+  EXPECT_EQ(st.fault_node, 0);  // no drive
+  EXPECT_EQ(st.fault_code, 0);  // no CAN error class: the transport
+  const std::vector<LogRecord> stops = rig.stops();
+  ASSERT_EQ(stops.size(), 1u);
+  EXPECT_EQ(static_cast<StopReason>(stops[0].a), StopReason::bus_error);
+  EXPECT_EQ(stops[0].phase, RunPhase::approach);
+}
+
+TEST(BusError, ABusOffErrorFrameIsABusErrorWithItsClass) {
+  Rig rig;
+  hal::CycleFeedback fb;
+  rig.bus->cycle(rig.targets, fb);
+  // As the CANopen master queues it: the bus as a whole, the error class in detail.
+  const hal::FaultEvent ev{hal::FaultKind::BusError, 0xFF, 0, 0, 0, CAN_ERR_BUSOFF, 0};
+  rig.ctl->tick(fb, &ev);
+  EXPECT_EQ(rig.state(), ControllerState::fault);
+  EXPECT_EQ(rig.stop(), StopReason::bus_error) << to_string(rig.stop());
+  EXPECT_EQ(rig.ctl->status().fault_node, 0);
+  EXPECT_EQ(rig.ctl->status().fault_code, CAN_ERR_BUSOFF);
+  // A drive's own fault keeps its node: still a drive fault.
+  EXPECT_EQ(fault_stop_reason({hal::FaultKind::Emcy, 2, 3, 0x8611, 0x21, 0, 0}),
+            StopReason::drive_fault);
+  EXPECT_EQ(fault_stop_reason({hal::FaultKind::NmtState, 2, 3, 0, 0, 4, 0}),
+            StopReason::drive_fault);
+  EXPECT_EQ(fault_stop_reason({hal::FaultKind::HeartbeatLost, 4, 5, 0, 0, 0, 0}),
+            StopReason::heartbeat_lost);
+}
+
+/// The simulated drives behind a transport that fails from the given cycle on.
+class FailingTransport final : public hal::DriveBus {
+ public:
+  FailingTransport(hal::sim::SimDriveBus& drives, std::uint64_t fail_from)
+      : drives_(drives), fail_from_(fail_from) {}
+  hal::BusStatus bring_up() override { return drives_.bring_up(); }
+  hal::BusStatus cycle(const hal::JointVector& t, hal::CycleFeedback& out) override {
+    const hal::BusStatus s = drives_.cycle(t, out);
+    return ++cycles_ >= fail_from_ ? hal::BusStatus::TransportError : s;
+  }
+  hal::BusStatus quick_stop() override {
+    ++quick_stops;
+    return drives_.quick_stop();
+  }
+  hal::BusStatus disable() override { return drives_.disable(); }
+  bool next_fault(hal::FaultEvent& out) override { return drives_.next_fault(out); }
+  hal::BusCounters counters() const override { return drives_.counters(); }
+  int quick_stops = 0;
+
+ private:
+  hal::sim::SimDriveBus& drives_;
+  std::uint64_t fail_from_;
+  std::uint64_t cycles_ = 0;
+};
+
+TEST(BusError, ATransportErrorInTheCycleLoopIsABusError) {
+  Rig rig;
+  rig.start_pipe_bride(3000, 3000);
+  FailingTransport bus(*rig.bus, 200);
+  StatusBoard board;
+  CycleLoop loop(bus, *rig.ctl, board, 100'000);  // 0.1 ms: the sim's time runs per cycle
+  const std::atomic<bool> quit{false};
+  loop.run(quit, 300);
+  ControllerStatus st;
+  ASSERT_TRUE(board.read(st));
+  EXPECT_EQ(st.state, ControllerState::fault);
+  EXPECT_EQ(st.last_stop, StopReason::bus_error) << to_string(st.last_stop);
+  EXPECT_EQ(st.fault_node, 0);
+  EXPECT_EQ(st.fault_code, 0);
+  EXPECT_EQ(st.approach_cycles, 199u);  // cycle 200 failed, in the approach
+  EXPECT_EQ(bus.quick_stops, 1);        // once, on entering fault
 }
 
 }  // namespace

@@ -56,8 +56,8 @@ struct CycleStats {
 struct ControllerStatus {
   ControllerState state = ControllerState::boot;
   StopReason last_stop = StopReason::none;
-  std::uint8_t fault_node = 0;        ///< CANopen node of the last drive fault (0: none)
-  std::uint16_t fault_code = 0;       ///< its EMCY code
+  std::uint8_t fault_node = 0;        ///< CANopen node of the last drive fault (0: none, bus error)
+  std::uint16_t fault_code = 0;       ///< its EMCY code; bus error: CAN error class (0: transport)
   std::uint32_t path_index = 0;       ///< samples executed of the current / last path
   std::uint32_t path_length = 0;      ///< samples in it (0 when streaming without a length)
   std::uint32_t approach_cycles = 0;  ///< cycles of the current / last run's move to its start

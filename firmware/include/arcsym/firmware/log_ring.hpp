@@ -13,7 +13,8 @@ namespace arcsym::firmware {
 enum class LogKind : std::uint8_t {
   state_change,  ///< a = old state, b = new state
   /// a = stop reason; b = node of a drive fault or lost heartbeat (0 or 0xFF: none); code = its
-  /// EMCY code; value = the offending figure; phase = where the run was
+  /// EMCY code, or for a bus error the CAN error class (0: the transport itself failed); value =
+  /// the offending figure; phase = where the run was
   stop,
   drive_fault,      ///< a = node, code = EMCY code, b = fault kind
   path_started,     ///< code = path length

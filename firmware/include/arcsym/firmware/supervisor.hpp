@@ -35,6 +35,15 @@ StopReason check_command(const SupervisionLimits& s, const JointBand& band, cons
 StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& fb,
                           const Vec6& commanded);
 
+/// The stop reason of a fault the bus queued (or the cycle made of a transport failure): a
+/// heartbeat loss names its drive, a bus-level failure (an error frame such as bus-off, or the
+/// transport gone) is a bus error, anything else a drive reported is a drive fault.
+StopReason fault_stop_reason(const hal::FaultEvent& e);
+
+/// The event the cycle queues when DriveBus::cycle() reports a transport error: a bus error of
+/// the bus as a whole (axis 0xFF, node 0, detail 0 for "no CAN error class: the transport").
+hal::FaultEvent transport_failure_event(std::int64_t time_ns);
+
 /// One cycle of a controlled stop: each joint's rate moves towards zero by at most
 /// decel * dt, and the command never leaves the band (the rate is cut at its edge; a joint
 /// already outside it moves no further out).
