@@ -74,9 +74,9 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
     st.stats.overruns = timing_.overruns;
     st.stats.latency_p50_ns = timing_.latency.live_p50_ns();
     st.stats.latency_p99_ns = timing_.latency.live_p99_ns();
-    st.stats.latency_max_ns = timing_.latency.max_ns();
+    st.stats.latency_max_ns = saturate_ns32(timing_.latency.max_ns());
     st.stats.compute_p50_ns = timing_.compute.live_p50_ns();
-    st.stats.compute_max_ns = timing_.compute.max_ns();
+    st.stats.compute_max_ns = saturate_ns32(timing_.compute.max_ns());
     heap_during_ = g_heap_calls.load(std::memory_order_relaxed) - heap_at_start;
     st.heap_allocations = heap_during_;
     board_.publish(st);

@@ -283,9 +283,9 @@ int self_test_verdict(const WeldctlConfig& cfg, const AppOptions& opts, const Se
 
 void write_histogram(FILE* f, const char* name, const TimingHistogram& h) {
   std::fprintf(f,
-               "  \"%s\": {\"count\": %" PRIu64
-               ", \"p50_ns\": %u, \"p99_ns\": %u, \"p999_ns\": %u, "
-               "\"max_ns\": %u, \"overflow\": %" PRIu64 ", \"bin_ns\": %u, \"bins\": [",
+               "  \"%s\": {\"count\": %" PRIu64 ", \"p50_ns\": %" PRIu64 ", \"p99_ns\": %" PRIu64
+               ", \"p999_ns\": %" PRIu64 ", \"max_ns\": %" PRIu64 ", \"overflow\": %" PRIu64
+               ", \"bin_ns\": %u, \"bins\": [",
                name, h.count(), h.percentile_ns(0.5), h.percentile_ns(0.99), h.percentile_ns(0.999),
                h.max_ns(), h.overflow(), TimingHistogram::kBinNs);
   bool first = true;

@@ -2,6 +2,8 @@
 // with the line it is on.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "arcsym/firmware/config_file.hpp"
 #include "arcsym/firmware/timing_histogram.hpp"
 
@@ -116,6 +118,22 @@ TEST(TimingHistogram, PercentilesComeFromTheBins) {
   EXPECT_NEAR(h.percentile_ns(0.5), 501'000, 2000);
   EXPECT_NEAR(h.percentile_ns(0.99), 992'000, 2000);
   EXPECT_EQ(h.percentile_ns(1.0), 50'000'000u);
+}
+
+TEST(TimingHistogram, MaximaBeyondFourSecondsAreNotSaturated) {
+  // A 32-bit nanosecond maximum would read 4294967 us after a 6 s stall (a SIGSTOP).
+  TimingHistogram h;
+  h.record(3'000);
+  h.record(6'000'000'000);
+  EXPECT_EQ(h.max_ns(), 6'000'000'000u);
+  EXPECT_EQ(h.percentile_ns(1.0), 6'000'000'000u);
+  EXPECT_EQ(h.overflow(), 1u);
+  h.record(std::numeric_limits<std::int64_t>::max());  // bounded: one more overflow
+  EXPECT_EQ(h.max_ns(), static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
+  EXPECT_EQ(h.overflow(), 2u);
+  // The status message's 32-bit fields saturate instead of wrapping: UINT32_MAX means >= 4.29 s.
+  EXPECT_EQ(saturate_ns32(77'000), 77'000u);
+  EXPECT_EQ(saturate_ns32(6'000'000'000), 0xFFFFFFFFu);
 }
 
 }  // namespace

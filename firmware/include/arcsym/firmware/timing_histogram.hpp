@@ -1,11 +1,18 @@
 // Fixed-size histogram of durations for the cycle's statistics: 1 us bins up to 20 ms and one
-// overflow bin; recording is one increment, percentiles are read off the bins afterwards.
+// overflow bin; recording is one increment, percentiles are read off the bins afterwards. The
+// maximum is kept in 64 bits (a 32-bit count of nanoseconds would saturate at 4.29 s, e.g.
+// after a SIGSTOP), which costs the cycle nothing on a 64-bit target.
 #pragma once
 
 #include <array>
 #include <cstdint>
 
 namespace arcsym::firmware {
+
+/// A duration for a 32-bit field (the status message's): UINT32_MAX means 4.29 s or more.
+constexpr std::uint32_t saturate_ns32(std::uint64_t ns) {
+  return ns > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(ns);
+}
 
 class TimingHistogram {
  public:
@@ -14,10 +21,10 @@ class TimingHistogram {
 
   void record(std::int64_t ns);
   std::uint64_t count() const { return count_; }
-  std::uint32_t max_ns() const { return max_ns_; }
+  std::uint64_t max_ns() const { return max_ns_; }
   /// The bin edge below which a fraction q of the samples lie (upper edge of its bin) [ns];
   /// samples in the overflow bin report max_ns().
-  std::uint32_t percentile_ns(double q) const;
+  std::uint64_t percentile_ns(double q) const;
   std::uint64_t bin(std::uint32_t i) const { return bins_[i]; }
   std::uint64_t overflow() const { return overflow_; }
 
@@ -32,7 +39,7 @@ class TimingHistogram {
   std::array<std::uint64_t, kBins> bins_{};
   std::uint64_t overflow_ = 0;
   std::uint64_t count_ = 0;
-  std::uint32_t max_ns_ = 0;
+  std::uint64_t max_ns_ = 0;
   std::uint32_t scan_pos_ = 0;
   std::uint64_t scan_total_ = 0;
   std::uint64_t scan_seen_ = 0;
