@@ -1,13 +1,14 @@
 #include "eigen_checked.hpp"
 
 #include "arcsym/kinematics.hpp"
+#include "dh_transform.hpp"
 
 namespace arcsym {
 
 Pose forward_kinematics(const DhChain& chain, const Vec7& theta) {
   Pose T;
   for (int i = 0; i < kChainJoints; ++i) {
-    const Pose A = chain.transform(i, theta(i));
+    const Pose A = detail::rz_rx(chain.rows()[i], theta(i), chain.cos_alpha(i), chain.sin_alpha(i));
     T.p += T.R * A.p;
     T.R = T.R * A.R;
   }
@@ -22,7 +23,7 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   for (int i = 0; i < kChainJoints; ++i) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
-    const Pose A = chain.transform(i, theta(i));
+    const Pose A = detail::rz_rx(chain.rows()[i], theta(i), chain.cos_alpha(i), chain.sin_alpha(i));
     T.p += T.R * A.p;
     T.R = T.R * A.R;
   }

@@ -31,6 +31,9 @@ class DhChain {
   explicit DhChain(const Rows& rows);
 
   const Rows& rows() const { return rows_; }
+  /// cos and sin of row i's twist, as computed when the chain was built (0 <= i < kChainJoints).
+  double cos_alpha(int i) const { return cos_alpha_[i]; }
+  double sin_alpha(int i) const { return sin_alpha_[i]; }
 
   /// The homogeneous transform of row i (0 <= i < kChainJoints) at joint value theta.
   Pose transform(int i, double theta) const;
