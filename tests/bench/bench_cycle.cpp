@@ -12,7 +12,9 @@
 //
 // Before any timing every variant's joint rates are checked against the core's on states along
 // the pipe-bride path (arcsym_six against an Eigen LU solve of the same six-joint system); a
-// difference above 1e-9 aborts the run: nobody measures a wrong answer.
+// difference above 1e-9 aborts the run: nobody measures a wrong answer. The core's chain_state
+// (cos/sin of each row's twist cached in DhChain) must also give, bit for bit, what
+// before.chain_state computes (dh_transform per row, as the core did before the cache).
 //
 // Timing: per-call samples (steady_clock around each call), variants interleaved round by round
 // in rotating order so that machine noise falls on all of them alike; median, p99, p99.9, max and
@@ -212,39 +214,19 @@ Mat7x6 svd_pinv(const Mat6x7& J) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Proposal for the lead (not the core): chain_state with cos/sin of each row's constant alpha
-// computed once at configuration instead of every cycle. Same operations on the same values, so
-// the result must be bit-identical to the core's chain_state(); check_agreement() verifies that.
+// The core's chain_state as it was before DhChain cached cos/sin of each row's constant twist:
+// dh_transform(row, theta) per row, which takes cos and sin of alpha on every call. Kept as the
+// "before" reference: check_agreement() proves the core's bits equal to it, and timing it beside
+// part.arcsym.chain_state shows what the cache saves in the same run.
 
-struct PrecomputedChain {
-  struct Row {
-    double a, b, offset, ca, sa;
-  };
-  Row rows[kChainJoints];
-  explicit PrecomputedChain(const DhChain& c) {
-    for (int i = 0; i < kChainJoints; ++i) {
-      const DhRow& r = c.rows()[static_cast<std::size_t>(i)];
-      rows[i] = {r.a, r.b, r.theta_offset, std::cos(r.alpha), std::sin(r.alpha)};
-    }
-  }
-};
-
-ChainState chain_state_precomputed(const PrecomputedChain& chain, const Vec7& theta) {
+ChainState chain_state_uncached(const DhChain& chain, const Vec7& theta) {
   Vec3 origin[kChainJoints];
   Vec3 axis[kChainJoints];
   Pose T;
   for (int i = 0; i < kChainJoints; ++i) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
-    const PrecomputedChain::Row& row = chain.rows[i];
-    const double q = theta(i) + row.offset;
-    const double ct = std::cos(q), st = std::sin(q);
-    const double ca = row.ca, sa = row.sa;
-    Pose A;
-    A.R << ct, -st * ca, st * sa,  //
-        st, ct * ca, -ct * sa,     //
-        0.0, sa, ca;
-    A.p << row.a * ct, row.a * st, row.b;
+    const Pose A = dh_transform(chain.rows()[static_cast<std::size_t>(i)], theta(i));
     T.p += T.R * A.p;
     T.R = T.R * A.R;
   }
@@ -272,7 +254,6 @@ struct World {
   std::vector<State> six_states;  // along the none (six-joint) run
   std::vector<KdlState> kdl_states;
   std::unique_ptr<KdlCycle> kdl;
-  std::unique_ptr<PrecomputedChain> pre;
   // Sinks, so no call is optimised away.
   CycleResult out{};
   TextbookOut tb{};
@@ -292,7 +273,6 @@ World make_world(int n_states) {
   w.states = path_states(w.mid, n_states);
   w.six_states = path_states(w.none, n_states);
   w.kdl = std::make_unique<KdlCycle>(w.mid);
-  w.pre = std::make_unique<PrecomputedChain>(w.mid.config.model.chain);
   for (const State& s : w.states) {
     KdlState k;
     for (unsigned i = 0; i < 7; ++i) k.q(i) = s.theta(static_cast<int>(i));
@@ -384,10 +364,10 @@ std::vector<Variant> variants() {
          benchmark::DoNotOptimize(w.kdl->qdot.data.data());
          benchmark::ClobberMemory();
        }});
-  v.push_back({"proposal.chain_state_const_alpha",
-               "chain_state with cos/sin(alpha) precomputed (proposal; bit-identical, checked)",
+  v.push_back({"before.chain_state",
+               "chain_state before the cos/sin(alpha) cache (dh_transform per row; bit-identical)",
                false, [](World& w, std::size_t i) {
-                 w.cs = chain_state_precomputed(*w.pre, w.states[i].theta);
+                 w.cs = chain_state_uncached(w.mid.config.model.chain, w.states[i].theta);
                  benchmark::DoNotOptimize(w.cs);
                }});
   v.push_back({"timer_overhead",
@@ -428,11 +408,12 @@ bool check_agreement(World& w) {
     worst_six = std::max(worst_six, (r.rate.head<6>() - x).cwiseAbs().maxCoeff());
     worst_six = std::max(worst_six, std::abs(r.rate(6)));
   }
-  // The proposal must give the core's bits, on the path and on random configurations.
-  int proposal_mismatch = 0;
+  // The core (cached cos/sin of alpha) must give the bits of the uncached computation, on the
+  // path and on random configurations.
+  int cache_mismatch = 0;
   for (const State& s : w.states)
-    proposal_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, s.theta),
-                                        chain_state_precomputed(*w.pre, s.theta));
+    cache_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, s.theta),
+                                     chain_state_uncached(w.mid.config.model.chain, s.theta));
   std::uint64_t x = 0x9E3779B97F4A7C15ull;
   for (int trial = 0; trial < 10000; ++trial) {
     Vec7 q;
@@ -440,8 +421,8 @@ bool check_agreement(World& w) {
       x ^= x << 13, x ^= x >> 7, x ^= x << 17;  // xorshift64
       q(j) = (static_cast<double>(x >> 11) * 0x1.0p-53 * 2.0 - 1.0) * 3.5;
     }
-    proposal_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, q),
-                                        chain_state_precomputed(*w.pre, q));
+    cache_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, q),
+                                     chain_state_uncached(w.mid.config.model.chain, q));
   }
   std::printf(
       "agreement on %zu pipe-bride states (max |rate - arcsym rate|, rad/s; tolerance %g):\n",
@@ -449,14 +430,15 @@ bool check_agreement(World& w) {
   std::printf("  kdl_pinv_nso %.3g   eigen_cod %.3g   eigen_svd %.3g   theta_next %.3g\n",
               worst_kdl, worst_cod, worst_svd, worst_step);
   std::printf("  arcsym_six vs Eigen FullPivLU on the same six-joint system: %.3g\n", worst_six);
-  const bool ok = kdl_errors == 0 && proposal_mismatch == 0 && worst_kdl <= kAgreeTolerance &&
+  const bool ok = kdl_errors == 0 && cache_mismatch == 0 && worst_kdl <= kAgreeTolerance &&
                   worst_cod <= kAgreeTolerance && worst_svd <= kAgreeTolerance &&
                   worst_six <= kAgreeTolerance &&
                   std::isfinite(worst_kdl + worst_cod + worst_svd + worst_six);
   std::printf(
-      "  proposal chain_state_const_alpha: %d of %zu states not bit-identical to the core\n",
-      proposal_mismatch, w.states.size() + 10000);
-  if (proposal_mismatch) std::printf("  (the proposal is wrong; fix the benchmark)\n");
+      "  core chain_state (cached cos/sin alpha): %d of %zu states not bit-identical to the "
+      "uncached before.chain_state\n",
+      cache_mismatch, w.states.size() + 10000);
+  if (cache_mismatch) std::printf("  (the core's cached twists change the bits: fix the core)\n");
   if (kdl_errors) std::printf("  KDL CartToJnt returned an error on %d states\n", kdl_errors);
   return ok;
 }
