@@ -105,7 +105,9 @@ case "$scenario" in
     t_hb=$(awk '$2=="703" {t=$1} END {print t}' frames.txt)
     t_qs=$(awk '$2 ~ /^20[12456]$/ && $3 ~ /^0200/ {print $1; exit}' frames.txt)
     [ -n "$t_hb" ] && [ -n "$t_qs" ] || fail "no heartbeat of node 3 or no quick-stop RPDO in the log"
-    awk -v a="$t_hb" -v b="$t_qs" -v bound="$bound" 'BEGIN { exit !((b - a) * 1e6 <= bound + 1000) }' ||
+    # The quick-stop controlwords go out with the RPDOs of the cycle after the one that saw the
+    # loss: one more cycle (4 ms) than the detection bound, plus 1 ms for candump's stamps.
+    awk -v a="$t_hb" -v b="$t_qs" -v bound="$bound" 'BEGIN { exit !((b - a) * 1e6 <= bound + 4000 + 1000) }' ||
       fail "quick stop on the wire $(awk -v a="$t_hb" -v b="$t_qs" 'BEGIN{print (b-a)*1e3}') ms after node 3's last heartbeat"
     ok "quick-stop RPDOs on the wire $(awk -v a="$t_hb" -v b="$t_qs" 'BEGIN{printf "%.1f", (b-a)*1e3}') ms after node 3's last heartbeat; the other five drives report Quick Stop Active"
     ;;
