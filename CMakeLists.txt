@@ -19,6 +19,11 @@ add_library(arcsym_rt_rules INTERFACE)
 target_compile_options(arcsym_rt_rules INTERFACE -fno-exceptions -fno-rtti)
 target_link_libraries(arcsym_rt_rules INTERFACE arcsym_warnings)
 
+# Paths of this checkout never reach a binary (__FILE__ in assert and OpenSSL macros, debug
+# info): the same source builds the same bytes wherever it is cloned, which reproducible
+# release bundles rely on.
+add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=)
+
 if(ARCSYM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
