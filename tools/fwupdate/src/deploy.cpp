@@ -29,12 +29,6 @@ Result io_error(std::string m) {
   return {Outcome::io_error, std::move(m)};
 }
 
-std::string mib(std::uint64_t bytes) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
-  return b;
-}
-
 /// An open bundle file and its size.
 struct BundleFile {
   int fd = -1;
@@ -57,12 +51,6 @@ struct BundleFile {
     return true;
   }
 };
-
-/// The checks of `deploy` that need no writing: refusal text, or "" when the bundle may go in.
-std::string vet_bundle(const BundleContents& b, const BootRecord& r, std::uint64_t bundle_size,
-                       bool force) {
-  return install_refusal(r, b.manifest.compatible, b.manifest.version, bundle_size, force);
-}
 
 }  // namespace
 
@@ -97,8 +85,8 @@ Result create_disk(const DiskOptions& o) {
           kFirstSlotOffset + static_cast<std::uint64_t>(i) * o.slot_size;
     if (!disk.write_keyring(pem.str()) || !disk.write_record(r)) return io_error(disk.error());
   }  // closed (and unlocked) before the first bundle is deployed through the normal path
-  std::string done = "disk " + o.out_path + ": " + mib(total) + ", slots A and B of " +
-                     mib(o.slot_size) + ", target '" + o.compatible + "'";
+  std::string done = "disk " + o.out_path + ": " + mib_text(total) + ", slots A and B of " +
+                     mib_text(o.slot_size) + ", target '" + o.compatible + "'";
   if (o.initial_bundle.empty()) return {Outcome::ok, done + "; both slots empty"};
 
   DeployOptions d;
@@ -136,25 +124,19 @@ Result deploy(const std::string& bundle_path, const std::string& disk_path,
   // Everything is checked before the first byte is written.
   auto contents = read_bundle({bundle.fd, 0, bundle.size}, *keyring, "", &why);
   if (!contents) return refused("refused " + bundle_path + ": " + why + "; nothing written");
-  const std::string policy = vet_bundle(*contents, *record, bundle.size, o.force);
+  const std::string policy = install_refusal(*record, contents->manifest.compatible,
+                                             contents->manifest.version, bundle.size, o.force);
   if (!policy.empty())
     return refused("refused " + bundle_path + ": " + policy + "; nothing written");
-  Sha256 whole;
-  {
-    std::vector<char> buf(kWriteChunk);
-    for (std::uint64_t pos = 0; pos < bundle.size;) {
-      const ssize_t n = ::pread(bundle.fd, buf.data(), buf.size(), static_cast<off_t>(pos));
-      if (n <= 0) return io_error(bundle_path + ": read error");
-      whole.update(buf.data(), static_cast<std::size_t>(n));
-      pos += static_cast<std::uint64_t>(n);
-    }
-  }
-  const std::string bundle_sha = whole.hex();
+  const auto whole = sha256_file(bundle_path, &why);
+  if (!whole) return io_error(why);
+  const std::string bundle_sha = *whole;
   const Manifest& m = contents->manifest;
 
   const int next = inactive_slot(*record);
   std::fprintf(stderr, "deploy: writing %s (%s, %s) to slot %s of %s\n", m.version.c_str(),
-               m.build_id.c_str(), mib(bundle.size).c_str(), slot_name(next), disk_path.c_str());
+               m.build_id.c_str(), mib_text(bundle.size).c_str(), slot_name(next),
+               disk_path.c_str());
   Progress progress(o.progress, std::string("slot ") + slot_name(next), bundle.size);
   std::uint64_t pos = 0;
   const ChunkSource source = [&](char* buf, std::size_t max, std::string& why) -> std::size_t {
@@ -239,7 +221,7 @@ Result disk_status(const std::string& disk_path, bool raw) {
     std::snprintf(
         line, sizeof line, "  %-4s  %-9s  %-8s  %5d  %s%s%s\n", slot_name(i), to_string(s.state),
         s.version.empty() ? "-" : s.version.c_str(), s.tries_left,
-        s.bundle_size ? mib(s.bundle_size).c_str() : "-",
+        s.bundle_size ? mib_text(s.bundle_size).c_str() : "-",
         s.bundle_sha256.empty() ? "" : (" sha256:" + s.bundle_sha256.substr(0, 12)).c_str(),
         i == r->good_slot  ? "  <- good"
         : i == r->try_slot ? "  <- on trial"

@@ -8,18 +8,13 @@
 #include <cstdio>
 
 #include "arcsym/fwupdate/manifest.hpp"
+#include "arcsym/fwupdate/progress.hpp"
 
 namespace arcsym::fwupdate {
 
 namespace {
 
 constexpr std::string_view kInstall = "arcsym-install 1 INSTALL ";
-
-std::string mib(std::uint64_t bytes) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
-  return b;
-}
 
 }  // namespace
 
@@ -67,7 +62,7 @@ std::string install_refusal(const BootRecord& record, std::string_view compatibl
     return "bundle is for target '" + std::string(compatible) + "'; this disk is '" +
            record.compatible + "'";
   if (size > record.slot_size)
-    return "bundle of " + mib(size) + " does not fit a slot of " + mib(record.slot_size);
+    return "bundle of " + mib_text(size) + " does not fit a slot of " + mib_text(record.slot_size);
   if (record.good_slot >= 0) {
     const std::string& running = record.slot[static_cast<std::size_t>(record.good_slot)].version;
     if (valid_version(running) && compare_versions(version, running) < 0 && !force)

@@ -6,6 +6,12 @@
 
 namespace arcsym::fwupdate {
 
+std::string mib_text(std::uint64_t bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return b;
+}
+
 Progress::Progress(ProgressStyle style, std::string label, std::uint64_t total)
     : style_(style),
       label_(std::move(label)),

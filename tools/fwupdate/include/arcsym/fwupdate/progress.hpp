@@ -10,6 +10,9 @@ namespace arcsym::fwupdate {
 
 enum class ProgressStyle { automatic, bar, lines, none };
 
+/// "14.9 MiB": how the tools write sizes.
+std::string mib_text(std::uint64_t bytes);
+
 class Progress {
  public:
   Progress(ProgressStyle style, std::string label, std::uint64_t total);
