@@ -20,15 +20,42 @@ timespec to_timespec(std::int64_t ns) {
 }
 }  // namespace
 
+CycleExchange::CycleExchange(hal::DriveBus& bus, WeldController& controller)
+    : bus_(bus), ctl_(controller) {
+  hold_commanded();
+}
+
+void CycleExchange::hold_commanded() {
+  for (std::size_t i = 0; i < hal::kAxes; ++i) targets_[i] = ctl_.status().theta[i];
+}
+
+TickOutput CycleExchange::step(std::int64_t now_ns) {
+  hal::CycleFeedback fb;
+  const hal::BusStatus bs = bus_.cycle(targets_, fb);
+  hal::FaultEvent ev;
+  bool have = bus_.next_fault(ev);
+  if (bs == hal::BusStatus::TransportError && !bus_failed_) {
+    bus_failed_ = true;
+    ev = transport_failure_event(now_ns);  // the controller's bus_error, naming no drive
+    have = true;
+  }
+  const TickOutput out = ctl_.tick(fb, have ? &ev : nullptr);
+  if (out.quick_stop) bus_.quick_stop();
+  targets_ = out.targets;
+  return out;
+}
+
 CycleLoop::CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard& board,
                      std::int64_t period_ns, TraceRing* trace)
-    : bus_(bus), ctl_(controller), board_(board), period_ns_(period_ns), trace_(trace) {}
+    : ctl_(controller),
+      exchange_(bus, controller),
+      board_(board),
+      period_ns_(period_ns),
+      trace_(trace) {}
 
 void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
-  hal::JointVector targets{};
-  for (std::size_t i = 0; i < hal::kAxes; ++i) targets[i] = ctl_.status().theta[i];
+  exchange_.hold_commanded();  // the controller was enabled after construction
   const std::uint64_t heap_at_start = g_heap_calls.load(std::memory_order_relaxed);
-  bool bus_failed = false;
   std::int64_t deadline = now_ns();
   while (!quit.load(std::memory_order_relaxed) &&
          (max_cycles == 0 || timing_.cycles < max_cycles)) {
@@ -40,18 +67,7 @@ void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
       if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != EINTR) break;
     const std::int64_t woke = now_ns();
 
-    hal::CycleFeedback fb;
-    const hal::BusStatus bs = bus_.cycle(targets, fb);
-    hal::FaultEvent ev;
-    bool have = bus_.next_fault(ev);
-    if (bs == hal::BusStatus::TransportError && !bus_failed) {
-      bus_failed = true;
-      ev = transport_failure_event(woke);  // the controller's bus_error, naming no drive
-      have = true;
-    }
-    const TickOutput out = ctl_.tick(fb, have ? &ev : nullptr);
-    if (out.quick_stop) bus_.quick_stop();
-    targets = out.targets;
+    exchange_.step(woke);
 
     const std::int64_t done = now_ns();
     timing_.latency.record(woke - deadline);

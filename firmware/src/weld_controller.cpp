@@ -63,6 +63,15 @@ void WeldController::begin_stop(StopReason r, double value) {
   enter(ControllerState::stopping);
 }
 
+void WeldController::stop_here(StopReason r, double value) {
+  // This cycle publishes no new command of the run: the ramp down starts now, from the rate
+  // published last. Holding here instead would publish a zero rate for one cycle between the
+  // run's rate and the ramp's (an acceleration of rate / dt, beyond the limits at speed).
+  begin_stop(r, value);
+  controlled_stop_step(band_, cfg_.supervision.stop_deceleration, cfg_.controller.dt, theta_,
+                       rate_);
+}
+
 void WeldController::enter_fault(StopReason r, std::uint8_t node, std::uint16_t code) {
   status_.last_stop = r;
   status_.fault_node = node;
@@ -91,6 +100,12 @@ void WeldController::handle_command(const CommandRequest& c) {
     status_.last_stop = StopReason::none;
     log_.push({cycle_, LogKind::path_started, 0, 0, c.path_length, 0.0});
     enter(ControllerState::running);
+    // A start outside the band can never be reached: the approach (a straight line in joint
+    // space, and the band a box) would run into the band's edge at speed, where only a stop
+    // harder than the acceleration limits keeps it inside. Refuse it before anything moves.
+    const Vec6 to = approach_to_.head<6>();
+    if ((to.array() < band_.lo.array() || to.array() > band_.hi.array()).any())
+      begin_stop(StopReason::joint_limit, 0.0);
   } else if (ok_stop) {
     begin_stop(StopReason::operator_stop, 0.0);
   } else if (c.command != Command::none) {
@@ -119,7 +134,7 @@ void WeldController::step_approach() {
                                                          next, cfg_.controller.dt)
                                           : StopReason::bad_sample;
   if (why != StopReason::none) {
-    begin_stop(why, 0.0);  // the offending command is never published
+    stop_here(why, 0.0);  // the offending command is never published
     return;
   }
   rate_ = (next - theta_) / cfg_.controller.dt;
@@ -132,7 +147,7 @@ void WeldController::step_path() {
   if (!ring_.pop(rs)) {
     const bool complete = status_.path_length != 0 && status_.path_index >= status_.path_length;
     if (!complete) ++status_.ring_underruns;
-    begin_stop(complete ? StopReason::path_complete : StopReason::path_underrun, 0.0);
+    stop_here(complete ? StopReason::path_complete : StopReason::path_underrun, 0.0);
     return;
   }
   Vec7 state;
@@ -147,7 +162,7 @@ void WeldController::step_path() {
   const StopReason why =
       check_command(cfg_.supervision, band_, theta_, rate_, next, r, cfg_.controller.dt);
   if (why != StopReason::none) {
-    begin_stop(why, r.rcond);  // the offending command is never published
+    stop_here(why, r.rcond);  // the offending command is never published
     return;
   }
   rate_ = (next - theta_) / cfg_.controller.dt;

@@ -12,6 +12,8 @@ SimDriveBus::SimDriveBus(const SimConfig& cfg) : cfg_(cfg) {
     axes_[i].counts = c.counts;
     axes_[i].target_counts = c.counts;
     axes_[i].position_rad = counts_to_joint(cfg_.joints[i], c.counts);
+    axes_[i].reported_counts = c.counts;
+    for (auto& h : history_) h[i] = c.counts;
   }
 }
 
@@ -59,6 +61,38 @@ void SimDriveBus::inject_heartbeat_loss(std::size_t axis) {
   axes_[axis].silent_since_ns = now_ns_;
 }
 
+void SimDriveBus::set_tpdo_loss(std::uint32_t per_million, std::uint64_t seed) {
+  tpdo_loss_per_million_ = per_million;
+  rng_ = seed | 1U;  // xorshift needs a non-zero state
+}
+
+bool SimDriveBus::tpdo_lost() {
+  if (tpdo_loss_per_million_ == 0) return false;
+  rng_ ^= rng_ << 13;
+  rng_ ^= rng_ >> 7;
+  rng_ ^= rng_ << 17;
+  return rng_ % 1'000'000U < tpdo_loss_per_million_;
+}
+
+void SimDriveBus::set_feedback_delay(std::uint32_t cycles) {
+  delay_cycles_ = cycles > kMaxDelayCycles ? kMaxDelayCycles : cycles;
+}
+
+void SimDriveBus::inject_stall(std::size_t axis) {
+  if (axis < kAxes) axes_[axis].stalled = true;
+}
+
+void SimDriveBus::inject_bus_error(std::uint32_t error_class) {
+  ++counters_.error_frames;
+  stopping_ = true;  // the drives' own consumer: no master heartbeat gets through
+  push({FaultKind::BusError, 0xFF, 0, 0, 0, error_class, now_ns_});
+}
+
+void SimDriveBus::fail_transport() {
+  transport_failed_ = true;
+  stopping_ = true;
+}
+
 void SimDriveBus::step_axis(std::size_t i, double target_rad, bool follow) {
   Axis& a = axes_[i];
   const double dt = static_cast<double>(cfg_.cycle_ns) * 1e-9;
@@ -76,6 +110,21 @@ void SimDriveBus::step_axis(std::size_t i, double target_rad, bool follow) {
 BusStatus SimDriveBus::cycle(const JointVector& targets_rad, CycleFeedback& out) {
   if (!up_) return BusStatus::NotReady;
   now_ns_ += cfg_.cycle_ns;
+  if (transport_failed_) {
+    // Nothing reaches the master; the drives, quick-stopped by their consumer, hold.
+    for (std::size_t i = 0; i < kAxes; ++i) {
+      Axis& a = axes_[i];
+      if (a.state == Cia402State::OperationEnabled) a.state = Cia402State::QuickStopActive;
+      step_axis(i, 0.0, false);
+      AxisFeedback& f = out.axes[i];
+      f.position_counts = a.reported_counts;
+      f.position_rad = counts_to_joint(cfg_.joints[i], a.reported_counts);
+      f.state = a.state;
+      f.fresh = false;
+    }
+    ++counters_.cycles;
+    return BusStatus::TransportError;
+  }
   const std::int64_t limit = std::int64_t{cfg_.consumer_heartbeat_ms} * 1'000'000;
   bool any = false;
   for (std::size_t i = 0; i < kAxes; ++i) {
@@ -99,17 +148,26 @@ BusStatus SimDriveBus::cycle(const JointVector& targets_rad, CycleFeedback& out)
       const CountResult c = joint_to_counts(cfg_.joints[i], targets_rad[i]);
       if (c.in_range) a.target_counts = c.counts;
     }
-    step_axis(i, counts_to_joint(cfg_.joints[i], a.target_counts), follow);
+    step_axis(i, counts_to_joint(cfg_.joints[i], a.target_counts), follow && !a.stalled);
+  }
+  // Feedback: the drives' counts `delay_cycles_` cycles ago, unless this cycle's TPDO is lost.
+  history_head_ = (history_head_ + 1) % history_.size();
+  for (std::size_t i = 0; i < kAxes; ++i) history_[history_head_][i] = axes_[i].counts;
+  const std::size_t delayed = (history_head_ + history_.size() - delay_cycles_) % history_.size();
+  for (std::size_t i = 0; i < kAxes; ++i) {
+    Axis& a = axes_[i];
+    const bool lost_now = !a.silent && tpdo_lost();
+    if (!a.silent && !lost_now) a.reported_counts = history_[delayed][i];
     AxisFeedback& f = out.axes[i];
-    f.position_counts = a.counts;
-    f.position_rad = counts_to_joint(cfg_.joints[i], a.counts);
+    f.position_counts = a.reported_counts;
+    f.position_rad = counts_to_joint(cfg_.joints[i], a.reported_counts);
     f.target_counts = a.target_counts;
     f.state = a.state;
     f.statusword = canopen::statusword_state_bits(a.state) | canopen::statusword::kVoltageEnabled;
     f.fault = a.fault || a.lost;
     f.lost = a.lost;
-    f.fresh = !a.silent;
-    if (a.silent) ++counters_.tpdo_missing;
+    f.fresh = !a.silent && !lost_now;
+    if (!f.fresh) ++counters_.tpdo_missing;
     out.any_fault = out.any_fault || f.fault;
   }
   out.cycle = counters_.cycles++;

@@ -24,6 +24,26 @@ struct LoopTiming {
   std::uint64_t cycles = 0;
 };
 
+/// One exchange of the cycle, without its timing: publish the targets, read the feedback and the
+/// oldest queued fault (a transport failure becomes a bus error, once), run one controller tick
+/// and quick-stop the drives when it asks. CycleLoop runs it at every deadline; the fault
+/// campaign (tests/unit/faults) runs it on simulated time.
+class CycleExchange {
+ public:
+  CycleExchange(hal::DriveBus& bus, WeldController& controller);
+  /// The next targets are the controller's commanded joints (after WeldController::enable).
+  void hold_commanded();
+  /// `now_ns` stamps a transport failure's event. Returns what the tick published.
+  TickOutput step(std::int64_t now_ns);
+  const hal::JointVector& targets() const { return targets_; }
+
+ private:
+  hal::DriveBus& bus_;
+  WeldController& ctl_;
+  hal::JointVector targets_{};
+  bool bus_failed_ = false;
+};
+
 class CycleLoop {
  public:
   /// `trace`, when given, receives one record per cycle from the first run on.
@@ -37,8 +57,8 @@ class CycleLoop {
   std::uint64_t heap_calls_during_run() const { return heap_during_; }
 
  private:
-  hal::DriveBus& bus_;
   WeldController& ctl_;
+  CycleExchange exchange_;
   StatusBoard& board_;
   std::int64_t period_ns_;
   TraceRing* trace_;

@@ -52,6 +52,8 @@ class WeldController {
   void enter(ControllerState s);
   RunPhase run_phase() const;
   void begin_stop(StopReason r, double value);
+  /// begin_stop() in a cycle whose command was refused or never came: the first ramp step now.
+  void stop_here(StopReason r, double value);
   void enter_fault(StopReason r, std::uint8_t node, std::uint16_t code);
   void handle_command(const CommandRequest& c);
   void step_running();

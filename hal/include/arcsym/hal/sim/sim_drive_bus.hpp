@@ -2,8 +2,11 @@
 // tests. No CAN at all: each cycle advances simulated time by one period, each axis follows
 // its target ideally or as a first-order lag (time constant tau), with a velocity limit, and
 // reports positions quantised to encoder counts. Faults are injected by the test: a drive
-// fault with an EMCY code, or heartbeat loss (reported after the consumer time, like the
-// real master). On a fault all axes are quick-stopped (they hold) if so configured.
+// fault with an EMCY code, heartbeat loss (reported after the consumer time, like the real
+// master), TPDOs lost at a rate (seeded, per axis and cycle), feedback delayed by whole cycles,
+// an axis that stops following its target (a following error), an error frame such as
+// bus-off, and a transport that fails outright. On a fault all axes are quick-stopped (they
+// hold) if so configured. Injection allocates nothing: fixed arrays and an xorshift generator.
 #pragma once
 
 #include <array>
@@ -39,7 +42,23 @@ class SimDriveBus final : public DriveBus {
   // Fault injection.
   void inject_fault(std::size_t axis, std::uint16_t emcy_code, std::uint8_t error_register);
   void inject_heartbeat_loss(std::size_t axis);
+  /// From now on each axis's TPDO of a cycle is lost with probability per_million / 10^6
+  /// (the feedback keeps the last position received, fresh = false); 0 ends the loss.
+  void set_tpdo_loss(std::uint32_t per_million, std::uint64_t seed);
+  /// From now on the feedback reports the drives as they were `cycles` cycles ago
+  /// (0 to kMaxDelayCycles; late TPDOs, still fresh).
+  void set_feedback_delay(std::uint32_t cycles);
+  /// The axis stops following its targets (a jammed axis, a drive that lost its loop): the
+  /// master's following-error check has to find it.
+  void inject_stall(std::size_t axis);
+  /// An error frame of the given CAN error class (e.g. CAN_ERR_BUSOFF) queued as a bus error;
+  /// the drives, no longer hearing the master, quick-stop by their own heartbeat consumer.
+  void inject_bus_error(std::uint32_t error_class);
+  /// Every cycle() from now on fails with TransportError (the interface went away).
+  void fail_transport();
+  static constexpr std::uint32_t kMaxDelayCycles = 7;
   std::int64_t now_ns() const { return now_ns_; }
+  canopen::Cia402State axis_state(std::size_t axis) const { return axes_[axis].state; }
 
  private:
   struct Axis {
@@ -51,7 +70,10 @@ class SimDriveBus final : public DriveBus {
     std::int64_t silent_since_ns = 0;
     bool lost = false;
     bool fault = false;
+    bool stalled = false;
+    std::int32_t reported_counts = 0;  // the last TPDO the master received
   };
+  bool tpdo_lost();
   void push(const FaultEvent& e);
   void step_axis(std::size_t i, double target_rad, bool follow);
 
@@ -60,7 +82,14 @@ class SimDriveBus final : public DriveBus {
   bool up_ = false;
   bool stopping_ = false;
   bool disabled_ = false;
+  bool transport_failed_ = false;
   std::int64_t now_ns_ = 0;
+  std::uint32_t tpdo_loss_per_million_ = 0;
+  std::uint64_t rng_ = 0x9E3779B97F4A7C15ULL;
+  std::uint32_t delay_cycles_ = 0;
+  // The drives' counts of the last kMaxDelayCycles + 1 cycles, newest at history_head_.
+  std::array<std::array<std::int32_t, kAxes>, kMaxDelayCycles + 1> history_{};
+  std::size_t history_head_ = 0;
   BusCounters counters_{};
   static constexpr std::size_t kQueue = 32;
   std::array<FaultEvent, kQueue> queue_{};
