@@ -46,6 +46,10 @@ const char* to_string(StopReason r) {
       return "path underrun";
     case StopReason::bad_sample:
       return "bad sample";
+    case StopReason::host_lost:
+      return "host lost";
+    case StopReason::shutdown:
+      return "shutdown";
     case StopReason::bus_error:
       return "bus error";
   }

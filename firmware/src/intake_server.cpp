@@ -183,6 +183,7 @@ void IntakeServer::close_client(std::size_t i) {
       drop_path();  // a path nobody can start any more
     } else if (kind_ == PathKind::samples && !input_done_) {
       stop_pending_ = true;  // the rest of the path will never come: stop before an underrun
+      stop_reason_ = StopReason::host_lost;
       intake_ = IntakeState::rejected;
     }
   }

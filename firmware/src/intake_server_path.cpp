@@ -423,7 +423,11 @@ void IntakeServer::post_pending_stop(const ControllerStatus& s) {
   CommandRequest r;
   r.command = Command::stop;
   r.token = next_token_++;
-  if (mailbox_.post(r)) stop_pending_ = false;  // else: the mailbox is busy, retry next pass
+  r.reason = stop_reason_;
+  if (mailbox_.post(r)) {
+    stop_pending_ = false;
+    stop_reason_ = StopReason::operator_stop;
+  }  // else: the mailbox is busy, retry next pass
 }
 
 void IntakeServer::watch_run() {

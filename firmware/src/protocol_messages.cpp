@@ -314,7 +314,7 @@ bool decode(const std::uint8_t* p, std::size_t n, StatusMessage& m) {
   m.token = r.u32();
   // Enumerations out of range mean a peer of another build: refuse rather than misreport.
   if (state > static_cast<std::uint8_t>(ControllerState::fault) ||
-      stop > static_cast<std::uint8_t>(StopReason::bus_error) ||
+      stop > static_cast<std::uint8_t>(StopReason::shutdown) ||
       intake > static_cast<std::uint8_t>(IntakeState::rejected))
     return false;
   s.state = static_cast<ControllerState>(state);

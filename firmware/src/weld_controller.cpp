@@ -107,7 +107,8 @@ void WeldController::handle_command(const CommandRequest& c) {
     if ((to.array() < band_.lo.array() || to.array() > band_.hi.array()).any())
       begin_stop(StopReason::joint_limit, 0.0);
   } else if (ok_stop) {
-    begin_stop(StopReason::operator_stop, 0.0);
+    const bool named = c.reason == StopReason::host_lost || c.reason == StopReason::shutdown;
+    begin_stop(named ? c.reason : StopReason::operator_stop, 0.0);
   } else if (c.command != Command::none) {
     log_.push({cycle_, LogKind::command_refused, static_cast<std::uint8_t>(c.command),
                static_cast<std::uint8_t>(status_.state), 0, 0.0});

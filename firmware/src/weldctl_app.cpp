@@ -417,6 +417,9 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   keep_off_cpu(cfg.cpu);  // the threads made from here on, but the cycle, use the other CPUs
 
   std::atomic<bool> helpers_stop{false};
+  // The cycle runs until cycle_quit, not until the signal (quit): a signal during a run first
+  // stops the run, so the record and the log end with the stop and its reason.
+  std::atomic<bool> cycle_quit{false}, cycle_done{false}, intake_stop{false};
   std::unique_ptr<IntakeServer> intake;
   std::thread intake_thread;
   std::thread feeder;
@@ -473,7 +476,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       return 2;
     }
     intake_thread = std::thread([&] {
-      if (wait_bus()) intake->run(helpers_stop);
+      if (wait_bus()) intake->run(intake_stop);
     });
   }
   std::thread watcher;
@@ -539,12 +542,14 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     controller.enable(fb0);
     board->publish(controller.status());
     bus_up.store(BusUp::up, std::memory_order_release);
-    loop.run(quit, max_cycles);
+    loop.run(cycle_quit, max_cycles);
+    cycle_done.store(true);
   });
   if (!wait_bus()) {
     cycle.join();
     quit.store(true);
     helpers_stop.store(true);
+    intake_stop.store(true);
     if (watcher.joinable()) watcher.join();
     if (self_test_watcher.joinable()) self_test_watcher.join();
     if (intake_thread.joinable()) intake_thread.join();
@@ -567,6 +572,34 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   if (rt.message[0]) std::fprintf(stderr, "weldctl: warning: %s; carrying on\n", rt.message);
   std::fflush(stdout);
 
+  // Until the cycle ends by itself (--cycles, the bench's duration) or a signal comes; then a
+  // run in progress is stopped (an operator stop, the controlled ramp) and the cycle runs on to
+  // rest before it ends. The mailbox has one producer at a time: the intake and the self-test's
+  // watcher end first.
+  while (!cycle_done.load() && !quit.load())
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  intake_stop.store(true);
+  if (intake_thread.joinable()) intake_thread.join();
+  if (self_test_watcher.joinable()) self_test_watcher.join();
+  ControllerStatus now_st;
+  if (!cycle_done.load() && board->read(now_st) &&
+      (now_st.state == ControllerState::running || now_st.state == ControllerState::stopping)) {
+    std::fprintf(stderr, "weldctl: signal received in state %s: stopping the run first\n",
+                 to_string(now_st.state));
+    if (now_st.state == ControllerState::running)
+      for (int i = 0;
+           i < 100 && !mailbox.post({Command::stop, 0, 0, Vec7::Zero(), StopReason::shutdown}); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // At most 10 s: the ramp from the velocity limit takes max_velocity / stop_deceleration
+    // (1 s with the defaults); a stalled cycle does not keep weldctl alive for ever.
+    for (int i = 0; i < 2000 && !cycle_done.load(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (board->read(now_st) && now_st.state != ControllerState::running &&
+          now_st.state != ControllerState::stopping)
+        break;
+    }
+  }
+  cycle_quit.store(true);
   cycle.join();
   quit.store(true);
   if (watcher.joinable()) watcher.join();

@@ -2,7 +2,7 @@
 # shellcheck shell=bash
 #
 # A bench, not a test (it is not in CI). weldctl --bench-cycle (simulated drives, in-process, no
-# CAN) follows the streamed pipe-bride loop for N cycles at 1 kHz on one CPU while cyclictest runs
+# CAN) follows the streamed pipe-bride loop (mean-joint strategy, the demo's placement) for N cycles at 1 kHz on one CPU while cyclictest runs
 # for the same time at the same period and priority on the other, so both see the same machine.
 # Every few seconds weldctl's resident memory (VmRSS, /proc) is sampled. At the end: heap
 # allocations during the cycle (weldctl counts them; must be 0), the resident-memory samples
@@ -46,6 +46,15 @@ cmd_soak() {
   local weldctl="$ARCSYM_ROOT/build/release/firmware/weldctl"
   local report="$ARCSYM_ROOT/build/release/tests/bench/arcsym_bench_timing_report"
   mkdir -p "$out"
+  # The weld that repeats inside the limits: the mean-joint strategy at the assembly placement
+  # weldpath place found (the demo's, tools/arcsym.d/demo.sh), at the paper's 280 s per turn
+  # (k = 1: the demo's k = 5 at 56 s, time-scaled). The mid-joint default drifts into a joint
+  # limit within the first turn.
+  local tb="1.074223, -0.697492, 2.736508, -0.065876, 1.264820, -0.883912"
+  sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar = [$tb]|" \
+      -e 's|^k_null = .*|k_null = 1|' \
+      -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
+      "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/soak.toml"
   rm -f "$out"/weldctl.json "$out"/rss.csv "$out"/cyclictest.hist "$out"/cyclictest.json
 
   local policy="SCHED_FIFO" ct_prio=(-p "$prio")
@@ -63,7 +72,7 @@ cmd_soak() {
   cyclictest -m -q -D "$seconds" -i "$period" "${ct_prio[@]}" -a "$ct_cpu" -h 20000 \
     --histfile="$out/cyclictest.hist" --json="$out/cyclictest.json" >"$out/cyclictest.log" 2>&1 &
   local ct_pid=$!
-  "$weldctl" --bench-cycle --period-us "$period" --duration-s "$duration" --cpu "$cpu" \
+  "$weldctl" --bench-cycle --config "$out/soak.toml" --period-us "$period" --duration-s "$duration" --cpu "$cpu" \
     --priority "$prio" --json "$out/weldctl.json" >"$out/weldctl.log" 2>&1 &
   local w_pid=$!
 

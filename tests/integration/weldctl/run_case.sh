@@ -6,7 +6,8 @@
 #   reject  a path with a jump is refused before anything moves; weldctl stays idle and the
 #           drives never leave their start
 #   kill    drive 3 stops answering mid-path: weldpath reports the fault and exits non-zero,
-#           weldctl quick-stops the others and ends in fault
+#           weldctl quick-stops the others and ends in fault; its record and log run up to the
+#           fault and end with it
 # usage: run_case.sh SOURCE_ROOT BUILD_DIR CASE
 set -uo pipefail
 root=$1 build=$2 case=$3
@@ -103,6 +104,13 @@ case $case in
     check "weldpath reports the lost drive" "grep -qiE 'heartbeat|node 3' '$out/send.log'"
     check "weldctl logged the stop reason" "grep -q 'stop: heartbeat lost' '$out/target.log'"
     check "weldctl ended in fault (exit 5)" "grep -q 'weldctl-exit=5' '$out/target.log'"
+    # Nothing lost: the record runs up to the fault and ends holding in it, every row whole; the
+    # last stop the log reports is the fault's.
+    check "every record row is whole (16 fields)" "awk -F, 'NF != 16 { bad = 1 } END { exit bad }' '$out/share/executed.csv'"
+    check "the record has the path and ends in fault" \
+      "grep -q ',running$' '$out/share/executed.csv' && tail -1 '$out/share/executed.csv' | grep -q ',fault$'"
+    check "the last stop the log reports is the heartbeat loss" \
+      "grep 'stop: ' '$out/target.log' | tail -1 | grep -q 'stop: heartbeat lost'"
     ;;
 esac
 [ $fail -eq 0 ] || { echo "--- target console ---"; tail -30 "$out/target.log"; }

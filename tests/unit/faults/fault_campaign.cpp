@@ -281,6 +281,7 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
   std::int64_t first_hard_cycle = -1;
   std::int64_t first_following_cause = -1;  ///< stall or delay: may cause following error
   std::int64_t first_host_cause = -1;
+  bool host_stop_posted = false;
   std::vector<firmware::LogRecord> stops;
   const std::uint32_t hb_cycles =
       static_cast<std::uint32_t>(std::ceil(cfg.bus.heartbeat_timeout_ms * 1e-3 / dt)) + 1;
@@ -348,6 +349,12 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
       quiet_until = std::max<std::uint64_t>(quiet_until, k + hb_cycles + 5);
     }
     if (feed_ends_at >= 0 && static_cast<std::int64_t>(k) >= feed_ends_at) feeding = false;
+    // The intake, its streaming client gone before the last sample, stops the run (host lost)
+    // as soon as the mailbox takes it, rather than letting the ring run dry.
+    if (!feeding && fed < weld.samples && !host_stop_posted &&
+        ctl.status().state == ControllerState::running)
+      host_stop_posted =
+          mailbox.post({firmware::Command::stop, 0, 2, Vec7::Zero(), StopReason::host_lost});
     feed_credit = std::min(feed_credit + feed_rate, 64.0);
     const std::uint32_t before = fed;
     feed(std::floor(feed_credit));
@@ -463,8 +470,9 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
                format("path complete after %u of %u samples", st.path_index, weld.samples));
         break;
       case StopReason::path_underrun:
+      case StopReason::host_lost:
         if (first_host_cause < 0 || at < first_host_cause)
-          fail(r.cycle, "path underrun while the host was streaming ahead");
+          fail(r.cycle, format("%s while the host was streaming ahead", firmware::to_string(why)));
         break;
       case StopReason::operator_stop:
       case StopReason::none:

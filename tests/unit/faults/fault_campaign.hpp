@@ -27,7 +27,7 @@ enum class FaultType : std::uint8_t {
   bus_off,             // an error frame: bus-off
   transport,           // the CAN interface goes away
   following_error,     // an axis stops following its command
-  host_disconnect,     // the host goes mid-stream (the intake's stream ends, no last sample)
+  host_disconnect,     // the host goes mid-stream: the intake stops the run (host lost)
   host_stops_reading,  // the host reads no replies: the intake drops it once its buffer is full
   underrun,            // the host streams slower than the cycle consumes
   count_

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "arcsym/firmware/controller_status.hpp"
 #include "arcsym/types.hpp"
 
 namespace arcsym::firmware {
@@ -24,6 +25,8 @@ struct CommandRequest {
   /// the intake's validation from the current command; the cycle moves there first (joint-space
   /// approach at the configured speed), then follows the ring's samples from it.
   Vec7 start_theta = Vec7::Zero();
+  /// stop: why (operator_stop, host_lost or shutdown; anything else counts as operator_stop).
+  StopReason reason = StopReason::operator_stop;
 };
 
 class CommandMailbox {

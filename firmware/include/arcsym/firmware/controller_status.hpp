@@ -35,6 +35,8 @@ enum class StopReason : std::uint8_t {
   path_underrun,       ///< the path ring ran dry while the path was not finished
   bad_sample,          ///< a non-finite sample reached the cycle
   bus_error,           ///< the transport failed
+  host_lost,           ///< the client streaming the path went before its end (intake's stop)
+  shutdown,            ///< weldctl was told to exit (SIGTERM, SIGINT) during a run
 };
 
 const char* to_string(StopReason r);

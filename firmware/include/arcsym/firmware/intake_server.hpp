@@ -146,6 +146,7 @@ class IntakeServer {
   bool run_active_ = false;
   bool run_seen_running_ = false;
   bool stop_pending_ = false;  ///< a STOP to post as soon as the mailbox is free
+  StopReason stop_reason_ = StopReason::operator_stop;  ///< its reason (host_lost: client gone)
   int run_client_ = -1;
   std::uint32_t run_token_ = 0;     ///< the token the intake posted START with
   std::uint32_t client_token_ = 0;  ///< the token the client sent
