@@ -22,3 +22,17 @@ if(COMMAND arcsym_add_target_test)
     LABELS faults weldctl)
   set_tests_properties(faults.target.sigkill PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+# The fault campaign's handful of seeds on the Linux target: puma-drives injects each seed's
+# fault over vcan0 during a weld (weldctl --self-test), the verdict and the record are checked.
+if(COMMAND arcsym_add_target_test)
+  arcsym_add_target_test(NAME faults.target.campaign
+    FILES ${CMAKE_CURRENT_SOURCE_DIR}/campaign_guest.sh
+          ${PROJECT_SOURCE_DIR}/firmware/config/weldctl.toml
+    COMMAND sh /files/campaign_guest.sh 1 3
+    TIMEOUT 300
+    EXPECT_OUTPUT "^campaign: 3 seeds, all passed$"
+    TARGET_RUN_ARGS --cpus 2
+    LABELS faults weldctl)
+  set_tests_properties(faults.target.campaign PROPERTIES RUN_SERIAL TRUE)
+endif()
