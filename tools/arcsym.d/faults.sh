@@ -28,7 +28,7 @@ cmd_faults() {
       *) faults_usage >&2; die "faults: unknown argument '$1'" ;;
     esac
   done
-  [[ "$seeds" =~ ^[0-9]+$ ]] && [ "$seeds" -ge 1 ] || die "faults: --seeds must be a positive number"
+  if ! [[ "$seeds" =~ ^[0-9]+$ ]] || [ "$seeds" -lt 1 ]; then die "faults: --seeds must be a positive number"; fi
   cmake --preset release >/dev/null
   cmake --build --preset release --target arcsym_fault_campaign -j"$(nproc)" >&2
   "$ARCSYM_ROOT/build/release/tests/unit/faults/arcsym_fault_campaign" --seeds "$seeds" "${args[@]}"

@@ -35,7 +35,7 @@ cmd_soak() {
       *) soak_usage >&2; die "soak: unknown argument '$1'" ;;
     esac
   done
-  [[ "$cycles" =~ ^[0-9]+$ ]] && [ "$cycles" -ge 1000 ] || die "soak: --cycles must be >= 1000"
+  if ! [[ "$cycles" =~ ^[0-9]+$ ]] || [ "$cycles" -lt 1000 ]; then die "soak: --cycles must be >= 1000"; fi
   command -v cyclictest >/dev/null || die "soak: cyclictest not found (apt-get install rt-tests)"
   local ncpu ct_cpu
   ncpu=$(nproc)
@@ -92,8 +92,9 @@ cmd_soak() {
   local w_rc=0 ct_rc=0
   wait "$w_pid" || w_rc=$?
   wait "$ct_pid" || ct_rc=$?
-  [ "$w_rc" -eq 0 ] && [ -s "$out/weldctl.json" ] ||
+  if [ "$w_rc" -ne 0 ] || [ ! -s "$out/weldctl.json" ]; then
     die "soak: weldctl --bench-cycle exited $w_rc (see $out/weldctl.log)"
+  fi
   [ "$ct_rc" -eq 0 ] || die "soak: cyclictest exited $ct_rc (see $out/cyclictest.log)"
 
   "$report" --period-us "$period" --seconds "$seconds" --cpu "$cpu" --priority "$prio" \

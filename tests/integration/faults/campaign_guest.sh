@@ -28,6 +28,7 @@ failed=0
 seed=$first
 while [ "$seed" -lt $((first + count)) ]; do
   # kind node time param, drawn from the seed.
+  # shellcheck disable=SC2046 # four words on purpose
   set -- $(awk -v s="$seed" 'BEGIN { srand(s); k = int(rand() * 4); n = 1 + int(rand() * 6);
     at = 1.0 + rand() * 4.0; p = (k == 2) ? 0.02 + 0.1 * rand() : 2 + int(rand() * 10);
     printf "%d %d %.2f %s\n", k, n, at, p }')
