@@ -13,6 +13,8 @@ DhChain::DhChain(const Rows& rows) : rows_(rows) {
   for (int i = 0; i < kChainJoints; ++i) {
     cos_alpha_[i] = std::cos(rows_[i].alpha);
     sin_alpha_[i] = std::sin(rows_[i].alpha);
+    untwisted_[i] = rows_[i].alpha == 0.0;
+    no_normal_[i] = rows_[i].a == 0.0;
   }
 }
 

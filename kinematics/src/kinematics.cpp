@@ -5,13 +5,65 @@
 
 namespace arcsym {
 
+namespace {
+
+/// T <- T * A_i for DH row i at joint value theta, written out so that the products by the
+/// row's exact zeros and ones are left out: A_i's (2,0) entry is always 0; an untwisted row
+/// (alpha = 0: the virtual joint, a pure rotation about the tool z axis) has cos 1 and sin 0,
+/// so its rotation turns columns 0 and 1 only and leaves column 2 as it is; a row without a
+/// common normal (a = 0) moves the origin along z only. A product by an exact 0 adds +-0 to the
+/// other terms and one by 1 is exact, so leaving them out gives the same bits as the full 3x3
+/// product (except the sign of a result that is exactly zero). The remaining sums are added in
+/// the order Eigen's fixed-size product uses here ((t0 + t1) + t2 in rows 0 and 1, which it
+/// computes as a packet, t0 + (t1 + t2) in row 2), so a general row gives its bits too; the
+/// benchmark's agreement check and the trajectory checksums in the tests hold it to that.
+inline void dh_step(Pose& T, const DhChain& chain, int i, double theta) {
+  const DhRow& row = chain.rows()[static_cast<std::size_t>(i)];
+  const double q = theta + row.theta_offset;
+  const double ct = std::cos(q), st = std::sin(q);  // one sincos call (g++ fuses the pair)
+  Mat3& R = T.R;
+  Vec3& p = T.p;
+  // p += R * [a ct, a st, b]
+  if (chain.no_normal(i)) {
+    for (int r = 0; r < 3; ++r) p(r) += R(r, 2) * row.b;
+  } else {
+    const double x0 = row.a * ct, x1 = row.a * st, x2 = row.b;
+    p(0) += (R(0, 0) * x0 + R(0, 1) * x1) + R(0, 2) * x2;
+    p(1) += (R(1, 0) * x0 + R(1, 1) * x1) + R(1, 2) * x2;
+    p(2) += R(2, 0) * x0 + (R(2, 1) * x1 + R(2, 2) * x2);
+  }
+  // R <- R * Rz(q) Rx(alpha) = R * [ct, -st ca, st sa; st, ct ca, -ct sa; 0, sa, ca]
+  double c0[3], c1[3];
+  if (chain.untwisted(i)) {
+    for (int r = 0; r < 3; ++r) {
+      c0[r] = R(r, 0) * ct + R(r, 1) * st;
+      c1[r] = R(r, 0) * -st + R(r, 1) * ct;
+    }
+  } else {
+    const double ca = chain.cos_alpha(i), sa = chain.sin_alpha(i);
+    const double b01 = -st * ca, b11 = ct * ca, b02 = st * sa, b12 = -ct * sa;
+    double c2[3];
+    for (int r = 0; r < 2; ++r) {
+      c0[r] = R(r, 0) * ct + R(r, 1) * st;
+      c1[r] = (R(r, 0) * b01 + R(r, 1) * b11) + R(r, 2) * sa;
+      c2[r] = (R(r, 0) * b02 + R(r, 1) * b12) + R(r, 2) * ca;
+    }
+    c0[2] = R(2, 0) * ct + R(2, 1) * st;
+    c1[2] = R(2, 0) * b01 + (R(2, 1) * b11 + R(2, 2) * sa);
+    c2[2] = R(2, 0) * b02 + (R(2, 1) * b12 + R(2, 2) * ca);
+    for (int r = 0; r < 3; ++r) R(r, 2) = c2[r];
+  }
+  for (int r = 0; r < 3; ++r) {
+    R(r, 0) = c0[r];
+    R(r, 1) = c1[r];
+  }
+}
+
+}  // namespace
+
 Pose forward_kinematics(const DhChain& chain, const Vec7& theta) {
   Pose T;
-  for (int i = 0; i < kChainJoints; ++i) {
-    const Pose A = detail::rz_rx(chain.rows()[i], theta(i), chain.cos_alpha(i), chain.sin_alpha(i));
-    T.p += T.R * A.p;
-    T.R = T.R * A.R;
-  }
+  for (int i = 0; i < kChainJoints; ++i) dh_step(T, chain, i, theta(i));
   return T;
 }
 
@@ -23,9 +75,7 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   for (int i = 0; i < kChainJoints; ++i) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
-    const Pose A = detail::rz_rx(chain.rows()[i], theta(i), chain.cos_alpha(i), chain.sin_alpha(i));
-    T.p += T.R * A.p;
-    T.R = T.R * A.R;
+    dh_step(T, chain, i, theta(i));
   }
   ChainState s;
   s.tool = T;

@@ -5,7 +5,7 @@ find_package(nlohmann_json REQUIRED)
 
 # One control cycle of the core against Orocos KDL's pinv_nso job, Eigen's COD / JacobiSVD
 # pseudo-inverse and the core's own six-joint solve; all checked to agree before any timing.
-add_executable(arcsym_bench_cycle bench_cycle.cpp)
+add_executable(arcsym_bench_cycle bench_cycle.cpp cycle_before.cpp)
 target_link_libraries(arcsym_bench_cycle PRIVATE arcsym_kinematics benchmark::benchmark
                                                  nlohmann_json::nlohmann_json arcsym_warnings)
 target_include_directories(arcsym_bench_cycle SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -61,6 +61,7 @@
 #include "arcsym/initial_configuration.hpp"
 #include "arcsym/kinematics.hpp"
 #include "arcsym/pipe_bride.hpp"
+#include "cycle_before.hpp"
 
 namespace {
 
@@ -386,6 +387,24 @@ std::vector<Variant> variants() {
                  w.cs = chain_state_uncached(w.mid.config.model.chain.dh(), w.states[i].theta);
                  benchmark::DoNotOptimize(w.cs);
                }});
+  // The cycle before the straight-line LQ and the virtual-joint shortcut (cycle_before.cpp), so
+  // every run reports before and after side by side; check_agreement() demands the same bits.
+  v.push_back({"before.arcsym", "control_cycle before the straight-line LQ (bit-identical)", false,
+               [](World& w, std::size_t i) {
+                 w.out = arcsym_before::control_cycle(w.mid, w.states[i].theta, w.states[i].sample);
+                 benchmark::DoNotOptimize(w.out);
+               }});
+  v.push_back({"before.chain_state_dh", "DH chain_state before the virtual-joint shortcut", false,
+               [](World& w, std::size_t i) {
+                 w.cs =
+                     arcsym_before::chain_state(w.mid.config.model.chain.dh(), w.states[i].theta);
+                 benchmark::DoNotOptimize(w.cs);
+               }});
+  v.push_back({"before.lq_solve7", "lq_solve<7> before: loops over a runtime reflection index",
+               false, [](World& w, std::size_t i) {
+                 w.lq = arcsym_before::lq_solve7(w.cs.J, w.states[i].sample.twist, 1e-6);
+                 benchmark::DoNotOptimize(w.lq);
+               }});
   v.push_back({"timer_overhead",
                "two steady_clock::now() around nothing (included in every sample)", false,
                [](World&, std::size_t) { benchmark::ClobberMemory(); }});
@@ -444,6 +463,40 @@ bool check_agreement(World& w) {
     cache_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, q),
                                      chain_state_uncached(w.mid.config.model.chain.dh(), q));
   }
+  // The core must give the bits of the code it replaced (cycle_before.cpp): whole cycles along
+  // the path and from random configurations, and the LQ alone on their Jacobians.
+  int before_mismatch = 0;
+  auto same_cycle = [](const CycleResult& a, const CycleResult& b) {
+    return std::memcmp(a.theta_next.data(), b.theta_next.data(), sizeof(double) * 7) == 0 &&
+           std::memcmp(a.rate.data(), b.rate.data(), sizeof(double) * 7) == 0 &&
+           std::memcmp(a.tool.R.data(), b.tool.R.data(), sizeof(double) * 9) == 0 &&
+           std::memcmp(a.tool.p.data(), b.tool.p.data(), sizeof(double) * 3) == 0 &&
+           std::memcmp(&a.rcond, &b.rcond, sizeof(double)) == 0 &&
+           std::memcmp(&a.axis_error, &b.axis_error, sizeof(double)) == 0 &&
+           std::memcmp(&a.position_error, &b.position_error, sizeof(double)) == 0 &&
+           a.status == b.status;
+  };
+  for (const State& s : w.states)
+    before_mismatch += !same_cycle(control_cycle(w.mid, s.theta, s.sample),
+                                   arcsym_before::control_cycle(w.mid, s.theta, s.sample));
+  for (int trial = 0; trial < 10000; ++trial) {
+    Vec7 q;
+    for (int j = 0; j < 7; ++j) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      q(j) = (static_cast<double>(x >> 11) * 0x1.0p-53 * 2.0 - 1.0) * 3.5;
+    }
+    const State& s = w.states[static_cast<std::size_t>(trial) % w.states.size()];
+    before_mismatch += !same_cycle(control_cycle(w.mid, q, s.sample),
+                                   arcsym_before::control_cycle(w.mid, q, s.sample));
+    before_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, q),
+                                      arcsym_before::chain_state(w.mid.config.model.chain.dh(), q));
+    const Mat6x7 J = chain_state(w.mid.config.model.chain, q).J;
+    const LqSolution<7> a = lq_solve<7>(J, s.sample.twist, 1e-6);
+    const LqSolution<7> b = arcsym_before::lq_solve7(J, s.sample.twist, 1e-6);
+    before_mismatch += std::memcmp(a.x.data(), b.x.data(), sizeof(double) * 7) != 0 ||
+                       std::memcmp(a.null.data(), b.null.data(), sizeof(double) * 7) != 0 ||
+                       a.rcond != b.rcond || a.min_pivot != b.min_pivot || a.damped != b.damped;
+  }
   std::printf(
       "agreement on %zu pipe-bride states (max |rate - arcsym rate|, rad/s; tolerance %g):\n",
       w.states.size(), kAgreeTolerance);
@@ -452,9 +505,12 @@ bool check_agreement(World& w) {
   std::printf("  arcsym_six vs Eigen FullPivLU on the same six-joint system: %.3g\n", worst_six);
   std::printf("  arcsym_joints (the Puma as a joint list) vs arcsym (DH table): %.3g\n",
               worst_joints);
-  const bool ok = kdl_errors == 0 && cache_mismatch == 0 && worst_kdl <= kAgreeTolerance &&
-                  worst_cod <= kAgreeTolerance && worst_svd <= kAgreeTolerance &&
-                  worst_six <= kAgreeTolerance && worst_joints <= kAgreeTolerance &&
+  std::printf("  core vs before.* (the code it replaced): %d of %zu checks not bit-identical\n",
+              before_mismatch, w.states.size() + 40000);
+  const bool ok = kdl_errors == 0 && cache_mismatch == 0 && before_mismatch == 0 &&
+                  worst_kdl <= kAgreeTolerance && worst_cod <= kAgreeTolerance &&
+                  worst_svd <= kAgreeTolerance && worst_six <= kAgreeTolerance &&
+                  worst_joints <= kAgreeTolerance &&
                   std::isfinite(worst_kdl + worst_cod + worst_svd + worst_six + worst_joints);
   std::printf(
       "  core chain_state (cached cos/sin alpha): %d of %zu states not bit-identical to the "

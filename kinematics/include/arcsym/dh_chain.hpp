@@ -35,6 +35,12 @@ class DhChain {
   double cos_alpha(int i) const { return cos_alpha_[i]; }
   double sin_alpha(int i) const { return sin_alpha_[i]; }
 
+  /// Whether row i has no twist (alpha == 0, so cos 1 and sin 0 exactly, as the virtual joint
+  /// has) or no common normal (a == 0): chain_state() then leaves out the products by exact zeros
+  /// and ones, which cannot change a result (see chain_state()).
+  bool untwisted(int i) const { return untwisted_[i]; }
+  bool no_normal(int i) const { return no_normal_[i]; }
+
   /// The homogeneous transform of row i (0 <= i < kChainJoints) at joint value theta.
   Pose transform(int i, double theta) const;
 
@@ -42,6 +48,8 @@ class DhChain {
   Rows rows_{};
   std::array<double, kChainJoints> cos_alpha_{};
   std::array<double, kChainJoints> sin_alpha_{};
+  std::array<bool, kChainJoints> untwisted_{};
+  std::array<bool, kChainJoints> no_normal_{};
 };
 
 /// The homogeneous transform of one row, as rotation and translation (computes cos and sin of
