@@ -13,3 +13,10 @@ add_test(NAME weldpath.cell_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cell_cli_test.sh $<TARGET_FILE:weldpath>
                  ${PROJECT_SOURCE_DIR}/firmware/cells ${CMAKE_CURRENT_BINARY_DIR}/cell_cli)
 set_tests_properties(weldpath.cell_cli PROPERTIES LABELS unit)
+
+# The trajectories to the bit (checksums of `simulate` for the Puma's three strategies and two
+# joint-list cells), so a speed-up of the core cannot move them unnoticed.
+add_test(NAME weldpath.checksums
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checksums_test.sh $<TARGET_FILE:weldpath>
+                 ${PROJECT_SOURCE_DIR}/firmware/cells ${CMAKE_CURRENT_BINARY_DIR}/checksums)
+set_tests_properties(weldpath.checksums PROPERTIES LABELS unit)
