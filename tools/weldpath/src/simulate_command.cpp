@@ -2,10 +2,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 
 #include <unistd.h>
 
@@ -146,9 +148,24 @@ int run_simulate(const SimulateArgs& a) {
   if (!a.no_plots) {
     const std::string title = path->name() + " on " + cell.name + ", strategy " + a.strategy +
                               ", " + std::to_string(o.turns) + " turn(s)";
-    plot_joints({{csv, "strategy " + a.strategy}}, cfg.model.limits, r.theta_bar, title,
-                a.out + "/joints.png");
-    plot_task(csv, title, a.out + "/task.png");
+    // The two pictures are independent gnuplot runs: draw them at once.
+    std::exception_ptr task_error;
+    std::thread task([&] {
+      try {
+        plot_task(csv, title, a.out + "/task.png");
+      } catch (...) {
+        task_error = std::current_exception();
+      }
+    });
+    try {
+      plot_joints({{csv, "strategy " + a.strategy}}, cfg.model.limits, r.theta_bar, title,
+                  a.out + "/joints.png");
+    } catch (...) {
+      task.join();
+      throw;
+    }
+    task.join();
+    if (task_error) std::rethrow_exception(task_error);
   }
   if (!a.quiet) {
     std::printf("%s on %s, strategy %s, %d turn(s), %zu cycles of %.3g ms simulated in %.3f s\n",
