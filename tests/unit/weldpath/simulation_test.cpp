@@ -57,6 +57,29 @@ TEST(Simulation, MeanStrategyIteratesToAFixedPoint) {
   EXPECT_LT((mean - r.theta_bar).cwiseAbs().maxCoeff(), 1e-8);
 }
 
+TEST(Simulation, AndersonMixingReachesTheSameFixedPointInFewerTurns) {
+  // At a placement where the plain iteration contracts slowly, the mixed one must stop at the
+  // same theta_Lambda (both to the tolerance: |g(x) - x| below it) in fewer turns; a mixing
+  // that converged elsewhere, or not at all, or that gave up the plain test, fails here.
+  const auto path = make_pipe_bride();
+  SimulationOptions o = options(arcsym::Strategy::mean, 1);
+  o.controller.dt = 0.04;
+  o.placement.p << 0.2, 0.0, 0.2;
+  o.mean_max_iterations = 300;
+  o.mean_tolerance = 1e-9;
+  const SimulationResult plain = simulate(*path, o);
+  o.mean_acceleration = 3;
+  const SimulationResult mixed = simulate(*path, o);
+  ASSERT_TRUE(plain.mean_converged);
+  ASSERT_TRUE(mixed.mean_converged);
+  EXPECT_LT(mixed.mean_iterations, plain.mean_iterations);
+  EXPECT_LT((mixed.theta_bar - plain.theta_bar).cwiseAbs().maxCoeff(), 1e-7);
+  arcsym::Vec6 mean = arcsym::Vec6::Zero();
+  for (int k = 0; k < mixed.steps_per_turn; ++k) mean += mixed.rows[k].theta.head<6>();
+  mean /= mixed.steps_per_turn;
+  EXPECT_LT((mean - mixed.theta_bar).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 TEST(Simulation, RejectsACycleThatDoesNotDivideThePath) {
   const auto path = make_pipe_bride();
   SimulationOptions o = options(arcsym::Strategy::mid, 1);

@@ -1,10 +1,13 @@
 #include "place_command.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -172,6 +175,9 @@ nlohmann::json placement_json(const PlaceResult& r, const PlaceOptions& o,
   j["theta_R_rad"] = array_of(o.controller.model.theta_R);
   j["objective"] = v.objective;
   j["objective_definition"] = "|W^1/2 (theta_Lambda - theta_R)|, W_ii = 1/dev_i^2";
+  j["searched_for"] = o.objective == PlaceObjective::margin
+                          ? "margin: the widest smallest joint-limit margin over the checked turns"
+                          : "distance: the smallest objective (eq. 11)";
   j["allowable_deviation_rad"] = array_of(o.controller.allowable_deviation);
   j["feasible"] = v.feasible;
   j["reason"] = v.reason;
@@ -190,6 +196,7 @@ nlohmann::json placement_json(const PlaceResult& r, const PlaceOptions& o,
   j["bounds"] = {
       {"lo", params_json(o.bounds.lo)}, {"hi", params_json(o.bounds.hi)}, {"tilt", o.bounds.tilt}};
   j["search_cycle_ms"] = o.search_cycle_s * 1e3;
+  j["search_mixing"] = o.search_mean_acceleration;
   j["verify_cycle_ms"] = o.verify_cycle_s * 1e3;
   j["rcond_floor"] = o.rcond_floor;
   j["k_null"] = o.controller.k_null;
@@ -255,7 +262,20 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
        "threads for the pre-scan and heat map (0: up to 4); the result does not depend on it")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
+  s->add_option("--objective", a.objective,
+                "what the search minimises on feasible placements: distance (eq. 11, "
+                "|W^1/2 (theta_Lambda - theta_R)|, the paper's) or margin (the placement with the "
+                "widest smallest joint-limit margin over the checked turns)")
+      ->check(CLI::IsMember({"distance", "margin"}))
+      ->capture_default_str();
+  s->add_option("--search-mixing", a.search_mixing,
+                "Anderson mixing depth of each candidate's eq. 8 iteration in the search (0: "
+                "the plain iteration, as before; the fine-cycle check always iterates plainly)")
+      ->check(CLI::Range(0, 5))
+      ->capture_default_str();
   s->add_flag("--quiet", a.quiet, "no progress on stderr");
+  s->add_flag("--progress", a.progress,
+              "a progress bar with the time left on stderr even when it is not a terminal");
 }
 
 int run_place(const PlaceArgs& a) {
@@ -265,6 +285,8 @@ int run_place(const PlaceArgs& a) {
   arcsym::firmware::apply_cell(cell, o.controller);
   o.seed = home_seed(cell);
   o.margin = a.margin;
+  o.search_mean_acceleration = a.search_mixing;
+  o.objective = a.objective == "margin" ? PlaceObjective::margin : PlaceObjective::distance;
   o.max_evals = a.max_evals;
   o.check_turns = a.turns;
   o.search_cycle_s = a.search_cycle_ms * 1e-3;
@@ -289,20 +311,47 @@ int run_place(const PlaceArgs& a) {
   }
   o.jobs = a.jobs > 0 ? a.jobs
                       : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1U, 4U));
-  const bool tty = isatty(fileno(stderr)) != 0;
+  // On a terminal (or with --progress) a bar rewritten in place with the time left in the
+  // phase; in a log a line per 10 evaluations, per phase and per improvement. Evaluations finish
+  // on several threads, hence the lock.
+  const bool tty = a.progress || isatty(fileno(stderr)) != 0;
   if (!a.quiet) {
-    o.on_progress = [tty, last_phase = std::string(), best_shown = 1e300](
-                        const std::string& phase, int n, int budget, double best,
-                        double value) mutable {
-      // On a terminal one line rewritten in place; in a log a line per 10 evaluations, per phase
-      // and per improvement.
-      const bool show = tty || phase != last_phase || n % 10 == 0 || best < best_shown;
-      if (!show) return;
-      std::fprintf(stderr, "%splace: %-11s %4d/%-4d best %10.4f  last %10.4f%s", tty ? "\r" : "",
-                   phase.c_str(), n, budget, best, value, tty ? "  " : "\n");
+    struct Progress {
+      std::mutex m;
+      std::string phase;
+      double best_shown = 1e300;
+      std::chrono::steady_clock::time_point phase_start;
+      int phase_first = 0;
+    };
+    auto state = std::make_shared<Progress>();
+    o.on_progress = [tty, state](const std::string& phase, int n, int budget, double best,
+                                 double value) {
+      std::lock_guard<std::mutex> lock(state->m);
+      const auto now = std::chrono::steady_clock::now();
+      const bool new_phase = phase != state->phase;
+      // The search's two phases share one budget: its clock starts at the first evaluation.
+      if (new_phase && !(phase == "nelder-mead" && state->phase == "lattice")) {
+        state->phase_start = now;
+        state->phase_first = n - 1;
+      }
+      if (tty) {
+        const double elapsed = std::chrono::duration<double>(now - state->phase_start).count();
+        const int done = n - state->phase_first;
+        const double left = done > 0 ? elapsed / done * std::max(0, budget - n) : 0.0;
+        constexpr int kWidth = 24;
+        const int filled = budget > 0 ? std::clamp(kWidth * n / budget, 0, kWidth) : kWidth;
+        char bar[kWidth + 1];
+        for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
+        bar[kWidth] = '\0';
+        std::fprintf(stderr, "\rplace: %-11s [%s] %4d/%-4d best %9.4f  about %4.0f s left  ",
+                     phase.c_str(), bar, n, budget, best, left);
+      } else if (new_phase || n % 10 == 0 || best < state->best_shown) {
+        std::fprintf(stderr, "place: %-11s %4d/%-4d best %10.4f  last %10.4f\n", phase.c_str(), n,
+                     budget, best, value);
+      }
       std::fflush(stderr);
-      last_phase = phase;
-      best_shown = std::min(best_shown, best);
+      state->phase = phase;
+      state->best_shown = std::min(state->best_shown, best);
     };
   }
 
@@ -310,12 +359,18 @@ int run_place(const PlaceArgs& a) {
   std::filesystem::create_directories(a.out, ec);
   if (ec) throw std::runtime_error("cannot create " + a.out + ": " + ec.message());
 
-  PlaceResult r = optimise_placement(*path, o);
+  // The heat map is made around the answer while the answer is verified; if the verification
+  // settles on another candidate it is made again around that one.
   std::vector<PlacementEvaluation> grid;
-  if (a.heatmap > 0) {
-    PlaceOptions go = o;
-    grid = objective_grid(*path, go, r.best.params, a.heatmap, a.heatmap);
-  }
+  PlacementParams grid_at;
+  if (a.heatmap > 0)
+    o.during_verify = [&](const PlacementParams& at) {
+      grid = objective_grid(*path, o, at, a.heatmap, a.heatmap);
+      grid_at = at;
+    };
+  PlaceResult r = optimise_placement(*path, o);
+  if (a.heatmap > 0 && (grid.empty() || grid_at.array() != r.best.params.array()))
+    grid = objective_grid(*path, o, r.best.params, a.heatmap, a.heatmap);
   if (o.on_progress && tty) std::fprintf(stderr, "\n");
   {
     std::ofstream f(a.out + "/placement.json");

@@ -31,8 +31,11 @@ struct PlaceArgs {
   double max_axis_error = 1e-6;  ///< [rad]
   int lattice = 3;
   int heatmap = 15;
-  int jobs = 0;  ///< 0: hardware threads, at most 4
+  int jobs = 0;                        ///< 0: hardware threads, at most 4
+  std::string objective = "distance";  ///< distance (eq. 11) or margin
+  int search_mixing = 3;  ///< Anderson depth of the search's eq. 8 iteration (0: plain)
   bool quiet = false;
+  bool progress = false;  ///< the progress bar even when stderr is not a terminal
 };
 
 void add_place_command(CLI::App& app, PlaceArgs& args);

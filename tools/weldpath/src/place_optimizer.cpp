@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -107,6 +108,7 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
     SimulationOptions so = placement_simulation_options(
         o, p, e.cycle_s, o.check_turns, verify ? o.verify_mean_tolerance : o.search_mean_tolerance);
     if (first_guess) so.theta_bar = *first_guess;
+    if (!verify) so.mean_acceleration = o.search_mean_acceleration;
     r = simulate(path, so);
   } catch (const std::runtime_error& ex) {
     e.reason = std::string("unreachable: ") + ex.what();
@@ -206,7 +208,7 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
   }
   e.feasible = why.empty();
   e.penalty = e.feasible ? 0.0 : kInfeasibleStep + v;
-  e.value = e.objective + e.penalty;
+  e.value = (o.objective == PlaceObjective::margin ? -e.min_margin : e.objective) + e.penalty;
   for (std::size_t i = 0; i < why.size(); ++i) e.reason += (i ? "; " : "") + why[i];
   e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;
@@ -268,16 +270,6 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
   const std::vector<int> dims = active_dims(o.bounds);
   const auto lo = o.bounds.lo.array(), hi = o.bounds.hi.array();
   double best_value = std::numeric_limits<double>::infinity();
-  auto record = [&](const PlacementEvaluation& e, const char* phase) {
-    res.history.push_back(e);
-    if (e.value < best_value) {
-      best_value = e.value;
-      res.best = e;
-    }
-    if (o.on_progress)
-      o.on_progress(phase, static_cast<int>(res.history.size()), o.max_evals, best_value, e.value);
-  };
-
   // 1. The start (the paper's placement unless told otherwise) and a lattice of cell centres,
   //    n points per searched coordinate with n^d at most half the budget.
   std::vector<PlacementParams> points{clamp_to(o.bounds, o.start)};
@@ -328,6 +320,17 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return better(res.history[a], res.history[b]);
     });
+    // Progress of the runs below, from whichever thread finished an evaluation.
+    std::mutex progress_mutex;
+    int nm_done = static_cast<int>(res.history.size());
+    double nm_best = best_value;
+    const std::function<void(const PlacementEvaluation&)> progress =
+        [&](const PlacementEvaluation& e) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          ++nm_done;
+          nm_best = std::min(nm_best, e.value);
+          if (o.on_progress) o.on_progress("nelder-mead", nm_done, o.max_evals, nm_best, e.value);
+        };
     const int starts = 3;
     std::vector<std::size_t> chosen;
     for (std::size_t i : order) {
@@ -336,12 +339,10 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
       chosen.push_back(i);
     }
     nlopt::srand(20240601);  // NM draws nothing at random; fixed anyway
-    int run = 0;
-    for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
-      const int left = o.max_evals - static_cast<int>(res.history.size());
-      if (left <= 0) break;
-      const int budget = left / static_cast<int>(chosen.size() - ci);
-      if (budget < d + 2) continue;
+    // One Nelder-Mead run from history[chosen[ci]] with `budget` evaluations; its evaluations in
+    // order. Runs share nothing, so they may run at once.
+    auto nelder_mead = [&](std::size_t ci, int budget) {
+      std::vector<PlacementEvaluation> evals;
       nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(d));
       std::vector<double> lb(static_cast<std::size_t>(d)), ub(lb), x0(lb), step(lb), xtol(lb);
       const auto start = res.history[chosen[ci]].params.array();
@@ -365,19 +366,19 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
         const PlaceOptions* o;
         const std::vector<int>* dims;
         std::array<double, 6> base;
-        std::function<void(const PlacementEvaluation&)> record;
-      } ctx{&path, &o, &dims, start,
-            [&](const PlacementEvaluation& e) { record(e, "nelder-mead"); }};
+        std::vector<PlacementEvaluation>* evals;
+        std::function<void(const PlacementEvaluation&)> done;
+      } ctx{&path, &o, &dims, start, &evals, progress};
       opt.set_min_objective(
           [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
             auto* c = static_cast<Ctx*>(data);
             auto a = c->base;
             for (std::size_t k = 0; k < x.size(); ++k)
               a[static_cast<std::size_t>((*c->dims)[k])] = x[k];
-            const PlacementEvaluation e =
-                evaluate_placement(*c->path, *c->o, PlacementParams::from_array(a), Stage::search);
-            c->record(e);
-            return e.value;
+            c->evals->push_back(
+                evaluate_placement(*c->path, *c->o, PlacementParams::from_array(a), Stage::search));
+            c->done(c->evals->back());
+            return c->evals->back().value;
           },
           &ctx);
       double f = 0.0;
@@ -386,6 +387,50 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
       } catch (const nlopt::roundoff_limited&) {
         // NM stalls on a penalty plateau: the best point so far stands.
       } catch (const nlopt::forced_stop&) {
+      }
+      return evals;
+    };
+    // The runs one after the other give run ci the budget left over by the runs before it,
+    // shared evenly among the runs still to come. They are started at once (on o.jobs threads)
+    // with the budgets they get when every earlier run spends its whole share, which is what
+    // usually happens; a run whose budget turns out different (an earlier one stopped early) is
+    // run again with the right one. Either way the history is what the serial loop made.
+    const std::size_t runs = chosen.size();
+    std::vector<int> guess(runs, 0);
+    {
+      int left = o.max_evals - static_cast<int>(res.history.size());
+      for (std::size_t ci = 0; ci < runs && left > 0; ++ci) {
+        guess[ci] = left / static_cast<int>(runs - ci);
+        if (guess[ci] >= d + 2) left -= guess[ci];
+      }
+    }
+    std::vector<std::vector<PlacementEvaluation>> speculative(runs);
+    {
+      std::atomic<std::size_t> next{0};
+      auto work = [&] {
+        for (std::size_t ci = next++; ci < runs; ci = next++)
+          if (guess[ci] >= d + 2) speculative[ci] = nelder_mead(ci, guess[ci]);
+      };
+      const int threads = std::clamp(o.jobs, 1, static_cast<int>(std::max<std::size_t>(runs, 1)));
+      std::vector<std::thread> pool;
+      for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+      work();
+      for (std::thread& t : pool) t.join();
+    }
+    int run = 0;
+    for (std::size_t ci = 0; ci < runs; ++ci) {
+      const int left = o.max_evals - static_cast<int>(res.history.size());
+      if (left <= 0) break;
+      const int budget = left / static_cast<int>(runs - ci);
+      if (budget < d + 2) continue;
+      const std::vector<PlacementEvaluation> evals =
+          budget == guess[ci] ? std::move(speculative[ci]) : nelder_mead(ci, budget);
+      for (const PlacementEvaluation& e : evals) {
+        res.history.push_back(e);
+        if (e.value < best_value) {
+          best_value = e.value;
+          res.best = e;
+        }
       }
       ++run;
     }
@@ -416,6 +461,24 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
     if (distinct) candidates.push_back(i);
   }
   const PlacementEvaluation first = res.best;
+  // Other work that needs the answer (the heat map around it) runs beside the fine-cycle check
+  // on the search's best point, which is the answer unless the check moves it.
+  std::exception_ptr side_error;
+  std::thread side;
+  if (o.during_verify)
+    side = std::thread([&] {
+      try {
+        o.during_verify(first.params);
+      } catch (...) {
+        side_error = std::current_exception();
+      }
+    });
+  struct Join {
+    std::thread& t;
+    ~Join() {
+      if (t.joinable()) t.join();
+    }
+  } join{side};
   for (std::size_t c : candidates) {
     const PlacementEvaluation& cand = res.history[c];
     if (o.on_progress)
@@ -434,6 +497,8 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
     res.best = first;  // none verified: report the search's best and its fine-cycle figures
     res.verified = evaluate_placement(path, o, first.params, Stage::verify, &first.theta_lambda);
   }
+  if (side.joinable()) side.join();
+  if (side_error) std::rethrow_exception(side_error);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -48,7 +48,14 @@ inline constexpr double kUnreachablePenalty = 1e3;  ///< value of a placement th
 /// seed `weldpath simulate` uses, so both commands start from the same configuration.
 arcsym::Vec7 paper_seed();
 
+/// What the search minimises on feasible placements.
+enum class PlaceObjective {
+  distance,  ///< eq. 11: |W^1/2 (theta_Lambda - theta_R)| (the paper's, the default)
+  margin,    ///< minus the smallest joint-limit margin over all checked turns [rad]
+};
+
 struct PlaceOptions {
+  PlaceObjective objective = PlaceObjective::distance;
   /// Controller (gains, weights, model) for every run; strategy and dt are set per run.
   arcsym::ControllerConfig controller;
   arcsym::Vec7 seed = paper_seed();  ///< IK seed of the first pose
@@ -68,12 +75,18 @@ struct PlaceOptions {
   int mean_max_iterations =
       300;  ///< the fixed point contracts slowly at some placements (0.85 per iteration)
   double search_mean_tolerance = 1e-6;  ///< theta_Lambda accuracy of the search (~1e-5 rad)
+  /// Anderson mixing depth of the search's eq. 8 iteration (SimulationOptions::
+  /// mean_acceleration; 0: the plain iteration). The fine-cycle check always iterates plainly.
+  int search_mean_acceleration = 3;
   double verify_mean_tolerance = 1e-9;  ///< and of the final check (weldpath simulate's default)
   PlacementBounds bounds;
   PlacementParams start;   ///< the search's first start (default: the paper's placement)
   int lattice_points = 3;  ///< per searched dimension, for the deterministic pre-scan
   int max_evals = 200;     ///< bound on search evaluations (lattice + local search)
   int jobs = 1;  ///< threads for the lattice and the heat map (results do not depend on it)
+  /// Work run on a thread of its own while the answer is checked at the fine cycle, given the
+  /// search's best placement (the answer unless that check moves it): the heat map around it.
+  std::function<void(const PlacementParams&)> during_verify;
   /// Progress: (phase, evaluations so far, budget, best value so far, last evaluation).
   std::function<void(const std::string&, int, int, double, double)> on_progress;
 };
@@ -87,7 +100,9 @@ struct PlacementEvaluation {
   arcsym::Vec6 branch_shift = arcsym::Vec6::Zero();  ///< multiples of 2 pi added per joint
   double objective = 0.0;                            ///< |W^1/2 (theta_Lambda - theta_R)|
   double penalty = 0.0;                              ///< 0 when feasible
-  double value = 0.0;  ///< objective + penalty: what the search minimises
+  /// (objective, or -min_margin under PlaceObjective::margin) + penalty: what the search
+  /// minimises
+  double value = 0.0;
   bool feasible = false;
   bool mean_converged = false;
   int mean_iterations = 0;

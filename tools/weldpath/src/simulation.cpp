@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/QR>
+
 #include "arcsym/kinematics.hpp"
 
 namespace weldpath {
@@ -113,17 +115,54 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
   if (cfg.strategy == arcsym::Strategy::mean) {
     // Eq. 8 by fixed-point iteration: start from theta_R, run a turn, take its mean, repeat.
     Vec6 bar = first_bar;
+    // Anderson mixing (o.mean_acceleration > 0): the next guess is the combination of the last
+    // few images g(x) whose residuals g(x) - x cancel best in least squares, instead of the
+    // last image alone. Stopping is the same test on the same quantity (|g(x) - x| below the
+    // tolerance, g(x) the answer), so both converge to the fixed point to the same tolerance;
+    // the mixing needs far fewer turns where the plain iteration contracts slowly.
+    const int m = std::clamp(o.mean_acceleration, 0, 5);
+    Vec6 xs[6], gs[6];  // the last m + 1 guesses and their images
+    int stored = 0;
+    double last_residual = std::numeric_limits<double>::infinity();
     for (int i = 1; i <= o.mean_max_iterations; ++i) {
       cfg.theta_bar = bar;
       const Vec6 next = mean_over_turn(arcsym::make_controller(cfg), path, o, steps);
       const double change = (next - bar).cwiseAbs().maxCoeff();
-      bar = next;
       r.mean_iterations = i;
       if (o.on_mean_iteration) o.on_mean_iteration(i, change);
-      if (change < o.mean_tolerance) {
-        r.mean_converged = true;
-        break;
+      if (change < o.mean_tolerance || m == 0 || !std::isfinite(change)) {
+        bar = next;
+        if (change < o.mean_tolerance) {
+          r.mean_converged = true;
+          break;
+        }
+        continue;
       }
+      // A residual that grew means the history describes the map badly here: start again.
+      if (change > last_residual) stored = 0;
+      last_residual = change;
+      if (stored == m + 1) {
+        for (int k = 1; k <= m; ++k) xs[k - 1] = xs[k], gs[k - 1] = gs[k];
+        --stored;
+      }
+      xs[stored] = bar;
+      gs[stored] = next;
+      ++stored;
+      if (stored < 2) {
+        bar = next;
+        continue;
+      }
+      // min |f_last - dF gamma|, f = g - x, dF's columns the differences of successive f.
+      const int cols = stored - 1;
+      Eigen::Matrix<double, 6, Eigen::Dynamic> dF(6, cols), dG(6, cols);
+      for (int k = 0; k < cols; ++k) {
+        dF.col(k) = (gs[k + 1] - xs[k + 1]) - (gs[k] - xs[k]);
+        dG.col(k) = gs[k + 1] - gs[k];
+      }
+      const Vec6 f = gs[stored - 1] - xs[stored - 1];
+      const Eigen::VectorXd gamma = dF.completeOrthogonalDecomposition().solve(f);
+      const Vec6 mixed = gs[stored - 1] - dG * gamma;
+      bar = mixed.allFinite() ? mixed : next;
     }
     cfg.theta_bar = bar;
   }

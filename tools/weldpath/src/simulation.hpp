@@ -23,7 +23,11 @@ struct SimulationOptions {
   std::optional<arcsym::Vec6> theta_bar;
   int mean_max_iterations = 60;  ///< eq. 8 fixed-point iteration bound
   double mean_tolerance = 1e-9;  ///< stop when theta_Lambda moves less than this [rad]
-  double limit_margin = 0.0;     ///< margin the limits check demands [rad]
+  /// 0: the plain eq. 8 iteration (theta-bar <- the last turn's mean, as the paper does it);
+  /// m > 0 (at most 5): Anderson mixing over the last m steps, the same fixed point to the same
+  /// tolerance in fewer turns (the placement search uses it; other bits than the plain one).
+  int mean_acceleration = 0;
+  double limit_margin = 0.0;  ///< margin the limits check demands [rad]
   /// Called after each mean-joint iteration (iteration, change) for a progress display.
   std::function<void(int, double)> on_mean_iteration;
 };
