@@ -25,6 +25,8 @@ usage: tools/arcsym bench [options]
   --no-callgrind   skip the callgrind instruction counts
   --no-timing      skip cyclictest/weldctl
   --no-target      skip the SocketCAN round trip inside the Linux target (qemu, ~1 min)
+  --no-weldpath    skip the weldpath simulate timings
+  --place          also time weldpath place with its defaults (a minute or more per run)
   --target-cycles N   cycles (and can-utils bursts) per phase in the target (default 2500)
   --target-cycle-ms M cycle period in the target (default 4, the classical-CAN default)
   --target-cpus N     virtual CPUs of the target (default 1; see docs/performance.md)
@@ -56,7 +58,7 @@ bench_callgrind() {
   log "bench: callgrind instruction counts ($cycles calls per variant)"
   {
     printf '{\n  "tool": "valgrind --tool=callgrind --instr-atstart=no",\n  "calls": %d,\n  "variants": {' "$cycles"
-    for v in arcsym kdl_pinv_nso eigen_cod eigen_svd arcsym_six arcsym_joints; do
+    for v in arcsym before.arcsym kdl_pinv_nso eigen_cod eigen_svd arcsym_six arcsym_joints; do
       valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v.%p" \
         "$exe" --callgrind "$v" --cycles "$cycles" >"$dir/$v.log" 2>&1 ||
         die "bench: callgrind run of $v failed (see $dir/$v.log)"
@@ -81,7 +83,66 @@ bench_callgrind() {
     printf '\n  }\n}\n'
   } >"$out/callgrind.json"
   rm -f "$dir"/*.[0-9]*.[0-9]* 2>/dev/null || true
-  sed -n 's/^ *"\([a-z_]*\)": {"instructions_per_call": \([0-9.]*\).*/  \1: \2 instructions per call/p' "$out/callgrind.json" >&2
+  sed -n 's/^ *"\([a-z_.]*\)": {"instructions_per_call": \([0-9.]*\).*/  \1: \2 instructions per call/p' "$out/callgrind.json" >&2
+}
+
+# The offline tools where a user waits: `weldpath simulate` of one 280 s pipe-bride turn (its own
+# compute figure and the whole command with CSV and pictures) and, with --place, `weldpath place`
+# with its defaults against the same command with the search's plain eq. 8 iteration
+# (--search-mixing 0). Repeated, medians, in build/bench/weldpath.json.
+bench_weldpath() {
+  local out=$1 place=$2 runs=$3
+  local w="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath" dir="$out/weldpath" i
+  rm -rf "$dir" && mkdir -p "$dir"
+  log "bench: weldpath simulate, one 280 s turn at 4 ms, $runs runs"
+  local sim_compute=() sim_wall=() sim_noplot=() place_new=() place_plain=()
+  now() { date +%s.%N; }
+  for i in $(seq "$runs"); do
+    local t0 t1
+    t0=$(now)
+    "$w" simulate --turns 1 --cycle-ms 4 --out "$dir/sim" >"$dir/sim.txt" 2>/dev/null ||
+      die "bench: weldpath simulate failed"
+    t1=$(now)
+    sim_wall+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.4f", b-a}')")
+    sim_compute+=("$(sed -n 's/.* simulated in \([0-9.]*\) s$/\1/p' "$dir/sim.txt")")
+    t0=$(now)
+    "$w" simulate --turns 1 --cycle-ms 4 --no-plots --quiet --out "$dir/sim-np" 2>/dev/null ||
+      die "bench: weldpath simulate --no-plots failed"
+    t1=$(now)
+    sim_noplot+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.4f", b-a}')")
+  done
+  if [ "$place" -eq 1 ]; then
+    log "bench: weldpath place, defaults, against --search-mixing 0, $runs runs each, in turn"
+    for i in $(seq "$runs"); do
+      local t0 t1
+      t0=$(now)
+      "$w" place --quiet --out "$dir/place" >"$dir/place.txt" 2>&1 || true
+      t1=$(now)
+      place_new+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}')")
+      t0=$(now)
+      "$w" place --quiet --search-mixing 0 --out "$dir/place-plain" >"$dir/place-plain.txt" 2>&1 || true
+      t1=$(now)
+      place_plain+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}')")
+    done
+  fi
+  median() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END{if (NR==0) print "null"; else if (NR%2) print v[(NR+1)/2]; else printf "%.4f\n", (v[NR/2]+v[NR/2+1])/2}'; }
+  local c
+  c=$(median "${sim_compute[@]}")
+  cat >"$out/weldpath.json" <<EOF2
+{
+  "runs": $runs,
+  "simulate_command": "weldpath simulate --turns 1 --cycle-ms 4 (70,000 cycles, 280 s of weld)",
+  "simulate_compute_s_median": $c,
+  "simulate_real_time_factor": $(awk -v c="$c" 'BEGIN{printf "%.0f", 280/c}'),
+  "simulate_whole_command_s_median": $(median "${sim_wall[@]}"),
+  "simulate_no_plots_s_median": $(median "${sim_noplot[@]}"),
+  "place_command": "weldpath place (defaults) against weldpath place --search-mixing 0",
+  "place_s_median": $(median "${place_new[@]}"),
+  "place_plain_iteration_s_median": $(median "${place_plain[@]}"),
+  "loadavg": "$(cat /proc/loadavg)"
+}
+EOF2
+  cat "$out/weldpath.json" >&2
 }
 
 # How weldctl can be run for timing: prints the reason when it cannot.
@@ -260,7 +321,7 @@ EOF
 cmd_bench() {
   local seconds=${ARCSYM_BENCH_SECONDS:-60} rounds=${ARCSYM_BENCH_ROUNDS:-600}
   local periods="1000 250" cpu=1 drive_cpu=0 prio=80 config=""
-  local do_compute=1 do_callgrind=1 do_timing=1 do_target=1
+  local do_compute=1 do_callgrind=1 do_timing=1 do_target=1 do_weldpath=1 do_place=0
   local target_cycles=2500 target_cycle_ms=4 target_cpus=1
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -275,6 +336,8 @@ cmd_bench() {
       --no-callgrind) do_callgrind=0 ;;
       --no-timing) do_timing=0 ;;
       --no-target) do_target=0 ;;
+      --no-weldpath) do_weldpath=0 ;;
+      --place) do_place=1 ;;
       --target-cycles) target_cycles=${2:?}; shift ;;
       --target-cycle-ms) target_cycle_ms=${2:?}; shift ;;
       --target-cpus) target_cpus=${2:?}; shift ;;
@@ -289,7 +352,7 @@ cmd_bench() {
   cmd_setup
   log "bench: building release (benchmarks, and weldctl if the tree has it)"
   cmake --preset release >/dev/null
-  cmake --build build/release --target arcsym_bench_cycle arcsym_bench_timing_report ||
+  cmake --build build/release --target arcsym_bench_cycle arcsym_bench_timing_report weldpath ||
     die "bench: building the benchmarks failed"
   if cmake --build build/release --target help 2>/dev/null | grep -q '^weldctl:'; then
     cmake --build build/release --target weldctl || log "bench: weldctl did not build: no cycle timing for it"
@@ -302,6 +365,7 @@ cmd_bench() {
   local report="$ARCSYM_ROOT/build/release/tests/bench/arcsym_bench_timing_report"
   [ $do_compute -eq 0 ] || bench_compute "$out" "$exe" "$rounds"
   [ $do_compute -eq 0 ] || [ $do_callgrind -eq 0 ] || bench_callgrind "$out" "$exe"
+  [ $do_weldpath -eq 0 ] || bench_weldpath "$out" "$do_place" "$([ "$rounds" -ge 600 ] && echo 5 || echo 3)"
   [ $do_timing -eq 0 ] || bench_timing "$out" "$report" "$seconds" "$periods" "$cpu" "$drive_cpu" "$prio" "$config"
   [ $do_target -eq 0 ] || bench_target "$out" "$target_cycles" "$target_cycle_ms" "$target_cpus"
   bench_plots "$out" "$periods"
