@@ -125,7 +125,10 @@ bench_weldpath() {
       place_plain+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}')")
     done
   fi
-  median() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END{if (NR==0) print "null"; else if (NR%2) print v[(NR+1)/2]; else printf "%.4f\n", (v[NR/2]+v[NR/2+1])/2}'; }
+  median() {
+    [ $# -gt 0 ] || { echo null; return; }
+    printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END{if (NR==0) print "null"; else if (NR%2) print v[(NR+1)/2]; else printf "%.4f\n", (v[NR/2]+v[NR/2+1])/2}'
+  }
   local c
   c=$(median "${sim_compute[@]}")
   cat >"$out/weldpath.json" <<EOF2
