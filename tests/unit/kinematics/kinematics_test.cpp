@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iterator>
 
 #include "arcsym/kinematics.hpp"
 #include "arcsym/path_sample.hpp"
@@ -69,14 +70,25 @@ TEST(Kinematics, ChainTransformGivesTheBitsOfDhTransformOfItsRow) {
   std::uniform_real_distribution<double> u(-4.0, 4.0);
   DhChain::Rows random_rows;
   for (DhRow& r : random_rows) r = {u(rng), u(rng), u(rng), u(rng)};
-  for (const DhChain& chain : {puma560_welding_torch().chain.dh(), DhChain(random_rows), DhChain()}) {
+  const DhChain chains[] = {puma560_welding_torch().chain.dh(), DhChain(random_rows), DhChain()};
+  for (const DhChain& chain : chains) {
     for (int trial = 0; trial < 2000; ++trial) {
       const Vec7 q = test::random_joints(rng, 4.0);
       for (int i = 0; i < kChainJoints; ++i)
         ASSERT_TRUE(same_bits(chain.transform(i, q(i)), dh_transform(chain.rows()[i], q(i))))
             << "row " << i + 1 << " trial " << trial;
-      ASSERT_TRUE(same_bits(forward_kinematics(chain, q), fk_from_rows(chain, q)));
-      ASSERT_TRUE(same_bits(chain_state(chain, q).tool, fk_from_rows(chain, q)));
+      // The DH step leaves out products by a row's exact zeros and ones, which can change only
+      // the sign of a result that is exactly zero. Table 1 and the random rows have no such
+      // results, so they must give the old bits; the all-zero chain makes exact zeros
+      // everywhere, so there the values must be equal (-0 == +0) and only zeros may differ.
+      const bool zero_chain = &chain == &*std::prev(std::end(chains));
+      const Pose old = fk_from_rows(chain, q);
+      for (const Pose& now : {forward_kinematics(chain, q), chain_state(chain, q).tool}) {
+        if (zero_chain)
+          ASSERT_TRUE(now.R == old.R && now.p == old.p) << "trial " << trial;
+        else
+          ASSERT_TRUE(same_bits(now, old)) << "trial " << trial;
+      }
     }
   }
 }
