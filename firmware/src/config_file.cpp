@@ -149,9 +149,24 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
       r.fail(r.node(t, "heartbeat_timeout_ms"),
              "bus.heartbeat_timeout_ms must exceed bus.heartbeat_ms");
   }
-  if (const toml::table* t = r.section("server", {"address", "port"})) {
+  if (const toml::table* t =
+          r.section("server", {"address", "port", "key_file", "max_clients", "max_frame_bytes",
+                               "handshake_timeout_ms", "idle_timeout_ms", "frame_timeout_ms",
+                               "send_timeout_ms"})) {
     r.text(t, "server", "address", c.listen_address);
     r.integer(t, "server", "port", c.listen_port, 1, 65535);
+    std::string key;
+    r.text(t, "server", "key_file", key);
+    if (!key.empty()) c.key_file = detail::join_path(detail::dir_of(source), key);
+    IntakeLimits& l = c.intake_limits;
+    r.integer(t, "server", "max_clients", l.max_clients, 1, kMaxIntakeClients);
+    // The smallest useful frame holds a sealed HELLO_ACK; the largest is the protocol's.
+    r.integer(t, "server", "max_frame_bytes", l.max_frame_bytes, 512,
+              static_cast<std::uint32_t>(protocol::kMaxFrame));
+    r.integer(t, "server", "handshake_timeout_ms", l.handshake_timeout_ms, 10, 600'000);
+    r.integer(t, "server", "idle_timeout_ms", l.idle_timeout_ms, 10, 86'400'000);
+    r.integer(t, "server", "frame_timeout_ms", l.frame_timeout_ms, 10, 600'000);
+    r.integer(t, "server", "send_timeout_ms", l.send_timeout_ms, 10, 600'000);
   }
   if (const toml::table* t = r.section("realtime", {"cpu", "priority"})) {
     r.integer(t, "realtime", "cpu", c.cpu, -1, 1023);

@@ -17,9 +17,21 @@ namespace arcsym::firmware {
 
 using namespace protocol;
 
+namespace {
+
+/// Connections the kernel queues for accept(): a burst of them (an attack, or many clients at
+/// once) waits here instead of in SYN retries, and is accepted or turned away in a few polls.
+constexpr int kBacklog = 64;
+/// The kernel's send buffer per connection: bounds what a client that reads nothing holds.
+constexpr int kSocketSendBuffer = 64 * 1024;
+
+}  // namespace
+
 IntakeServer::IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, CommandMailbox& mailbox,
                            const StatusBoard& status)
     : config_port_(config.listen_port),
+      key_(config.intake_key),
+      limits_(config.intake_limits),
       dt_(config.controller.dt),
       ring_(ring),
       mailbox_(mailbox),
@@ -68,7 +80,7 @@ bool IntakeServer::listen(char* error, std::size_t n) {
   const int one = 1;
   ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::listen(listen_fd_, static_cast<int>(kMaxClients)) != 0) {
+      ::listen(listen_fd_, kBacklog) != 0) {
     std::snprintf(error, n, "cannot listen on %s:%u: %s", address_.data(),
                   static_cast<unsigned>(config_port_), std::strerror(errno));
     ::close(listen_fd_);
@@ -131,6 +143,7 @@ void IntakeServer::poll_once(int timeout_ms) {
   for (std::size_t i = 0; i < kMaxClients; ++i)
     if (clients_[i].fd >= 0 && clients_[i].deferred) process_rx(i);
   const std::int64_t now = now_ms();
+  check_limits(now);
   for (Client& c : clients_) {
     if (c.fd < 0 || c.telemetry_ms == 0 || now < c.next_telemetry_ms) continue;
     c.next_telemetry_ms = now + c.telemetry_ms;
@@ -142,20 +155,20 @@ void IntakeServer::poll_once(int timeout_ms) {
 
 void IntakeServer::accept_clients() {
   for (std::size_t tries = 0; tries <= kMaxClients; ++tries) {
-    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    sockaddr_in peer{};
+    socklen_t plen = sizeof peer;
+    const int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&peer), &plen,
+                             SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) return;
     const int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    Client* free_slot = nullptr;
-    for (Client& c : clients_)
-      if (c.fd < 0) {
-        free_slot = &c;
-        break;
-      }
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &kSocketSendBuffer, sizeof kSocketSendBuffer);
+    Client* free_slot = slot_for_newcomer();
     if (free_slot == nullptr) {
       // Tell the newcomer why, best effort, without a slot for it.
-      const Error e =
-          make_error(0, ErrorCode::busy, kNoSample, "too many clients (%zu)", kMaxClients);
+      refusals_.too_many.fetch_add(1, std::memory_order_relaxed);
+      const Error e = make_error(0, ErrorCode::busy, kNoSample, "too many clients (%u)",
+                                 static_cast<unsigned>(limits_.max_clients));
       const std::size_t pn = encode(e, payload_.data(), payload_.size());
       const std::size_t fn =
           encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(), frame_.size());
@@ -165,6 +178,10 @@ void IntakeServer::accept_clients() {
     }
     *free_slot = Client{};
     free_slot->fd = fd;
+    free_slot->auth = key_.set ? Auth::await_hello : Auth::open;
+    free_slot->peer_ip = ntohl(peer.sin_addr.s_addr);
+    free_slot->peer_port = ntohs(peer.sin_port);
+    free_slot->accepted_ms = free_slot->last_frame_ms = free_slot->tx_progress_ms = now_ms();
   }
 }
 
@@ -208,9 +225,20 @@ void IntakeServer::process_rx(std::size_t i) {
   std::size_t off = 0;
   // Each pass consumes at least one byte or stops: bounded by the buffer size.
   while (c.fd >= 0 && off < c.rx_len) {
+    if (oversize(i, c.rx.data() + off, c.rx_len - off)) return;
     const Decoded d = decode_frame(c.rx.data() + off, c.rx_len - off);
     if (d.status == DecodeStatus::need_more) break;
-    if (d.status != DecodeStatus::ok) {
+    std::size_t payload_len = d.header.length;
+    if (c.auth != Auth::open) {
+      // With a key nothing is forgiven: admit() answers the handshake or drops the connection.
+      if (!admit(i, d, payload_len)) {
+        if (c.fd < 0) return;
+        off += d.consumed;
+        c.last_frame_ms = now_ms();
+        c.partial_since_ms = -1;
+        continue;
+      }
+    } else if (d.status != DecodeStatus::ok) {
       const ErrorCode code = d.status == DecodeStatus::bad_version    ? ErrorCode::bad_version
                              : d.status == DecodeStatus::unknown_type ? ErrorCode::unknown_type
                                                                       : ErrorCode::bad_frame;
@@ -219,8 +247,7 @@ void IntakeServer::process_rx(std::size_t i) {
                  d.status == DecodeStatus::bad_version ? " (server speaks version 1)" : "");
       off += d.consumed;
       continue;
-    }
-    if (c.seq_known && d.header.sequence != c.expect_seq) {
+    } else if (c.seq_known && d.header.sequence != c.expect_seq) {
       send_error(c, d.header.sequence, ErrorCode::bad_sequence, kNoSample,
                  "sequence %u, expected %u: frame ignored", d.header.sequence, c.expect_seq);
       // Resynchronise so that one lost number does not refuse everything after it.
@@ -228,13 +255,17 @@ void IntakeServer::process_rx(std::size_t i) {
       off += d.consumed;
       continue;
     }
-    if (!handle(i, d.header, d.payload)) {
+    FrameHeader h = d.header;
+    h.length = static_cast<std::uint16_t>(payload_len);
+    if (!handle(i, h, d.payload)) {
       c.deferred = true;  // retried from poll_once() when the ring has room
       break;
     }
     if (c.fd < 0) return;
     c.seq_known = true;
     c.expect_seq = d.header.sequence + 1;
+    c.last_frame_ms = now_ms();
+    c.partial_since_ms = -1;
     off += d.consumed;
   }
   if (c.fd < 0) return;
@@ -242,12 +273,15 @@ void IntakeServer::process_rx(std::size_t i) {
     std::memmove(c.rx.data(), c.rx.data() + off, c.rx_len - off);
     c.rx_len -= off;
   }
+  // Bytes of a frame not yet whole: the clock of server.frame_timeout_ms runs from now.
+  if (c.rx_len > 0 && c.partial_since_ms < 0) c.partial_since_ms = now_ms();
 }
 
 void IntakeServer::flush_client(Client& c) {
   if (c.fd < 0 || c.tx_len == 0) return;
   const ssize_t sent = ::send(c.fd, c.tx.data(), c.tx_len, MSG_NOSIGNAL | MSG_DONTWAIT);
   if (sent <= 0) return;  // a broken connection shows up on the next read
+  c.tx_progress_ms = now_ms();
   const auto s = static_cast<std::size_t>(sent);
   std::memmove(c.tx.data(), c.tx.data() + s, c.tx_len - s);
   c.tx_len -= s;
@@ -255,16 +289,29 @@ void IntakeServer::flush_client(Client& c) {
 
 bool IntakeServer::send(Client& c, MsgType type, const std::uint8_t* payload, std::size_t n,
                         bool droppable) {
-  if (c.fd < 0) return false;
-  if (c.tx.size() - c.tx_len < kHeaderSize + n + kCrcSize) flush_client(c);
-  if (c.tx.size() - c.tx_len < kHeaderSize + n + kCrcSize) {
+  if (c.fd < 0 || c.shut) return false;
+  const bool sealed = c.auth == Auth::done;
+  const std::size_t need = kHeaderSize + n + (sealed ? kMacSize : 0) + kCrcSize;
+  if (c.tx.size() - c.tx_len < need) flush_client(c);
+  if (c.tx.size() - c.tx_len < need) {
     // A client that does not read its replies: telemetry can wait, anything else cannot be
     // lost silently, so the connection goes (the next read sees it closed).
-    if (!droppable) ::shutdown(c.fd, SHUT_RDWR);
+    if (!droppable) {
+      refusals_.not_reading.fetch_add(1, std::memory_order_relaxed);
+      log_line("client %u.%u.%u.%u:%u reads no replies (send buffer full): connection dropped",
+               c.peer_ip >> 24, (c.peer_ip >> 16) & 255, (c.peer_ip >> 8) & 255, c.peer_ip & 255,
+               c.peer_port);
+      ::shutdown(c.fd, SHUT_RDWR);
+      c.shut = true;
+    }
     return false;
   }
+  if (c.tx_len == 0) c.tx_progress_ms = now_ms();  // the wait for this client to read starts
+  std::uint8_t* out = c.tx.data() + c.tx_len;
+  const std::size_t cap = c.tx.size() - c.tx_len;
   const std::size_t f =
-      encode_frame(type, c.out_seq, payload, n, c.tx.data() + c.tx_len, c.tx.size() - c.tx_len);
+      sealed ? seal_frame(c.session, Role::server, type, c.out_seq, payload, n, out, cap)
+             : encode_frame(type, c.out_seq, payload, n, out, cap);
   if (f == 0) return false;
   ++c.out_seq;
   c.tx_len += f;

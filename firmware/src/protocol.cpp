@@ -44,7 +44,7 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) 
 }
 
 bool is_known_type(std::uint8_t t) {
-  return (t >= 0x01 && t <= 0x0A) || (t >= 0x81 && t <= 0x86);
+  return (t >= 0x01 && t <= 0x0C) || (t >= 0x81 && t <= 0x87);
 }
 
 const char* to_string(MsgType t) {
@@ -69,6 +69,12 @@ const char* to_string(MsgType t) {
       return "TELEMETRY_SUBSCRIBE";
     case MsgType::reset_fault:
       return "RESET_FAULT";
+    case MsgType::auth_hello:
+      return "AUTH_HELLO";
+    case MsgType::auth_proof:
+      return "AUTH_PROOF";
+    case MsgType::auth_challenge:
+      return "AUTH_CHALLENGE";
     case MsgType::hello_ack:
       return "HELLO_ACK";
     case MsgType::ack:
@@ -152,13 +158,20 @@ std::size_t encode_frame(MsgType type, std::uint32_t sequence, const std::uint8_
                          std::size_t length, std::uint8_t* out, std::size_t cap) {
   const std::size_t total = kHeaderSize + length + kCrcSize;
   if (length > kMaxPayload || cap < total) return 0;
+  if (length > 0) std::memcpy(out + kHeaderSize, payload, length);
+  return finish_frame(type, sequence, length, out, cap);
+}
+
+std::size_t finish_frame(MsgType type, std::uint32_t sequence, std::size_t length,
+                         std::uint8_t* out, std::size_t cap) {
+  const std::size_t total = kHeaderSize + length + kCrcSize;
+  if (length > kMaxPayload || cap < total) return 0;
   Writer w(out, cap);
   for (std::uint8_t m : kMagic) w.u8(m);
   w.u8(kVersion);
   w.u8(static_cast<std::uint8_t>(type));
   w.u32(sequence);
   w.u16(static_cast<std::uint16_t>(length));
-  if (length > 0) std::memcpy(out + kHeaderSize, payload, length);
   Writer tail(out + kHeaderSize + length, kCrcSize);
   tail.u32(crc32(out, kHeaderSize + length));
   return total;

@@ -54,6 +54,12 @@ const char* to_string(ErrorCode c) {
       return "out of order";
     case ErrorCode::command_refused:
       return "command refused";
+    case ErrorCode::auth_required:
+      return "authentication required";
+    case ErrorCode::auth_failed:
+      return "authentication failed";
+    case ErrorCode::limit:
+      return "limit exceeded";
   }
   return "?";
 }

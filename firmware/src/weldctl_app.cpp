@@ -1,5 +1,7 @@
 #include "arcsym/firmware/weldctl_app.hpp"
 
+#include <arpa/inet.h>
+
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
@@ -162,6 +164,12 @@ __attribute__((format(printf, 3, 4))) int fail_start(const AppOptions& o, int st
   std::fprintf(stderr, "weldctl: %s\n", text);
   if (o.self_test_s > 0.0) print_self_test_failure(text);
   return status;
+}
+
+/// 127.0.0.0/8: only this machine reaches it.
+bool is_loopback(const std::string& address) {
+  in_addr a{};
+  return ::inet_pton(AF_INET, address.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
 }
 
 constexpr std::uint32_t kSelfTestStartToken = 1;
@@ -348,6 +356,20 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
                 cfg.listen_port);
   if (!check_bus_load(cfg))
     return fail_start(opts, 3, "refused: the configured cycle would overload the bus");
+  if (!cfg.key_file.empty()) {
+    char err[320];
+    if (!protocol::load_key_file(cfg.key_file.c_str(), cfg.intake_key, err, sizeof err))
+      return fail_start(opts, 2, "server.key_file: %s", err);
+  }
+  if (!cfg.intake_key.set && !is_loopback(cfg.listen_address))
+    return fail_start(opts, 2,
+                      "refused: server.address = \"%s\" is not a loopback address, and the path "
+                      "intake moves the robot: set server.key_file to a key (make one with "
+                      "`tools/arcsym intake-key --out FILE`; clients then use weldpath --key "
+                      "FILE), or listen on 127.0.0.1",
+                      cfg.listen_address.c_str());
+  if (cfg.intake_key.set)
+    std::printf("weldctl: path intake authenticated with the key in %s\n", cfg.key_file.c_str());
   if (opts.check_only) {
     std::printf("weldctl: configuration OK\n");
     return 0;

@@ -289,10 +289,6 @@ TEST_F(IntakeServerTest, BadFramesGetErrorsAndTheConnectionKeepsWorking) {
   n = encode_frame(static_cast<MsgType>(0x42), c->next_sequence(), none, 0, frame, sizeof frame);
   c->raw(frame, n);
   error_text(*c, ErrorCode::unknown_type);
-  // A length beyond the limit: refused from the header alone.
-  const std::uint8_t huge[] = {'A', 'W', 'L', 'D', 1, 0x03, 0, 0, 0, 0, 0xFF, 0xFF};
-  c->raw(huge, sizeof huge);
-  EXPECT_NE(error_text(*c, ErrorCode::bad_frame).find("length"), std::string::npos);
   // Garbage, then a good request.
   const char junk[] = "GET / HTTP/1.0\r\n\r\n";
   c->raw(reinterpret_cast<const std::uint8_t*>(junk), sizeof junk - 1);
@@ -305,6 +301,15 @@ TEST_F(IntakeServerTest, BadFramesGetErrorsAndTheConnectionKeepsWorking) {
   StatusMessage s;
   EXPECT_TRUE(c->expect(MsgType::status, s));
   EXPECT_EQ(s.status.state, ControllerState::idle);
+}
+
+TEST_F(IntakeServerTest, ALengthBeyondTheLimitIsRefusedFromTheHeaderAndDropsTheConnection) {
+  auto c = hello();
+  const std::uint8_t huge[] = {'A', 'W', 'L', 'D', 1, 0x03, 0, 0, 0, 0, 0xFF, 0xFF};
+  c->raw(huge, sizeof huge);
+  EXPECT_NE(error_text(*c, ErrorCode::limit).find("exceeds"), std::string::npos);
+  EXPECT_TRUE(c->wait_closed(5000));
+  EXPECT_EQ(server->refusals().oversize.load(), 1u);
 }
 
 TEST_F(IntakeServerTest, HelloWithAnotherVersionAndRequestsBeforeHelloAreRefused) {

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <vector>
 
+#include "arcsym/firmware/protocol_auth.hpp"
 #include "arcsym/firmware/protocol_messages.hpp"
 
 namespace arcsym::firmware::testing {
@@ -25,8 +26,10 @@ struct Frame {
 
 class TestClient {
  public:
-  explicit TestClient(std::uint16_t port) {
+  /// rcvbuf > 0: the socket's receive buffer (small: a client whose buffer fills fast).
+  explicit TestClient(std::uint16_t port, int rcvbuf = 0) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (rcvbuf > 0) ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(port);
@@ -56,9 +59,63 @@ class TestClient {
     send_payload(type, payload, protocol::encode_u32(v, payload, 4));
   }
   void send_payload(protocol::MsgType type, const std::uint8_t* payload, std::size_t n) {
-    std::uint8_t frame[protocol::kMaxFrame];
-    raw(frame, protocol::encode_frame(type, seq_++, payload, n, frame, sizeof frame));
+    const std::vector<std::uint8_t> f = frame(type, payload, n);
+    raw(f.data(), f.size());
   }
+  /// The next frame's bytes (sealed once authenticated), taking its sequence number, unsent.
+  std::vector<std::uint8_t> frame(protocol::MsgType type, const std::uint8_t* payload,
+                                  std::size_t n) {
+    std::vector<std::uint8_t> f(protocol::kMaxFrame);
+    const std::uint32_t seq = seq_++;
+    f.resize(sealed_ ? protocol::seal_frame(session_, protocol::Role::client, type, seq, payload, n,
+                                            f.data(), f.size())
+                     : protocol::encode_frame(type, seq, payload, n, f.data(), f.size()));
+    return f;
+  }
+  /// An unsealed frame with the next sequence number, even once authenticated.
+  void send_plain(protocol::MsgType type, const std::uint8_t* payload, std::size_t n) {
+    std::uint8_t f[protocol::kMaxFrame];
+    raw(f, protocol::encode_frame(type, seq_++, payload, n, f, sizeof f));
+  }
+
+  /// The key handshake. False when the server does not prove `key` (then, if
+  /// `prove_anyway`, the client still sends its proof, to see the server refuse it).
+  bool authenticate(const protocol::IntakeKey& key, bool prove_anyway = false) {
+    protocol::AuthHello h;
+    if (!protocol::random_bytes(h.nonce.data(), h.nonce.size())) return false;
+    send(protocol::MsgType::auth_hello, h);
+    protocol::AuthChallenge ch;
+    if (!expect(protocol::MsgType::auth_challenge, ch)) return false;
+    const protocol::Digest want =
+        protocol::auth_proof(key, protocol::Role::server, h.nonce.data(), ch.nonce.data());
+    const bool server_ok = protocol::equal_digests(want.data(), ch.proof.data(), want.size());
+    if (!server_ok && !prove_anyway) return false;
+    protocol::AuthProof p;
+    p.proof = protocol::auth_proof(key, protocol::Role::client, h.nonce.data(), ch.nonce.data());
+    send(protocol::MsgType::auth_proof, p);
+    if (!server_ok) return false;
+    session_ = protocol::session_key(key, h.nonce.data(), ch.nonce.data());
+    sealed_ = true;
+    return true;
+  }
+
+  /// Waits until the server closes the connection (what it sends meanwhile is read and
+  /// dropped); false if it is still open after timeout_ms.
+  bool wait_closed(int timeout_ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            deadline - std::chrono::steady_clock::now())
+                            .count();
+      if (left <= 0) return false;
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
+      std::uint8_t tmp[8192];
+      const ssize_t got = ::recv(fd_, tmp, sizeof tmp, 0);
+      if (got <= 0) return true;
+    }
+  }
+  int fd() const { return fd_; }
   std::uint32_t next_sequence() const { return seq_; }
   void skip_sequence() { ++seq_; }
 
@@ -68,9 +125,11 @@ class TestClient {
     for (;;) {
       const protocol::Decoded d = protocol::decode_frame(buf_.data(), buf_.size());
       if (d.status == protocol::DecodeStatus::ok) {
+        std::size_t n = d.header.length;
+        if (sealed_ && !protocol::open_frame(session_, protocol::Role::server, d, n)) return false;
         f.type = d.header.type;
         f.sequence = d.header.sequence;
-        f.payload.assign(d.payload, d.payload + d.header.length);
+        f.payload.assign(d.payload, d.payload + n);
         buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(d.consumed));
         if (f.type == protocol::MsgType::telemetry && !want_telemetry) continue;
         return true;
@@ -106,6 +165,8 @@ class TestClient {
   int fd_ = -1;
   bool connected_ = false;
   std::uint32_t seq_ = 1;
+  bool sealed_ = false;
+  protocol::HmacKey session_;
   std::vector<std::uint8_t> buf_;
   Frame last_;
 };

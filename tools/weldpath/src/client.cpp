@@ -28,6 +28,7 @@ template proto::HelloAck Frame::as<proto::HelloAck>() const;
 template proto::Ack Frame::as<proto::Ack>() const;
 template proto::Error Frame::as<proto::Error>() const;
 template proto::StatusMessage Frame::as<proto::StatusMessage>() const;
+template proto::AuthChallenge Frame::as<proto::AuthChallenge>() const;
 
 void split_host_port(const std::string& text, std::string& host, std::uint16_t& port) {
   const auto colon = text.rfind(':');
@@ -46,7 +47,9 @@ std::string describe(const proto::Error& e) {
   return std::string(proto::to_string(e.code)) + ": " + e.text.data();
 }
 
-IntakeClient::IntakeClient(const std::string& host_port, int timeout_ms) : peer_(host_port) {
+IntakeClient::IntakeClient(const std::string& host_port, int timeout_ms,
+                           const std::string& key_file)
+    : peer_(host_port) {
   std::string host;
   std::uint16_t port = 0;
   split_host_port(host_port, host, port);
@@ -73,6 +76,43 @@ IntakeClient::IntakeClient(const std::string& host_port, int timeout_ms) : peer_
   }
   ::freeaddrinfo(res);
   if (fd_ < 0) throw std::runtime_error("cannot connect to " + host_port + ": " + why);
+  if (!key_file.empty()) {
+    try {
+      authenticate(key_file);
+    } catch (...) {
+      ::close(fd_);
+      fd_ = -1;
+      throw;
+    }
+  }
+}
+
+void IntakeClient::authenticate(const std::string& key_file) {
+  proto::IntakeKey key;
+  char err[320];
+  if (!proto::load_key_file(key_file.c_str(), key, err, sizeof err)) throw std::runtime_error(err);
+  proto::AuthHello h;
+  if (!proto::random_bytes(h.nonce.data(), h.nonce.size()))
+    throw std::runtime_error("no random bytes for the key handshake");
+  send(proto::MsgType::auth_hello, h);
+  const Frame f = reply(5000);
+  if (f.type == proto::MsgType::error) throw std::runtime_error(describe(f.as<proto::Error>()));
+  if (f.type != proto::MsgType::auth_challenge)
+    throw std::runtime_error(std::string("expected AUTH_CHALLENGE, got ") +
+                             proto::to_string(f.type) +
+                             " (does this weldctl have server.key_file set?)");
+  const auto ch = f.as<proto::AuthChallenge>();
+  const proto::Digest want =
+      proto::auth_proof(key, proto::Role::server, h.nonce.data(), ch.nonce.data());
+  if (!proto::equal_digests(want.data(), ch.proof.data(), want.size()))
+    throw std::runtime_error("weldctl at " + peer_ + " does not prove the key in " + key_file +
+                             ": wrong key, or not the weldctl you meant");
+  proto::AuthProof p;
+  p.proof = proto::auth_proof(key, proto::Role::client, h.nonce.data(), ch.nonce.data());
+  send(proto::MsgType::auth_proof, p);
+  session_ = proto::session_key(key, h.nonce.data(), ch.nonce.data());
+  sealed_ = true;
+  peer_seq_ = f.sequence + 1;
 }
 
 IntakeClient::~IntakeClient() {
@@ -97,11 +137,18 @@ void IntakeClient::send_u32(proto::MsgType type, std::uint32_t v) {
 
 void IntakeClient::send_payload(proto::MsgType type, const std::uint8_t* p, std::size_t n) {
   std::vector<std::uint8_t> frame(proto::kMaxFrame);
-  const std::size_t len = proto::encode_frame(type, seq_++, p, n, frame.data(), frame.size());
+  const std::size_t len = sealed_
+                              ? proto::seal_frame(session_, proto::Role::client, type, seq_++, p, n,
+                                                  frame.data(), frame.size())
+                              : proto::encode_frame(type, seq_++, p, n, frame.data(), frame.size());
   if (len == 0) throw std::runtime_error("message too long for a frame");
+  send_frame(frame.data(), len);
+}
+
+void IntakeClient::send_frame(const std::uint8_t* frame, std::size_t len) {
   std::size_t off = 0;
   while (off < len) {
-    const ssize_t s = ::send(fd_, frame.data() + off, len - off, MSG_NOSIGNAL);
+    const ssize_t s = ::send(fd_, frame + off, len - off, MSG_NOSIGNAL);
     if (s < 0 && errno == EINTR) continue;
     if (s <= 0)
       throw std::runtime_error("connection to " + peer_ + " lost: " + std::strerror(errno));
@@ -114,9 +161,21 @@ bool IntakeClient::receive(Frame& f, int timeout_ms) {
   for (;;) {
     const proto::Decoded d = proto::decode_frame(buf_.data(), buf_.size());
     if (d.status == proto::DecodeStatus::ok) {
+      std::size_t n = d.header.length;
+      if (sealed_) {
+        // The server's frames are checked as it checks ours: its key, its order.
+        if (!proto::open_frame(session_, proto::Role::server, d, n))
+          throw std::runtime_error(std::string("a ") + proto::to_string(d.header.type) +
+                                   " frame from " + peer_ + " fails its tag: tampered with");
+        if (d.header.sequence != peer_seq_)
+          throw std::runtime_error("frame from " + peer_ + " out of sequence (" +
+                                   std::to_string(d.header.sequence) + ", expected " +
+                                   std::to_string(peer_seq_) + "): replayed or reordered");
+        ++peer_seq_;
+      }
       f.type = d.header.type;
       f.sequence = d.header.sequence;
-      f.payload.assign(d.payload, d.payload + d.header.length);
+      f.payload.assign(d.payload, d.payload + n);
       buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(d.consumed));
       return true;
     }

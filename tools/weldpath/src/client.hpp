@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "arcsym/firmware/protocol_auth.hpp"
 #include "arcsym/firmware/protocol_messages.hpp"
 
 namespace weldpath {
@@ -23,7 +24,10 @@ struct Frame {
 class IntakeClient {
  public:
   /// "HOST:PORT" (HOST a name or IPv4 address). Throws std::runtime_error when it cannot connect.
-  explicit IntakeClient(const std::string& host_port, int timeout_ms = 5000);
+  /// With a key file (`--key`), the key handshake runs at once (protocol_auth.hpp): the server
+  /// must prove the key too, and every frame after it is sealed and checked.
+  explicit IntakeClient(const std::string& host_port, int timeout_ms = 5000,
+                        const std::string& key_file = "");
   ~IntakeClient();
   IntakeClient(const IntakeClient&) = delete;
   IntakeClient& operator=(const IntakeClient&) = delete;
@@ -51,6 +55,12 @@ class IntakeClient {
   std::uint32_t seq_ = 1;
   std::vector<std::uint8_t> buf_;
   std::string peer_;
+  bool sealed_ = false;  ///< past the key handshake: frames carry tags
+  arcsym::firmware::protocol::HmacKey session_;
+  std::uint32_t peer_seq_ = 0;  ///< the server's next sequence number once sealed
+
+  void authenticate(const std::string& key_file);
+  void send_frame(const std::uint8_t* frame, std::size_t len);
 };
 
 /// "HOST:PORT" -> host, port; throws naming `what` on a bad value.

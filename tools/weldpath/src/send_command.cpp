@@ -188,6 +188,8 @@ bool stream_samples(IntakeClient& c, Session& s, const std::vector<PathPoint>& s
 void add_send_command(CLI::App& app, SendArgs& a) {
   CLI::App* s = app.add_subcommand("send", "stream a weld path to weldctl and follow the run");
   s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
+  s->add_option("--key", a.key,
+                "the intake's key file (weldctl's server.key_file), for an authenticated intake");
   s->add_option("path,--path", a.path, "pipe-bride, a CSV file or an APT-CL file")
       ->capture_default_str();
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s] (280 s is the paper's)")
@@ -208,7 +210,7 @@ void add_send_command(CLI::App& app, SendArgs& a) {
 }
 
 int run_send(const SendArgs& a) {
-  IntakeClient c(a.to);
+  IntakeClient c(a.to, 5000, a.key);
   const proto::HelloAck hello = c.hello();
   g_interrupted = 0;
   std::signal(SIGINT, on_interrupt);

@@ -10,6 +10,7 @@ namespace weldpath {
 
 struct SendArgs {
   std::string to = "127.0.0.1:5555";
+  std::string key;  ///< the intake's key file (weldctl's server.key_file); empty: none
   std::string path = "pipe-bride";  ///< pipe-bride, or a .csv / APT-CL file
   double period_s = 280.0;          ///< pipe-bride: one turn [s]
   int turns = 1;

@@ -71,10 +71,12 @@ void add_status_command(CLI::App& app, StatusArgs& a) {
   CLI::App* s =
       app.add_subcommand("status", "print weldctl's state, joints, margins and cycle statistics");
   s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
+  s->add_option("--key", a.key,
+                "the intake's key file (weldctl's server.key_file), for an authenticated intake");
 }
 
 int run_status(const StatusArgs& a) {
-  IntakeClient c(a.to);
+  IntakeClient c(a.to, 5000, a.key);
   c.hello();
   c.send_payload(fw::protocol::MsgType::status_req, nullptr, 0);
   const Frame f = c.reply(5000);

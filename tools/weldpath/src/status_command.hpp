@@ -12,6 +12,7 @@ namespace weldpath {
 
 struct StatusArgs {
   std::string to = "127.0.0.1:5555";
+  std::string key;  ///< the intake's key file (weldctl's server.key_file); empty: none
 };
 
 void add_status_command(CLI::App& app, StatusArgs& args);

@@ -8,6 +8,14 @@
 // kMaxClients + 1 descriptors, IPv4 only (inet_pton; no getaddrinfo, the binary is static).
 // Bad input of any kind is answered with ERROR; it never stops the server.
 //
+// With a key (config.intake_key set) every connection must first pass the handshake of
+// protocol_auth.hpp, and every frame after it must carry its tag and the next sequence number:
+// anything else is logged (stderr, one line) and the connection dropped (intake_server_auth.cpp).
+// Whether or not there is a key, config.intake_limits bound what one connection may take:
+// connections at once, bytes per frame, time to the handshake, idle time, time to finish a
+// frame (a client trickling bytes) and time its replies may wait unread (a client that reads
+// nothing); a client beyond a limit is logged and dropped. refusals() counts each kind.
+//
 // Contract with the cycle (WeldController): the cycle pops the ring only while running, takes
 // START only from idle (setting last_token, state running and last_stop none in one status),
 // and clears the ring when a stop comes to rest. The intake pushes only samples of the path it
@@ -31,15 +39,30 @@
 #include "arcsym/firmware/controller_status.hpp"
 #include "arcsym/firmware/path_ring.hpp"
 #include "arcsym/firmware/path_validator.hpp"
+#include "arcsym/firmware/protocol_auth.hpp"
 #include "arcsym/firmware/protocol_messages.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
 #include "arcsym/pipe_bride.hpp"
 
 namespace arcsym::firmware {
 
+/// Connections the intake dropped or turned away, by reason (read from any thread).
+struct IntakeRefusals {
+  std::atomic<std::uint32_t> unauthenticated{0};  ///< a frame other than the handshake's first
+  std::atomic<std::uint32_t> bad_proof{0};        ///< the client's key proof is wrong
+  std::atomic<std::uint32_t> bad_tag{0};          ///< a frame's tag (or CRC) fails: tampered
+  std::atomic<std::uint32_t> bad_sequence{0};     ///< replayed or reordered
+  std::atomic<std::uint32_t> oversize{0};         ///< a frame beyond server.max_frame_bytes
+  std::atomic<std::uint32_t> handshake_timeout{0};
+  std::atomic<std::uint32_t> idle{0};
+  std::atomic<std::uint32_t> trickle{0};      ///< a frame not finished within frame_timeout_ms
+  std::atomic<std::uint32_t> not_reading{0};  ///< replies not taken (send buffer full or stalled)
+  std::atomic<std::uint32_t> too_many{0};     ///< turned away or evicted: all slots were taken
+};
+
 class IntakeServer {
  public:
-  static constexpr std::size_t kMaxClients = 4;
+  static constexpr std::size_t kMaxClients = kMaxIntakeClients;
   static constexpr int kPollMs = 10;  ///< loop period when idle: telemetry and status watching
 
   IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, CommandMailbox& mailbox,
@@ -59,10 +82,27 @@ class IntakeServer {
   /// One iteration of run(): waits at most timeout_ms for sockets, then does due work.
   void poll_once(int timeout_ms);
 
+  const IntakeRefusals& refusals() const { return refusals_; }
+  /// Where refusals are logged (default 2, stderr; -1: nowhere).
+  void set_log_fd(int fd) { log_fd_ = fd; }
+
  private:
+  /// Where a connection is in the key handshake (open: no key configured).
+  enum class Auth : std::uint8_t { open, await_hello, await_proof, done };
+
   struct Client {
     int fd = -1;
+    Auth auth = Auth::open;
+    std::uint32_t peer_ip = 0;  ///< host order, for the log
+    std::uint16_t peer_port = 0;
+    std::int64_t accepted_ms = 0;
+    std::int64_t last_frame_ms = 0;      ///< the last whole frame taken
+    std::int64_t partial_since_ms = -1;  ///< bytes of an unfinished frame wait since (-1: none)
+    std::int64_t tx_progress_ms = 0;     ///< the replies last moved (or started waiting)
+    std::array<std::uint8_t, protocol::kNonceSize> nonce_c{}, nonce_s{};
+    protocol::HmacKey session;
     bool hello = false;
+    bool shut = false;  ///< shut down for not reading: the next read closes it
     bool seq_known = false;
     bool deferred = false;  ///< a PATH_SAMPLES frame waits for ring space (flow control)
     std::uint32_t expect_seq = 0;
@@ -90,6 +130,21 @@ class IntakeServer {
   void send_ack(Client& c, std::uint32_t seq);
   void send_status(Client& c, protocol::MsgType type, bool droppable);
 
+  // Authentication and limits (intake_server_auth.cpp).
+  /// The frame at the front of `data` has been decoded; checks it against the key handshake,
+  /// tag and sequence. True: hand it to handle() with `payload_len`; false: it was consumed here
+  /// (a handshake frame) or the connection was dropped (c.fd < 0).
+  bool admit(std::size_t i, const protocol::Decoded& d, std::size_t& payload_len);
+  /// A frame larger than max_frame_bytes announced at the front of `data` (dropped if so).
+  bool oversize(std::size_t i, const std::uint8_t* data, std::size_t n);
+  void check_limits(std::int64_t now);
+  /// Logs why, counts it, sends what is pending (an ERROR) and closes the connection.
+  void refuse(std::size_t i, std::atomic<std::uint32_t>& counter, const char* fmt, ...)
+      __attribute__((format(printf, 4, 5)));
+  void log_line(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+  /// A free slot for a newcomer, evicting the oldest connection still before HELLO if all
+  /// max_clients are taken; nullptr when every one is past HELLO.
+  Client* slot_for_newcomer();
   // Messages and the path (intake_server_path.cpp). handle() returns false to defer the frame.
   bool handle(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* payload);
   void on_hello(Client& c, const protocol::FrameHeader& h, const std::uint8_t* p);
@@ -117,6 +172,10 @@ class IntakeServer {
   // Configuration copied at construction (the config's strings are not read after it).
   std::array<char, 64> address_{};
   std::uint16_t config_port_ = 0;
+  protocol::IntakeKey key_;
+  IntakeLimits limits_;
+  IntakeRefusals refusals_;
+  int log_fd_ = 2;
   double dt_;
   protocol::HelloAck hello_ack_;
 

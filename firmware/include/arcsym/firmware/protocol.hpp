@@ -36,6 +36,8 @@ enum class MsgType : std::uint8_t {
   status_req = 0x08,
   telemetry_subscribe = 0x09,
   reset_fault = 0x0A,
+  auth_hello = 0x0B,  ///< authentication (protocol_auth.hpp): the client's nonce
+  auth_proof = 0x0C,  ///< the client's proof of the key
   // server -> client
   hello_ack = 0x81,
   ack = 0x82,
@@ -43,6 +45,7 @@ enum class MsgType : std::uint8_t {
   status = 0x84,
   telemetry = 0x85,
   run_end = 0x86,
+  auth_challenge = 0x87,  ///< the server's nonce and proof of the key
 };
 
 bool is_known_type(std::uint8_t t);
@@ -82,6 +85,11 @@ Decoded decode_frame(const std::uint8_t* data, std::size_t n);
 /// too small.
 std::size_t encode_frame(MsgType type, std::uint32_t sequence, const std::uint8_t* payload,
                          std::size_t length, std::uint8_t* out, std::size_t cap);
+
+/// Writes header and CRC around `length` payload bytes already at out + kHeaderSize; returns
+/// the frame's size, or 0 as encode_frame does.
+std::size_t finish_frame(MsgType type, std::uint32_t sequence, std::size_t length,
+                         std::uint8_t* out, std::size_t cap);
 
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320, init and final xor 0xFFFFFFFF).
 std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0);

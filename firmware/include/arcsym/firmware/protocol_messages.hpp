@@ -61,6 +61,9 @@ enum class ErrorCode : std::uint16_t {
   bad_period = 11,       ///< sample period differs from the controller's cycle
   protocol_order = 12,   ///< e.g. PATH_SAMPLES without PATH_BEGIN
   command_refused = 13,  ///< the cycle did not take the command
+  auth_required = 14,    ///< the server needs the key handshake first (protocol_auth.hpp)
+  auth_failed = 15,      ///< the key proof, a frame's tag or its sequence did not check out
+  limit = 16,            ///< a limit of [server] was exceeded (frame size, time, clients)
 };
 
 const char* to_string(ErrorCode c);

@@ -8,6 +8,7 @@
 
 #include "arcsym/controller.hpp"
 #include "arcsym/firmware/cell.hpp"
+#include "arcsym/firmware/protocol_auth.hpp"
 #include "arcsym/hal/canopen/drive_setup.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
 
@@ -35,6 +36,20 @@ struct BusSettings {
   std::uint16_t heartbeat_timeout_ms = 60;
 };
 
+/// What the path intake grants one connection ([server] in weldctl.toml): the bounds a hostile
+/// client cannot exceed, whatever it sends or does not read.
+/// Client slots the intake has (server.max_clients may use fewer).
+inline constexpr std::uint32_t kMaxIntakeClients = 16;
+
+struct IntakeLimits {
+  std::uint32_t max_clients = 4;  ///< connections at once (further ones are refused)
+  std::uint32_t max_frame_bytes = protocol::kMaxFrame;  ///< a longer frame drops the connection
+  std::uint32_t handshake_timeout_ms = 5000;  ///< accept to key proof (or HELLO, without a key)
+  std::uint32_t idle_timeout_ms = 60000;      ///< no whole frame (and no telemetry subscribed)
+  std::uint32_t frame_timeout_ms = 5000;      ///< a frame begun must be whole within this
+  std::uint32_t send_timeout_ms = 5000;       ///< replies the client does not take for this long
+};
+
 struct WeldctlConfig {
   Cell cell = puma560_cell();   ///< the robot, torch and drives; the fields below start from it
   ControllerConfig controller;  ///< model, limits, strategy, gains, dt (= cycle period)
@@ -42,6 +57,9 @@ struct WeldctlConfig {
   BusSettings bus;
   std::string listen_address = "127.0.0.1";
   std::uint16_t listen_port = 5555;
+  std::string key_file;            ///< [server] key_file, resolved from weldctl.toml's directory
+  protocol::IntakeKey intake_key;  ///< loaded from key_file at start-up (set: authentication on)
+  IntakeLimits intake_limits;
   int cpu = 0;        ///< CPU the cycle thread is pinned to (-1: no pinning)
   int priority = 80;  ///< SCHED_FIFO priority asked for
   Pose placement;     ///< part frame in the robot base frame
