@@ -25,6 +25,11 @@ struct Peer {
   }
 };
 
+/// A connection still in its handshake may be evicted for a newcomer once it is this old: long
+/// enough for a real client's round trips, so that a flood of newcomers cannot evict one another
+/// (and a real client among them) the moment each is accepted.
+constexpr std::int64_t kEvictAfterMs = 100;
+
 }  // namespace
 
 void IntakeServer::log_line(const char* fmt, ...) {
@@ -79,9 +84,10 @@ IntakeServer::Client* IntakeServer::slot_for_newcomer() {
   if (used < limits_.max_clients && free_slot != nullptr) return free_slot;
   // Full: a connection that has not got through the handshake yields to the newcomer, so that
   // unauthenticated connections (an attack) cannot keep a real client out for long.
-  if (oldest == kMaxClients) return nullptr;
+  if (oldest == kMaxClients || now_ms() - clients_[oldest].accepted_ms < kEvictAfterMs)
+    return nullptr;
   refuse(oldest, refusals_.too_many,
-         "all %u connections taken: the oldest one not past the handshake yields to a newcomer",
+         "all %u connections taken: the oldest one still in its handshake yields to a newcomer",
          static_cast<unsigned>(limits_.max_clients));
   return &clients_[oldest];
 }

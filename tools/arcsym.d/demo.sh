@@ -16,6 +16,7 @@ cmd_demo() {
   cmd_build release >&2
   cmd_target_image >&2
   local wp="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath"
+  local key="$ARCSYM_ROOT/build/target/intake.key"  # the image's intake key (target-image makes it)
   local out="$ARCSYM_ROOT/build/demo"
   local cell=${ARCSYM_DEMO_CELL:-firmware/cells/puma560-torch.toml}
   local period=${ARCSYM_DEMO_PERIOD:-56}
@@ -61,6 +62,7 @@ cmd_demo() {
       -e "s|^address = .*|address = \"0.0.0.0\"   # inside the target; the host reaches it only via qemu's 127.0.0.1 forward|" \
       -e "s|^xyz = .*|xyz = [$x, $y, $z]|" -e "s|^yaw = .*|yaw = $yaw\nroll = $roll\npitch = $pitch|" \
       -e 's|^# file = .*|file = "/files/cell.toml"|' -e '/^theta = /d' \
+      -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"   # made with the image: build/target/intake.key|' \
       -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
       -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' "${speeds[@]}" \
       "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
@@ -85,12 +87,12 @@ cmd_demo() {
   local target_pid=$!
 
   for i in $(seq 1 240); do
-    "$wp" status --to "127.0.0.1:$port" >/dev/null 2>&1 && break
+    "$wp" status --key "$key" --to "127.0.0.1:$port" >/dev/null 2>&1 && break
     kill -0 "$target_pid" 2>/dev/null || break
     sleep 0.5
   done
   local send_rc=0
-  "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period "$period" --ramp-s 1 --turns 1 || send_rc=$?
+  "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period "$period" --ramp-s 1 --turns 1 || send_rc=$?
   local target_rc=0
   wait "$target_pid" || target_rc=$?
 

@@ -77,7 +77,10 @@ cmd_target_image() {
   for tool in "${TARGET_CAN_UTILS[@]}"; do
     prog=$(command -v "$tool") && base_inputs+=("$prog")
   done
-  local -a project_inputs=("$manifest" "$ARCSYM_ROOT/firmware/target/init"
+  # The intake's key (server.key_file of the target's weldctl.toml): made for this build tree
+  # once, never committed; the host's clients (demo, tests) use the same file.
+  [ -f "$(target_intake_key)" ] || intake_key_make "$(target_intake_key)"
+  local -a project_inputs=("$manifest" "$(target_intake_key)" "$ARCSYM_ROOT/firmware/target/init"
     "$ARCSYM_ROOT/firmware/target/health-check" "$ARCSYM_ROOT/firmware/target/weldctl.toml"
     "$ARCSYM_ROOT/firmware/target/emulated-drives.sh" "$(dirname "$manifest")/tools/weldpath/weldpath"
     "$ARCSYM_ROOT"/firmware/cells/*)

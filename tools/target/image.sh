@@ -75,6 +75,13 @@ target_populate_base() {
   printf '%s\n' "$krel" >"$root/etc/arcsym/kernel-release"
 }
 
+# The key of the target's authenticated path intake, made at the first image build of this tree
+# (tools/arcsym.d/intake-key.sh) and carried as /etc/arcsym/intake.key; the host's weldpath
+# reaches the guest's intake with `--key` this file.
+target_intake_key() {
+  printf '%s\n' "$ARCSYM_ROOT/build/target/intake.key"
+}
+
 # Add the project's part to root $1: the init script, the post-update health check (and the
 # emulator start-up it shares with the guests of the demo and the tests) with the
 # emulated cell's weldctl configuration, and the static programs that the build registered in
@@ -85,6 +92,7 @@ target_add_project() {
   install -m 0755 "$ARCSYM_ROOT/firmware/target/health-check" "$root/etc/arcsym/health-check"
   install -m 0644 "$ARCSYM_ROOT/firmware/target/emulated-drives.sh" "$root/etc/arcsym/emulated-drives.sh"
   install -m 0644 "$ARCSYM_ROOT/firmware/target/weldctl.toml" "$root/etc/arcsym/weldctl.toml"
+  install -m 0600 "$(target_intake_key)" "$root/etc/arcsym/intake.key"
   target_add_cells "$root" "$(dirname "$manifest")/tools/weldpath/weldpath"
   local prog
   while IFS= read -r prog; do

@@ -39,3 +39,18 @@ if(COMMAND arcsym_add_target_test)
     LABELS weldctl)
   set_tests_properties(weldctl.target.self_test PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+# The intake under attack on the host (label "weldctl"): a weld streamed with the key to
+# weldctl --sim completes while 200 hostile connections hammer the intake; the overruns with and
+# without the attack are printed (docs/reliability.md). And the start-up refusals of an open
+# non-loopback intake and of a readable key file.
+if(TARGET weldctl AND TARGET weldpath)
+  add_executable(intake_attack intake_attack.cpp)
+  target_link_libraries(intake_attack PRIVATE arcsym_warnings)
+  add_test(NAME weldctl.intake_attack
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/attack_case.sh $<TARGET_FILE:weldctl>
+                   $<TARGET_FILE:weldpath> $<TARGET_FILE:intake_attack>
+                   ${PROJECT_SOURCE_DIR}/firmware/target/weldctl.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/intake_attack.run)
+  set_tests_properties(weldctl.intake_attack PROPERTIES LABELS weldctl TIMEOUT 120)
+endif()

@@ -8,6 +8,8 @@
 set -uo pipefail
 root=$1 build=$2
 wp="$build/tools/weldpath/weldpath"
+# The image's intake key (made by target-image): the guest's weldctl listens on 0.0.0.0 with it.
+key="$root/build/target/intake.key"
 out="$build/target-artifacts/weldctl.cell"
 rm -rf "$out" && mkdir -p "$out/share" "$out/files"
 fail=0
@@ -20,7 +22,7 @@ placement=0.05,0,0.19,1.5708
 # The example weldctl.toml on this cell, supervised at its drives' ratings; heartbeat 50/300 ms
 # and a 0.1 rad following-error bound for the stalls of a TCG guest.
 sed -e 's|^# file = .*|file = "/files/cell.toml"|' -e '/^max_velocity = /d' -e '/^max_acceleration = /d' \
-    -e '/^theta = /d' -e 's|^address = .*|address = "0.0.0.0"|' \
+    -e '/^theta = /d' -e 's|^address = .*|address = "0.0.0.0"|' -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"|' \
     -e 's|^xyz = .*|xyz = [0.05, 0.0, 0.19]|' -e 's|^yaw = .*|yaw = 1.5708|' \
     -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
     -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
@@ -39,12 +41,12 @@ target=$!
 # weldctl answers STATUS once the self-test is over and the weld's weldctl listens.
 up=1
 for _ in $(seq 1 400); do
-  "$wp" status --to "127.0.0.1:$port" >/dev/null 2>&1 && { up=0; break; }
+  "$wp" status --key "$key" --to "127.0.0.1:$port" >/dev/null 2>&1 && { up=0; break; }
   kill -0 $target 2>/dev/null || break
   sleep 0.5
 done
 send_rc=1
-[ $up -eq 0 ] && { "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 20 --ramp-s 1 --quiet >"$out/send.log" 2>&1; send_rc=$?; }
+[ $up -eq 0 ] && { "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period 20 --ramp-s 1 --quiet >"$out/send.log" 2>&1; send_rc=$?; }
 wait $target
 cat "$out/send.log" 2>/dev/null
 grep -E '^(weldctl: (cell|self-test)|puma-drives: cell|self-test-exit|weldctl-exit)' "$out/target.log"

@@ -12,6 +12,8 @@
 set -uo pipefail
 root=$1 build=$2 case=$3
 wp="$build/tools/weldpath/weldpath"
+# The image's intake key (made by target-image): the guest's weldctl listens on 0.0.0.0 with it.
+key="$root/build/target/intake.key"
 out="$build/target-artifacts/weldctl.$case"
 rm -rf "$out" && mkdir -p "$out/share" "$out/files"
 fail=0
@@ -22,7 +24,7 @@ home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.04719755119659
 tb=1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912
 placement=0.356592,0.0620453,0.151352,0.282006
 sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar = [${tb//,/, }]|" \
-    -e 's|^k_null = .*|k_null = 5|' -e 's|^address = .*|address = "0.0.0.0"|' \
+    -e 's|^k_null = .*|k_null = 5|' -e 's|^address = .*|address = "0.0.0.0"|' -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"|' \
     -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
     -e "s|^theta = .*|theta = [${home//,/, }]|" \
     -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
@@ -46,7 +48,7 @@ port=$(loopback_free_port) || exit 1
   --fwd "$port:5555" -- sh /files/guest.sh >"$out/target.log" 2>&1 &
 target=$!
 for _ in $(seq 1 240); do
-  "$wp" status --to "127.0.0.1:$port" >/dev/null 2>&1 && break
+  "$wp" status --key "$key" --to "127.0.0.1:$port" >/dev/null 2>&1 && break
   kill -0 $target 2>/dev/null || break
   sleep 0.5
 done
@@ -55,7 +57,7 @@ case $case in
   weld)
     "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null 5 \
       --period 56 --ramp-s 1 --placement "$placement" --seed "$home" --no-plots --quiet --out "$out/offline"
-    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/send.log"
@@ -83,9 +85,9 @@ case $case in
         printf "%.3f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", t, 0.1 * cos(w * t) + jump, 0.6 + 0.1 * sin(w * t), -0.59, sin(a) * sin(b), -cos(a) * sin(b), cos(b)
       }
     }' >"$out/jump.csv"
-    "$wp" send --to "127.0.0.1:$port" "$out/jump.csv" --quiet >"$out/send.log" 2>&1
+    "$wp" send --key "$key" --to "127.0.0.1:$port" "$out/jump.csv" --quiet >"$out/send.log" 2>&1
     send_rc=$?
-    "$wp" status --to "127.0.0.1:$port" >"$out/status.log" 2>&1
+    "$wp" status --key "$key" --to "127.0.0.1:$port" >"$out/status.log" 2>&1
     touch "$out/share/host-done"  # weldctl has nothing to run: the guest stops it now
     wait $target
     cat "$out/send.log"
@@ -96,7 +98,7 @@ case $case in
     check "weldctl stopped by SIGTERM exits 0" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   kill)
-    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/send.log"

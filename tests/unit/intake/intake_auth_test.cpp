@@ -288,6 +288,8 @@ TEST_F(IntakeLimitsTest, AConnectionStillInTheHandshakeYieldsToANewcomer) {
   half.send(MsgType::auth_hello, h);
   AuthChallenge ch;
   ASSERT_TRUE(half.expect(MsgType::auth_challenge, ch));
+  // A connection that young is not evicted yet (a real client needs its round trips): let it age.
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
   TestClient next(server->port());
   EXPECT_TRUE(next.authenticate(key));
   EXPECT_TRUE(half.wait_closed(5000));

@@ -142,8 +142,8 @@ class IntakeServer {
   void refuse(std::size_t i, std::atomic<std::uint32_t>& counter, const char* fmt, ...)
       __attribute__((format(printf, 4, 5)));
   void log_line(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
-  /// A free slot for a newcomer, evicting the oldest connection still before HELLO if all
-  /// max_clients are taken; nullptr when every one is past HELLO.
+  /// A free slot for a newcomer, evicting the oldest connection still before HELLO (if it has
+  /// had 100 ms for it) when all max_clients are taken; nullptr when none can yield.
   Client* slot_for_newcomer();
   // Messages and the path (intake_server_path.cpp). handle() returns false to defer the frame.
   bool handle(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* payload);
