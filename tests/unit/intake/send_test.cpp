@@ -2,6 +2,8 @@
 // the exit status a user sees for a completed path, a rejected file and a late rejection.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -23,9 +25,11 @@ namespace fw = arcsym::firmware;
 
 class SendTest : public ::testing::Test {
  protected:
+  virtual void configure(fw::WeldctlConfig&) {}
   void SetUp() override {
     config.controller.dt = 0.04;  // coarse: short dry runs
     config.listen_port = 0;
+    configure(config);
     cycle = std::make_unique<fw::testing::FakeCycle>(ring, mailbox, board, config.home);
     server = std::make_unique<fw::IntakeServer>(config, ring, mailbox, board);
     char err[160];
@@ -101,6 +105,71 @@ TEST_F(SendTest, UnreachableServerIsAOneLineError) {
     EXPECT_NE(std::string(e.what()).find("cannot connect to 127.0.0.1:1"), std::string::npos)
         << e.what();
   }
+}
+
+/// A key file as `tools/arcsym intake-key` writes it (0600), with key bytes `seed`, 7 seed, ...
+std::string key_file(const std::string& name, std::uint8_t seed, fw::protocol::IntakeKey* key) {
+  const auto dir = std::filesystem::temp_directory_path() / "arcsym_send_test";
+  std::filesystem::create_directories(dir);
+  // Per process: ctest runs each test of this file in a process of its own, at once.
+  const std::string path = (dir / (std::to_string(::getpid()) + "-" + name)).string();
+  std::filesystem::remove(path);
+  std::ofstream f(path);
+  char hex[3];
+  for (std::size_t i = 0; i < fw::protocol::kKeySize; ++i) {
+    const auto b = static_cast<std::uint8_t>(seed + 7 * i);
+    if (key) key->bytes[i] = b;
+    std::snprintf(hex, sizeof hex, "%02x", b);
+    f << hex;
+  }
+  f << "\n";
+  f.close();
+  std::filesystem::permissions(path, std::filesystem::perms::owner_read |
+                                         std::filesystem::perms::owner_write);
+  if (key) key->set = true;
+  return path;
+}
+
+class KeyedSendTest : public SendTest {
+ protected:
+  void configure(fw::WeldctlConfig& c) override {
+    right = key_file("right.key", 1, &c.intake_key);
+    wrong = key_file("wrong.key", 2, nullptr);
+  }
+  std::string right, wrong;
+};
+
+TEST_F(KeyedSendTest, WithTheKeyAPathCompletesAndStatusAnswers) {
+  args.path = csv("keyed.csv", 4.0);
+  args.key = right;
+  EXPECT_EQ(run_send(args), 0);
+  EXPECT_EQ(cycle->executed.load(), 101u);
+  StatusArgs st;
+  st.to = args.to;
+  st.key = right;
+  EXPECT_EQ(run_status(st), 0);
+}
+
+TEST_F(KeyedSendTest, WithoutTheKeyOrWithAnotherOneNothingGetsIn) {
+  StatusArgs st;
+  st.to = args.to;
+  try {
+    run_status(st);
+    ADD_FAILURE() << "status without the key was answered";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("--key"), std::string::npos) << e.what();
+  }
+  st.key = wrong;
+  try {
+    run_status(st);
+    ADD_FAILURE() << "status with the wrong key was answered";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("does not prove the key"), std::string::npos) << e.what();
+  }
+  args.path = csv("keyed.csv", 4.0);
+  args.key = wrong;
+  EXPECT_ANY_THROW(run_send(args));
+  EXPECT_EQ(cycle->starts.load(), 0u);
 }
 
 }  // namespace
