@@ -126,5 +126,55 @@ TEST(IntakeNoHeap, TheCounterSeesAnAllocation) {
   EXPECT_EQ(g_allocations.load(), before + 2);
 }
 
+// The same with a key: handshakes (nonces, proofs, the frame key), sealed frames both ways, and
+// the refusals (logged) of an unauthenticated client and a tampered frame.
+TEST(IntakeNoHeap, AnAuthenticatedSessionAndItsRefusalsAllocateNothing) {
+  WeldctlConfig config;
+  config.controller.dt = 0.04;
+  config.controller.strategy = Strategy::none;
+  config.listen_port = 0;
+  config.intake_key.bytes.fill(0x5A);
+  config.intake_key.set = true;
+  WeldPathRing ring;
+  CommandMailbox mailbox;
+  StatusBoard board;
+  testing::FakeCycle cycle(ring, mailbox, board, config.home);
+  auto server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
+  char err[160];
+  ASSERT_TRUE(server->listen(err, sizeof err)) << err;
+  std::atomic<bool> quit{false};
+  std::thread t([&] {
+    t_counting = true;
+    while (!quit) server->poll_once(1);
+    t_counting = false;
+  });
+  {
+    testing::TestClient c(server->port());
+    ASSERT_TRUE(c.authenticate(config.intake_key));
+    Hello h;
+    c.send(MsgType::hello, h);
+    HelloAck ha;
+    ASSERT_TRUE(c.expect(MsgType::hello_ack, ha));
+    c.send(MsgType::path_pipe_bride, PathPipeBride{});
+    Ack a;
+    ASSERT_TRUE(c.expect(MsgType::ack, a));
+    c.send_payload(MsgType::status_req, nullptr, 0);
+    StatusMessage s;
+    ASSERT_TRUE(c.expect(MsgType::status, s));
+    std::vector<std::uint8_t> f = c.frame(MsgType::status_req, nullptr, 0);
+    f[kHeaderSize] ^= 1;  // the tag
+    c.raw(f.data(), f.size());
+    EXPECT_TRUE(c.wait_closed(5000));
+    testing::TestClient open(server->port());
+    open.send(MsgType::hello, h);
+    EXPECT_TRUE(open.wait_closed(5000));
+  }
+  EXPECT_EQ(server->refusals().bad_tag.load(), 1u);
+  EXPECT_EQ(server->refusals().unauthenticated.load(), 1u);
+  quit = true;
+  t.join();
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
 }  // namespace
 }  // namespace arcsym::firmware
