@@ -124,8 +124,8 @@ std::string key_file(const std::string& name, std::uint8_t seed, fw::protocol::I
   }
   f << "\n";
   f.close();
-  std::filesystem::permissions(path, std::filesystem::perms::owner_read |
-                                         std::filesystem::perms::owner_write);
+  std::filesystem::permissions(
+      path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   if (key) key->set = true;
   return path;
 }
