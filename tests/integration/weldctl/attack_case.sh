@@ -23,14 +23,14 @@ sed -e 's|^interface = .*|interface = "sim"|' -e "s|^port = .*|port = $port|" \
     -e 's|^address = .*|address = "127.0.0.1"|' -e "s|^key_file = .*|key_file = \"$key\"|" \
     -e 's|^cpu = .*|cpu = -1|' -e 's|^xyz = .*|xyz = [0, 0, 0]|' -e 's|^yaw = .*|yaw = 0|' \
     "$config" >"$out/weldctl.toml"
-# The weld: the first 12 s of the target's 56 s pipe-bride turn (as weldctl.target.weld runs it),
-# its last second slowed to rest (t = 11 + 2 (1 - sqrt(12 - s)) for s > 11), 13 s in all.
+# The weld: the first 8 s of the target's 56 s pipe-bride turn (as weldctl.target.weld runs it),
+# its last second slowed to rest (t = 7 + 2 (1 - sqrt(8 - s)) for s > 7), 9 s in all.
 tb=1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912
 home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
 "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null 5 \
   --period 56 --ramp-s 1 --placement 0.356592,0.0620453,0.151352,0.282006 --seed "$home" \
   --no-plots --quiet --out "$out/offline" || exit 1
-awk -F, -v T=12 'NR == 1 { print "t,px,py,pz,qx,qy,qz"; next }
+awk -F, -v T=8 'NR == 1 { print "t,px,py,pz,qx,qy,qz"; next }
   $1 <= T { s = $1; t = s < T - 1 ? s : T - 1 + 2 * (1 - sqrt(T - s))
             printf "%.6f,%s,%s,%s,%s,%s,%s\n", t, $9, $10, $11, $12, $13, $14 }' \
   "$out/offline/trajectory.csv" >"$out/weld.csv"
