@@ -155,6 +155,27 @@ TEST(ConfigFile, ApproachSpeedUpToTheSlowestJointsLimitIsAccepted) {
   EXPECT_DOUBLE_EQ(r.config.supervision.approach_speed, 2.5);
 }
 
+TEST(ConfigFile, TheIntakeKeyFileIsTakenFromTheConfigsDirectoryAndTheLimitsAreRead) {
+  const ConfigResult r = parse_config(
+      "[server]\naddress = \"0.0.0.0\"\nkey_file = \"intake.key\"\nmax_clients = 8\n"
+      "max_frame_bytes = 1024\nhandshake_timeout_ms = 100\nidle_timeout_ms = 200\n"
+      "frame_timeout_ms = 300\nsend_timeout_ms = 400\n",
+      "/etc/arcsym/weldctl.toml");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.config.key_file, "/etc/arcsym/intake.key");
+  EXPECT_FALSE(r.config.intake_key.set);  // loaded by weldctl at start-up, not by the parser
+  const IntakeLimits& l = r.config.intake_limits;
+  EXPECT_EQ(l.max_clients, 8u);
+  EXPECT_EQ(l.max_frame_bytes, 1024u);
+  EXPECT_EQ(l.handshake_timeout_ms, 100u);
+  EXPECT_EQ(l.idle_timeout_ms, 200u);
+  EXPECT_EQ(l.frame_timeout_ms, 300u);
+  EXPECT_EQ(l.send_timeout_ms, 400u);
+  // More clients than the intake has slots, or a frame larger than the protocol's, is refused.
+  EXPECT_FALSE(parse_config("[server]\nmax_clients = 17\n", "bad.toml").ok);
+  EXPECT_FALSE(parse_config("[server]\nmax_frame_bytes = 5000\n", "bad.toml").ok);
+}
+
 TEST(TimingHistogram, PercentilesComeFromTheBins) {
   TimingHistogram h;
   for (int i = 1; i <= 1000; ++i) h.record(i * 1000);  // 1 us .. 1000 us
