@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ARCSYM_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ARCSYM_BUILD_BENCH "Build the benchmarks" ON)
 option(ARCSYM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ARCSYM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; with ARCSYM_SANITIZE)" OFF)
 
 # Warnings and deterministic floating point for every project target.
 add_library(arcsym_warnings INTERFACE)
@@ -27,6 +28,11 @@ add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=)
 if(ARCSYM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer's coverage instrumentation on every library the harnesses link; the harness
+# executables add -fsanitize=fuzzer themselves (tests/fuzz/CMakeLists.txt).
+if(ARCSYM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -54,6 +60,9 @@ foreach(dir hal firmware tools)
 endforeach()
 if(ARCSYM_BUILD_TESTS OR ARCSYM_BUILD_BENCH)
   add_subdirectory(tests)
+endif()
+if(ARCSYM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 get_property(arcsym_target_binaries GLOBAL PROPERTY ARCSYM_TARGET_BINARIES)

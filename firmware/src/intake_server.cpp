@@ -146,26 +146,25 @@ void IntakeServer::accept_clients() {
     if (fd < 0) return;
     const int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    Client* free_slot = nullptr;
-    for (Client& c : clients_)
-      if (c.fd < 0) {
-        free_slot = &c;
-        break;
-      }
-    if (free_slot == nullptr) {
-      // Tell the newcomer why, best effort, without a slot for it.
-      const Error e =
-          make_error(0, ErrorCode::busy, kNoSample, "too many clients (%zu)", kMaxClients);
-      const std::size_t pn = encode(e, payload_.data(), payload_.size());
-      const std::size_t fn =
-          encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(), frame_.size());
-      [[maybe_unused]] const ssize_t sent = ::send(fd, frame_.data(), fn, MSG_NOSIGNAL);
-      ::close(fd);
-      continue;
-    }
-    *free_slot = Client{};
-    free_slot->fd = fd;
+    adopt(fd);
   }
+}
+
+bool IntakeServer::adopt(int fd) {
+  for (Client& c : clients_)
+    if (c.fd < 0) {
+      c = Client{};
+      c.fd = fd;
+      return true;
+    }
+  // Tell the newcomer why, best effort, without a slot for it.
+  const Error e = make_error(0, ErrorCode::busy, kNoSample, "too many clients (%zu)", kMaxClients);
+  const std::size_t pn = encode(e, payload_.data(), payload_.size());
+  const std::size_t fn =
+      encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(), frame_.size());
+  [[maybe_unused]] const ssize_t sent = ::send(fd, frame_.data(), fn, MSG_NOSIGNAL);
+  ::close(fd);
+  return false;
 }
 
 void IntakeServer::close_client(std::size_t i) {

@@ -58,6 +58,10 @@ class IntakeServer {
   void run(const std::atomic<bool>& quit);
   /// One iteration of run(): waits at most timeout_ms for sockets, then does due work.
   void poll_once(int timeout_ms);
+  /// Serves an already connected, non-blocking stream socket as a new client, as if accepted
+  /// (the fuzz harness drives whole sessions over a socketpair this way, without TCP). Takes
+  /// ownership of `fd`; false (fd closed) when every client slot is taken.
+  bool adopt(int fd);
 
  private:
   struct Client {
