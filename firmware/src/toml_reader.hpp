@@ -13,6 +13,10 @@
 #include <sstream>
 #include <string>
 
+// toml++ 3.3.0 asserts on some malformed input before it reports it as a parse error (a key
+// that starts with '=', as in "[=]": found by tests/fuzz/weldctl_toml), so a build with asserts
+// on would abort on a bad file instead of naming its line: its asserts stay off, as with NDEBUG.
+#define TOML_ASSERT(expr) static_assert(true)
 #include <toml++/toml.h>
 
 #include "arcsym/types.hpp"

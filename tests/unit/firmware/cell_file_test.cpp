@@ -81,6 +81,16 @@ CellResult parse(const std::string& text) {
   return parse_cell(text, "cell.toml", kCells);
 }
 
+// Found by the fuzz harness cell_file: toml++ asserted (a debug build aborted) on a key that
+// starts with '=' before reporting it; the cell must be refused with its line instead.
+TEST(CellFile, KeyOfNoCharactersIsRefusedWithItsLine) {
+  for (const char* text : {"[=]\n", "[robot]\n[ = 0.001\n"}) {
+    const CellResult r = parse_cell(text, "bad.toml", ".");
+    EXPECT_FALSE(r.ok) << text;
+    EXPECT_EQ(r.error.rfind("bad.toml:", 0), 0u) << r.error;
+  }
+}
+
 TEST(CellFile, ResolvedTextDescribesTheSameRobot) {
   const Cell puma = puma560_cell();
   const std::string text = resolved_cell_text(puma);

@@ -155,6 +155,16 @@ TEST(ConfigFile, ApproachSpeedUpToTheSlowestJointsLimitIsAccepted) {
   EXPECT_DOUBLE_EQ(r.config.supervision.approach_speed, 2.5);
 }
 
+// Found by the fuzz harness weldctl_toml: toml++ asserted (a debug build aborted) on a key that
+// starts with '=' before reporting it; the file must be refused with its line instead.
+TEST(ConfigFile, KeyOfNoCharactersIsRefusedWithItsLine) {
+  for (const char* text : {"[=]\n", "[ = 0.001\nport = 1\n", "[server]\n[=]\n"}) {
+    const ConfigResult r = parse_config(text, "bad.toml");
+    EXPECT_FALSE(r.ok) << text;
+    EXPECT_EQ(r.error.rfind("bad.toml:", 0), 0u) << r.error;
+  }
+}
+
 TEST(TimingHistogram, PercentilesComeFromTheBins) {
   TimingHistogram h;
   for (int i = 1; i <= 1000; ++i) h.record(i * 1000);  // 1 us .. 1000 us
