@@ -15,6 +15,23 @@ bool is_fault_state(Cia402State s) {
 
 const DriveIdentity kNoIdentity{};
 
+bool has_limits(const DriveSetup& d) {
+  return d.min_position_counts < d.max_position_counts;
+}
+
+bool outside_limits(const DriveSetup& d, std::int32_t counts) {
+  return has_limits(d) && (counts < d.min_position_counts || counts > d.max_position_counts);
+}
+
+// Where a drive is held when the master, not the cycle, picks its target (enabling, quick stop,
+// disable): its own position, but never beyond its software limits, whatever a TPDO claims.
+std::int32_t hold_target(const DriveSetup& d, std::int32_t actual) {
+  if (!has_limits(d)) return actual;
+  return actual < d.min_position_counts   ? d.min_position_counts
+         : actual > d.max_position_counts ? d.max_position_counts
+                                          : actual;
+}
+
 }  // namespace
 
 CanopenMaster::CanopenMaster(FrameTransport& transport, Clock& clock, const MasterConfig& cfg)
@@ -242,12 +259,23 @@ BusStatus CanopenMaster::step_bring_up() {
     next_sync_ns_ += cfg_.cycle_ns;
     if (next_sync_ns_ <= now) next_sync_ns_ = now + cfg_.cycle_ns;  // do not burst to catch up
     bool all_enabled = true;
-    for (Axis& a : axes_) {
+    for (std::size_t i = 0; i < kAxes; ++i) {
+      Axis& a = axes_[i];
       if (!a.present) continue;
       if (!a.tpdo_seen) {
         a.cw = controlword::kDisableVoltage;
         all_enabled = false;
         continue;
+      }
+      // Holding a drive where it is must not mean commanding it beyond its limits (an arm moved
+      // there by hand, or a corrupt TPDO): it is not enabled at all.
+      const DriveSetup& d = cfg_.drives[i];
+      if (outside_limits(d, a.actual)) {
+        std::snprintf(failure_, sizeof failure_,
+                      "node %u: position %ld counts is outside its limits [%ld, %ld]: not enabled",
+                      a.id, long{a.actual}, long{d.min_position_counts},
+                      long{d.max_position_counts});
+        return fail(BusStatus::Fault);
       }
       const bool enabled = a.state == Cia402State::OperationEnabled;
       // Hold the drive where it is until it is enabled; once enabled keep that hold target.
@@ -443,10 +471,10 @@ void CanopenMaster::send_process_data(const JointVector* targets, std::int64_t n
       }
     } else if (mode_ == Mode::QuickStop) {
       a.cw = controlword::kQuickStop;
-      a.target = a.actual;
+      a.target = hold_target(cfg_.drives[i], a.actual);
     } else if (mode_ == Mode::Disabled) {
       a.cw = controlword::kShutdown;
-      a.target = a.actual;
+      a.target = hold_target(cfg_.drives[i], a.actual);
     }
     send(encode_cia402_rpdo(a.pdos, a.id, a.cw, a.target));
   }

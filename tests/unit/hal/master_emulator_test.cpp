@@ -1,9 +1,11 @@
 // The CANopen master against the puma-drives node logic over the in-process bus.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "emulated_bus.hpp"
 
@@ -474,4 +476,70 @@ TEST(MasterEmulator, MasterHeartbeatAndASilentMaster) {
   while (r.master.next_fault(e))
     if (e.kind == hal::FaultKind::Emcy && e.emcy_code == co::emcy_code::kHeartbeatError) ++emcys;
   EXPECT_EQ(emcys, 6);
+}
+
+// Found by the fuzz harness canopen_master: a TPDO claiming a position beyond the drive's
+// software limits (0x7FFFFFFF) made the master hold the drive there, commanding it beyond its
+// limits once it quick-stopped, and would have enabled a drive it then held out of range.
+namespace {
+
+co::MasterConfig limited_config() {
+  co::MasterConfig mc;
+  for (auto& d : mc.drives) {
+    d.min_position_counts = -2'000'000;
+    d.max_position_counts = 2'000'000;
+  }
+  return mc;
+}
+
+co::Frame impossible_tpdo(std::uint8_t node) {
+  co::Frame f = co::make_frame(0x180u + node, 6);
+  co::put_u16(f.data, 0x0237);  // operation enabled
+  co::put_u32(f.data + 2, 0x7FFFFFFF);
+  return f;
+}
+
+// The targets of the RPDOs of `node` sent since `from` (bus log index).
+std::vector<std::int32_t> rpdo_targets(hal::InprocBus& bus, std::uint64_t from, std::uint8_t node) {
+  std::vector<std::int32_t> t;
+  for (std::uint64_t i = std::max(from, bus.first_logged()); i < bus.total_frames(); ++i) {
+    const co::Frame& f = bus.log_at(static_cast<std::size_t>(i));
+    if (f.can_id == 0x200u + node && f.len >= 6)
+      t.push_back(static_cast<std::int32_t>(co::get_u32(f.data + 2)));
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(MasterEmulator, QuickStopNeverHoldsADriveBeyondItsLimits) {
+  Rig r({}, limited_config());
+  ASSERT_EQ(r.master.bring_up(), hal::BusStatus::Ok) << r.master.failure();
+  const hal::JointVector q = positions(r.master.feedback());
+  ASSERT_EQ(r.cycle(q), hal::BusStatus::Ok);
+  const std::uint64_t from = r.emu.bus().total_frames();
+  r.emu.drive_port().send(impossible_tpdo(4));
+  r.master.quick_stop();
+  for (int k = 0; k < 5; ++k) r.cycle(q);
+  const auto targets = rpdo_targets(r.emu.bus(), from, 4);
+  ASSERT_FALSE(targets.empty());
+  for (const std::int32_t t : targets) EXPECT_LE(t, 2'000'000);
+}
+
+TEST(MasterEmulator, DriveReportingAPositionBeyondItsLimitsIsNotEnabled) {
+  Rig r({}, limited_config());
+  ASSERT_EQ(r.master.begin_bring_up(), hal::BusStatus::NotReady);
+  hal::BusStatus s = hal::BusStatus::NotReady;
+  const std::uint64_t from = r.emu.bus().total_frames();
+  for (int k = 0; k < 5000 && s == hal::BusStatus::NotReady; ++k) {
+    // The forged TPDO arrives whenever the master polls, among the drive's own.
+    r.emu.drive_port().send(impossible_tpdo(4));
+    r.emu.advance(1'000'000);
+    s = r.master.step_bring_up();
+  }
+  EXPECT_EQ(s, hal::BusStatus::Fault);
+  EXPECT_NE(std::string(r.master.failure()).find("node 4: position 2147483647 counts is outside"),
+            std::string::npos)
+      << r.master.failure();
+  for (const std::int32_t t : rpdo_targets(r.emu.bus(), from, 4)) EXPECT_LE(t, 2'000'000);
 }

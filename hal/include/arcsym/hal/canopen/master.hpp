@@ -15,11 +15,15 @@
 //      position limits, quick-stop option, following-error window),
 //   3. NMT Start; from here RPDO1 per drive then SYNC every cycle, drives answer TPDO1,
 //   4. controlword 0x06 -> 0x07 -> 0x0F (fault reset first if a drive is in Fault), always
-//      commanding the drive's own actual position so that enabling cannot move the arm.
+//      commanding the drive's own actual position so that enabling cannot move the arm. A
+//      drive that reports a position outside its software limits (DriveSetup) is not enabled:
+//      bring-up fails (Fault) and says so.
 // Cycle: drain at most max_rx_per_call frames, check heartbeat deadlines, send one RPDO1 per
 // drive and one SYNC, and the master's heartbeat when it is due. On a fault (EMCY, drive
 // Fault, heartbeat loss) every drive is quick-stopped in the same cycle when
-// quick_stop_on_fault is set.
+// quick_stop_on_fault is set. Targets the master picks itself (quick stop, disable) hold the
+// drive's reported position clamped to its software limits, so no TPDO, however corrupt, makes
+// the master command a drive beyond them.
 #pragma once
 
 #include <array>
