@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 // toml++ 3.3.0 asserts on some malformed input before it reports it as a parse error (a key
 // that starts with '=', as in "[=]": found by tests/fuzz/weldctl_toml), so a build with asserts
@@ -22,6 +23,75 @@
 #include "arcsym/types.hpp"
 
 namespace arcsym::firmware::detail {
+
+/// The line of the first non-ASCII byte that toml++ would read as a token (outside comments
+/// and strings, or in the whitespace a line-ending backslash trims in a multi-line string), 0
+/// if there is none. toml++ 3.3.0's whitespace test reaches __builtin_unreachable on code
+/// points such as U+00A1 (found by tests/fuzz/weldctl_toml): undefined behaviour, so such a
+/// file is refused before toml++ sees it. Non-ASCII text in comments and strings is fine.
+inline int stray_non_ascii_line(std::string_view t) {
+  enum class In { code, comment, basic, literal, ml_basic, ml_literal } in = In::code;
+  int line = 1;
+  bool trimming = false;  // after a line-ending backslash in a multi-line basic string
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    const bool non_ascii = static_cast<unsigned char>(c) >= 0x80;
+    if (c == '\n') ++line;
+    if (trimming) {
+      if (c == ' ' || c == '\t' || c == '\r' || c == '\n') continue;
+      if (non_ascii) return line;
+      trimming = false;
+    }
+    switch (in) {
+      case In::code:
+        if (non_ascii) return line;
+        if (c == '#') {
+          in = In::comment;
+        } else if (t.substr(i, 3) == "\"\"\"") {
+          in = In::ml_basic;
+          i += 2;
+        } else if (t.substr(i, 3) == "'''") {
+          in = In::ml_literal;
+          i += 2;
+        } else if (c == '"') {
+          in = In::basic;
+        } else if (c == '\'') {
+          in = In::literal;
+        }
+        break;
+      case In::comment:
+      case In::basic:
+      case In::literal:
+        if (c == '\n')
+          in = In::code;  // a string cannot span lines: toml++ reports it
+        else if (in == In::basic && c == '\\' && i + 1 < t.size() && t[i + 1] != '\n')
+          ++i;
+        else if ((in == In::basic && c == '"') || (in == In::literal && c == '\''))
+          in = In::code;
+        break;
+      case In::ml_basic:
+        if (c == '\\') {
+          std::size_t k = i + 1;
+          while (k < t.size() && (t[k] == ' ' || t[k] == '\t' || t[k] == '\r')) ++k;
+          if (k < t.size() && t[k] == '\n')
+            trimming = true;
+          else if (k == i + 1 && k < t.size())
+            ++i;  // an escape: skip the escaped character
+        } else if (t.substr(i, 3) == "\"\"\"") {
+          in = In::code;
+          i += 2;
+        }
+        break;
+      case In::ml_literal:
+        if (t.substr(i, 3) == "'''") {
+          in = In::code;
+          i += 2;
+        }
+        break;
+    }
+  }
+  return 0;
+}
 
 class TomlReader {
  public:

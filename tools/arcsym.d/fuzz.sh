@@ -46,7 +46,8 @@ fuzz_run_one() {
   [ -f "$src/dict/$n.dict" ] && dict=(-dict="$src/dict/$n.dict")
   rm -rf "$out/crashes/$n"
   mkdir -p "$out/corpus/$n" "$out/crashes/$n"
-  "$out/tests/fuzz/fuzz_$n" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  LSAN_OPTIONS="suppressions=$src/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}" \
+    "$out/tests/fuzz/fuzz_$n" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$out/crashes/$n/" "${dict[@]}" \
     "$out/corpus/$n" "$src/corpus/$n" >"$out/logs/$n.log" 2>&1
   echo $? >"$out/logs/$n.rc"

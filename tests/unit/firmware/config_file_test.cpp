@@ -165,6 +165,24 @@ TEST(ConfigFile, KeyOfNoCharactersIsRefusedWithItsLine) {
   }
 }
 
+// Found by the fuzz harness weldctl_toml: toml++ 3.3.0's whitespace test reaches
+// __builtin_unreachable on a code point such as U+00A1 (UTF-8 C2 A1) between tokens, so such a
+// file is refused before toml++ reads it; in comments and strings non-ASCII text stays fine.
+TEST(ConfigFile, NonAsciiCharacterBetweenTokensIsRefusedWithItsLine) {
+  for (const char* text :
+       {"[server]\nport = 1\xc2\xa1\n", "[placement]\nxyz = [0.0,\xc2\xa1 0.0, 0.0]\n",
+        "[realtime]\ncpu = 0\n\xd0\x96 = 1\n"}) {
+    const ConfigResult r = parse_config(text, "bad.toml");
+    EXPECT_FALSE(r.ok) << text;
+    EXPECT_NE(r.error.find("a non-ASCII character outside a comment or string"), std::string::npos)
+        << r.error;
+    EXPECT_EQ(r.error.rfind("bad.toml:", 0), 0u) << r.error;
+  }
+  const ConfigResult ok = parse_config(
+      "# 45\xc2\xb0 comments may say anything\n[bus]\ninterface = \"vcan\xc2\xa1\"\n", "ok.toml");
+  EXPECT_TRUE(ok.ok) << ok.error;
+}
+
 TEST(TimingHistogram, PercentilesComeFromTheBins) {
   TimingHistogram h;
   for (int i = 1; i <= 1000; ++i) h.record(i * 1000);  // 1 us .. 1000 us
