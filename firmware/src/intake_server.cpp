@@ -163,26 +163,31 @@ void IntakeServer::accept_clients() {
     const int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &kSocketSendBuffer, sizeof kSocketSendBuffer);
-    Client* free_slot = slot_for_newcomer();
-    if (free_slot == nullptr) {
-      // Tell the newcomer why, best effort, without a slot for it.
-      refusals_.too_many.fetch_add(1, std::memory_order_relaxed);
-      const Error e = make_error(0, ErrorCode::busy, kNoSample, "too many clients (%u)",
-                                 static_cast<unsigned>(limits_.max_clients));
-      const std::size_t pn = encode(e, payload_.data(), payload_.size());
-      const std::size_t fn =
-          encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(), frame_.size());
-      [[maybe_unused]] const ssize_t sent = ::send(fd, frame_.data(), fn, MSG_NOSIGNAL);
-      ::close(fd);
-      continue;
-    }
-    *free_slot = Client{};
-    free_slot->fd = fd;
-    free_slot->auth = key_.set ? Auth::await_hello : Auth::open;
-    free_slot->peer_ip = ntohl(peer.sin_addr.s_addr);
-    free_slot->peer_port = ntohs(peer.sin_port);
-    free_slot->accepted_ms = free_slot->last_frame_ms = free_slot->tx_progress_ms = now_ms();
+    adopt(fd, ntohl(peer.sin_addr.s_addr), ntohs(peer.sin_port));
   }
+}
+
+bool IntakeServer::adopt(int fd, std::uint32_t peer_ip, std::uint16_t peer_port) {
+  Client* free_slot = slot_for_newcomer();
+  if (free_slot == nullptr) {
+    // Tell the newcomer why, best effort, without a slot for it.
+    refusals_.too_many.fetch_add(1, std::memory_order_relaxed);
+    const Error e = make_error(0, ErrorCode::busy, kNoSample, "too many clients (%u)",
+                               static_cast<unsigned>(limits_.max_clients));
+    const std::size_t pn = encode(e, payload_.data(), payload_.size());
+    const std::size_t fn =
+        encode_frame(MsgType::error, 0, payload_.data(), pn, frame_.data(), frame_.size());
+    [[maybe_unused]] const ssize_t sent = ::send(fd, frame_.data(), fn, MSG_NOSIGNAL);
+    ::close(fd);
+    return false;
+  }
+  *free_slot = Client{};
+  free_slot->fd = fd;
+  free_slot->auth = key_.set ? Auth::await_hello : Auth::open;
+  free_slot->peer_ip = peer_ip;
+  free_slot->peer_port = peer_port;
+  free_slot->accepted_ms = free_slot->last_frame_ms = free_slot->tx_progress_ms = now_ms();
+  return true;
 }
 
 void IntakeServer::close_client(std::size_t i) {

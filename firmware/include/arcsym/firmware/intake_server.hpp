@@ -81,6 +81,11 @@ class IntakeServer {
   void run(const std::atomic<bool>& quit);
   /// One iteration of run(): waits at most timeout_ms for sockets, then does due work.
   void poll_once(int timeout_ms);
+  /// Serves an already connected, non-blocking stream socket as a new client, as if accepted
+  /// (the fuzz harness drives whole sessions over a socketpair this way, without TCP). Takes
+  /// ownership of `fd`; `peer_ip`/`peer_port` (host order) name it in the log. False (fd closed,
+  /// the newcomer told `busy`) when no slot is free.
+  bool adopt(int fd, std::uint32_t peer_ip = 0, std::uint16_t peer_port = 0);
 
   const IntakeRefusals& refusals() const { return refusals_; }
   /// Where refusals are logged (default 2, stderr; -1: nowhere).
