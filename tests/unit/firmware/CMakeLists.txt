@@ -2,10 +2,13 @@ file(GLOB firmware_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_
 # cycle_loop.cpp is weldctl's (not in a library, it reads weldctl's heap counter): the tests
 # run the real loop on a failing transport.
 add_executable(firmware_tests ${firmware_test_sources} ${PROJECT_SOURCE_DIR}/firmware/src/cycle_loop.cpp)
-target_link_libraries(firmware_tests PRIVATE arcsym_firmware_config GTest::gtest_main arcsym_warnings)
+# firmware_equals_core_test feeds the cycle what the intake's validator hands it.
+target_link_libraries(firmware_tests PRIVATE arcsym_firmware_config arcsym_firmware_intake
+                      GTest::gtest_main arcsym_warnings)
 # GCC 12 at -O1 with the sanitizers warns maybe-uninitialized inside libstdc++'s std::regex
 # (GCC bug 105562, a false positive); the cell tests edit and match text with it.
 set_source_files_properties(cell_file_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The cell tests read the shipped cells.
 target_compile_definitions(firmware_tests PRIVATE ARCSYM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(firmware_tests PROPERTIES LABELS unit)
+

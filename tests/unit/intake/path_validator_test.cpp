@@ -64,6 +64,8 @@ TEST(PathValidator, PipeBrideAtTheRealCycleIsAcceptedAndMatchesTheCore) {
     ASSERT_EQ(rs.index, static_cast<std::uint32_t>(k));
     if (k == 0) theta = v.start_theta();
     theta = control_cycle(core, theta, rs.sample).theta_next;
+    // The dry run is the core's run: the validator approves what the cycle will command.
+    ASSERT_LE((v.dry_run_theta() - theta).cwiseAbs().maxCoeff(), 1e-12) << "sample " << k;
   }
   EXPECT_FALSE(v.finish(rs));  // complete samples are out already
   EXPECT_FALSE(v.rejected()) << v.reason();

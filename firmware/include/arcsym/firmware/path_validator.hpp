@@ -94,6 +94,14 @@ class PathValidator {
   bool started() const { return started_; }
   const Vec7& start_theta() const { return start_theta_; }
   const ValidationFigures& figures() const { return figures_; }
+  /// The dry run's joints (theta(6): virtual joint) after the samples validated so far: what
+  /// the cycle commands after executing the same samples from start_theta().
+  Vec7 dry_run_theta() const {
+    Vec7 t;
+    t.head<6>() = theta_;
+    t(6) = virtual_;
+    return t;
+  }
   double dt() const { return dt_; }
 
   /// One line of figures: samples, start_theta, min margin, max rates; for logs and reports.
