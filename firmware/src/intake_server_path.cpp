@@ -399,19 +399,15 @@ void IntakeServer::on_reset(Client& c, const FrameHeader& h, const std::uint8_t*
     send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "RESET_FAULT: bad payload");
     return;
   }
-  if (read_status().state != ControllerState::fault) {
-    send_error(c, h.sequence, ErrorCode::command_refused, kNoSample, "controller is not in fault");
-    return;
-  }
-  CommandRequest r;
-  r.command = Command::reset_fault;
-  r.token = next_token_++;
-  if (!mailbox_.post(r)) {
-    send_error(c, h.sequence, ErrorCode::command_refused, kNoSample,
-               "the cycle has not taken the previous command yet");
-    return;
-  }
-  send_ack(c, h.sequence);
+  // The cycle cannot clear a fault: after a quick stop the drives are left in Fault or Quick
+  // Stop Active, a lost node may need NMT start, and only bring-up walks them back through the
+  // CiA 402 sequence. So the request is refused, always, and says what does clear it.
+  const bool in_fault = read_status().state == ControllerState::fault;
+  send_error(c, h.sequence, ErrorCode::command_refused, kNoSample,
+             in_fault ? "RESET_FAULT is not supported: restart weldctl to clear the fault (its "
+                        "bring-up re-enables the drives)"
+                      : "RESET_FAULT is not supported (and the controller is not in fault); a "
+                        "fault is cleared by restarting weldctl");
 }
 
 void IntakeServer::post_pending_stop(const ControllerStatus& s) {

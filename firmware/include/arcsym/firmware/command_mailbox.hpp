@@ -12,9 +12,9 @@ namespace arcsym::firmware {
 
 enum class Command : std::uint8_t {
   none,
-  start,        ///< begin the path queued in the ring (only from idle)
-  stop,         ///< controlled stop of the running path
-  reset_fault,  ///< fault -> idle once the drives are healthy again
+  start,  ///< begin the path queued in the ring (only from idle)
+  stop,   ///< controlled stop of the running path
+  // No reset: a fault is left only by restarting weldctl (the intake refuses RESET_FAULT).
 };
 
 struct CommandRequest {

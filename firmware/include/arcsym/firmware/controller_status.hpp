@@ -15,7 +15,7 @@ enum class ControllerState : std::uint8_t {
   idle,        ///< drives enabled, holding position; a path may start
   running,     ///< approaching the path start or following the path
   stopping,    ///< controlled stop: decelerating to rest, then idle
-  fault,       ///< quick-stopped after a fault; needs a reset (or restart)
+  fault,       ///< quick-stopped after a fault; left only by restarting weldctl
 };
 
 const char* to_string(ControllerState s);

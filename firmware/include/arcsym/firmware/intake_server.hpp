@@ -1,8 +1,8 @@
 // IntakeServer: weldctl's path intake, a TCP server speaking the protocol of protocol.hpp, run on
 // its own non-real-time thread. It validates every path with PathValidator before a sample of
-// it enters the ring, posts START/STOP/RESET to the cycle through the CommandMailbox, and
-// answers STATUS/TELEMETRY/RUN_END from the StatusBoard (which also gives it the current
-// joints a path is validated from).
+// it enters the ring, posts START/STOP to the cycle (refuses RESET_FAULT) through the
+// CommandMailbox, and answers STATUS/TELEMETRY/RUN_END from the StatusBoard (which also gives it
+// the current joints a path is validated from).
 //
 // After construction it does not allocate: fixed client slots, fixed buffers, poll() on at most
 // kMaxClients + 1 descriptors, IPv4 only (inet_pton; no getaddrinfo, the binary is static).

@@ -14,7 +14,8 @@
 //   PATH_PIPE_BRIDE  f64 period_s, u32 turns, f64 radius, f64[3] centre, f64 beta, f64 ramp_s
 //                    (ramp_s > 0: arcsym::PipeBrideRun, all turns from rest to rest)
 //   PATH_END         u32 total samples sent (a check against the server's count)
-//   START/STOP/RESET_FAULT  u32 token (echoed in the status as last_token)
+//   START/STOP/RESET_FAULT  u32 token (echoed in the status as last_token); RESET_FAULT is always
+//                           refused (ERROR command_refused): a fault needs a restart of weldctl
 //   STATUS_REQ       empty
 //   TELEMETRY_SUBSCRIBE  u32 period_ms (0: unsubscribe)
 //   ACK              u32 acknowledged sequence, u32 credit (samples the server takes now),

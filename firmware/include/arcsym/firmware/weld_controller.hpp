@@ -2,7 +2,8 @@
 // the same code runs in the hard-timed loop and in unit tests on simulated drives.
 //
 //   boot -> configured -> (bus up) idle -> running (approach, then path) -> stopping -> idle
-//                                       any state -> fault (quick stop) on a drive fault
+//                                       any state -> fault (quick stop) on a drive fault;
+//                                       fault is final: weldctl is restarted to leave it
 //
 // Every command is supervised before it is published, the approach's as the path's: a joint
 // band, velocity or acceleration violation stops the run (a controlled stop) with its reason.
