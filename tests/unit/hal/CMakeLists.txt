@@ -11,6 +11,7 @@ add_executable(hal_unit_tests
   eds_test.cpp
   sim_drive_bus_test.cpp
   master_emulator_test.cpp
+  master_failure_test.cpp
   no_heap_test.cpp
   socketcan_test.cpp
 )
