@@ -12,3 +12,10 @@ set_source_files_properties(cell_file_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-m
 target_compile_definitions(firmware_tests PRIVATE ARCSYM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(firmware_tests PROPERTIES LABELS unit)
 
+# weldctl's start-up verdicts on the command line (--check-config, exit 3 for an overloaded bus).
+if(TARGET weldctl)
+  add_test(NAME firmware.weldctl_cli
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/weldctl_cli_test.sh $<TARGET_FILE:weldctl>
+                   ${CMAKE_CURRENT_BINARY_DIR}/weldctl_cli)
+  set_tests_properties(firmware.weldctl_cli PROPERTIES LABELS unit)
+endif()

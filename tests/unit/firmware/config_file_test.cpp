@@ -99,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
             2},
         Bad{"[server]\nport = \"x\"\n", "port must be an integer", 2},
         Bad{"[supervision]\nmax_velocity = [1, 1, 1, 1, 1, 0]\n", "max_velocity[5]", 2},
-        Bad{"[controller]\ncycle_ms = 4 4\n", "", 2},
+        Bad{"[controller]\ncycle_ms = 4 4\n", "expected a comment or whitespace, saw '4'", 2},
         // The approach's peak joint speed above the slowest joint's velocity limit.
         Bad{"[supervision]\nmax_velocity = [2, 2, 2, 4, 4, 4]\napproach_speed = 3.0\n",
             "supervision.approach_speed (3 rad/s, the approach's peak joint speed) exceeds the "

@@ -68,10 +68,16 @@ class IntakeServerTest : public ::testing::Test {
     return c;
   }
 
-  /// The next ERROR's text (empty if the next frame is not an ERROR).
+  /// The next ERROR's text. No ERROR in time (a timeout, or another frame) is a failure: a
+  /// server that answers nothing must not pass.
   static std::string error_text(TestClient& c, ErrorCode expect_code, int timeout_ms = 5000) {
     Error e;
-    if (!c.expect(MsgType::error, e, timeout_ms)) return "";
+    if (!c.expect(MsgType::error, e, timeout_ms)) {
+      ADD_FAILURE() << "expected ERROR " << static_cast<int>(expect_code)
+                    << ", got no ERROR within " << timeout_ms << " ms (last frame type "
+                    << static_cast<int>(c.last().type) << ")";
+      return "(no ERROR)";
+    }
     EXPECT_EQ(e.code, expect_code) << e.text.data();
     return e.text.data();
   }
