@@ -206,6 +206,8 @@ int run_check(const CheckArgs& a) {
   if (closed_path)
     std::printf("  turns possible within the limits minus the margin: %d of %d tried%s\n",
                 turns.possible, turns.tried, pipe ? " (turns at full speed, no ramps)" : "");
+  else if (v.rejected())
+    std::printf("  turns possible: none (the path is not closed, and its one pass is rejected)\n");
   else
     std::printf("  turns possible: 1 pass (the path is not closed)\n");
   if (v.rejected()) {
