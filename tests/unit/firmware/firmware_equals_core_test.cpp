@@ -5,46 +5,24 @@
 // intake's: the PathValidator's output, as weldctl queues them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "arcsym/firmware/config_file.hpp"
 #include "arcsym/firmware/path_validator.hpp"
-#include "arcsym/firmware/weld_controller.hpp"
-#include "arcsym/hal/sim/sim_drive_bus.hpp"
 #include "arcsym/pipe_bride.hpp"
+#include "firmware_run.hpp"
 
 namespace arcsym::firmware {
 namespace {
 
+using testing::demo_config;
+using testing::firmware_run;
+using testing::ValidatedPath;
+
 constexpr double kTolerance = 1e-12;  // rad
-
-/// The demo's weldctl configuration (tools/arcsym.d/demo.sh): the mean-joint strategy at the
-/// placement `weldpath place` found, its theta_Lambda, k = 5; read as weldctl reads it.
-WeldctlConfig demo_config() {
-  const ConfigResult r = parse_config(
-      "[controller]\n"
-      "cycle_ms = 4.0\n"
-      "strategy = \"mean\"\n"
-      "theta_bar = [1.074223, -0.697492, 2.736508, -0.065876, 1.264820, -0.883912]\n"
-      "k_null = 5\n"
-      "[bus]\n"
-      "interface = \"sim\"\n"
-      "[placement]\n"
-      "xyz = [0.356592, 0.0620453, 0.151352]\n"
-      "yaw = 0.282006\n",
-      "demo.toml");
-  EXPECT_TRUE(r.ok) << r.error;
-  return r.config;
-}
-
-/// What the intake hands the cycle: validated samples (base frame) and the start configuration.
-struct ValidatedPath {
-  std::vector<RingSample> samples;
-  Vec7 start = Vec7::Zero();
-};
 
 Vec7 home7(const WeldctlConfig& cfg) {
   Vec7 h = Vec7::Zero();
@@ -93,62 +71,14 @@ std::vector<Vec7> offline(const WeldctlConfig& cfg, const ValidatedPath& p) {
   return out;
 }
 
-/// WeldController on simulated drives: the ring fed as it drains (as the intake streams), START
-/// posted with the validated start; the command of each path sample recorded (joints published,
-/// virtual joint from the status).
-std::vector<Vec7> firmware_run(const WeldctlConfig& cfg, const ValidatedPath& p) {
-  hal::sim::SimConfig sc;
-  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
-  sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9);
-  hal::sim::SimDriveBus bus(sc);
-  EXPECT_EQ(bus.bring_up(), hal::BusStatus::Ok);
-  auto ring = std::make_unique<WeldPathRing>();
-  CommandMailbox mailbox;
-  WeldLogRing log;
-  WeldController ctl(cfg, *ring, mailbox, log);
-  hal::JointVector targets{};
-  for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
-  hal::CycleFeedback fb;
-  bus.cycle(targets, fb);
-  ctl.enable(fb);
-
-  std::size_t fed = 0;
-  auto feed = [&] {
-    while (fed < p.samples.size() && ring->push(p.samples[fed])) ++fed;
-  };
-  feed();
-  EXPECT_TRUE(
-      mailbox.post({Command::start, static_cast<std::uint32_t>(p.samples.size()), 1, p.start}));
-  std::vector<Vec7> out;
-  const std::size_t limit = p.samples.size() + 200000;  // the approach and the stop included
-  for (std::size_t k = 0; k < limit; ++k) {
-    bus.cycle(targets, fb);
-    hal::FaultEvent ev;
-    const bool have = bus.next_fault(ev);
-    const std::uint32_t before = ctl.status().path_index;
-    const TickOutput o = ctl.tick(fb, have ? &ev : nullptr);
-    EXPECT_FALSE(o.quick_stop);
-    targets = o.targets;
-    const ControllerStatus& st = ctl.status();
-    if (st.path_index != before) {  // one path sample executed this cycle
-      Vec7 c;
-      for (int i = 0; i < 6; ++i) c(i) = targets[static_cast<std::size_t>(i)];
-      c(6) = st.virtual_joint;
-      out.push_back(c);
-    }
-    feed();
-    if (st.state == ControllerState::idle || st.state == ControllerState::fault) break;
-  }
-  EXPECT_EQ(ctl.status().state, ControllerState::idle);
-  EXPECT_EQ(ctl.status().last_stop, StopReason::path_complete);
-  return out;
-}
-
 void expect_same(const std::vector<Vec7>& fw, const std::vector<Vec7>& core) {
-  ASSERT_EQ(fw.size(), core.size());
+  // Every sample executed, and each command the core's (over the common part first, so a run
+  // that stopped early still says where and by how much it left the core's).
+  EXPECT_EQ(fw.size(), core.size())
+      << "the firmware executed " << fw.size() << " of " << core.size() << " samples";
   double worst = 0.0, virtual_travel = 0.0;
   std::size_t worst_at = 0;
-  for (std::size_t k = 0; k < fw.size(); ++k) {
+  for (std::size_t k = 0; k < std::min(fw.size(), core.size()); ++k) {
     const double d = (fw[k] - core[k]).cwiseAbs().maxCoeff();
     if (!(d <= worst)) worst = d, worst_at = k;
     virtual_travel = std::max(virtual_travel, std::abs(core[k](6) - core[0](6)));
