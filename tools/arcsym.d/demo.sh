@@ -70,10 +70,11 @@ cmd_demo() {
 
   log "demo: offline prediction on $cell (strategy $strategy, ${period} s per turn, 1 s ramps)"
   # --mean-iterations 0: theta-bar as given, the computation weldctl runs; the seed is the
-  # cell's home, where weldctl starts too.
+  # cell's home as weldctl reads it from the drives (--seed-from-drives: rounded to encoder
+  # counts), where weldctl solves the start from, so the prediction is the run bit for bit.
   "$wp" simulate --cell "$out/files/cell.toml" --path pipe-bride --strategy "$strategy" \
     --period "$period" --ramp-s 1 --turns 1 --placement "$placement" --theta-bar "$theta_bar" \
-    --k-null "$k_null" --mean-iterations 0 --out "$out/offline" \
+    --k-null "$k_null" --mean-iterations 0 --seed-from-drives --out "$out/offline" \
     >"$out/offline.txt" || { cat "$out/offline.txt"; die "demo: the offline prediction failed"; }
 
   local port i

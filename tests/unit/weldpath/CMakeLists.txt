@@ -1,4 +1,4 @@
-add_executable(weldpath_tests simulation_test.cpp)
+add_executable(weldpath_tests simulation_test.cpp same_bits_test.cpp)
 target_link_libraries(weldpath_tests PRIVATE weldpath_lib GTest::gtest_main arcsym_warnings)
 gtest_discover_tests(weldpath_tests PROPERTIES LABELS unit)
 

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/hal/joint_encoder.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 
 namespace weldpath {
@@ -25,6 +26,16 @@ arcsym::Vec7 home_seed(const arcsym::firmware::Cell& cell) {
   s.head<6>() = cell.home;
   s(6) = 0.0;
   return s;
+}
+
+arcsym::Vec7 as_read_from_drives(const arcsym::firmware::Cell& cell, const arcsym::Vec7& joints) {
+  arcsym::Vec7 out = joints;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const arcsym::hal::JointEncoder& e = cell.drives[i].encoder;
+    const int j = static_cast<int>(i);
+    out(j) = arcsym::hal::counts_to_joint(e, arcsym::hal::joint_to_counts(e, joints(j)).counts);
+  }
+  return out;
 }
 
 }  // namespace weldpath

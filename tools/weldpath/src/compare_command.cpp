@@ -157,9 +157,11 @@ int run_compare(const CompareArgs& a) {
                 "executed run vs offline prediction", a.out + "/joints.png");
 
   std::printf(
-      "compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "
+      "compared %zu samples: path %s; max command difference %.3g rad%s; drives within %.3g m "
       "of the predicted tip; final position %.2f counts from the command\n",
-      compared, complete ? "complete" : "NOT complete", max_dtheta, max_tip, worst_counts);
+      compared, complete ? "complete" : "NOT complete", max_dtheta,
+      max_dtheta == 0.0 ? " (the commands equal the prediction bit for bit)" : "", max_tip,
+      worst_counts);
   return complete ? 0 : 1;
 }
 

@@ -80,6 +80,10 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
                 "theta-bar for mid (default theta_R) or first guess for mean [6 x rad]");
   s->add_option("--seed", a.seed,
                 "IK seed for the first pose [6 x rad] (default: the cell's home pose)");
+  s->add_flag("--seed-from-drives", a.seed_from_drives,
+              "take the seed as weldctl reads it from the drives, rounded to their encoder "
+              "counts (weldctl solves a path's start from there): the prediction of a weldctl "
+              "run then equals it bit for bit");
   s->add_option("--k-null", a.k_null, "null-space gain k of h = -k grad z")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -112,6 +116,8 @@ int run_simulate(const SimulateArgs& a) {
   o.mean_max_iterations = a.mean_iterations;
   o.seed = home_seed(cell);
   if (!a.seed.empty()) o.seed.head<6>() = parse_vec6(a.seed, "--seed");
+  if (a.seed_from_drives) o.seed = as_read_from_drives(cell, o.seed);
+
   if (!a.placement.empty()) {
     const PlacementArg pa = parse_placement_arg(a.placement);
     o.placement = pa.pose;

@@ -20,6 +20,7 @@ struct SimulateArgs {
   std::string placement;
   std::string theta_bar;
   std::string seed;
+  bool seed_from_drives = false;  ///< round the seed through the drives' encoders
   double k_null = 1.0;
   double gain = 0.0;
   double margin = 0.0;
