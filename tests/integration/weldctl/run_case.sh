@@ -18,6 +18,11 @@ out="$build/target-artifacts/weldctl.$case"
 rm -rf "$out" && mkdir -p "$out/share" "$out/files"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+# json_true FILE EXPR: the Python expression EXPR over the JSON object j holds; a missing key
+# or an unreadable file is a failure, not a pass.
+json_true() {
+  python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); sys.exit(0 if eval(sys.argv[2]) else 1)' "$1" "$2"
+}
 
 # The demo's run: mean-joint strategy at the optimised placement, 56 s per turn.
 home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
@@ -56,7 +61,7 @@ done
 case $case in
   weld)
     "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null 5 \
-      --period 56 --ramp-s 1 --placement "$placement" --seed "$home" --no-plots --quiet --out "$out/offline"
+      --period 56 --ramp-s 1 --placement "$placement" --seed "$home" --seed-from-drives --no-plots --quiet --out "$out/offline"
     "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
@@ -65,11 +70,16 @@ case $case in
     "$wp" compare --predicted "$out/offline/trajectory.csv" --executed "$out/share/executed.csv" \
       --out "$out/compare" --no-plots >"$out/compare.log" 2>&1
     cat "$out/compare.log"
-    check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
+    cj="$out/compare/compare.json"
+    # Every path sample after the first is compared (compare skips index 0): the prediction's
+    # rows less its header and that one.
+    want=$(($(wc -l <"$out/offline/trajectory.csv") - 2))
+    check "every sample executed" "json_true '$cj' 'j[\"path_complete\"] is True'"
+    check "every sample compared ($want)" "json_true '$cj' 'j[\"samples_compared\"] == $want'"
     check "executed commands equal the offline prediction (< 1e-9 rad)" \
-      "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-9) }' '$out/compare/compare.json'"
-    check "drives end within one encoder count" \
-      "awk -F': ' '/final_max_counts/ { exit !(\$2 + 0 <= 1.0) }' '$out/compare/compare.json'"
+      "json_true '$cj' 'j[\"max_command_difference_rad\"] < 1e-9'"
+    check "drives end within one encoder count" "json_true '$cj' 'j[\"final_max_counts\"] <= 1.0'"
+    check "no trace record dropped" "grep -q 'weldctl-exit=' '$out/target.log' && ! grep -q 'trace records dropped' '$out/target.log'"
     check "no heap allocation during the run" "grep -q 'heap allocations during the run: 0' '$out/target.log'"
     check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
