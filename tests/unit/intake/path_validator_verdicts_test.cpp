@@ -1,0 +1,97 @@
+// The PathValidator's verdicts that had no test: a zero tool axis, a start inside the limit
+// margin, a conditioning floor the path cannot meet, and a core that cannot follow. Each names
+// its fault, the sample and the figure; nothing after the rejected sample is handed out.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "arcsym/firmware/path_validator.hpp"
+#include "arcsym/pipe_bride.hpp"
+
+namespace arcsym::firmware {
+namespace {
+
+Vec7 home() {
+  Vec7 h = Vec7::Zero();
+  h.head<6>() = WeldctlConfig{}.home;
+  return h;
+}
+
+WeldctlConfig slow_config() {
+  WeldctlConfig c;
+  c.controller.dt = 0.04;  // the paper's 280 s turn at 40 ms: starts from rest within the limits
+  c.controller.strategy = Strategy::none;
+  return c;
+}
+
+/// Pushes `n` complete pipe-bride samples; returns how many were handed out.
+int push_pipe_bride(PathValidator& v, int n) {
+  const PipeBride pb;
+  RingSample rs;
+  int out = 0;
+  for (int k = 0; k < n; ++k) out += v.push_complete(pipe_bride_sample(pb, k * 0.04), rs);
+  return out;
+}
+
+void expect_verdict(const PathValidator& v, PathFault f, std::uint32_t index, const char* text) {
+  ASSERT_TRUE(v.rejected());
+  EXPECT_EQ(v.fault(), f) << v.reason();
+  EXPECT_EQ(v.fault_index(), index) << v.reason();
+  const std::string sample = "sample " + std::to_string(index) + ": ";
+  EXPECT_EQ(std::string(v.reason()).rfind(sample, 0), 0u) << v.reason();
+  EXPECT_NE(std::strstr(v.reason(), text), nullptr) << v.reason();
+}
+
+TEST(PathValidatorVerdicts, AZeroToolAxisIsRejectedAtItsSample) {
+  PathValidator v(slow_config());
+  v.begin(home());
+  const PathSample s0 = pipe_bride_sample(PipeBride{}, 0.0);
+  RingSample rs;
+  EXPECT_FALSE(v.push({s0.pose.p, s0.pose.R.col(2)}, rs));  // held for its successor
+  EXPECT_FALSE(v.push({s0.pose.p, Vec3(0.0, 0.0, 1e-12)}, rs));
+  expect_verdict(v, PathFault::zero_axis, 1, "tool axis q has zero length");
+  EXPECT_FALSE(v.finish(rs));
+  EXPECT_EQ(v.validated(), 0u);
+}
+
+TEST(PathValidatorVerdicts, AStartWithinTheLimitMarginIsRejectedBeforeAnythingRuns) {
+  // The pipe-bride's start is reachable, but no joint band is left with a 1.5 rad margin.
+  WeldctlConfig c = slow_config();
+  c.supervision.limit_margin_rad = 1.5;
+  PathValidator v(c);
+  v.begin(home());
+  EXPECT_EQ(push_pipe_bride(v, 3), 0);
+  expect_verdict(v, PathFault::start_outside_band, 0, "(limits minus margin)");
+  EXPECT_NE(std::strstr(v.reason(), "start configuration puts joint"), nullptr) << v.reason();
+  EXPECT_FALSE(v.started());
+}
+
+TEST(PathValidatorVerdicts, AConditioningFloorThePathCannotMeetIsASingularity) {
+  WeldctlConfig c = slow_config();
+  c.supervision.min_rcond = 0.9;  // the Puma's Jacobian is never that well conditioned
+  PathValidator v(c);
+  v.begin(home());
+  EXPECT_EQ(push_pipe_bride(v, 3), 0);
+  expect_verdict(v, PathFault::singularity, 0, "below the floor 0.9 (singularity)");
+}
+
+TEST(PathValidatorVerdicts, ACoreThatCannotFollowIsATrackingError) {
+  // The same path is accepted at the default tolerances; with a tip tolerance of 1e-15 m the
+  // core's sub-micrometre tracking error is beyond it.
+  PathValidator ok(slow_config());
+  ok.begin(home());
+  EXPECT_EQ(push_pipe_bride(ok, 50), 50) << ok.reason();
+  ValidatorTolerances tol;
+  tol.max_position_error = 1e-15;
+  PathValidator v(slow_config(), tol);
+  v.begin(home());
+  const int handed = push_pipe_bride(v, 50);
+  ASSERT_LT(handed, 50);
+  expect_verdict(v, PathFault::tracking_error, static_cast<std::uint32_t>(handed),
+                 "the core cannot follow: tip error");
+  EXPECT_EQ(v.validated(), static_cast<std::uint32_t>(handed));
+}
+
+}  // namespace
+}  // namespace arcsym::firmware
