@@ -15,5 +15,11 @@ target_link_libraries(weldpath_lib PUBLIC arcsym_kinematics arcsym_hal arcsym_fi
                       arcsym_firmware_config arcsym_urdf nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt Threads::Threads arcsym_warnings)
 
+# The program file reader shares the start-up files' TOML reader (firmware/src/toml_reader.hpp)
+# and its toml++ mode (header-only, no exceptions; toml++ itself is found by firmware/).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/program_file.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${PROJECT_SOURCE_DIR}/firmware/src"
+  COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_EXCEPTIONS=0")
+
 add_executable(weldpath src/main.cpp)
 target_link_libraries(weldpath PRIVATE weldpath_lib CLI11::CLI11 arcsym_warnings)

@@ -8,6 +8,10 @@
 #   kill    drive 3 stops answering mid-path: weldpath reports the fault and exits non-zero,
 #           weldctl quick-stops the others and ends in fault; its record and log run up to the
 #           fault and end with it
+#   csv     an exported path: the 5 mm/s quarter-saddle CSV (docs/examples/welds) passes check
+#           with weldctl's configuration, is streamed and runs to the end; executed = predicted
+#   program the two-seam weld program (docs/examples/welds/two-seams.toml): check passes, the
+#           planned samples are streamed and run to the end; executed = predicted
 # usage: run_case.sh SOURCE_ROOT BUILD_DIR CASE
 set -uo pipefail
 root=$1 build=$2 case=$3
@@ -30,6 +34,15 @@ sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar =
     "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
 # (Heartbeat 50/300 ms and a 0.1 rad following-error bound: the TCG guest stalls for up to
 # ~100 ms on a loaded host, which the hardware defaults 20/60 ms and 0.02 rad would call a fault.)
+# Exported paths and programs: weldctl's own defaults (mid strategy, the part at the base frame),
+# with the same allowances for the TCG guest.
+case $case in
+  csv|program)
+    sed -e 's|^address = .*|address = "0.0.0.0"|' \
+        -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
+        -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
+        "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml" ;;
+esac
 echo "$home" >"$out/files/home.txt"
 : >"$out/files/drive-args.txt"
 cp "$root/tests/integration/weldctl/guest.sh" "$out/files/guest.sh"
@@ -94,6 +107,26 @@ case $case in
     check "weldctl stays idle" "grep -qi 'idle' '$out/status.log'"
     check "nothing moved: no run was recorded" "[ ! -s '$out/share/executed.csv' ] || [ \$(wc -l <'$out/share/executed.csv') -le 1 ]"
     check "weldctl stopped by SIGTERM exits 0" "grep -q 'weldctl-exit=0' '$out/target.log'"
+    ;;
+  csv|program)
+    file="$root/docs/examples/welds/quarter-saddle.csv"
+    [ "$case" = program ] && file="$root/docs/examples/welds/two-seams.toml"
+    "$wp" check "$file" --config "$out/files/weldctl.toml" >"$out/check.log" 2>&1
+    check_rc=$?
+    "$wp" simulate --path "$file" --strategy mid --seed "$home" --no-plots --quiet --out "$out/offline"
+    "$wp" send --to "127.0.0.1:$port" "$file" --quiet >"$out/send.log" 2>&1
+    send_rc=$?
+    wait $target
+    cat "$out/check.log" "$out/send.log"
+    check "weldpath check accepts it with weldctl's configuration" "[ $check_rc -eq 0 ]"
+    check "weldpath send reports the path complete" "[ $send_rc -eq 0 ] && grep -q 'path complete' '$out/send.log'"
+    "$wp" compare --predicted "$out/offline/trajectory.csv" --executed "$out/share/executed.csv" \
+      --out "$out/compare" --no-plots >"$out/compare.log" 2>&1
+    cat "$out/compare.log"
+    check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
+    check "executed commands equal the offline prediction (< 1e-9 rad)" \
+      "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-9) }' '$out/compare/compare.json'"
+    check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   kill)
     "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1

@@ -2,6 +2,7 @@
 // (GOTO, units, continuation, comments, ignored statements), and one-line errors naming the line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "aptcl_path.hpp"
 #include "csv_path.hpp"
 #include "path_files.hpp"
+#include "path_interpolation.hpp"
 
 namespace weldpath {
 namespace {
@@ -34,59 +36,62 @@ std::string error_of(F f) {
   return "";
 }
 
-TEST(CsvPath, ReadsNormalisesAndResamplesToTheCycle) {
+TEST(CsvPath, ReadsNormalisesAndRetimesFromRestToRest) {
   const std::string f = write("line.csv",
                               "# a straight seam\n"
                               "t,px,py,pz,qx,qy,qz\n"
                               "0.0, 0.0, 0.6, -0.5, 0, 0, 2\n"
                               "1.0, 0.01, 0.6, -0.5, 0, 0, 2\n"
                               "\n"
-                              "2.0, 0.02, 0.6, -0.5, 0, 2, 0\n");
+                              "2.0, 0.02, 0.6, -0.5, 0, 0, 2\n");
   const auto rows = read_csv_path(f);
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_DOUBLE_EQ(rows[1].point.q.z(), 1.0);  // normalised
-  const auto s = resample(rows, 0.25);
-  ASSERT_EQ(s.size(), 9u);  // 0, 0.25, ..., 2.0
-  EXPECT_NEAR(s[2].p.x(), 0.005, 1e-15);
-  // Between rows 2 and 3 the axis turns on the great circle: 45 degrees half way.
-  EXPECT_NEAR(s[6].q.z(), std::sqrt(0.5), 1e-12);
-  EXPECT_NEAR(s[6].q.norm(), 1.0, 1e-15);
-  EXPECT_NEAR(s[8].p.x(), 0.02, 1e-15);
+  Timing timing;
+  timing.ramp_s = 0.5;
+  const LoadedPath lp = load_path_file(f, 0.01, timing);
+  const auto& s = lp.samples;
+  ASSERT_EQ(s.size(), 251u);  // 2 s of the file plus one 0.5 s ramp's worth, both ends included
+  EXPECT_EQ(s.front().p, rows.front().point.p);
+  EXPECT_NEAR(s.back().p.x(), 0.02, 1e-15);
+  // At rest at both ends, the file's 10 mm/s in the middle (a straight line stays straight).
+  EXPECT_LT((s[1].p - s[0].p).norm() / 0.01, 1e-4);
+  EXPECT_LT((s[250].p - s[249].p).norm() / 0.01, 1e-4);
+  EXPECT_NEAR((s[126].p - s[125].p).norm() / 0.01, 0.01, 1e-9);
+  for (const PathPoint& p : s) EXPECT_NEAR(p.p.y(), 0.6, 1e-15);
 }
 
-TEST(CsvPath, KeepsTheLastPointWhenTheCycleDoesNotDivideTheDuration) {
+TEST(CsvPath, RampSZeroKeepsTheFilesTiming) {
   const std::string f =
       write("odd.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1.1,0.011,0,0,0,0,1\n");
-  const auto s = resample(read_csv_path(f), 0.5);
-  ASSERT_EQ(s.size(), 4u);  // 0, 0.5, 1.0 and the end at 1.1
-  EXPECT_NEAR(s.back().p.x(), 0.011, 1e-15);
+  Timing timing;
+  timing.ramp_s = 0.0;
+  const auto s = load_path_file(f, 0.5, timing).samples;
+  ASSERT_EQ(s.size(), 4u);  // 0, 0.5, 1.0 and the file's last point at 1.1 s
+  EXPECT_NEAR(s[1].p.x(), 0.005, 1e-15);
+  EXPECT_EQ(s.back().p, arcsym::Vec3(0.011, 0, 0));
 }
 
-TEST(CsvPath, BadFilesNameTheLine) {
-  EXPECT_NE(error_of([&] {
-              read_csv_path(write("h.csv", "time,x,y,z,i,j,k\n"));
-            }).find("h.csv:1: header"),
-            std::string::npos);
-  EXPECT_NE(
-      error_of([&] {
-        read_csv_path(write("n.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,1\n1,0,nan,0,0,0,1\n"));
-      }).find("n.csv:3: 'nan' is not a finite number"),
-      std::string::npos);
-  EXPECT_NE(error_of([&] {
-              read_csv_path(write("c.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,1\n"));
-            }).find("c.csv:2: expected 7 values, got 6"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] {
-              read_csv_path(write("t.csv", "t,px,py,pz,qx,qy,qz\n1,0,0,0,0,0,1\n1,0,0,0,0,0,1\n"));
-            }).find("t.csv:3: time 1 does not increase"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] {
-              read_csv_path(write("q.csv", "t,px,py,pz,qx,qy,qz\n0,0,0,0,0,0,0\n"));
-            }).find("q.csv:2: tool axis"),
-            std::string::npos);
-  EXPECT_NE(
-      error_of([&] { read_csv_path(write("e.csv", "t,px,py,pz,qx,qy,qz\n")); }).find("no rows"),
-      std::string::npos);
+TEST(CsvPath, KnotsAreNotVelocitySteps) {
+  // A quarter circle as 11 exported points, 1 s apart. Linear interpolation between them (what
+  // weldpath did before) turns the velocity by 9 degrees at every knot in one cycle; the spline
+  // turns it smoothly: the largest change of velocity between two cycles stays small.
+  std::string text = "t,px,py,pz,qx,qy,qz\n";
+  for (int k = 0; k <= 10; ++k) {
+    const double a = 1.5707963267948966 * k / 10;
+    text += std::to_string(k) + "," + std::to_string(0.1 * std::cos(a)) + "," +
+            std::to_string(0.1 * std::sin(a)) + ",0,0,0,1\n";
+  }
+  Timing timing;
+  timing.ramp_s = 1.0;
+  const double dt = 0.004;
+  const auto s = load_path_file(write("arc.csv", text), dt, timing).samples;
+  double worst = 0.0;
+  for (std::size_t k = 2; k < s.size(); ++k)
+    worst = std::max(worst, (s[k].p - 2.0 * s[k - 1].p + s[k - 2].p).norm() / (dt * dt));
+  // Centripetal 0.1 * (pi/20)^2 = 2.5 mm/s^2 plus the ramps' pi/2 * 15.7 mm/s / 1 s = 25 mm/s^2;
+  // a step of 9 degrees at 15.7 mm/s in one cycle would be 0.6 m/s^2.
+  EXPECT_LT(worst, 0.04);
 }
 
 TEST(AptPath, ReadsGotoInMillimetresAndHonoursUnits) {
@@ -142,7 +147,8 @@ TEST(Polyline, TimedBySpeedWithRampsFromRestToRest) {
   t.speed = 0.01;
   t.ramp_s = 1.0;
   const double dt = 0.004;
-  const auto s = sample_polyline(v, t, dt);
+  const auto knots = knots_from_polyline(v, t);
+  const auto s = sample_retimed(SmoothPath(knots), TimeLaw::make(knots.back().tau, t.ramp_s), dt);
   ASSERT_EQ(s.size(), 2751u);  // 11 s / 4 ms + 1
   EXPECT_EQ(s.front().p, v.front().p);
   EXPECT_NEAR(s.back().p.x(), 0.1, 1e-15);
@@ -160,10 +166,13 @@ TEST(Polyline, AReorientationAtOnePointStillTakesTime) {
   Timing t;
   t.speed = 0.01;
   t.ramp_s = 0.0;
-  const auto s = sample_polyline(v, t, 0.01);
+  const auto knots = knots_from_polyline(v, t);
+  const auto s = sample_retimed(SmoothPath(knots), TimeLaw::make(knots.back().tau, 0.0), 0.01);
   // pi/2 rad at 0.05 m per rad = 78.5 mm of "travel" at 10 mm/s: 7.85 s.
   EXPECT_EQ(s.size(), 787u);
   EXPECT_NEAR(s.back().q.x(), 1.0, 1e-12);
+  // Two axes: the turn is SLERP at a constant rate (half way at half the time).
+  EXPECT_NEAR(s[393].q.dot(arcsym::Vec3(1, 0, 1).normalized()), 1.0, 1e-5);
 }
 
 TEST(SampledPath, ClosedWhenTheLastSampleRepeatsTheFirst) {

@@ -70,7 +70,7 @@ class SendTest : public ::testing::Test {
 TEST_F(SendTest, CsvPathCompletesWithExitZero) {
   args.path = csv("good.csv", 20.0);
   EXPECT_EQ(run_send(args), 0);
-  EXPECT_EQ(cycle->executed.load(), 501u);  // 20 s at 40 ms, both ends included
+  EXPECT_EQ(cycle->executed.load(), 514u);  // 20 s and a 0.5 s ramp at 40 ms, both ends
   StatusArgs st;
   st.to = args.to;
   EXPECT_EQ(run_status(st), 0);

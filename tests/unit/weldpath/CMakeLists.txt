@@ -1,4 +1,4 @@
-add_executable(weldpath_tests simulation_test.cpp)
+add_executable(weldpath_tests simulation_test.cpp program_test.cpp)
 target_link_libraries(weldpath_tests PRIVATE weldpath_lib GTest::gtest_main arcsym_warnings)
 gtest_discover_tests(weldpath_tests PROPERTIES LABELS unit)
 
@@ -20,3 +20,10 @@ add_test(NAME weldpath.checksums
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checksums_test.sh $<TARGET_FILE:weldpath>
                  ${PROJECT_SOURCE_DIR}/firmware/cells ${CMAKE_CURRENT_BINARY_DIR}/checksums)
 set_tests_properties(weldpath.checksums PROPERTIES LABELS unit)
+
+# Exported paths and weld programs on the command line: the quarter-saddle CSV, the two-seam
+# example program, refusals with file and line, the robot's pictures.
+add_test(NAME weldpath.program_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/program_cli_test.sh $<TARGET_FILE:weldpath>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/program_cli)
+set_tests_properties(weldpath.program_cli PROPERTIES LABELS unit)

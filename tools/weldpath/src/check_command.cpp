@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "arcsym/firmware/config_file.hpp"
@@ -11,7 +12,10 @@
 #include "arcsym/urdf/urdf_chain.hpp"
 #include "cell_option.hpp"
 #include "cli_values.hpp"
+#include "path_advice.hpp"
 #include "path_files.hpp"
+#include "program_file.hpp"
+#include "program_path.hpp"
 #include "simulation.hpp"
 
 namespace weldpath {
@@ -65,7 +69,9 @@ TurnsReport turns_possible(const WeldPath& path, const fw::WeldctlConfig& cfg, i
 void add_check_command(CLI::App& app, CheckArgs& a) {
   CLI::App* s =
       app.add_subcommand("check", "validate and dry-run a weld path offline, as weldctl would");
-  s->add_option("path", a.path, "pipe-bride, a CSV file (t,px,py,pz,qx,qy,qz) or an APT-CL file")
+  s->add_option("path", a.path,
+                "pipe-bride, a CSV file (t,px,py,pz,qx,qy,qz), an APT-CL file or a weld program "
+                "(.toml, docs/programs.md)")
       ->required();
   auto* cell = s->add_option(
       "--cell", a.cell, "cell file: robot, torch, drives (default: the built-in Puma 560 cell)");
@@ -124,6 +130,8 @@ int run_check(const CheckArgs& a) {
   run.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.0;
   std::vector<PathPoint> samples;
   std::string what;
+  PathTiming timing_of{dt, run.ramp_s, 0.0};
+  std::optional<LoadedProgram> program;
   std::unique_ptr<WeldPath> closed_path;  // one turn of it, for the turns report
   long count = 0;
   if (pipe) {
@@ -138,14 +146,19 @@ int run_check(const CheckArgs& a) {
     std::snprintf(text, sizeof text, "pipe-bride, %d turn(s) of %g s, ramps %g s", run.turns,
                   run.path.period_s, run.ramp_s);
     what = text;
+  } else if (is_program_file(a.path)) {
+    program = load_program(a.path, plan_context(cfg.cell, cfg.placement, dt));
+    samples = program->plan.samples;
+    count = static_cast<long>(samples.size());
+    what = program->description;
+    timing_of.ramp_s = program->program.ramp_s;
   } else {
-    Timing timing;
-    timing.speed = a.speed;
-    timing.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.5;
+    const Timing timing = file_timing(a.speed, a.ramp_s);
     LoadedPath lp = load_path_file(a.path, dt, timing);
     samples = std::move(lp.samples);
     count = static_cast<long>(samples.size());
     what = lp.description;
+    timing_of.ramp_s = lp.ramp_s;
     auto sp = make_sampled_path(samples, dt, a.path);
     if (sp->closed()) closed_path = std::move(sp);
   }
@@ -203,6 +216,10 @@ int run_check(const CheckArgs& a) {
         "%.3g rad\n",
         f.max_position_error, f.max_axis_error, f.min_rcond, f.max_position_step, f.max_axis_step);
   }
+  if (program) {
+    std::printf("  timeline:\n");
+    print_timeline(*program, dt, "    ");
+  }
   if (closed_path)
     std::printf("  turns possible within the limits minus the margin: %d of %d tried%s\n",
                 turns.possible, turns.tried, pipe ? " (turns at full speed, no ramps)" : "");
@@ -210,6 +227,8 @@ int run_check(const CheckArgs& a) {
     std::printf("  turns possible: 1 pass (the path is not closed)\n");
   if (v.rejected()) {
     std::printf("  verdict: REJECTED: %s\n", v.reason());
+    timing_of.duration_s = static_cast<double>(count) * dt;
+    std::printf("  %s\n", fix_for(v, timing_of).c_str());
     return 1;
   }
   std::printf("  verdict: OK, weldctl would accept this path\n");

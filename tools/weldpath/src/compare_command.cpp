@@ -16,6 +16,7 @@
 #include "arcsym/robot_model.hpp"
 #include "cell_option.hpp"
 #include "plots.hpp"
+#include "robot_pictures.hpp"
 #include "simulation.hpp"
 #include "trajectory_csv.hpp"
 
@@ -86,7 +87,7 @@ void add_compare_command(CLI::App& app, CompareArgs& a) {
   c->add_option("--out", a.out, "output directory")->required();
   add_cell_option(c, a.cell);
   c->add_option("--cycle-ms", a.cycle_ms, "control cycle of both runs [ms]")->capture_default_str();
-  c->add_flag("--no-plots", a.no_plots, "skip joints.png");
+  c->add_flag("--no-plots", a.no_plots, "skip joints.png and the robot's pictures");
 }
 
 int run_compare(const CompareArgs& a) {
@@ -155,6 +156,7 @@ int run_compare(const CompareArgs& a) {
     plot_joints({{a.predicted, "offline prediction"}, {exec_csv, "executed on the target"}},
                 model.limits, run_theta_bar(a.predicted, model.theta_R),
                 "executed run vs offline prediction", a.out + "/joints.png");
+  if (!a.no_plots) draw_robot(executed_path, model, "executed on the target", a.out);
 
   std::printf(
       "compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "

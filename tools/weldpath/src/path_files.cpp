@@ -9,91 +9,38 @@
 #include "aptcl_path.hpp"
 #include "arcsym/path_sample.hpp"
 #include "csv_path.hpp"
+#include "path_interpolation.hpp"
 
 namespace weldpath {
 
 using arcsym::Vec3;
 
-Vec3 turn_axis(const Vec3& a, const Vec3& b, double f) {
-  const double angle = std::atan2(a.cross(b).norm(), a.dot(b));
-  if (angle < 1e-12) return a;
-  const Vec3 v = (std::sin((1.0 - f) * angle) * a + std::sin(f * angle) * b) / std::sin(angle);
-  return v.normalized();
-}
-
-std::vector<PathPoint> resample(const std::vector<TimedPoint>& pts, double dt) {
-  std::vector<PathPoint> out;
-  if (pts.empty()) return out;
-  const double t0 = pts.front().t, t1 = pts.back().t;
-  const auto n = static_cast<std::size_t>(std::floor((t1 - t0) / dt + 1e-9));
-  out.reserve(n + 2);
-  std::size_t seg = 0;
-  for (std::size_t k = 0; k <= n; ++k) {
-    const double t = t0 + static_cast<double>(k) * dt;
-    while (seg + 2 < pts.size() && pts[seg + 1].t <= t) ++seg;
-    const TimedPoint& a = pts[seg];
-    const TimedPoint& b = pts[std::min(seg + 1, pts.size() - 1)];
-    const double f = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
-    out.push_back({a.point.p + f * (b.point.p - a.point.p), turn_axis(a.point.q, b.point.q, f)});
-  }
-  // The file's last point ends the path even when the cycle does not divide its duration.
-  if (t1 - (t0 + static_cast<double>(n) * dt) > 1e-9 * std::max(1.0, std::abs(t1)))
-    out.push_back(pts.back().point);
-  return out;
-}
-
-std::vector<PathPoint> sample_polyline(const std::vector<PathPoint>& v, const Timing& timing,
-                                       double dt) {
-  if (v.empty()) return {};
-  if (!(timing.speed > 0.0) || !(timing.ramp_s >= 0.0) || !(dt > 0.0))
-    throw std::runtime_error("travel speed and cycle must be > 0, ramps >= 0");
-  // Parameter length of each segment: travel, or the axis turn at the reorientation radius.
-  std::vector<double> cum(v.size(), 0.0);
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    const double travel = (v[i].p - v[i - 1].p).norm();
-    const double turn = std::atan2(v[i - 1].q.cross(v[i].q).norm(), v[i - 1].q.dot(v[i].q));
-    cum[i] = cum[i - 1] + std::max(travel, timing.reorient_radius_m * turn);
-  }
-  const double L = cum.back();
-  if (L <= 0.0) return {v.front()};
-  const double r = timing.ramp_s;
-  const double speed = r > 0.0 ? std::min(timing.speed, L / r) : timing.speed;
-  const double T = r + L / speed;  // two ramps of r cover r * speed, like one r at full speed
-  const double pi = std::numbers::pi;
-  auto ramp = [&](double u) { return speed * (0.5 * u - r / (2.0 * pi) * std::sin(pi * u / r)); };
-  auto s_at = [&](double t) {
-    if (r <= 0.0) return speed * t;
-    if (t < r) return ramp(t);
-    if (t > T - r) return L - ramp(T - t);
-    return speed * (t - 0.5 * r);
-  };
-  const auto n = static_cast<std::size_t>(std::ceil(T / dt - 1e-9));
-  std::vector<PathPoint> out;
-  out.reserve(n + 1);
-  std::size_t seg = 0;
-  for (std::size_t k = 0; k <= n; ++k) {
-    const double s = k == n ? L : std::clamp(s_at(static_cast<double>(k) * dt), 0.0, L);
-    while (seg + 2 < v.size() && cum[seg + 1] <= s) ++seg;
-    const double len = cum[seg + 1] - cum[seg];
-    const double f = len > 0.0 ? std::clamp((s - cum[seg]) / len, 0.0, 1.0) : 1.0;
-    out.push_back({v[seg].p + f * (v[seg + 1].p - v[seg].p), turn_axis(v[seg].q, v[seg + 1].q, f)});
-  }
-  return out;
+Timing file_timing(double speed, double ramp_s_arg) {
+  Timing t;
+  t.speed = speed;
+  t.ramp_s = ramp_s_arg >= 0.0 ? ramp_s_arg : 0.5;
+  return t;
 }
 
 LoadedPath load_path_file(const std::string& file, double dt, const Timing& timing) {
   LoadedPath out;
+  out.ramp_s = timing.ramp_s;
   const bool csv = file.size() >= 4 && file.compare(file.size() - 4, 4, ".csv") == 0;
   if (csv) {
     const std::vector<TimedPoint> rows = read_csv_path(file);
-    out.samples = resample(rows, dt);
-    char text[96];
-    std::snprintf(text, sizeof text, " (CSV, %zu rows over %g s)", rows.size(),
-                  rows.back().t - rows.front().t);
+    const TimeLaw law = TimeLaw::make(rows.back().t - rows.front().t, timing.ramp_s);
+    out.samples = sample_retimed(SmoothPath(knots_from_timed(rows)), law, dt);
+    out.duration_s = law.total;
+    char text[128];
+    std::snprintf(text, sizeof text, " (CSV, %zu rows over %g s, ramps %g s)", rows.size(),
+                  rows.back().t - rows.front().t, timing.ramp_s);
     out.description = file + text;
   } else {
     const AptPath apt = read_aptcl(file);
-    out.samples = sample_polyline(apt.points, timing, dt);
+    const std::vector<Knot> knots = knots_from_polyline(apt.points, timing);
+    const TimeLaw law = TimeLaw::make(knots.back().tau, timing.ramp_s);
+    out.samples = sample_retimed(SmoothPath(knots), law, dt);
+    out.duration_s = law.total;
     char text[128];
     std::snprintf(text, sizeof text, " (APT-CL, %zu GOTO points in %s, %g mm/s, ramps %g s)",
                   apt.points.size(), apt.units.c_str(), timing.speed * 1e3, timing.ramp_s);

@@ -1,7 +1,7 @@
 // Weld paths from files, as five-DOF samples (tip p and tool axis q, part frame, metres) every
 // control cycle: the form `weldpath check` validates and `weldpath send` streams. CSV files
-// carry their own timing (resampled to the cycle); APT-CL files are polylines timed by a travel
-// speed with ramps at both ends.
+// carry their own timing, APT-CL points are timed by a travel speed; both are interpolated
+// smoothly and retimed with ramps from rest and to rest (path_interpolation.hpp).
 #pragma once
 
 #include <memory>
@@ -23,35 +23,29 @@ struct TimedPoint {
   PathPoint point;
 };
 
-/// How a polyline (APT-CL) is timed.
+/// How a path file is timed.
 struct Timing {
-  double speed = 0.01;  ///< travel speed along the path [m/s]
-  double ramp_s = 0.5;  ///< cosine speed ramp at the start and at the end [s]
+  double speed = 0.01;  ///< APT-CL: travel speed along the path [m/s]
+  double ramp_s = 0.5;  ///< CSV and APT-CL: cosine speed ramp at the start and at the end [s]
   /// A tool-axis turn of 1 rad takes as long as this much travel: a pure reorientation at one
   /// point still takes time, and the axis turns at most speed / radius [rad/s].
   double reorient_radius_m = 0.05;
 };
 
-/// Samples at t0, t0 + dt, ... up to the last point (which is always included): p linear,
-/// q along the great circle between the neighbouring points.
-std::vector<PathPoint> resample(const std::vector<TimedPoint>& points, double dt);
-
-/// Samples every dt along a polyline travelled at timing.speed with cosine ramps of
-/// timing.ramp_s at both ends (the speed is lowered when the path is too short for them).
-std::vector<PathPoint> sample_polyline(const std::vector<PathPoint>& vertices, const Timing& timing,
-                                       double dt);
+/// The timing of a path file from the command line's --speed and --ramp-s (< 0: not given,
+/// 0.5 s): one rule for check, simulate and send.
+Timing file_timing(double speed, double ramp_s_arg);
 
 struct LoadedPath {
   std::vector<PathPoint> samples;  ///< one per cycle
   std::string description;         ///< "file.csv (CSV, 1200 rows)" for reports
+  double ramp_s = 0.0;             ///< the ramps it was timed with [s]
+  double duration_s = 0.0;         ///< of the run, ramps included [s]
 };
 
 /// A path file by its extension: .csv is `t,px,py,pz,qx,qy,qz`, anything else APT-CL.
 /// Throws std::runtime_error "FILE:LINE: reason" on a bad file.
 LoadedPath load_path_file(const std::string& file, double dt, const Timing& timing);
-
-/// Great-circle step from a towards b by the fraction f (unit vectors, not antiparallel).
-arcsym::Vec3 turn_axis(const arcsym::Vec3& a, const arcsym::Vec3& b, double f);
 
 /// The samples as a WeldPath for the offline simulation: frames completed by parallel
 /// transport, twists by forward difference. Closed when the last sample repeats the first; its

@@ -10,8 +10,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "cell_option.hpp"
 #include "client.hpp"
 #include "path_files.hpp"
+#include "program_file.hpp"
+#include "program_path.hpp"
 #include "status_command.hpp"
 
 namespace weldpath {
@@ -188,8 +191,10 @@ bool stream_samples(IntakeClient& c, Session& s, const std::vector<PathPoint>& s
 void add_send_command(CLI::App& app, SendArgs& a) {
   CLI::App* s = app.add_subcommand("send", "stream a weld path to weldctl and follow the run");
   s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
-  s->add_option("path,--path", a.path, "pipe-bride, a CSV file or an APT-CL file")
+  s->add_option("path,--path", a.path,
+                "pipe-bride, a CSV file, an APT-CL file or a weld program (.toml)")
       ->capture_default_str();
+  add_cell_option(s, a.cell);
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s] (280 s is the paper's)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -234,10 +239,20 @@ int run_send(const SendArgs& a) {
         running = s.answer(10000);
       }
     }
+  } else if (is_program_file(a.path)) {
+    // Planned as check and simulate plan it: the cell, weldctl's placement and cycle.
+    arcsym::Pose placement;
+    for (int i = 0; i < 3; ++i) placement.p(i) = hello.placement_p[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 9; ++i)
+      placement.R(i / 3, i % 3) = hello.placement_R[static_cast<std::size_t>(i)];
+    const PlanContext ctx = plan_context(load_cell(a.cell), placement, hello.cycle_s);
+    const LoadedProgram lp = load_program(a.path, ctx);
+    if (!a.quiet)
+      std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),
+                   lp.plan.samples.size(), hello.cycle_s * 1e3);
+    running = stream_samples(c, s, lp.plan.samples, hello.cycle_s, token);
   } else {
-    Timing timing;
-    timing.speed = a.speed;
-    timing.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.5;
+    const Timing timing = file_timing(a.speed, a.ramp_s);
     const LoadedPath lp = load_path_file(a.path, hello.cycle_s, timing);
     if (!a.quiet)
       std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),

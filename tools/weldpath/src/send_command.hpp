@@ -10,7 +10,8 @@ namespace weldpath {
 
 struct SendArgs {
   std::string to = "127.0.0.1:5555";
-  std::string path = "pipe-bride";  ///< pipe-bride, or a .csv / APT-CL file
+  std::string path = "pipe-bride";  ///< pipe-bride, a .csv / APT-CL file or a program (.toml)
+  std::string cell;                 ///< programs: the cell weldctl runs (empty: the built-in)
   double period_s = 280.0;          ///< pipe-bride: one turn [s]
   int turns = 1;
   double ramp_s = -1.0;  ///< < 0: pipe-bride 0, files 0.5 s

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -15,6 +16,9 @@
 #include "cli_values.hpp"
 #include "path_files.hpp"
 #include "plots.hpp"
+#include "program_file.hpp"
+#include "program_path.hpp"
+#include "robot_pictures.hpp"
 #include "simulation.hpp"
 #include "summary_json.hpp"
 #include "trajectory_csv.hpp"
@@ -23,16 +27,23 @@ namespace weldpath {
 
 namespace {
 
-std::unique_ptr<WeldPath> load_path(const SimulateArgs& a) {
+std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::firmware::Cell& cell,
+                                    std::optional<LoadedProgram>& program) {
   const std::string& name = a.path;
+  if (is_program_file(name)) {
+    // Planned as check and send plan it: the cell, this placement, the cycle.
+    const double dt = a.cycle_ms * 1e-3;
+    const arcsym::Pose placement =
+        a.placement.empty() ? arcsym::Pose{} : parse_placement_arg(a.placement).pose;
+    program = load_program(name, plan_context(cell, placement, dt));
+    return make_sampled_path(program->plan.samples, dt, name);
+  }
   arcsym::PipeBride pb;
   pb.period_s = a.period_s;
   if (name == "pipe-bride" && a.ramp_s > 0.0) return make_pipe_bride_run({pb, a.turns, a.ramp_s});
   if (name == "pipe-bride") return make_pipe_bride(pb);
   // A file, loaded, timed and checked as `weldpath check` and `send` do it.
-  Timing timing;
-  timing.speed = a.speed;
-  timing.ramp_s = a.ramp_s > 0.0 ? a.ramp_s : 0.5;
+  const Timing timing = file_timing(a.speed, a.ramp_s);
   const double dt = a.cycle_ms * 1e-3;
   const LoadedPath lp = load_path_file(name, dt, timing);
   return make_sampled_path(lp.samples, dt, name);
@@ -49,7 +60,8 @@ void print_vec_deg(const char* label, const arcsym::Vec6& v) {
 void add_simulate_command(CLI::App& app, SimulateArgs& a) {
   CLI::App* s = app.add_subcommand("simulate", "offline simulation of a weld path");
   s->add_option("--path", a.path,
-                "pipe-bride, a CSV file (t,px,py,pz,qx,qy,qz) or an APT-CL file (part frame)")
+                "pipe-bride, a CSV file (t,px,py,pz,qx,qy,qz), an APT-CL file (part frame) or a "
+                "weld program (.toml, docs/programs.md)")
       ->capture_default_str();
   add_cell_option(s, a.cell);
   s->add_option("--speed", a.speed, "APT-CL travel speed [m/s]")
@@ -66,7 +78,7 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
       ->capture_default_str();
   s->add_option("--ramp-s", a.ramp_s,
                 "pipe-bride: run the turns as one pass from rest to rest with ramps this long; "
-                "files: speed ramps at start and end (default 0.5 s)")
+                "files: speed ramps at start and end (default 0.5 s; 0: none)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
@@ -94,13 +106,14 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
        "bound on the eq. 8 iteration (0: use --theta-bar as theta_Lambda, as weldctl does)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  s->add_flag("--no-plots", a.no_plots, "skip joints.png and task.png");
+  s->add_flag("--no-plots", a.no_plots, "skip joints.png, task.png and the robot's pictures");
   s->add_flag("--quiet", a.quiet, "print only errors");
 }
 
 int run_simulate(const SimulateArgs& a) {
   const arcsym::firmware::Cell cell = load_cell(a.cell);
-  const std::unique_ptr<WeldPath> path = load_path(a);
+  std::optional<LoadedProgram> program;
+  const std::unique_ptr<WeldPath> path = load_path(a, cell, program);
   SimulationOptions o;
   arcsym::firmware::apply_cell(cell, o.controller);
   o.controller.strategy = parse_strategy(a.strategy);
@@ -143,7 +156,9 @@ int run_simulate(const SimulateArgs& a) {
   {
     std::ofstream f(a.out + "/summary.json");
     if (!f) throw std::runtime_error("cannot write " + a.out + "/summary.json");
-    f << summary_json(r, info, cfg).dump(2) << "\n";
+    nlohmann::json j = summary_json(r, info, cfg);
+    if (program) j["program"] = program_json(*program, cfg.dt);
+    f << j.dump(2) << "\n";
   }
   if (!a.no_plots) {
     const std::string title = path->name() + " on " + cell.name + ", strategy " + a.strategy +
@@ -166,6 +181,11 @@ int run_simulate(const SimulateArgs& a) {
     }
     task.join();
     if (task_error) std::rethrow_exception(task_error);
+    RobotPictureOptions pictures;
+    if (program) pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+    draw_robot(r.rows, cfg.model,
+               std::filesystem::path(path->name()).filename().string() + " on " + cell.name, a.out,
+               pictures);
   }
   if (!a.quiet) {
     std::printf("%s on %s, strategy %s, %d turn(s), %zu cycles of %.3g ms simulated in %.3f s\n",
@@ -184,10 +204,14 @@ int run_simulate(const SimulateArgs& a) {
       std::printf("  turn %zu: min margin %7.2f deg, cyclic error %.3g rad, limits %s\n", j + 1,
                   r.per_turn[j].min_margin.minCoeff() * 180.0 / std::numbers::pi,
                   r.per_turn[j].cyclic_error, r.per_turn[j].limits_respected ? "ok" : "EXCEEDED");
+    if (program) {
+      std::printf("  timeline:\n");
+      print_timeline(*program, cfg.dt, "    ");
+    }
     std::printf("  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
                 r.max_position_error, r.max_axis_error, r.min_rcond);
     std::printf("  wrote %s/{trajectory.csv,summary.json%s}\n", a.out.c_str(),
-                a.no_plots ? "" : ",joints.png,task.png");
+                a.no_plots ? "" : ",joints.png,task.png,robot.png,robot.gif");
   }
   return 0;
 }

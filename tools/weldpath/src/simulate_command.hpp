@@ -14,7 +14,8 @@ struct SimulateArgs {
   std::string strategy = "mid";
   int turns = 1;
   double period_s = 280.0;  ///< pipe-bride: duration of one turn
-  double ramp_s = 0.0;      ///< pipe-bride: > 0 runs all turns as one pass from rest to rest
+  double ramp_s = -1.0;     ///< pipe-bride: > 0 runs all turns as one pass from rest to rest;
+                            ///< files: the ramps (< 0: 0.5 s)
   double cycle_ms = 4.0;
   std::string out;
   std::string placement;

@@ -1,0 +1,247 @@
+// The weld program's parts: the spline and the axis chart under the smooth paths, the torch
+// angles as the welding definitions state them, the weave shapes, the saddle's geometry, and a
+// program planned from file to samples (moves in order, arc events, no jumps, rest at the ends).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "arcsym/kinematics.hpp"
+#include "path_interpolation.hpp"
+#include "program_file.hpp"
+#include "program_plan.hpp"
+#include "robot_pictures.hpp"
+#include "seam_geometry.hpp"
+
+namespace weldpath {
+namespace {
+
+using arcsym::Vec3;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "arcsym_program_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CubicSpline, IsExactOnLinesAndCloseOnSmoothCurves) {
+  std::vector<double> x;
+  std::vector<std::vector<double>> y;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = 0.1 * i * i / 20.0;  // uneven knots
+    x.push_back(t);
+    y.push_back({3.0 * t - 1.0, std::sin(t * 3.0)});
+  }
+  const CubicSpline s(x, y);
+  for (double t = 0.0; t <= 2.0; t += 0.0137) {
+    double v[2], d[2];
+    s.eval(t, v, d);
+    EXPECT_NEAR(v[0], 3.0 * t - 1.0, 1e-12);
+    EXPECT_NEAR(d[0], 3.0, 1e-10);
+    // The natural ends (zero curvature) cost a little near the last, widest knots; straight
+    // lines between the knots would be off by up to 0.04 there.
+    EXPECT_NEAR(v[1], std::sin(3.0 * t), t < 1.0 ? 1e-3 : 1e-2);
+  }
+  // Through the knots.
+  double v[2];
+  s.eval(x[7], v);
+  EXPECT_NEAR(v[1], y[7][1], 1e-15);
+}
+
+TEST(AxisChart, RoundTripsAndIsSlerpOnAGreatCircleThroughItsReference) {
+  const std::vector<Vec3> axes = {Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  const AxisChart c = AxisChart::around(axes);
+  double a[2], b[2], m[2];
+  c.log(axes[0], a);
+  c.log(axes[1], b);
+  EXPECT_NEAR((c.exp(a) - axes[0]).norm(), 0.0, 1e-15);
+  for (int i = 0; i < 2; ++i) m[i] = 0.25 * a[i] + 0.75 * b[i];
+  // Three quarters of the way from x to y: 67.5 degrees.
+  EXPECT_NEAR(c.exp(m).dot(Vec3(std::cos(67.5 * kDeg), std::sin(67.5 * kDeg), 0)), 1.0, 1e-14);
+}
+
+TEST(TorchAngles, WorkAndTravelAnglesAsWeldersDefineThem) {
+  // A T-joint along +x: plate facing up (n1 = z), wall facing the torch (n2 = y).
+  SeamFrame f{Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ(), Vec3::UnitY(), true};
+  TorchAxes t = torch_axes(f, 45 * kDeg, 0.0);
+  // 45 degrees: the electrode bisects plate and wall and points into the corner.
+  EXPECT_NEAR((t.q - Vec3(0, -1, -1).normalized()).norm(), 0.0, 1e-15);
+  // 90 degrees: perpendicular to the plate.
+  EXPECT_NEAR((torch_axes(f, 90 * kDeg, 0.0).q - Vec3(0, 0, -1)).norm(), 0.0, 1e-15);
+  // Push by 20 degrees: the electrode points ahead along the travel (+x), 20 degrees off the
+  // plane perpendicular to the seam.
+  t = torch_axes(f, 45 * kDeg, 20 * kDeg);
+  EXPECT_NEAR(t.q.x(), std::sin(20 * kDeg), 1e-15);
+  // The weave swings across the seam, perpendicular to the electrode and the travel.
+  EXPECT_NEAR(t.weave.dot(t.q), 0.0, 1e-15);
+  EXPECT_NEAR(t.weave.dot(f.t), 0.0, 1e-15);
+}
+
+TEST(Weave, ShapesReachTheirSidesDwellAndHaveNoVelocityStep) {
+  Weave w{WeavePattern::sine, 0.002, 2.0, 0.0};
+  EXPECT_NEAR(weave_shape(w, 0.125), 1.0, 1e-15);
+  w.pattern = WeavePattern::triangle;
+  EXPECT_NEAR(weave_shape(w, 0.0625), 0.5, 1e-12);  // an eighth period: half way out
+  w.pattern = WeavePattern::trapezoid;
+  w.dwell = 0.1;  // 0.2 of the 0.5 s period at each side
+  // The side is held from phase 0.15 to 0.35 (t = 0.075 to 0.175 s), flat once the blends end.
+  for (double t = 0.1; t < 0.15; t += 0.01) EXPECT_NEAR(weave_shape(w, t), 1.0, 1e-12);
+  for (WeavePattern p : {WeavePattern::sine, WeavePattern::triangle, WeavePattern::trapezoid}) {
+    w.pattern = p;
+    const double h = 1e-4;
+    double worst = 0.0;
+    for (double t = 0.0; t < 1.0; t += h)
+      worst = std::max(
+          worst, std::abs(weave_shape(w, t + h) - 2 * weave_shape(w, t) + weave_shape(w, t - h)) /
+                     (h * h));
+    // Corners blended over 0.08 of a period: bounded acceleration, where a sharp corner
+    // would give ~1/h.
+    EXPECT_LT(worst, 1500.0) << static_cast<int>(p);
+  }
+}
+
+TEST(Saddle, PointsLieOnBothPipesAndTheNormalsAreTheirs) {
+  SaddleGeometry g;
+  g.axis_angle = 70 * kDeg;
+  g.offset = 0.03;
+  g.main_axis_point = Vec3(0.1, 0.2, 0.3);
+  for (const SeamPoint& s : saddle_seam(g)) {
+    const Vec3 p = s.p - g.main_axis_point;
+    EXPECT_NEAR(std::hypot(p.y(), p.z()), g.main_radius, 1e-12);  // on the main pipe
+    const Vec3 a(std::cos(g.axis_angle), 0, std::sin(g.axis_angle));
+    const Vec3 off = p - Vec3(0, g.offset, 0);
+    EXPECT_NEAR((off - off.dot(a) * a).norm(), g.branch_radius, 1e-12);  // on the branch
+    EXPECT_NEAR(s.n1.dot(Vec3(0, p.y(), p.z()).normalized()), 1.0, 1e-12);
+    EXPECT_NEAR(s.n2.dot(a), 0.0, 1e-12);
+  }
+  g.offset = 0.15;
+  EXPECT_NE(error_of([&] { saddle_seam(g); }).find("narrower"), std::string::npos);
+}
+
+const char* kProgram = R"([program]
+name = "test"
+
+[[seam]]
+type = "pipe-bride"
+sweep_deg = 60
+speed_mm_s = 10
+[seam.weave]
+pattern = "triangle"
+amplitude_mm = 1
+frequency_hz = 1
+
+[[seam]]
+type = "fillet"
+start_mm = [-30, 470, -590]
+end_mm = [30, 470, -590]
+wall_normal = [0, -1, 0]
+speed_mm_s = 10
+arc_start_mm = 10
+)";
+
+TEST(Program, PlansMovesInOrderWithArcEventsAndNoJumps) {
+  const WeldProgram p = read_program_file(write("ok.toml", kProgram));
+  ASSERT_EQ(p.seams.size(), 2u);
+  EXPECT_NEAR(p.seams[1].arc_end, 0.06, 1e-12);  // the whole seam unless told
+  PlanContext ctx;
+  ctx.home << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0, 1.0471975511965976, 0;
+  const ProgramPlan plan = plan_program(p, ctx);
+  const MoveKind want[] = {MoveKind::approach, MoveKind::weld, MoveKind::retract, MoveKind::air,
+                           MoveKind::approach, MoveKind::weld, MoveKind::retract};
+  ASSERT_EQ(plan.moves.size(), 7u);
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(plan.moves[i].kind, want[i]) << i;
+    if (i > 0) {
+      EXPECT_EQ(plan.moves[i].first, plan.moves[i - 1].last) << i;  // back to back
+    }
+  }
+  ASSERT_EQ(plan.arc_events.size(), 4u);
+  EXPECT_EQ(plan.arc_events[0].sample, plan.moves[1].first);
+  EXPECT_EQ(plan.arc_events[1].sample, plan.moves[1].last);
+  EXPECT_EQ(plan.arc_events[3].kind, ArcEventKind::arc_off);
+  // The fillet's arc starts 10 mm in, with the torch 45 degrees into the corner.
+  const PathPoint& on = plan.samples[plan.arc_events[2].sample];
+  EXPECT_NEAR((on.p - Vec3(-0.02, 0.47, -0.59)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((on.q - Vec3(0, 1, -1).normalized()).norm(), 0.0, 1e-9);
+  // Continuous: no step beyond 1 mm per 4 ms cycle, at rest where the moves meet.
+  for (std::size_t k = 1; k < plan.samples.size(); ++k)
+    ASSERT_LT((plan.samples[k].p - plan.samples[k - 1].p).norm(), 1e-3) << k;
+  for (const PlannedMove& m : plan.moves)
+    EXPECT_LT((plan.samples[m.first + 1].p - plan.samples[m.first].p).norm() / ctx.dt, 1e-3);
+}
+
+TEST(Program, BadInputIsRefusedWithFileLineAndReason) {
+  auto refusal = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = kProgram;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return error_of([&] { read_program_file(write(name, text)); });
+  };
+  EXPECT_NE(refusal("type.toml", "type = \"fillet\"", "type = \"butt\"")
+                .find("type.toml:14: seam[1].type must be pipe-bride, saddle, fillet or points"),
+            std::string::npos);
+  EXPECT_NE(refusal("speed.toml", "speed_mm_s = 10\narc", "speed_mm_s = -10\narc")
+                .find("speed.toml:18: seam[1].speed_mm_s must be in [0.1, 200]"),
+            std::string::npos);
+  EXPECT_NE(
+      refusal("angle.toml", "speed_mm_s = 10\narc", "speed_mm_s = 10\nwork_angle_deg = 95\narc")
+          .find("angle.toml:19: seam[1].work_angle_deg must be in [1, 90]"),
+      std::string::npos);
+  EXPECT_NE(refusal("wide.toml", "amplitude_mm = 1", "amplitude_mm = 5")
+                .find("wide.toml:8: seam[0].weave: 10 mm from side to side is wider"),
+            std::string::npos);
+  EXPECT_NE(refusal("key.toml", "sweep_deg = 60", "sweep_deg = 60\ncolour = 1")
+                .find("key.toml:7: unknown key seam[0].colour"),
+            std::string::npos);
+  // The second seam runs over the first: the same circle again.
+  EXPECT_NE(refusal("overlap.toml",
+                    "type = \"fillet\"\nstart_mm = [-30, 470, -590]\nend_mm = [30, 470, "
+                    "-590]\nwall_normal = [0, -1, 0]",
+                    "type = \"pipe-bride\"\nsweep_deg = 90")
+                .find("overlap.toml:13: seam 2 ('seam 2') welds over seam 1 ('seam 1')"),
+            std::string::npos);
+  EXPECT_NE(refusal("arc.toml", "arc_start_mm = 10", "arc_start_mm = 70")
+                .find("arc.toml:19: seam[1]: the arc must start"),
+            std::string::npos);
+}
+
+TEST(Program, ASeamOutOfReachIsNamedWithItsLine) {
+  std::string text = kProgram;
+  text.replace(text.find("start_mm = [-30, 470, -590]"), 27, "start_mm = [-30, 2470, -590]");
+  text.replace(text.find("end_mm = [30, 470, -590]"), 24, "end_mm = [30, 2470, -590]");
+  const WeldProgram p = read_program_file(write("far.toml", text));
+  const std::string e = error_of([&] { plan_program(p, PlanContext{}); });
+  EXPECT_NE(e.find("far.toml:13: seam 2 (fillet) is out of the robot's reach"), std::string::npos)
+      << e;
+}
+
+TEST(RobotPictures, TheStickFigureEndsAtTheToolPoint) {
+  const arcsym::RobotModel m = arcsym::puma560_welding_torch();
+  arcsym::Vec7 th;
+  th << 0.3, -1.0, 2.5, 0.2, 0.9, -0.4, 0.7;
+  const auto pts = stick_figure(m, th);
+  EXPECT_GE(pts.size(), 5u);
+  EXPECT_EQ(pts.front(), Vec3::Zero());
+  EXPECT_NEAR((pts.back() - arcsym::forward_kinematics(m.chain, th).p).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace weldpath

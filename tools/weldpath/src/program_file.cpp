@@ -1,0 +1,277 @@
+// TomlReader (firmware/src/toml_reader.hpp) is the start-up files' reader: the same checks and
+// messages for a program as for weldctl.toml and the cell file. toml++ in its no-exceptions
+// mode, as there.
+#include "program_file.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <toml++/toml.h>
+
+#include "toml_reader.hpp"
+
+namespace weldpath {
+
+using arcsym::Vec3;
+using arcsym::firmware::detail::TomlReader;
+
+namespace {
+
+constexpr double kMm = 1e-3;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// mm -> m, deg -> rad readers on top of TomlReader's checked numbers.
+struct Reader {
+  TomlReader& r;
+  const toml::table* t;
+  std::string sec;
+  void mm(const char* key, double& out, double lo_mm, double hi_mm) {
+    double v = out / kMm;
+    r.number(t, sec, key, v, lo_mm, hi_mm);
+    out = v * kMm;
+  }
+  void deg(const char* key, double& out, double lo, double hi) {
+    double v = out / kDeg;
+    r.number(t, sec, key, v, lo, hi);
+    out = v * kDeg;
+  }
+  void mm3(const char* key, Vec3& out) {
+    Vec3 v = out / kMm;
+    r.numbers<3>(t, sec, key, v, -1e5, 1e5);
+    out = v * kMm;
+  }
+  void unit3(const char* key, Vec3& out) {
+    Vec3 v = out;
+    r.numbers<3>(t, sec, key, v, -1e3, 1e3);
+    if (r.failed()) return;
+    if (v.norm() < 1e-9)
+      return r.fail(TomlReader::node(t, key), sec + "." + key + " has zero length");
+    out = v.normalized();
+  }
+};
+
+int line_of(const toml::node& n) {
+  return static_cast<int>(n.source().begin.line);
+}
+
+void read_weave(TomlReader& r, const toml::table& t, const std::string& sec, Seam& s) {
+  r.only_keys(t, sec, {"pattern", "amplitude_mm", "frequency_hz", "dwell_s"});
+  Reader rd{r, &t, sec};
+  std::string pattern = "sine";
+  r.text(&t, sec, "pattern", pattern);
+  if (pattern == "sine")
+    s.weave.pattern = WeavePattern::sine;
+  else if (pattern == "triangle")
+    s.weave.pattern = WeavePattern::triangle;
+  else if (pattern == "trapezoid")
+    s.weave.pattern = WeavePattern::trapezoid;
+  else if (pattern == "none")
+    s.weave.pattern = WeavePattern::none;
+  else
+    r.fail(t.get("pattern"),
+           sec + ".pattern must be sine, triangle, trapezoid or none (got '" + pattern + "')");
+  rd.mm("amplitude_mm", s.weave.amplitude, 0.0, 50.0);
+  r.number(&t, sec, "frequency_hz", s.weave.frequency, 0.0, 20.0);
+  r.number(&t, sec, "dwell_s", s.weave.dwell, 0.0, 10.0);
+  if (r.failed() || s.weave.pattern == WeavePattern::none) return;
+  if (!(s.weave.amplitude > 0.0) || !(s.weave.frequency > 0.0))
+    return r.fail(&t, sec + ": a weave needs amplitude_mm > 0 and frequency_hz > 0");
+  if (s.weave.pattern == WeavePattern::trapezoid &&
+      !(2.0 * s.weave.dwell < 0.8 / s.weave.frequency))
+    return r.fail(
+        t.get("dwell_s") ? t.get("dwell_s") : &t,
+        sec + ".dwell_s: two dwells must leave time to cross (2 x dwell < 0.8 / frequency)");
+  if (s.weave.pattern != WeavePattern::trapezoid && t.get("dwell_s"))
+    return r.fail(t.get("dwell_s"), sec + ".dwell_s is for the trapezoid pattern only");
+}
+
+void read_seam(TomlReader& r, const toml::table& t, int index, const std::string& dir, Seam& s) {
+  const std::string sec = "seam[" + std::to_string(index) + "]";
+  s.line = line_of(t);
+  s.name = "seam " + std::to_string(index + 1);
+  r.text(&t, sec, "name", s.name);
+  r.text(&t, sec, "type", s.type);
+  if (r.failed()) return;
+  static const std::initializer_list<const char*> common = {
+      "name",         "type",          "speed_mm_s",  "work_angle_deg", "travel_angle_deg",
+      "stick_out_mm", "bead_width_mm", "approach_mm", "retract_mm",     "arc_start_mm",
+      "arc_end_mm",   "weave"};
+  auto keys = [&](std::initializer_list<const char*> own) {
+    std::vector<const char*> all(common);
+    all.insert(all.end(), own.begin(), own.end());
+    const std::set<std::string> known(all.begin(), all.end());
+    for (const auto& [k, v] : t)
+      if (!known.count(std::string(k.str())))
+        r.fail(&v, "unknown key " + sec + "." + std::string(k.str()) + " for a seam of type '" +
+                       s.type + "'");
+  };
+  Reader rd{r, &t, sec};
+  if (s.type == "pipe-bride") {
+    keys({"radius_mm", "center_mm", "start_deg", "sweep_deg"});
+    double radius = 0.1, start = 0.0, sweep = 2.0 * std::numbers::pi;
+    Vec3 center(0.0, 0.6, -0.59);
+    rd.mm("radius_mm", radius, 1.0, 5000.0);
+    rd.mm3("center_mm", center);
+    rd.deg("start_deg", start, -720.0, 720.0);
+    rd.deg("sweep_deg", sweep, -360.0, 360.0);
+    if (!r.failed()) s.points = pipe_bride_seam(radius, center, start, sweep);
+  } else if (s.type == "saddle") {
+    keys({"branch_radius_mm", "main_radius_mm", "axis_angle_deg", "offset_mm", "main_axis_point_mm",
+          "yaw_deg", "start_deg", "sweep_deg"});
+    SaddleGeometry g;
+    rd.mm("branch_radius_mm", g.branch_radius, 1.0, 5000.0);
+    rd.mm("main_radius_mm", g.main_radius, 1.0, 5000.0);
+    rd.deg("axis_angle_deg", g.axis_angle, 30.0, 150.0);
+    rd.mm("offset_mm", g.offset, -5000.0, 5000.0);
+    rd.mm3("main_axis_point_mm", g.main_axis_point);
+    rd.deg("yaw_deg", g.yaw, -360.0, 360.0);
+    rd.deg("start_deg", g.start_angle, -720.0, 720.0);
+    rd.deg("sweep_deg", g.sweep, -360.0, 360.0);
+    if (!r.failed()) {
+      try {
+        s.points = saddle_seam(g);
+      } catch (const std::runtime_error& e) {
+        r.fail(&t, sec + ": " + e.what());
+      }
+    }
+  } else if (s.type == "fillet") {
+    keys({"start_mm", "end_mm", "base_normal", "wall_normal"});
+    Vec3 a = Vec3::Zero(), b = Vec3::Zero(), n1 = Vec3::UnitZ(), n2 = Vec3::UnitY();
+    if (!t.get("start_mm") || !t.get("end_mm"))
+      return r.fail(&t, sec + ": a fillet needs start_mm and end_mm");
+    rd.mm3("start_mm", a);
+    rd.mm3("end_mm", b);
+    rd.unit3("base_normal", n1);
+    rd.unit3("wall_normal", n2);
+    if (r.failed()) return;
+    if ((b - a).norm() < 1e-3)
+      return r.fail(t.get("end_mm"), sec + ": the fillet is shorter than 1 mm");
+    if (std::abs(n1.dot(n2)) > 0.99)
+      return r.fail(t.get("wall_normal"), sec + ": base_normal and wall_normal are parallel");
+    s.points = fillet_seam(a, b, n1, n2);
+  } else if (s.type == "points") {
+    keys({"file"});
+    std::string file;
+    r.text(&t, sec, "file", file);
+    if (file.empty()) return r.fail(&t, sec + ": a seam of type 'points' needs file = \"...\"");
+    try {
+      s.points = seam_from_file(arcsym::firmware::detail::join_path(dir, file));
+    } catch (const std::runtime_error& e) {
+      return r.fail(t.get("file"), e.what());
+    }
+  } else {
+    return r.fail(
+        t.get("type") ? t.get("type") : &t,
+        sec + ".type must be pipe-bride, saddle, fillet or points (got '" + s.type + "')");
+  }
+  if (!t.get("speed_mm_s")) return r.fail(&t, sec + ": speed_mm_s (the travel speed) is required");
+  rd.mm("speed_mm_s", s.speed, 0.1, 200.0);
+  rd.deg("work_angle_deg", s.work_angle, 1.0, 90.0);
+  rd.deg("travel_angle_deg", s.travel_angle, -89.0, 89.0);
+  rd.mm("stick_out_mm", s.stick_out, 0.0, 50.0);
+  rd.mm("bead_width_mm", s.bead_width, 0.5, 100.0);
+  rd.mm("approach_mm", s.approach, 0.0, 500.0);
+  rd.mm("retract_mm", s.retract, 0.0, 500.0);
+  rd.mm("arc_start_mm", s.arc_start, 0.0, 1e6);
+  rd.mm("arc_end_mm", s.arc_end, 0.0, 1e6);
+  if (const toml::node* w = t.get("weave")) {
+    if (!w->as_table()) return r.fail(w, sec + ".weave must be a table");
+    read_weave(r, *w->as_table(), sec + ".weave", s);
+  }
+  if (r.failed()) return;
+  const double length = SeamCurve(s.points).length();
+  if (s.arc_end < 0.0) s.arc_end = length;
+  if (s.arc_end > length + 1e-6)
+    return r.fail(t.get("arc_end_mm"), sec + ".arc_end_mm " + TomlReader::num(s.arc_end / kMm) +
+                                           " lies beyond the seam's end at " +
+                                           TomlReader::num(length / kMm) + " mm");
+  if (!(s.arc_end - s.arc_start >= 1e-3))
+    return r.fail(
+        t.get("arc_start_mm") ? t.get("arc_start_mm") : &t,
+        sec + ": the arc must start at least 1 mm before it ends (arc_start_mm < arc_end_mm)");
+  if (s.weave.pattern != WeavePattern::none && 2.0 * s.weave.amplitude > s.bead_width)
+    return r.fail(t.get("weave"), sec +
+                                      ".weave: " + TomlReader::num(2.0 * s.weave.amplitude / kMm) +
+                                      " mm from side to side is wider than the bead_width_mm " +
+                                      TomlReader::num(s.bead_width / kMm));
+}
+
+/// Length of seam b's arc segment that runs within 0.5 mm of seam a's [m].
+double overlap(const Seam& a, const Seam& b) {
+  const SeamCurve ca(a.points), cb(b.points);
+  std::vector<Vec3> pa;
+  for (double s = a.arc_start; s <= a.arc_end + 1e-9; s += 5e-4) pa.push_back(ca.at(s).p);
+  double shared = 0.0;
+  for (double s = b.arc_start; s <= b.arc_end + 1e-9; s += 5e-4) {
+    const Vec3 p = cb.at(s).p;
+    for (const Vec3& q : pa)
+      if ((p - q).norm() < 5e-4) {
+        shared += 5e-4;
+        break;
+      }
+  }
+  return shared;
+}
+
+}  // namespace
+
+bool is_program_file(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
+}
+
+WeldProgram read_program_file(const std::string& file) {
+  std::string text;
+  if (!arcsym::firmware::detail::read_text_file(file, text))
+    throw std::runtime_error(file + ": cannot open");
+  toml::parse_result parsed = toml::parse(text, file);
+  if (!parsed) {
+    const toml::parse_error& e = parsed.error();
+    throw std::runtime_error(file + ":" + std::to_string(e.source().begin.line) + ": " +
+                             std::string(e.description()));
+  }
+  const toml::table& root = parsed.table();
+  TomlReader r(root, file);
+  r.only_sections({"program", "seam"});
+  WeldProgram p;
+  p.file = file;
+  if (const toml::table* t = r.section("program", {"name", "ramp_s", "approach_speed_mm_s",
+                                                   "air_speed_fraction", "nominal_stick_out_mm"})) {
+    Reader rd{r, t, "program"};
+    r.text(t, "program", "name", p.name);
+    r.number(t, "program", "ramp_s", p.ramp_s, 0.05, 10.0);
+    rd.mm("approach_speed_mm_s", p.approach_speed, 1.0, 500.0);
+    r.number(t, "program", "air_speed_fraction", p.air_fraction, 0.01, 0.8);
+    rd.mm("nominal_stick_out_mm", p.nominal_stick_out, 0.0, 50.0);
+  }
+  const toml::node* seams = root.get("seam");
+  const toml::array* list = seams ? seams->as_array() : nullptr;
+  if (!r.failed() && (!list || list->empty()))
+    r.fail(seams, "a program needs at least one [[seam]]");
+  const std::string dir = arcsym::firmware::detail::dir_of(file);
+  for (std::size_t i = 0; list && i < list->size() && !r.failed(); ++i) {
+    const toml::table* t = (*list)[i].as_table();
+    if (!t) {
+      r.fail(&(*list)[i], "seam must be a table ([[seam]])");
+      break;
+    }
+    Seam s;
+    read_seam(r, *t, static_cast<int>(i), dir, s);
+    p.seams.push_back(std::move(s));
+  }
+  if (r.failed()) throw std::runtime_error(r.error());
+  for (std::size_t j = 1; j < p.seams.size(); ++j)
+    for (std::size_t i = 0; i < j; ++i) {
+      const double shared = overlap(p.seams[i], p.seams[j]);
+      if (shared > 2e-3)
+        throw std::runtime_error(
+            file + ":" + std::to_string(p.seams[j].line) + ": seam " + std::to_string(j + 1) +
+            " ('" + p.seams[j].name + "') welds over seam " + std::to_string(i + 1) + " ('" +
+            p.seams[i].name + "') for " + TomlReader::num(std::round(shared / kMm)) +
+            " mm (overlapping arc segments)");
+    }
+  if (p.name.empty()) p.name = file;
+  return p;
+}
+
+}  // namespace weldpath

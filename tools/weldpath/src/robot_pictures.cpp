@@ -1,0 +1,151 @@
+#include "robot_pictures.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "arcsym/joint_chain.hpp"
+#include "plots.hpp"
+
+namespace weldpath {
+
+using arcsym::Vec3;
+
+std::vector<Vec3> stick_figure(const arcsym::RobotModel& model, const arcsym::Vec7& theta) {
+  const arcsym::JointChain chain = model.chain.kind() == arcsym::Chain::Kind::dh
+                                       ? arcsym::to_joint_chain(model.chain.dh())
+                                       : model.chain.joints();
+  std::vector<Vec3> out{Vec3::Zero()};
+  arcsym::Pose T;
+  for (int i = 0; i < arcsym::kChainJoints; ++i) {
+    const arcsym::ChainJoint& j = chain.joints()[static_cast<std::size_t>(i)];
+    T = {T.R * j.origin.R, T.R * j.origin.p + T.p};
+    // Joints that share an origin (a wrist) would be drawn as one point: keep them distinct.
+    if ((T.p - out.back()).norm() > 1e-9 || i == arcsym::kChainJoints - 1) out.push_back(T.p);
+    T.R = T.R * arcsym::axis_rotation(j.axis, theta(i) + j.offset);
+  }
+  out.back() = T.R * chain.tip().p + T.p;  // the tool point (the tip transform, usually none)
+  return out;
+}
+
+namespace {
+
+/// One gnuplot data block per figure: the arm (all but the last link) and the torch (last link).
+void write_figure(std::ostream& f, const std::vector<Vec3>& pts) {
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+    f << pts[i].x() << " " << pts[i].y() << " " << pts[i].z() << "\n";
+  f << "\n";
+  const Vec3& a = pts[pts.size() - 2];
+  const Vec3& b = pts.back();
+  f << a.x() << " " << a.y() << " " << a.z() << "\n"
+    << b.x() << " " << b.y() << " " << b.z() << "\n";
+  f << "\n\n";
+}
+
+/// Axis ranges that hold everything with a little room, equal in x, y and z (no distortion).
+std::string ranges(const std::vector<Vec3>& all) {
+  Vec3 lo = all.front(), hi = all.front();
+  for (const Vec3& p : all) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double half = 0.55 * (hi - lo).maxCoeff() + 0.02;
+  const Vec3 mid = 0.5 * (lo + hi);
+  std::ostringstream s;
+  const char* ax[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i)
+    s << "set " << ax[i] << "range [" << mid(i) - half << ":" << mid(i) + half << "]\n";
+  return s.str();
+}
+
+}  // namespace
+
+void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
+                const std::string& title, const std::string& out_dir,
+                const RobotPictureOptions& o) {
+  if (rows.empty()) throw std::runtime_error("nothing to draw");
+  const std::size_t n = rows.size();
+  // The tip's path (about 1500 points) and the figures at the chosen instants.
+  const std::string data = out_dir + "/robot.dat";
+  std::vector<Vec3> all;
+  {
+    std::ofstream f(data);
+    if (!f) throw std::runtime_error("cannot write " + data);
+    f.precision(6);
+    const std::size_t every = std::max<std::size_t>(1, n / 1500);
+    for (std::size_t k = 0; k < n; k += every) {
+      const Vec3 p = stick_figure(model, rows[k].theta).back();
+      f << p.x() << " " << p.y() << " " << p.z() << "\n";
+      all.push_back(p);
+    }
+    f << "\n\n";  // block 0: the path
+    auto figure_at = [&](std::size_t k) {
+      const std::vector<Vec3> pts = stick_figure(model, rows[std::min(k, n - 1)].theta);
+      all.insert(all.end(), pts.begin(), pts.end());
+      write_figure(f, pts);
+    };
+    for (int i = 0; i < o.instants; ++i)  // blocks 1..instants
+      figure_at(static_cast<std::size_t>(i) * (n - 1) /
+                static_cast<std::size_t>(std::max(1, o.instants - 1)));
+    for (int i = 0; i < o.frames; ++i)  // the animation's frames
+      figure_at(static_cast<std::size_t>(i) * (n - 1) /
+                static_cast<std::size_t>(std::max(1, o.frames - 1)));
+  }
+  const std::string d = gnuplot_quote(data);
+  std::ostringstream common;
+  common << "set datafile separator whitespace\nset view equal xyz\nset ticslevel 0\n"
+         << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
+         << "set grid\nset key top left font ',9'\n"
+         << ranges(all);
+  // robot.png: a column per instant, a row per viewpoint; each panel the arm at that instant
+  // over the whole path of the tip.
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1800,950 font 'Sans,10'\n"
+    << "set output " << gnuplot_quote(out_dir + "/robot.png") << "\n"
+    << common.str() << "set multiplot layout 2," << o.instants << " title " << gnuplot_quote(title)
+    << " font ',13'\n";
+  for (int view = 0; view < 2; ++view)
+    for (int i = 0; i < o.instants; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i) * (n - 1) /
+                            static_cast<std::size_t>(std::max(1, o.instants - 1));
+      char label[160];
+      const std::string what = o.describe ? o.describe(k) : "";
+      std::snprintf(label, sizeof label, "t = %.1f s%s%s, %s", rows[k].t, what.empty() ? "" : ": ",
+                    what.c_str(), view == 0 ? "oblique" : "from the front (along +y)");
+      g << (view == 0 ? "set view 62,32\n" : "set view 90,0\n") << "set title "
+        << gnuplot_quote(label) << "\n"
+        << (i == 0 && view == 0 ? "set key top left\n" : "unset key\n") << "splot " << d
+        << " index 0 with lines lw 1.5 lc rgb '#ff7f0e' title 'electrode tip path', " << d
+        << " index " << i + 1
+        << " every :::0::0 with linespoints lw 3 pt 7 ps 1.1 lc rgb '#1f77b4' title 'arm', " << d
+        << " index " << i + 1 << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
+    }
+  g << "unset multiplot\n";
+  run_gnuplot(g.str(), out_dir + "/robot.png");
+  if (o.frames <= 0) return;
+  std::ostringstream a;
+  a << "set terminal gif animate delay " << o.frame_delay_cs
+    << " loop 0 size 720,600 font 'Sans,10'\n"
+    << "set output " << gnuplot_quote(out_dir + "/robot.gif") << "\n"
+    << common.str() << "set view 62,32\n";
+  for (int i = 0; i < o.frames; ++i) {
+    const std::size_t k =
+        static_cast<std::size_t>(i) * (n - 1) / static_cast<std::size_t>(std::max(1, o.frames - 1));
+    const int block = 1 + o.instants + i;
+    const std::string what = o.describe ? o.describe(k) : "";
+    char label[160];
+    std::snprintf(label, sizeof label, "t = %.1f s%s%s", rows[k].t, what.empty() ? "" : ": ",
+                  what.c_str());
+    a << "set title " << gnuplot_quote(title + ", " + label) << "\n"
+      << "splot " << d << " index 0 with lines lw 1.5 lc rgb '#ff7f0e' title 'electrode tip path', "
+      << d << " index " << block
+      << " every :::0::0 with linespoints lw 3 pt 7 ps 1 lc rgb '#1f77b4' title 'arm', " << d
+      << " index " << block << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
+  }
+  run_gnuplot(a.str(), out_dir + "/robot.gif");
+  std::remove(data.c_str());
+}
+
+}  // namespace weldpath
