@@ -103,6 +103,9 @@ TEST(Weave, ShapesReachTheirSidesDwellAndHaveNoVelocityStep) {
   w.dwell = 0.1;  // 0.2 of the 0.5 s period at each side
   // The side is held from phase 0.15 to 0.35 (t = 0.075 to 0.175 s), flat once the blends end.
   for (double t = 0.1; t < 0.15; t += 0.01) EXPECT_NEAR(weave_shape(w, t), 1.0, 1e-12);
+  w.dwell = 0.0;  // a trapezoid without dwell is a triangle
+  EXPECT_NEAR(weave_shape(w, 0.0625), 0.5, 1e-12);
+  w.dwell = 0.1;
   for (WeavePattern p : {WeavePattern::sine, WeavePattern::triangle, WeavePattern::trapezoid}) {
     w.pattern = p;
     const double h = 1e-4;

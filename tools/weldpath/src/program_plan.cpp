@@ -29,6 +29,7 @@ struct Wave {
     double sum = 0.0;
     for (std::size_t i = 0; i + 1 < x.size(); ++i) {
       if (phase <= x[i]) break;
+      if (x[i + 1] <= x[i]) continue;  // a dwell of no length
       const double b = std::min(phase, x[i + 1]);
       const double yb = y[i] + (y[i + 1] - y[i]) * (b - x[i]) / (x[i + 1] - x[i]);
       sum += 0.5 * (y[i] + yb) * (b - x[i]);
