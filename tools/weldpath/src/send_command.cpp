@@ -76,8 +76,9 @@ class Session {
  public:
   Session(IntakeClient& c, Progress& p) : c_(c), progress_(p) {}
 
-  /// The next frame that is not TELEMETRY (throws after timeout_ms of silence).
-  Frame next(int timeout_ms) {
+  /// The next frame that is not TELEMETRY (throws after timeout_ms of silence); with
+  /// `telemetry`, a TELEMETRY frame is returned too (after its credit is taken).
+  Frame next(int timeout_ms, bool telemetry = false) {
     Frame f;
     int silent_ms = 0;
     for (;;) {
@@ -99,6 +100,7 @@ class Session {
       const auto m = f.as<proto::StatusMessage>();
       credit = m.credit;
       if (m.token == token && m.status.last_token != 0) progress_.update(m);  // our run only
+      if (telemetry) return f;
     }
   }
   /// The answer to a request: ACK (returned) or ERROR (recorded, returns false).
@@ -158,7 +160,9 @@ bool stream_samples(IntakeClient& c, Session& s, const std::vector<PathPoint>& s
       if (!started) {
         if (!start()) return false;
       } else {
-        const Frame f = s.next(10000);  // telemetry refreshes the credit as the ring drains
+        // Telemetry refreshes the credit as the ring drains: back to sending on the first one
+        // (waiting for another kind of frame here left a path longer than the ring to underrun).
+        const Frame f = s.next(10000, true);
         if (f.type == MsgType::error) s.error = describe(f.as<proto::Error>());
         if (f.type == MsgType::run_end) {
           s.end = f.as<proto::StatusMessage>();
