@@ -35,11 +35,13 @@ sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar =
 # (Heartbeat 50/300 ms and a 0.1 rad following-error bound: the TCG guest stalls for up to
 # ~100 ms on a loaded host, which the hardware defaults 20/60 ms and 0.02 rad would call a fault.)
 # Exported paths and programs: weldctl's own defaults (mid strategy, the part at the base frame),
-# with the same allowances for the TCG guest.
+# with allowances for the TCG guest; these runs are longer (25-44 s), and a 300 ms heartbeat
+# consumer lost node 1 after 27 s of the program on a host at load 15 (a guest stall, not the
+# fault under test), so 1 s here as in the fault campaign.
 case $case in
   csv|program)
     sed -e 's|^address = .*|address = "0.0.0.0"|' \
-        -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
+        -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 1000|' \
         -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
         "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml" ;;
 esac
