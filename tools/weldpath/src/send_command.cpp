@@ -10,8 +10,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "cell_option.hpp"
 #include "client.hpp"
 #include "path_files.hpp"
+#include "program_file.hpp"
+#include "program_path.hpp"
 #include "status_command.hpp"
 
 namespace weldpath {
@@ -73,8 +76,9 @@ class Session {
  public:
   Session(IntakeClient& c, Progress& p) : c_(c), progress_(p) {}
 
-  /// The next frame that is not TELEMETRY (throws after timeout_ms of silence).
-  Frame next(int timeout_ms) {
+  /// The next frame that is not TELEMETRY (throws after timeout_ms of silence); with
+  /// `telemetry`, a TELEMETRY frame is returned too (after its credit is taken).
+  Frame next(int timeout_ms, bool telemetry = false) {
     Frame f;
     int silent_ms = 0;
     for (;;) {
@@ -96,6 +100,7 @@ class Session {
       const auto m = f.as<proto::StatusMessage>();
       credit = m.credit;
       if (m.token == token && m.status.last_token != 0) progress_.update(m);  // our run only
+      if (telemetry) return f;
     }
   }
   /// The answer to a request: ACK (returned) or ERROR (recorded, returns false).
@@ -155,7 +160,9 @@ bool stream_samples(IntakeClient& c, Session& s, const std::vector<PathPoint>& s
       if (!started) {
         if (!start()) return false;
       } else {
-        const Frame f = s.next(10000);  // telemetry refreshes the credit as the ring drains
+        // Telemetry refreshes the credit as the ring drains: back to sending on the first one
+        // (waiting for another kind of frame here left a path longer than the ring to underrun).
+        const Frame f = s.next(10000, true);
         if (f.type == MsgType::error) s.error = describe(f.as<proto::Error>());
         if (f.type == MsgType::run_end) {
           s.end = f.as<proto::StatusMessage>();
@@ -190,8 +197,10 @@ void add_send_command(CLI::App& app, SendArgs& a) {
   s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
   s->add_option("--key", a.key,
                 "the intake's key file (weldctl's server.key_file), for an authenticated intake");
-  s->add_option("path,--path", a.path, "pipe-bride, a CSV file or an APT-CL file")
+  s->add_option("path,--path", a.path,
+                "pipe-bride, a CSV file, an APT-CL file or a weld program (.toml)")
       ->capture_default_str();
+  add_cell_option(s, a.cell);
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s] (280 s is the paper's)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -236,10 +245,20 @@ int run_send(const SendArgs& a) {
         running = s.answer(10000);
       }
     }
+  } else if (is_program_file(a.path)) {
+    // Planned as check and simulate plan it: the cell, weldctl's placement and cycle.
+    arcsym::Pose placement;
+    for (int i = 0; i < 3; ++i) placement.p(i) = hello.placement_p[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 9; ++i)
+      placement.R(i / 3, i % 3) = hello.placement_R[static_cast<std::size_t>(i)];
+    const PlanContext ctx = plan_context(load_cell(a.cell), placement, hello.cycle_s);
+    const LoadedProgram lp = load_program(a.path, ctx);
+    if (!a.quiet)
+      std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),
+                   lp.plan.samples.size(), hello.cycle_s * 1e3);
+    running = stream_samples(c, s, lp.plan.samples, hello.cycle_s, token);
   } else {
-    Timing timing;
-    timing.speed = a.speed;
-    timing.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.5;
+    const Timing timing = file_timing(a.speed, a.ramp_s);
     const LoadedPath lp = load_path_file(a.path, hello.cycle_s, timing);
     if (!a.quiet)
       std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),
