@@ -5,7 +5,7 @@ ARCSYM_PACKAGES=(
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libnlopt-cxx-dev
   gnuplot-nox can-utils qemu-system-x86 qemu-utils busybox-static rt-tests cpio kmod xz-utils
   valgrind libssl-dev libarchive-dev zlib1g-dev liburdfdom-dev libkdl-parser-dev
-  tshark
+  tshark doxygen
 )
 
 cmd_setup() {

@@ -1,7 +1,10 @@
-// The chain a robot model carries: a DH table (DhChain, the faster form) or a list of joints as
-// a URDF gives them (JointChain). Both are fixed-size values; which one a model holds is decided
-// when the model is built (from a cell file), never in the cycle, and the algorithms of
-// kinematics.hpp take either.
+/// \file
+/// The chain a robot model carries: a DH table (DhChain, the faster form) or a list of joints as
+/// a URDF gives them (JointChain). Both are fixed-size values; which one a model holds is decided
+/// when the model is built (from a cell file), never in the cycle, and the algorithms of
+/// kinematics.hpp take either.
+/// Real time: nothing here allocates (fixed-size Eigen types only) or throws, and every loop has a
+/// fixed bound.
 #pragma once
 
 #include "arcsym/dh_chain.hpp"
@@ -9,15 +12,20 @@
 
 namespace arcsym {
 
+/// The robot's kinematic chain as the core evaluates it: a DH table (DhChain) or a list of URDF-
+/// style joints (JointChain), chosen when the chain is built. A value type of fixed size: copying
+/// it never allocates.
 class Chain {
  public:
+  /// Which of the two forms the chain holds.
   enum class Kind : unsigned char { dh, joints };
 
   /// Seven zero DH rows.
   Chain() = default;
-  Chain(const DhChain& dh) : kind_(Kind::dh), dh_(dh) {}           // NOLINT: a DH table is a chain
-  Chain(const JointChain& j) : kind_(Kind::joints), joints_(j) {}  // NOLINT: so is a joint list
+  Chain(const DhChain& dh) : kind_(Kind::dh), dh_(dh) {}  ///< NOLINT: a DH table is a chain
+  Chain(const JointChain& j) : kind_(Kind::joints), joints_(j) {}  ///< NOLINT: so is a joint list
 
+  /// The form the chain holds.
   Kind kind() const { return kind_; }
   /// The DH table (meaningful when kind() == Kind::dh).
   const DhChain& dh() const { return dh_; }

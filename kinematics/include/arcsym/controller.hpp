@@ -1,6 +1,9 @@
-// The per-cycle function the firmware calls: closed-loop tracking of one path sample, redundancy
-// resolution and one explicit integration step. Pure: the caller owns the state (theta, including
-// the virtual joint, which lives only here). Its operation count does not depend on the inputs.
+/// \file
+/// The per-cycle function the firmware calls: closed-loop tracking of one path sample, redundancy
+/// resolution and one explicit integration step. Pure: the caller owns the state (theta, including
+/// the virtual joint, which lives only here). Its operation count does not depend on the inputs.
+/// Real time: nothing here allocates (fixed-size Eigen types only) or throws, and every loop has a
+/// fixed bound.
 #pragma once
 
 #include <cstdint>
@@ -11,15 +14,19 @@
 
 namespace arcsym {
 
+/// How the redundancy of the augmented chain is spent (the paper's three runs).
 enum class Strategy : std::uint8_t {
   none,  ///< six-joint solve, no avoidance, virtual joint held at its value
   mid,   ///< augmented solve, theta_bar = theta_R (eq. 7)
   mean,  ///< augmented solve, theta_bar = theta_Lambda (eq. 8), supplied by the caller
 };
 
+/// The controller's configuration: the robot, the strategy and its gains, the cycle period. Plain
+/// data, set up once before the cycle; units in each member.
 struct ControllerConfig {
+  /// robot chain, tool, limits and theta_R (default: the paper's Table 1 Puma)
   RobotModel model = puma560_welding_torch();
-  Strategy strategy = Strategy::mid;
+  Strategy strategy = Strategy::mid;                 ///< redundancy strategy (default: mid-joint)
   Vec6 theta_bar = puma560_welding_torch().theta_R;  ///< theta_R (mid) or theta_Lambda (mean)
   Vec6 allowable_deviation = half_ranges(puma560_limits());  ///< W_ii = 1 / dev_i^2
   double k_null = 1.0;                                       ///< h = -k grad z [rad^2/s]
@@ -31,29 +38,32 @@ struct ControllerConfig {
 
 /// Everything derived from the configuration once, so the cycle does no set-up work.
 struct Controller {
-  ControllerConfig config;
-  LimitObjective objective;
-  double gain = 0.0;  ///< resolved feedback gain [1/s]
+  ControllerConfig config;   ///< the configuration the controller was made from
+  LimitObjective objective;  ///< the limit objective z (W, theta_bar, k) derived from it
+  double gain = 0.0;         ///< resolved feedback gain [1/s]
 };
 
 /// Validates nothing beyond what it needs: dt > 0 and allowable deviations > 0 are the caller's.
 Controller make_controller(const ControllerConfig& config);
 
+/// How one control cycle went.
 enum class CycleStatus : std::uint8_t {
-  ok,
+  ok,             ///< solved with full conditioning
   near_singular,  ///< conditioning below min_rcond; the solution is damped where pivots are small
   bad_input,      ///< a non-finite number in theta or the sample; theta is held
 };
 
+/// The outcome of one control cycle: the next joint state, the rates and the figures a supervisor
+/// checks. Angles in rad, rates in rad/s, lengths in m, frames in the robot base frame.
 struct CycleResult {
   Vec7 theta_next = Vec7::Zero();  ///< theta + dt * rate
-  Vec7 rate = Vec7::Zero();
-  CycleStatus status = CycleStatus::ok;
-  double rcond = 0.0;           ///< conditioning figure of the solve
-  double position_error = 0.0;  ///< |p_d - p| at the cycle's start [m]
-  double axis_error = 0.0;      ///< angle between the tool axis and the desired axis [rad]
-  double objective = 0.0;       ///< z at the cycle's start
-  Pose tool;                    ///< tool frame F_7 at the cycle's start (forward kinematics)
+  Vec7 rate = Vec7::Zero();  ///< joint rates of the cycle [rad/s]; rate(6) is the virtual joint's
+  CycleStatus status = CycleStatus::ok;  ///< how the cycle went (ok, near_singular, bad_input)
+  double rcond = 0.0;                    ///< conditioning figure of the solve
+  double position_error = 0.0;           ///< |p_d - p| at the cycle's start [m]
+  double axis_error = 0.0;               ///< angle between the tool axis and the desired axis [rad]
+  double objective = 0.0;                ///< z at the cycle's start
+  Pose tool;  ///< tool frame F_7 at the cycle's start (forward kinematics)
 };
 
 /// Pose error e = [e_o; e_p] of `actual` against `desired`: e_o is the rotation vector of

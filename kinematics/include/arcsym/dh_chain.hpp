@@ -1,5 +1,8 @@
-// A fixed-size serial chain in standard Denavit-Hartenberg form, as Table 1 of the paper uses it:
-// A_i = Rz(theta_i) * Tz(b_i) * Tx(a_i) * Rx(alpha_i); frame F_i carries the axis of joint i+1.
+/// \file
+/// A fixed-size serial chain in standard Denavit-Hartenberg form, as Table 1 of the paper uses it:
+/// A_i = Rz(theta_i) * Tz(b_i) * Tx(a_i) * Rx(alpha_i); frame F_i carries the axis of joint i+1.
+/// Real time: nothing here allocates (fixed-size Eigen types only) or throws, and every loop has a
+/// fixed bound.
 #pragma once
 
 #include <array>
@@ -24,15 +27,19 @@ struct DhRow {
 /// theta): the same libm calls on the same values, then the same products in the same order.
 class DhChain {
  public:
+  /// the seven rows of the chain, joint 1 first
   using Rows = std::array<DhRow, kChainJoints>;
 
   /// Seven zero rows (alpha = 0).
   DhChain();
+  /// A chain of the given rows; computes each row's cos(alpha), sin(alpha) once.
   explicit DhChain(const Rows& rows);
 
+  /// The rows the chain was built from.
   const Rows& rows() const { return rows_; }
   /// cos and sin of row i's twist, as computed when the chain was built (0 <= i < kChainJoints).
   double cos_alpha(int i) const { return cos_alpha_[i]; }
+  /// sin(alpha_i) of row i, as computed when the chain was built (0 <= i < kChainJoints).
   double sin_alpha(int i) const { return sin_alpha_[i]; }
 
   /// Whether row i has no twist (alpha == 0, so cos 1 and sin 0 exactly, as the virtual joint

@@ -1,4 +1,7 @@
-// What a weld path gives the controller each cycle: the desired tool frame and its twist.
+/// \file
+/// What a weld path gives the controller each cycle: the desired tool frame and its twist.
+/// Real time: nothing here allocates (fixed-size Eigen types only) or throws, and every loop has a
+/// fixed bound.
 #pragma once
 
 #include "arcsym/types.hpp"
@@ -9,8 +12,8 @@ namespace arcsym {
 /// twist [omega; pdot], all in the robot base frame. The rotation about z is the controller's
 /// to choose: with the augmented chain the virtual joint absorbs it.
 struct PathSample {
-  Pose pose;
-  Twist twist = Twist::Zero();
+  Pose pose;                    ///< desired frame of F_7 (R, and p in m)
+  Twist twist = Twist::Zero();  ///< desired twist [omega; pdot] (rad/s, m/s)
 };
 
 /// Re-express a sample given in the part frame P in the base frame, P being at `part_in_base`.

@@ -1,5 +1,8 @@
-// Joint-rate redundancy resolution on the augmented Jacobian (paper eq. 5-6) and the plain
-// six-joint solve it is compared with.
+/// \file
+/// Joint-rate redundancy resolution on the augmented Jacobian (paper eq. 5-6) and the plain
+/// six-joint solve it is compared with.
+/// Real time: nothing here allocates (fixed-size Eigen types only) or throws, and every loop has a
+/// fixed bound.
 #pragma once
 
 #include "arcsym/lq_solver.hpp"
@@ -13,9 +16,12 @@ struct LimitObjective {
   double k = 1.0;                 ///< gain of h = -k grad z [rad^2/s]
 };
 
+/// z(theta) of eq. 6 (dimensionless with W = 1 / Delta-theta^2); joint 7 does not count.
 double objective_value(const LimitObjective& z, const Vec7& theta);
+/// grad z = W (theta - theta_bar) [1/rad]; component 6 (virtual joint) is 0.
 Vec7 objective_gradient(const LimitObjective& z, const Vec7& theta);
 
+/// Joint rates of one redundancy-resolution solve and its conditioning.
 struct RateSolution {
   Vec7 rate = Vec7::Zero();  ///< joint rates; rate(6) is the virtual joint's
   double rcond = 0.0;        ///< conditioning figure of the solved system (see lq_solver.hpp)

@@ -1,16 +1,22 @@
-// The robot the controller drives: its augmented chain (robot joints, torch, virtual joint),
-// joint limits and mid-joint position. Built once from a cell description; read-only after.
+/// \file
+/// The robot the controller drives: its augmented chain (robot joints, torch, virtual joint),
+/// joint limits and mid-joint position. Built once from a cell description; read-only after.
+/// Real time: nothing here allocates (fixed-size Eigen types only) or throws, and every loop has a
+/// fixed bound.
 #pragma once
 
 #include "arcsym/chain.hpp"
 
 namespace arcsym {
 
+/// Lower and upper joint limits of the six robot joints [rad].
 struct JointLimits {
-  Vec6 min = Vec6::Constant(-3.14159);
-  Vec6 max = Vec6::Constant(3.14159);
+  Vec6 min = Vec6::Constant(-3.14159);  ///< lower limit of each joint [rad]
+  Vec6 max = Vec6::Constant(3.14159);   ///< upper limit of each joint [rad]
 };
 
+/// A robot as the controller sees it: the augmented chain, the torch, the joint limits and the mid-
+/// joint position theta_R. Plain fixed-size data.
 struct RobotModel {
   Chain chain;         ///< seven joints; joint 7 is the virtual joint about the electrode axis
   Pose tool;           ///< the electrode frame (tool frame at theta_7 = 0) in the flange frame

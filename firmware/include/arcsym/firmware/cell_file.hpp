@@ -1,7 +1,10 @@
-// The cell file (TOML) -> Cell. Read once before anything moves, so it may allocate. Every problem
-// is one line "FILE:LINE: reason" (a URDF's own problems: "URDF: reason", naming the joint or
-// link), and unknown keys are errors. The format is described in docs/cells.md; the shipped
-// cells are in firmware/cells/.
+/// \file
+/// The cell file (TOML) -> Cell. Read once before anything moves, so it may allocate. Every problem
+/// is one line "FILE:LINE: reason" (a URDF's own problems: "URDF: reason", naming the joint or
+/// link), and unknown keys are errors. The format is described in docs/cells.md; the shipped
+/// cells are in firmware/cells/.
+/// Start-up only: reading allocates; errors are returned as values ("FILE:LINE: reason"), never
+/// thrown.
 #pragma once
 
 #include <string>
@@ -10,10 +13,11 @@
 
 namespace arcsym::firmware {
 
+/// A cell file read: the cell, or why it could not be read.
 struct CellResult {
-  bool ok = false;
+  bool ok = false;    ///< the file was read and the cell is valid
   std::string error;  ///< "file:line: reason" when !ok
-  Cell cell;
+  Cell cell;          ///< the cell (when ok)
 };
 
 /// Reads a cell file. A cell that names a URDF needs `urdf` (host programs pass

@@ -1,5 +1,7 @@
-// Commands from the intake thread to the cycle: one pending command at a time, taken by the
-// cycle at its next period. Lock-free; the intake sees the outcome in the StatusBoard.
+/// \file
+/// Commands from the intake thread to the cycle: one pending command at a time, taken by the
+/// cycle at its next period. Lock-free; the intake sees the outcome in the StatusBoard.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <atomic>
@@ -10,6 +12,7 @@
 
 namespace arcsym::firmware {
 
+/// A command from the intake to the cycle.
 enum class Command : std::uint8_t {
   none,
   start,        ///< begin the path queued in the ring (only from idle)
@@ -17,10 +20,11 @@ enum class Command : std::uint8_t {
   reset_fault,  ///< fault -> idle once the drives are healthy again
 };
 
+/// A command and its arguments, as the intake posts it.
 struct CommandRequest {
-  Command command = Command::none;
-  std::uint32_t path_length = 0;  ///< start: samples in the path (0: streamed, ends at `last`)
-  std::uint32_t token = 0;        ///< echoed in the status so a client can match its request
+  Command command = Command::none;  ///< what to do
+  std::uint32_t path_length = 0;    ///< start: samples in the path (0: streamed, ends at `last`)
+  std::uint32_t token = 0;          ///< echoed in the status so a client can match its request
   /// start: the configuration (six joints + virtual joint) at the path's first pose, solved by
   /// the intake's validation from the current command; the cycle moves there first (joint-space
   /// approach at the configured speed), then follows the ring's samples from it.
@@ -29,6 +33,8 @@ struct CommandRequest {
   StopReason reason = StopReason::operator_stop;
 };
 
+/// One-slot, lock-free mailbox from the intake thread to the cycle: post() and take() never block,
+/// allocate or throw.
 class CommandMailbox {
  public:
   /// Intake side: false if the previous command has not been taken yet.

@@ -1,6 +1,9 @@
-// weldctl.toml -> WeldctlConfig. Runs once at start-up, before the cycle, so it may allocate.
-// Every problem is reported as "FILE:LINE: what is wrong", and unknown keys are errors too
-// (a misspelt gain must not be silently ignored).
+/// \file
+/// weldctl.toml -> WeldctlConfig. Runs once at start-up, before the cycle, so it may allocate.
+/// Every problem is reported as "FILE:LINE: what is wrong", and unknown keys are errors too
+/// (a misspelt gain must not be silently ignored).
+/// Start-up only: reading allocates; errors are returned as values ("FILE:LINE: reason"), never
+/// thrown.
 #pragma once
 
 #include <string>
@@ -10,10 +13,11 @@
 
 namespace arcsym::firmware {
 
+/// A weldctl.toml read: the configuration, or why it could not be read.
 struct ConfigResult {
-  bool ok = false;
-  std::string error;  ///< "file:line: reason" when !ok
-  WeldctlConfig config;
+  bool ok = false;       ///< the file was read and the configuration is valid
+  std::string error;     ///< "file:line: reason" when !ok
+  WeldctlConfig config;  ///< the configuration (when ok)
 };
 
 /// The cell's robot and drives as weldctl uses them unless weldctl.toml says otherwise: the

@@ -1,6 +1,8 @@
-// What the cycle tells the rest of weldctl: state, progress, joints, margins, stop reasons,
-// cycle statistics. The cycle writes a snapshot every cycle; readers (intake server, telemetry,
-// logging) copy it through a sequence lock, never blocking the writer.
+/// \file
+/// What the cycle tells the rest of weldctl: state, progress, joints, margins, stop reasons,
+/// cycle statistics. The cycle writes a snapshot every cycle; readers (intake server, telemetry,
+/// logging) copy it through a sequence lock, never blocking the writer.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <array>
@@ -9,6 +11,7 @@
 
 namespace arcsym::firmware {
 
+/// The weld controller's state machine.
 enum class ControllerState : std::uint8_t {
   boot,        ///< before the configuration is read
   configured,  ///< configuration valid, bus not yet up
@@ -18,6 +21,7 @@ enum class ControllerState : std::uint8_t {
   fault,       ///< quick-stopped after a fault; needs a reset (or restart)
 };
 
+/// The state's name ("running"), a static string.
 const char* to_string(ControllerState s);
 
 /// Why the last run ended (or none yet).
@@ -39,25 +43,29 @@ enum class StopReason : std::uint8_t {
   shutdown,            ///< weldctl was told to exit (SIGTERM, SIGINT) during a run
 };
 
+/// The reason's name ("joint limit"), a static string.
 const char* to_string(StopReason r);
 
 /// Reaction class of a stop reason: a controlled stop ramps the joints down along their
 /// current motion; a quick stop tells the drives to stop by themselves (CiA 402 quick stop).
 bool needs_quick_stop(StopReason r);
 
+/// Cycle timing figures of weldctl's loop.
 struct CycleStats {
-  std::uint64_t cycles = 0;
+  std::uint64_t cycles = 0;          ///< cycles run
   std::uint64_t overruns = 0;        ///< cycles whose work ran past the next deadline
   std::uint32_t latency_p50_ns = 0;  ///< wake-up latency percentiles from the histogram
-  std::uint32_t latency_p99_ns = 0;
-  std::uint32_t latency_max_ns = 0;
+  std::uint32_t latency_p99_ns = 0;  ///< wake-up latency, 99th percentile [ns]
+  std::uint32_t latency_max_ns = 0;  ///< wake-up latency, largest [ns]
   std::uint32_t compute_p50_ns = 0;  ///< cycle work (feedback to publish)
-  std::uint32_t compute_max_ns = 0;
+  std::uint32_t compute_max_ns = 0;  ///< cycle work, largest [ns]
 };
 
+/// What the cycle publishes each cycle: state, progress, joints (commanded and actual, rad),
+/// margins, errors and timing. Plain fixed-size data, copied without allocation.
 struct ControllerStatus {
-  ControllerState state = ControllerState::boot;
-  StopReason last_stop = StopReason::none;
+  ControllerState state = ControllerState::boot;  ///< the controller's state
+  StopReason last_stop = StopReason::none;        ///< why the last run ended
   std::uint8_t fault_node = 0;        ///< CANopen node of the last drive fault (0: none, bus error)
   std::uint16_t fault_code = 0;       ///< its EMCY code; bus error: CAN error class (0: transport)
   std::uint32_t path_index = 0;       ///< samples executed of the current / last path
@@ -70,17 +78,18 @@ struct ControllerStatus {
   double virtual_joint = 0.0;         ///< theta7 [rad]
   double position_error_m = 0.0;      ///< tip error of the core's model this cycle
   double max_position_error_m = 0.0;  ///< over the current / last path
-  double axis_error_rad = 0.0;
-  double rcond = 0.0;
-  CycleStats stats;
+  double axis_error_rad = 0.0;        ///< tool-axis error of the core's model this cycle [rad]
+  double rcond = 0.0;                 ///< conditioning figure of the core's solve this cycle
+  CycleStats stats;                   ///< cycle timing
   std::uint64_t heap_allocations = 0;  ///< since the cycle started (must stay 0)
-  std::uint64_t ring_underruns = 0;
-  std::uint32_t last_token = 0;  ///< token of the last command the cycle took
+  std::uint64_t ring_underruns = 0;    ///< cycles that found the path ring empty while a path ran
+  std::uint32_t last_token = 0;        ///< token of the last command the cycle took
 };
 
 /// Single writer (the cycle), many readers; a reader retries while a write is in progress.
 class StatusBoard {
  public:
+  /// The cycle's side: publishes s (never blocks, allocates or throws).
   void publish(const ControllerStatus& s) {
     const std::uint32_t v = seq_.load(std::memory_order_relaxed);
     seq_.store(v + 1, std::memory_order_relaxed);  // odd: writing

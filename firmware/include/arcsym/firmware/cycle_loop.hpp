@@ -1,8 +1,11 @@
-// CycleLoop: the hard-timed part of weldctl. At each absolute deadline (clock_nanosleep on
-// CLOCK_MONOTONIC, TIMER_ABSTIME) it exchanges frames with the drives (publishing the targets
-// computed in the previous period, so they leave at a fixed phase), runs one WeldController
-// tick, records wake-up latency and compute time, and publishes the status. No heap, no
-// blocking call but the sleep, no text I/O.
+/// \file
+/// CycleLoop: the hard-timed part of weldctl. At each absolute deadline (clock_nanosleep on
+/// CLOCK_MONOTONIC, TIMER_ABSTIME) it exchanges frames with the drives (publishing the targets
+/// computed in the previous period, so they leave at a fixed phase), runs one WeldController
+/// tick, records wake-up latency and compute time, and publishes the status. No heap, no
+/// blocking call but the sleep, no text I/O.
+/// Part of the weldctl program (not an installed library). Nothing here allocates or throws in the
+/// cycle.
 #pragma once
 
 #include <atomic>
@@ -16,12 +19,13 @@ namespace arcsym::firmware {
 
 extern std::atomic<std::uint64_t> g_heap_calls;  ///< heap_counter.cpp (weldctl only)
 
+/// Timing of weldctl's hard-timed loop.
 struct LoopTiming {
   TimingHistogram latency;            ///< wake-up minus deadline
   TimingHistogram compute;            ///< wake-up to the end of the cycle's work
   std::uint64_t overruns = 0;         ///< cycles whose work ended past the next deadline
   std::uint64_t missed_releases = 0;  ///< deadlines skipped after overruns
-  std::uint64_t cycles = 0;
+  std::uint64_t cycles = 0;           ///< cycles run
 };
 
 /// One exchange of the cycle, without its timing: publish the targets, read the feedback and the
@@ -30,11 +34,13 @@ struct LoopTiming {
 /// campaign (tests/unit/faults) runs it on simulated time.
 class CycleExchange {
  public:
+  /// An exchange on `bus` driving `controller`; both must outlive it.
   CycleExchange(hal::DriveBus& bus, WeldController& controller);
   /// The next targets are the controller's commanded joints (after WeldController::enable).
   void hold_commanded();
   /// `now_ns` stamps a transport failure's event. Returns what the tick published.
   TickOutput step(std::int64_t now_ns);
+  /// The targets the next step publishes [rad].
   const hal::JointVector& targets() const { return targets_; }
 
  private:
@@ -44,6 +50,8 @@ class CycleExchange {
   bool bus_failed_ = false;
 };
 
+/// weldctl's hard-timed loop: clock_nanosleep to each absolute deadline, one CycleExchange step per
+/// period, the status published. No heap and no exceptions in run().
 class CycleLoop {
  public:
   /// `trace`, when given, receives one record per cycle from the first run on.
@@ -53,7 +61,9 @@ class CycleLoop {
   /// Runs until `quit` is set or `max_cycles` cycles have run (0: no count bound).
   void run(const std::atomic<bool>& quit, std::uint64_t max_cycles);
 
+  /// The loop's timing so far.
   const LoopTiming& timing() const { return timing_; }
+  /// Heap calls counted while run() ran (must be 0).
   std::uint64_t heap_calls_during_run() const { return heap_during_; }
 
  private:

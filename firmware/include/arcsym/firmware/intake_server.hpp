@@ -1,25 +1,27 @@
-// IntakeServer: weldctl's path intake, a TCP server speaking the protocol of protocol.hpp, run on
-// its own non-real-time thread. It validates every path with PathValidator before a sample of
-// it enters the ring, posts START/STOP/RESET to the cycle through the CommandMailbox, and
-// answers STATUS/TELEMETRY/RUN_END from the StatusBoard (which also gives it the current
-// joints a path is validated from).
-//
-// After construction it does not allocate: fixed client slots, fixed buffers, poll() on at most
-// kMaxClients + 1 descriptors, IPv4 only (inet_pton; no getaddrinfo, the binary is static).
-// Bad input of any kind is answered with ERROR; it never stops the server.
-//
-// Contract with the cycle (WeldController): the cycle pops the ring only while running, takes
-// START only from idle (setting last_token, state running and last_stop none in one status),
-// and clears the ring when a stop comes to rest. The intake pushes only samples of the path it
-// is loading or running, and clears the ring itself when a new path begins while idle, so
-// samples left by a stopped run can never start the next one.
-//
-// Usage in weldctl's main (start-up may allocate; make the object static or allocate it then,
-// it is ~120 KB):
-//   static IntakeServer intake(config, ring, mailbox, board);
-//   char err[160];
-//   if (!intake.listen(err, sizeof err)) { report err; exit }
-//   std::thread t([&] { intake.run(quit); });   // returns once quit is true (<= 20 ms)
+/// \file
+/// IntakeServer: weldctl's path intake, a TCP server speaking the protocol of protocol.hpp, run on
+/// its own non-real-time thread. It validates every path with PathValidator before a sample of
+/// it enters the ring, posts START/STOP/RESET to the cycle through the CommandMailbox, and
+/// answers STATUS/TELEMETRY/RUN_END from the StatusBoard (which also gives it the current
+/// joints a path is validated from).
+///
+/// After construction it does not allocate: fixed client slots, fixed buffers, poll() on at most
+/// kMaxClients + 1 descriptors, IPv4 only (inet_pton; no getaddrinfo, the binary is static).
+/// Bad input of any kind is answered with ERROR; it never stops the server.
+///
+/// Contract with the cycle (WeldController): the cycle pops the ring only while running, takes
+/// START only from idle (setting last_token, state running and last_stop none in one status),
+/// and clears the ring when a stop comes to rest. The intake pushes only samples of the path it
+/// is loading or running, and clears the ring itself when a new path begins while idle, so
+/// samples left by a stopped run can never start the next one.
+///
+/// Usage in weldctl's main (start-up may allocate; make the object static or allocate it then,
+/// it is ~120 KB):
+///   static IntakeServer intake(config, ring, mailbox, board);
+///   char err[160];
+///   if (!intake.listen(err, sizeof err)) { report err; exit }
+///   std::thread t([&] { intake.run(quit); });   // returns once quit is true (<= 20 ms)
+/// Construction and listen() are set-up; serving never allocates, and nothing throws.
 #pragma once
 
 #include <array>
@@ -37,11 +39,17 @@
 
 namespace arcsym::firmware {
 
+/// The path intake: a TCP server (non-blocking sockets, poll) on its own non-real-time thread that
+/// validates paths with PathValidator and feeds the cycle through the path ring and the command
+/// mailbox. All buffers are fixed at construction: serving never allocates; errors go to clients as
+/// protocol errors, never as exceptions.
 class IntakeServer {
  public:
-  static constexpr std::size_t kMaxClients = 4;
+  static constexpr std::size_t kMaxClients = 4;  ///< clients served at once
   static constexpr int kPollMs = 10;  ///< loop period when idle: telemetry and status watching
 
+  /// An intake feeding `ring` and `mailbox` and reading `status`, all of which must outlive it;
+  /// copies what it needs of config.
   IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, CommandMailbox& mailbox,
                const StatusBoard& status);
   ~IntakeServer();

@@ -1,5 +1,7 @@
-// LogRing: fixed-size log records from the cycle to a non-real-time thread that formats and
-// writes them. The cycle never formats text and never blocks; a full ring counts a drop.
+/// \file
+/// LogRing: fixed-size log records from the cycle to a non-real-time thread that formats and
+/// writes them. The cycle never formats text and never blocks; a full ring counts a drop.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <array>
@@ -10,6 +12,7 @@
 
 namespace arcsym::firmware {
 
+/// What a log record reports.
 enum class LogKind : std::uint8_t {
   state_change,  ///< a = old state, b = new state
   /// a = stop reason; b = node of a drive fault or lost heartbeat (0 or 0xFF: none); code = its
@@ -25,14 +28,15 @@ enum class LogKind : std::uint8_t {
 /// Where a run was when a record was made (stop records say whether it was the approach).
 enum class RunPhase : std::uint8_t { none, approach, path };
 
+/// One event of the cycle for the log writer (fields by kind, see LogKind).
 struct LogRecord {
-  std::uint64_t cycle = 0;
-  LogKind kind = LogKind::state_change;
-  std::uint8_t a = 0;
-  std::uint8_t b = 0;
-  std::uint32_t code = 0;
-  double value = 0.0;
-  RunPhase phase = RunPhase::none;
+  std::uint64_t cycle = 0;               ///< cycle of the event
+  LogKind kind = LogKind::state_change;  ///< what happened
+  std::uint8_t a = 0;                    ///< first small argument (see LogKind)
+  std::uint8_t b = 0;                    ///< second small argument (see LogKind)
+  std::uint32_t code = 0;                ///< a code (see LogKind)
+  double value = 0.0;                    ///< a figure (see LogKind)
+  RunPhase phase = RunPhase::none;       ///< where the run was
 };
 
 /// Single producer, single consumer, fixed capacity; a full ring counts a drop.
@@ -41,6 +45,7 @@ class LogRing {
   static_assert((Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
 
  public:
+  /// Producer: queues r, or counts a drop when the ring is full (never blocks).
   void push(const Record& r) {
     const std::size_t head = head_.load(std::memory_order_relaxed);
     if (head - tail_.load(std::memory_order_acquire) == Capacity) {
@@ -50,6 +55,7 @@ class LogRing {
     slots_[head & (Capacity - 1)] = r;
     head_.store(head + 1, std::memory_order_release);
   }
+  /// Consumer: false when empty, else the oldest record into out.
   bool pop(Record& out) {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);
     if (tail == head_.load(std::memory_order_acquire)) return false;
@@ -57,6 +63,7 @@ class LogRing {
     tail_.store(tail + 1, std::memory_order_release);
     return true;
   }
+  /// Records dropped because the ring was full.
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
@@ -66,6 +73,7 @@ class LogRing {
   std::atomic<std::uint64_t> dropped_{0};
 };
 
+/// The cycle's event log: 1024 records.
 using WeldLogRing = LogRing<1024>;
 
 }  // namespace arcsym::firmware

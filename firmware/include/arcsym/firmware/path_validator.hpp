@@ -1,14 +1,16 @@
-// PathValidator: decides whether a weld path may run, before any of it moves the robot, by
-// doing to every sample what the cycle will do to it: complete the five-DOF sample (p, q) into
-// a frame and a twist, check it for NaN and jumps, solve the start configuration from the
-// current command, then run the core's control_cycle and the supervisor's check_command on it
-// from that configuration, exactly as WeldController::step_path does. A sample that passes is
-// handed out as the RingSample the cycle will execute; the first that fails ends the path with
-// a one-line reason naming the sample.
-//
-// Incremental by design: the state lives in the object, so a streamed path longer than the
-// ring is validated sample by sample as it arrives. No heap, no exceptions; each call does a
-// bounded amount of work (the start-configuration solve is the largest: <= 1000 iterations).
+/// \file
+/// PathValidator: decides whether a weld path may run, before any of it moves the robot, by
+/// doing to every sample what the cycle will do to it: complete the five-DOF sample (p, q) into
+/// a frame and a twist, check it for NaN and jumps, solve the start configuration from the
+/// current command, then run the core's control_cycle and the supervisor's check_command on it
+/// from that configuration, exactly as WeldController::step_path does. A sample that passes is
+/// handed out as the RingSample the cycle will execute; the first that fails ends the path with
+/// a one-line reason naming the sample.
+///
+/// Incremental by design: the state lives in the object, so a streamed path longer than the
+/// ring is validated sample by sample as it arrives. No heap, no exceptions; each call does a
+/// bounded amount of work (the start-configuration solve is the largest: <= 1000 iterations).
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <cstddef>
@@ -23,10 +25,11 @@ namespace arcsym::firmware {
 
 /// A weld path sample as a user gives it: tip position and tool axis, part frame [m].
 struct PartSample {
-  Vec3 p = Vec3::Zero();
-  Vec3 q = Vec3::UnitZ();
+  Vec3 p = Vec3::Zero();   ///< tip position in the part frame [m]
+  Vec3 q = Vec3::UnitZ();  ///< tool axis in the part frame (normalised by the validator)
 };
 
+/// Why a path was rejected.
 enum class PathFault : std::uint8_t {
   none,
   not_finite,          ///< NaN or infinity in a sample
@@ -43,29 +46,35 @@ enum class PathFault : std::uint8_t {
   empty,           ///< a path without samples
 };
 
+/// The fault's name, a static string.
 const char* to_string(PathFault f);
 
 /// Figures of the samples validated so far (the report of `weldpath check` and of an accept).
 struct ValidationFigures {
-  std::uint32_t samples = 0;
+  std::uint32_t samples = 0;              ///< samples validated
   Vec6 min_margin = Vec6::Constant(1e9);  ///< closest approach to a limit per joint [rad]
   Vec6 max_rate = Vec6::Zero();           ///< |joint rate| per joint [rad/s]
   Vec6 max_acceleration = Vec6::Zero();   ///< |joint acceleration| per joint [rad/s^2]
   double max_position_error = 0.0;        ///< core tip error [m]
   double max_axis_error = 0.0;            ///< core axis error [rad]
-  double min_rcond = 1e9;
-  double max_position_step = 0.0;  ///< largest tip step between samples [m]
-  double max_axis_step = 0.0;      ///< largest tool-axis step between samples [rad]
+  double min_rcond = 1e9;                 ///< worst conditioning figure of the core's solve
+  double max_position_step = 0.0;         ///< largest tip step between samples [m]
+  double max_axis_step = 0.0;             ///< largest tool-axis step between samples [rad]
 };
 
+/// How close the validator's own solves must come.
 struct ValidatorTolerances {
   double ik_tolerance = 1e-6;        ///< start solve: residual tip [m] and axis [rad] error
   double max_position_error = 1e-3;  ///< dry run: core tip error [m]
   double max_axis_error = 1e-2;      ///< dry run: core axis error [rad]
 };
 
+/// Judges a path before a sample of it reaches the cycle: samples, jumps, the start configuration,
+/// then a dry run of the core with the controller's configuration and the supervisor's checks.
+/// Fixed storage; never allocates or throws (a rejection is a value: fault(), reason()).
 class PathValidator {
  public:
+  /// A validator judging paths with the controller's configuration and the given tolerances.
   explicit PathValidator(const WeldctlConfig& config, const ValidatorTolerances& tol = {});
 
   /// A new path, to start from the commanded joints `current` (theta(6): virtual joint).
@@ -83,7 +92,9 @@ class PathValidator {
   /// A path of no samples is rejected here.
   bool finish(RingSample& out);
 
+  /// True once the path was refused.
   bool rejected() const { return fault_ != PathFault::none; }
+  /// Why it was refused (none while it is not).
   PathFault fault() const { return fault_; }
   /// Index of the sample that failed (valid when rejected()).
   std::uint32_t fault_index() const { return fault_index_; }
@@ -91,9 +102,13 @@ class PathValidator {
   const char* reason() const { return reason_; }
   /// Samples handed out so far.
   std::uint32_t validated() const { return figures_.samples; }
+  /// True once the first sample set the start configuration.
   bool started() const { return started_; }
+  /// The configuration (six joints + virtual joint) at the path's first pose.
   const Vec7& start_theta() const { return start_theta_; }
+  /// Figures of the samples validated so far.
   const ValidationFigures& figures() const { return figures_; }
+  /// The cycle period the path is judged at [s].
   double dt() const { return dt_; }
 
   /// One line of figures: samples, start_theta, min margin, max rates; for logs and reports.

@@ -1,15 +1,17 @@
-// The intake protocol's framing: a versioned, length-bounded, CRC-protected binary frame over TCP,
-// shared by weldctl (server) and weldpath (client). Pure functions on caller-owned buffers: no
-// heap, no exceptions, every loop bounded by the frame limits.
-//
-// Frame (little-endian):
-//   offset 0  magic    4 bytes "AWLD"
-//          4  version  u8  (kVersion)
-//          5  type     u8  (MsgType)
-//          6  sequence u32 (each side counts its own frames, +1 per frame)
-//         10  length   u16 payload bytes, <= kMaxPayload
-//         12  payload  `length` bytes
-//   12+length crc32    u32 IEEE 802.3 CRC-32 over header and payload
+/// \file
+/// The intake protocol's framing: a versioned, length-bounded, CRC-protected binary frame over TCP,
+/// shared by weldctl (server) and weldpath (client). Pure functions on caller-owned buffers: no
+/// heap, no exceptions, every loop bounded by the frame limits.
+///
+/// Frame (little-endian):
+///   offset 0  magic    4 bytes "AWLD"
+///          4  version  u8  (kVersion)
+///          5  type     u8  (MsgType)
+///          6  sequence u32 (each side counts its own frames, +1 per frame)
+///         10  length   u16 payload bytes, <= kMaxPayload
+///         12  payload  `length` bytes
+///   12+length crc32    u32 IEEE 802.3 CRC-32 over header and payload
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <cstddef>
@@ -17,13 +19,17 @@
 
 namespace arcsym::firmware::protocol {
 
+/// the bytes every frame starts with
 inline constexpr std::uint8_t kMagic[4] = {'A', 'W', 'L', 'D'};
-inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::uint8_t kVersion = 1;  ///< protocol version of this build
+/// frame header: magic, version, type, sequence, length [bytes]
 inline constexpr std::size_t kHeaderSize = 12;
-inline constexpr std::size_t kCrcSize = 4;
-inline constexpr std::size_t kMaxPayload = 4096;
+inline constexpr std::size_t kCrcSize = 4;        ///< CRC-32 trailer [bytes]
+inline constexpr std::size_t kMaxPayload = 4096;  ///< largest payload [bytes]
+/// largest frame [bytes]
 inline constexpr std::size_t kMaxFrame = kHeaderSize + kMaxPayload + kCrcSize;
 
+/// Message types: client to server below 0x80, server to client from 0x81.
 enum class MsgType : std::uint8_t {
   // client -> server
   hello = 0x01,
@@ -45,16 +51,20 @@ enum class MsgType : std::uint8_t {
   run_end = 0x86,
 };
 
+/// True for a type this version defines.
 bool is_known_type(std::uint8_t t);
+/// The type's name ("PATH_SAMPLES"), a static string.
 const char* to_string(MsgType t);
 
+/// A frame's header fields.
 struct FrameHeader {
-  std::uint8_t version = kVersion;
-  MsgType type = MsgType::hello;
-  std::uint32_t sequence = 0;
-  std::uint16_t length = 0;
+  std::uint8_t version = kVersion;  ///< protocol version
+  MsgType type = MsgType::hello;    ///< message type
+  std::uint32_t sequence = 0;       ///< sender's sequence number (each side counts its own frames)
+  std::uint16_t length = 0;         ///< payload length [bytes]
 };
 
+/// What decode_frame() found at the front of a buffer.
 enum class DecodeStatus : std::uint8_t {
   ok,
   need_more,     ///< not a whole frame yet: read more bytes (nothing consumed)
@@ -65,13 +75,15 @@ enum class DecodeStatus : std::uint8_t {
   bad_crc,       ///< a whole frame whose CRC does not match: `consumed` skips it
 };
 
+/// The status's name, a static string.
 const char* to_string(DecodeStatus s);
 
+/// decode_frame()'s result: the status, the header, the payload and how much to drop.
 struct Decoded {
-  DecodeStatus status = DecodeStatus::need_more;
-  FrameHeader header;                     ///< valid from bad_version on (the header parsed)
-  const std::uint8_t* payload = nullptr;  ///< into the caller's buffer (ok only)
-  std::size_t consumed = 0;               ///< bytes the caller drops from the front of its buffer
+  DecodeStatus status = DecodeStatus::need_more;  ///< what was found
+  FrameHeader header;                             ///< valid from bad_version on (the header parsed)
+  const std::uint8_t* payload = nullptr;          ///< into the caller's buffer (ok only)
+  std::size_t consumed = 0;  ///< bytes the caller drops from the front of its buffer
 };
 
 /// Looks at the front of `data`: one frame, or the reason there is none. Always makes progress

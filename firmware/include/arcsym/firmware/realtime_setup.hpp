@@ -1,18 +1,22 @@
-// The start-up steps of a hard-timed thread: lock memory, prefault the stack, pin to a CPU,
-// ask for SCHED_FIFO. Each reports what it got; refusal (no privilege) is a warning, not an
-// error, so weldctl runs on a development host too.
+/// \file
+/// The start-up steps of a hard-timed thread: lock memory, prefault the stack, pin to a CPU,
+/// ask for SCHED_FIFO. Each reports what it got; refusal (no privilege) is a warning, not an
+/// error, so weldctl runs on a development host too.
+/// Part of the weldctl program (not an installed library): thread and memory set-up before the
+/// cycle; refusals are reported, never thrown.
 #pragma once
 
 #include <cstddef>
 
 namespace arcsym::firmware {
 
+/// What the real-time set-up got and what it was refused (it falls back with a warning).
 struct RealtimeReport {
-  bool memory_locked = false;
-  bool pinned = false;
-  bool fifo = false;
-  int priority = 0;
-  char message[256] = {};  ///< what was refused and why, one line
+  bool memory_locked = false;  ///< mlockall succeeded
+  bool pinned = false;         ///< the thread is pinned to its CPU
+  bool fifo = false;           ///< the thread runs SCHED_FIFO
+  int priority = 0;            ///< the SCHED_FIFO priority obtained
+  char message[256] = {};      ///< what was refused and why, one line
 };
 
 /// Locks current and future pages (mlockall) and touches `stack_bytes` of stack.

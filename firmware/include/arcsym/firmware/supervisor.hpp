@@ -1,6 +1,8 @@
-// Per-cycle supervision: every check the cycle makes before it publishes a joint command, as
-// pure functions of the command, the previous commands, the drive feedback and the core's
-// result. The first check that fails names the stop reason; the caller reacts.
+/// \file
+/// Per-cycle supervision: every check the cycle makes before it publishes a joint command, as
+/// pure functions of the command, the previous commands, the drive feedback and the core's
+/// result. The first check that fails names the stop reason; the caller reacts.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include "arcsym/controller.hpp"
@@ -12,9 +14,10 @@ namespace arcsym::firmware {
 
 /// The joint band a command may occupy: the limits pulled in by the margin.
 struct JointBand {
-  Vec6 lo = Vec6::Zero();
-  Vec6 hi = Vec6::Zero();
+  Vec6 lo = Vec6::Zero();  ///< lowest command per joint [rad]
+  Vec6 hi = Vec6::Zero();  ///< highest command per joint [rad]
 };
+/// The band of `limits` pulled in by `margin` [rad] on both sides.
 JointBand command_band(const JointLimits& limits, double margin);
 
 /// Checks of any commanded motion, the path's and the approach's alike: the new command `next`

@@ -1,15 +1,18 @@
-// WeldController: weldctl's state machine and per-cycle logic, without any timing or I/O, so
-// the same code runs in the hard-timed loop and in unit tests on simulated drives.
-//
-//   boot -> configured -> (bus up) idle -> running (approach, then path) -> stopping -> idle
-//                                       any state -> fault (quick stop) on a drive fault
-//
-// Every command is supervised before it is published, the approach's as the path's: a joint
-// band, velocity or acceleration violation stops the run (a controlled stop) with its reason.
-//
-// Each tick takes the drive feedback of this cycle and returns the joint targets to publish at
-// the next one. A path starts only from idle; it ends in a controlled stop to rest, after which
-// the robot holds position. Every loop is bounded; nothing allocates.
+/// \file
+/// WeldController: weldctl's state machine and per-cycle logic, without any timing or I/O, so
+/// the same code runs in the hard-timed loop and in unit tests on simulated drives.
+///
+///   boot -> configured -> (bus up) idle -> running (approach, then path) -> stopping -> idle
+///                                       any state -> fault (quick stop) on a drive fault
+///
+/// Every command is supervised before it is published, the approach's as the path's: a joint
+/// band, velocity or acceleration violation stops the run (a controlled stop) with its reason.
+///
+/// Each tick takes the drive feedback of this cycle and returns the joint targets to publish at
+/// the next one. A path starts only from idle; it ends in a controlled stop to rest, after which
+/// the robot holds position. Every loop is bounded; nothing allocates.
+/// Real time: tick() never allocates, throws or blocks, and does a bounded amount of work;
+/// construction may allocate (it copies the configuration).
 #pragma once
 
 #include "arcsym/firmware/command_mailbox.hpp"
@@ -21,9 +24,10 @@
 
 namespace arcsym::firmware {
 
+/// What one tick asks of the bus.
 struct TickOutput {
-  hal::JointVector targets{};
-  bool quick_stop = false;  ///< tell every drive to quick-stop (once, on entering fault)
+  hal::JointVector targets{};  ///< joint targets for the drives [rad]
+  bool quick_stop = false;     ///< tell every drive to quick-stop (once, on entering fault)
 };
 
 /// Cycles of the joint-space move to a path's start from `from` to `to`: a cosine profile whose
@@ -32,8 +36,13 @@ struct TickOutput {
 /// the approach's commands (band, velocity, acceleration) as it checks the path's.
 std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to);
 
+/// weldctl's controller: the supervisor state machine around the core's control_cycle, fed by the
+/// path ring and the command mailbox, checking every command and feedback. tick() never allocates,
+/// throws or blocks and runs a bounded amount of work.
 class WeldController {
  public:
+  /// A controller with configuration cfg (copied) on `ring`, `mailbox` and `log`, which must
+  /// outlive it. Construction may allocate (the configuration's strings); tick() never does.
   WeldController(const WeldctlConfig& cfg, WeldPathRing& ring, CommandMailbox& mailbox,
                  WeldLogRing& log);
 
@@ -43,7 +52,9 @@ class WeldController {
   /// One control cycle. `fault` is the oldest fault event the bus queued this cycle, if any.
   TickOutput tick(const hal::CycleFeedback& fb, const hal::FaultEvent* fault);
 
+  /// The status of the last tick.
   const ControllerStatus& status() const { return status_; }
+  /// The status, for the loop to add its timing figures before publishing.
   ControllerStatus& status() { return status_; }
 
  private:

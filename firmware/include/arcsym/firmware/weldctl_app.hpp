@@ -1,5 +1,8 @@
-// The whole of weldctl after argument parsing: bus-load check, drives, threads, the cycle,
-// the final report. Returns the process exit status.
+/// \file
+/// The whole of weldctl after argument parsing: bus-load check, drives, threads, the cycle,
+/// the final report. Returns the process exit status.
+/// Part of the weldctl program (not an installed library): start-up allocates (configuration,
+/// threads), the cycle does not; nothing throws.
 #pragma once
 
 #include <atomic>
@@ -10,14 +13,15 @@
 
 namespace arcsym::firmware {
 
+/// weldctl's run options from its command line.
 struct AppOptions {
-  std::uint64_t max_cycles = 0;  ///< 0: until quit
-  bool check_only = false;       ///< validate configuration and bus load, then return
-  bool bench = false;            ///< timing run on a streamed pipe-bride path
-  double bench_duration_s = 10.0;
-  std::string json_out;         ///< bench: where the histograms go
-  std::string record_csv;       ///< executed trajectory, one row per cycle outside idle
-  bool exit_after_run = false;  ///< quit once a path run has ended (idle or fault again)
+  std::uint64_t max_cycles = 0;    ///< 0: until quit
+  bool check_only = false;         ///< validate configuration and bus load, then return
+  bool bench = false;              ///< timing run on a streamed pipe-bride path
+  double bench_duration_s = 10.0;  ///< bench: how long the timing run lasts [s]
+  std::string json_out;            ///< bench: where the histograms go
+  std::string record_csv;          ///< executed trajectory, one row per cycle outside idle
+  bool exit_after_run = false;     ///< quit once a path run has ended (idle or fault again)
   /// > 0: self-test of this many seconds (the post-update health check): no intake; the drives
   /// approach the pipe-bride start from where they are, follow the streamed path, stop, and
   /// one verdict line `weldctl: self-test passed: ...` or `weldctl: self-test failed: REASON`

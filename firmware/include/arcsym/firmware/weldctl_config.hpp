@@ -1,5 +1,8 @@
-// weldctl's configuration, as read from its TOML file at start-up (the only place that may
-// allocate). Everything the cycle, the supervisor and the intake need is here, by value.
+/// \file
+/// weldctl's configuration, as read from its TOML file at start-up (the only place that may
+/// allocate). Everything the cycle, the supervisor and the intake need is here, by value.
+/// Start-up data: it holds strings, so it allocates; the cycle uses only the numbers copied out of
+/// it. Nothing throws.
 #pragma once
 
 #include <array>
@@ -13,6 +16,7 @@
 
 namespace arcsym::firmware {
 
+/// What the supervisor enforces on every command and feedback.
 struct SupervisionLimits {
   double limit_margin_rad = 0.05;  ///< never command a joint closer than this to a limit
   Vec6 max_velocity = (Vec6() << 2.0, 2.0, 2.0, 4.0, 4.0, 4.0).finished();            ///< [rad/s]
@@ -25,26 +29,31 @@ struct SupervisionLimits {
   double max_axis_jump_rad = 0.05;        ///< intake: largest tool-axis step between samples
 };
 
+/// The drive bus weldctl brings up.
 struct BusSettings {
   std::string interface = "vcan0";  ///< CAN interface; "sim" runs the in-process drives
+  /// CANopen node id of each axis's drive
   std::array<std::uint8_t, 6> node_ids = {1, 2, 3, 4, 5, 6};
+  /// encoder scaling of each axis
   std::array<hal::JointEncoder, 6> encoders = hal::puma560_encoders();
   std::array<hal::canopen::DriveSetup, 6> drives{};  ///< what bring-up writes (the cell's)
-  std::uint32_t bitrate = 1'000'000;  ///< of the real bus this stands for (vcan has none)
-  std::uint16_t heartbeat_ms = 20;    ///< drive producer heartbeat
-  std::uint16_t heartbeat_timeout_ms = 60;
+  std::uint32_t bitrate = 1'000'000;        ///< of the real bus this stands for (vcan has none)
+  std::uint16_t heartbeat_ms = 20;          ///< drive producer heartbeat
+  std::uint16_t heartbeat_timeout_ms = 60;  ///< silence after which a drive is declared lost [ms]
 };
 
+/// weldctl's whole configuration (weldctl.toml over the cell). Read once at start-up (its strings
+/// allocate); the cycle reads only its numbers.
 struct WeldctlConfig {
-  Cell cell = puma560_cell();   ///< the robot, torch and drives; the fields below start from it
-  ControllerConfig controller;  ///< model, limits, strategy, gains, dt (= cycle period)
-  SupervisionLimits supervision;
-  BusSettings bus;
-  std::string listen_address = "127.0.0.1";
-  std::uint16_t listen_port = 5555;
-  int cpu = 0;        ///< CPU the cycle thread is pinned to (-1: no pinning)
-  int priority = 80;  ///< SCHED_FIFO priority asked for
-  Pose placement;     ///< part frame in the robot base frame
+  Cell cell = puma560_cell();     ///< the robot, torch and drives; the fields below start from it
+  ControllerConfig controller;    ///< model, limits, strategy, gains, dt (= cycle period)
+  SupervisionLimits supervision;  ///< the supervisor's bounds
+  BusSettings bus;                ///< the drive bus
+  std::string listen_address = "127.0.0.1";  ///< address the path intake listens on
+  std::uint16_t listen_port = 5555;          ///< TCP port of the path intake
+  int cpu = 0;                               ///< CPU the cycle thread is pinned to (-1: no pinning)
+  int priority = 80;                         ///< SCHED_FIFO priority asked for
+  Pose placement;                            ///< part frame in the robot base frame
   Vec6 home = (Vec6() << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0.0,
                1.0471975511965976, 0.0)
                   .finished();  ///< where a sim bus starts

@@ -1,25 +1,34 @@
-// Time source for the bus layer. The master asks it for "now" (heartbeat and SDO deadlines)
-// and, only during bring-up, to wait. MonotonicClock is CLOCK_MONOTONIC; tests substitute a
-// clock whose wait advances simulated time and lets emulated drives run.
+/// \file
+/// Time source for the bus layer. The master asks it for "now" (heartbeat and SDO deadlines)
+/// and, only during bring-up, to wait. MonotonicClock is CLOCK_MONOTONIC; tests substitute a
+/// clock whose wait advances simulated time and lets emulated drives run.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <cstdint>
 
 namespace arcsym::hal {
 
+/// Time for the HAL: a monotonic clock in nanoseconds and an absolute sleep. An interface so that
+/// tests can give simulated time; implementations never allocate or throw.
 class Clock {
  public:
+  /// Now [ns] on a monotonic time base (CLOCK_MONOTONIC for MonotonicClock).
   virtual std::int64_t now_ns() = 0;
+  /// Sleeps until the absolute time t_ns [ns] of now_ns()'s time base; returns at once when it has
+  /// passed.
   virtual void sleep_until_ns(std::int64_t t_ns) = 0;
 
  protected:
   ~Clock() = default;
 };
 
+/// The real clock: CLOCK_MONOTONIC.
 class MonotonicClock final : public Clock {
  public:
+  /// clock_gettime(CLOCK_MONOTONIC) [ns].
   std::int64_t now_ns() override;
-  // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), retried on EINTR a bounded number of times.
+  /// clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), retried on EINTR a bounded number of times.
   void sleep_until_ns(std::int64_t t_ns) override;
 };
 

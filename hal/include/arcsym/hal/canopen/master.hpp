@@ -1,25 +1,27 @@
-// CanopenMaster: the DriveBus over any FrameTransport (a SocketCAN raw socket on the target,
-// the in-process bus in host tests). A thin composition of one module per CiA 301 service,
-// in the shape of CANopenNode, each with its own header and its storage held here:
-//   sdo_client.hpp  SDO client per drive (expedited, segmented upload, timeouts, retries)
-//   nmt.hpp         NMT commands, heartbeat consumer per drive, the master's own producer
-//   emcy.hpp        EMCY consumer per drive
-//   pdo.hpp         RPDO1 / TPDO1 packed and unpacked by each drive's configured mapping
-//   bring_up.hpp    the SDO script that configures a drive from its DriveSetup
-//
-// Bring-up (blocking, bounded by bring_up_timeout_ns; or stepwise with begin/step):
-//   1. NMT Reset Node to each drive; wait briefly for its boot-up message; the master's own
-//      heartbeat starts,
-//   2. per drive, in parallel, one SDO at a time: the script of bring_up.hpp (device type,
-//      identity, device name, PDO mappings, heartbeats, SYNC, CSP mode, interpolation period,
-//      position limits, quick-stop option, following-error window),
-//   3. NMT Start; from here RPDO1 per drive then SYNC every cycle, drives answer TPDO1,
-//   4. controlword 0x06 -> 0x07 -> 0x0F (fault reset first if a drive is in Fault), always
-//      commanding the drive's own actual position so that enabling cannot move the arm.
-// Cycle: drain at most max_rx_per_call frames, check heartbeat deadlines, send one RPDO1 per
-// drive and one SYNC, and the master's heartbeat when it is due. On a fault (EMCY, drive
-// Fault, heartbeat loss) every drive is quick-stopped in the same cycle when
-// quick_stop_on_fault is set.
+/// \file
+/// CanopenMaster: the DriveBus over any FrameTransport (a SocketCAN raw socket on the target,
+/// the in-process bus in host tests). A thin composition of one module per CiA 301 service,
+/// in the shape of CANopenNode, each with its own header and its storage held here:
+///   sdo_client.hpp  SDO client per drive (expedited, segmented upload, timeouts, retries)
+///   nmt.hpp         NMT commands, heartbeat consumer per drive, the master's own producer
+///   emcy.hpp        EMCY consumer per drive
+///   pdo.hpp         RPDO1 / TPDO1 packed and unpacked by each drive's configured mapping
+///   bring_up.hpp    the SDO script that configures a drive from its DriveSetup
+///
+/// Bring-up (blocking, bounded by bring_up_timeout_ns; or stepwise with begin/step):
+///   1. NMT Reset Node to each drive; wait briefly for its boot-up message; the master's own
+///      heartbeat starts,
+///   2. per drive, in parallel, one SDO at a time: the script of bring_up.hpp (device type,
+///      identity, device name, PDO mappings, heartbeats, SYNC, CSP mode, interpolation period,
+///      position limits, quick-stop option, following-error window),
+///   3. NMT Start; from here RPDO1 per drive then SYNC every cycle, drives answer TPDO1,
+///   4. controlword 0x06 -> 0x07 -> 0x0F (fault reset first if a drive is in Fault), always
+///      commanding the drive's own actual position so that enabling cannot move the arm.
+/// Cycle: drain at most max_rx_per_call frames, check heartbeat deadlines, send one RPDO1 per
+/// drive and one SYNC, and the master's heartbeat when it is due. On a fault (EMCY, drive
+/// Fault, heartbeat loss) every drive is quick-stopped in the same cycle when
+/// quick_stop_on_fault is set.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <array>
@@ -40,32 +42,45 @@
 
 namespace arcsym::hal::canopen {
 
+/// The CANopen master as a DriveBus over any FrameTransport. Holds all its state in fixed storage:
+/// it never allocates and never throws; every call is bounded by fixed loop counts and the
+/// configured timeouts. Not thread-safe: one thread (the cycle) calls it.
 class CanopenMaster final : public DriveBus {
  public:
+  /// A master on `transport` with time from `clock` (both must outlive it) and configuration `cfg`
+  /// (copied; check it with validate()).
   CanopenMaster(FrameTransport& transport, Clock& clock, const MasterConfig& cfg);
 
+  /// Brings every configured drive up to Operation Enabled (blocking, bounded by
+  /// bring_up_timeout_ns): Ok, Timeout, ConfigError, TransportError or BusLoadTooHigh.
   BusStatus bring_up() override;
   BusStatus cycle(const JointVector& targets_rad, CycleFeedback& out) override;
   BusStatus quick_stop() override;
   BusStatus disable() override;
   bool next_fault(FaultEvent& out) override;
+  /// Frame and fault counters since construction.
   BusCounters counters() const override;
 
-  // Validates the configuration and the bus load; Ok or ConfigError / BusLoadTooHigh.
+  /// Validates the configuration and the bus load; Ok or ConfigError / BusLoadTooHigh.
   BusStatus validate() const;
-  // Stepwise bring-up: begin, then step until it returns anything but NotReady.
+  /// Stepwise bring-up: begin, then step until it returns anything but NotReady.
   BusStatus begin_bring_up();
+  /// One step of a stepwise bring-up (never blocks); NotReady while it is still going.
   BusStatus step_bring_up();
 
+  /// The bus load this configuration puts on the bus (computed at construction).
   const BusLoad& bus_load() const { return load_; }
+  /// The bus the load is computed for (bit rate, cycle, kind).
   BusLoadConfig bus_load_config() const;
+  /// The feedback of the last cycle.
   const CycleFeedback& feedback() const { return feedback_; }
-  // Why bring-up or validation failed, for the operator ("node 3: SDO download 0x6060:00 =
-  // 0x03 aborted: 0x06090030 invalid value for parameter ...").
+  /// Why bring-up or validation failed, for the operator ("node 3: SDO download 0x6060:00 =
+  /// 0x03 aborted: 0x06090030 invalid value for parameter ...").
   const char* failure() const { return failure_; }
-  // What bring-up read from the drive of an axis (0x1000, 0x1018, 0x1008); the name is ""
-  // before its upload finished and for axes not on this bus.
+  /// What bring-up read from the drive of an axis (0x1000, 0x1018, 0x1008); the name is ""
+  /// before its upload finished and for axes not on this bus.
   const DriveIdentity& identity(std::size_t axis) const;
+  /// The device name 0x1008 the drive of `axis` reported ("" before bring-up read it).
   const char* device_name(std::size_t axis) const { return identity(axis).name; }
 
  private:

@@ -1,12 +1,14 @@
-// SimDriveBus: six in-process drives behind the DriveBus interface, for the firmware's unit
-// tests. No CAN at all: each cycle advances simulated time by one period, each axis follows
-// its target ideally or as a first-order lag (time constant tau), with a velocity limit, and
-// reports positions quantised to encoder counts. Faults are injected by the test: a drive
-// fault with an EMCY code, heartbeat loss (reported after the consumer time, like the real
-// master), TPDOs lost at a rate (seeded, per axis and cycle), feedback delayed by whole cycles,
-// an axis that stops following its target (a following error), an error frame such as
-// bus-off, and a transport that fails outright. On a fault all axes are quick-stopped (they
-// hold) if so configured. Injection allocates nothing: fixed arrays and an xorshift generator.
+/// \file
+/// SimDriveBus: six in-process drives behind the DriveBus interface, for the firmware's unit
+/// tests. No CAN at all: each cycle advances simulated time by one period, each axis follows
+/// its target ideally or as a first-order lag (time constant tau), with a velocity limit, and
+/// reports positions quantised to encoder counts. Faults are injected by the test: a drive
+/// fault with an EMCY code, heartbeat loss (reported after the consumer time, like the real
+/// master), TPDOs lost at a rate (seeded, per axis and cycle), feedback delayed by whole cycles,
+/// an axis that stops following its target (a following error), an error frame such as
+/// bus-off, and a transport that fails outright. On a fault all axes are quick-stopped (they
+/// hold) if so configured. Injection allocates nothing: fixed arrays and an xorshift generator.
+/// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
 #include <array>
@@ -16,20 +18,28 @@
 
 namespace arcsym::hal::sim {
 
+/// The simulated drives' parameters.
 struct SimConfig {
-  std::array<JointEncoder, kAxes> joints = puma560_encoders();
+  std::array<JointEncoder, kAxes> joints = puma560_encoders();  ///< encoder scaling of each axis
+  /// node id of each axis, as fault events report it
   std::array<std::uint8_t, kAxes> node_ids = {1, 2, 3, 4, 5, 6};
-  JointVector initial_rad{};
-  std::int64_t cycle_ns = 4'000'000;
-  double tau_s = 0.0;  // 0: ideal following
+  JointVector initial_rad{};          ///< where the axes start [rad]
+  std::int64_t cycle_ns = 4'000'000;  ///< simulated time per cycle() [ns]
+  double tau_s = 0.0;                 ///< 0: ideal following
+  /// velocity limit of each axis [rad/s]
   JointVector max_velocity_rad_s = {2.0, 2.0, 2.0, 4.0, 4.0, 4.0};
+  /// silence after which a heartbeat loss is reported [ms]
   std::uint16_t consumer_heartbeat_ms = 60;
-  bool quick_stop_on_fault = true;
-  std::uint32_t bring_up_cycles = 5;  // simulated cycles bring_up() takes
+  bool quick_stop_on_fault = true;    ///< quick-stop every axis on a fault
+  std::uint32_t bring_up_cycles = 5;  ///< simulated cycles bring_up() takes
 };
 
+/// Six simulated drives behind the DriveBus interface: no CAN, simulated time advancing one period
+/// per cycle(), ideal or first-order following with velocity limits, positions quantised to encoder
+/// counts, faults injected by the caller. Fixed storage; never allocates or throws.
 class SimDriveBus final : public DriveBus {
  public:
+  /// Six drives at cfg.initial_rad, switched off until bring_up().
   explicit SimDriveBus(const SimConfig& cfg);
 
   BusStatus bring_up() override;
@@ -39,8 +49,9 @@ class SimDriveBus final : public DriveBus {
   bool next_fault(FaultEvent& out) override;
   BusCounters counters() const override { return counters_; }
 
-  // Fault injection.
+  /// Fault injection.
   void inject_fault(std::size_t axis, std::uint16_t emcy_code, std::uint8_t error_register);
+  /// The axis's drive stops answering: a heartbeat loss is reported after consumer_heartbeat_ms.
   void inject_heartbeat_loss(std::size_t axis);
   /// From now on each axis's TPDO of a cycle is lost with probability per_million / 10^6
   /// (the feedback keeps the last position received, fresh = false); 0 ends the loss.
@@ -56,8 +67,11 @@ class SimDriveBus final : public DriveBus {
   void inject_bus_error(std::uint32_t error_class);
   /// Every cycle() from now on fails with TransportError (the interface went away).
   void fail_transport();
+  /// largest feedback delay set_feedback_delay() accepts [cycles]
   static constexpr std::uint32_t kMaxDelayCycles = 7;
+  /// Simulated time [ns].
   std::int64_t now_ns() const { return now_ns_; }
+  /// The CiA 402 state of an axis's drive (0 <= axis < kAxes).
   canopen::Cia402State axis_state(std::size_t axis) const { return axes_[axis].state; }
 
  private:
