@@ -47,7 +47,7 @@ endfunction()
 enable_testing()
 
 add_subdirectory(kinematics)
-foreach(dir hal firmware tools)
+foreach(dir hal firmware tools docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -55,6 +55,9 @@ endforeach()
 if(ARCSYM_BUILD_TESTS OR ARCSYM_BUILD_BENCH)
   add_subdirectory(tests)
 endif()
+
+# cmake --install and cpack (tools/package/).
+include(tools/package/install.cmake)
 
 get_property(arcsym_target_binaries GLOBAL PROPERTY ARCSYM_TARGET_BINARIES)
 list(JOIN arcsym_target_binaries "\n" arcsym_target_manifest)

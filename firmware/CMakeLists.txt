@@ -9,8 +9,8 @@ add_library(arcsym_firmware STATIC
   src/timing_histogram.cpp
   src/weld_controller.cpp
 )
-target_include_directories(arcsym_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(arcsym_firmware PUBLIC arcsym_kinematics arcsym_hal PRIVATE arcsym_rt_rules)
+target_include_directories(arcsym_firmware PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(arcsym_firmware PUBLIC arcsym_kinematics arcsym_hal PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 
 # The path intake: protocol codec (shared with weldpath, the client), validator, TCP server.
 file(GLOB intake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/protocol*.cpp
@@ -18,7 +18,7 @@ file(GLOB intake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/proto
      ${CMAKE_CURRENT_SOURCE_DIR}/src/wire*.cpp)
 if(intake_sources)
   add_library(arcsym_firmware_intake STATIC ${intake_sources})
-  target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE arcsym_rt_rules)
+  target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 endif()
 
 # The start-up file readers, weldctl.toml and the cell file: toml++ used header-only in its
@@ -28,7 +28,7 @@ find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 add_library(arcsym_firmware_config STATIC src/config_file.cpp src/cell_file.cpp)
 target_include_directories(arcsym_firmware_config SYSTEM PRIVATE ${TOMLPP_INCLUDE_DIR})
 target_compile_definitions(arcsym_firmware_config PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
-target_link_libraries(arcsym_firmware_config PUBLIC arcsym_firmware PRIVATE arcsym_rt_rules)
+target_link_libraries(arcsym_firmware_config PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 
 # weldctl itself: threads, the hard-timed loop, heap accounting.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/weldctl_main.cpp)

@@ -19,8 +19,8 @@ add_library(arcsym_hal STATIC
   src/socketcan/socketcan_drive_bus.cpp
   src/sim/sim_drive_bus.cpp
 )
-target_include_directories(arcsym_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(arcsym_hal PRIVATE arcsym_rt_rules)
+target_include_directories(arcsym_hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(arcsym_hal PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 target_compile_features(arcsym_hal PUBLIC cxx_std_20)
 
 # UBSan's vptr check needs RTTI of every polymorphic class it sees; arcsym_hal has none
