@@ -4,10 +4,13 @@
 # the drive emulator and weldctl on vcan0, streams the path with `weldpath send` through a
 # 127.0.0.1 forward, then compares the executed run with the prediction (weldpath compare).
 # Defaults: the mean-joint strategy at the placement `weldpath place` found (docs/reproduction.md,
-# "Assembly placement"), with its theta_Lambda, one turn of 56 s (the paper's 280 s time-scaled
-# by 5) and the null-space gain scaled by the same 5 so the self-motion keeps pace with the path.
-# ARCSYM_DEMO_PERIOD, ARCSYM_DEMO_STRATEGY (none|mid|mean), ARCSYM_DEMO_PLACEMENT (x,y,z,yaw),
-# ARCSYM_DEMO_THETA_BAR and ARCSYM_DEMO_K_NULL change the run. ARCSYM_DEMO_CELL runs it on another
+# "Assembly placement"), with its theta_Lambda, four turns of 14 s each (the paper's 280 s
+# time-scaled by 20) and the null-space gain scaled by the same 20 so the self-motion keeps pace
+# with the path. Turn 1 carries the robot from its start pose into the weld's repeating motion;
+# the summary shows turns 2 and 3 ending where the turn before ended (the paper's point), and
+# turn 4 ending with the stop ramp.
+# ARCSYM_DEMO_PERIOD, ARCSYM_DEMO_TURNS, ARCSYM_DEMO_STRATEGY (none|mid|mean),
+# ARCSYM_DEMO_PLACEMENT (x,y,z,yaw), ARCSYM_DEMO_THETA_BAR and ARCSYM_DEMO_K_NULL change the run. ARCSYM_DEMO_CELL runs it on another
 # cell (firmware/cells/*.toml or your own): weldctl, the emulated drives and the prediction all
 # read it; give that cell's placement and theta_Lambda too (ARCSYM_DEMO_PLACEMENT_JSON, a
 # placement.json of `weldpath place --cell ...`, sets both).
@@ -18,11 +21,12 @@ cmd_demo() {
   local wp="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath"
   local out="$ARCSYM_ROOT/build/demo"
   local cell=${ARCSYM_DEMO_CELL:-firmware/cells/puma560-torch.toml}
-  local period=${ARCSYM_DEMO_PERIOD:-56}
+  local period=${ARCSYM_DEMO_PERIOD:-14}
+  local turns=${ARCSYM_DEMO_TURNS:-4}
   local strategy=${ARCSYM_DEMO_STRATEGY:-mean}
   local placement=${ARCSYM_DEMO_PLACEMENT:-0.356592,0.0620453,0.151352,0.282006}
   local theta_bar=${ARCSYM_DEMO_THETA_BAR:-1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912}
-  local k_null=${ARCSYM_DEMO_K_NULL:-5}
+  local k_null=${ARCSYM_DEMO_K_NULL:-20}
   if [ -n "${ARCSYM_DEMO_PLACEMENT_JSON:-}" ]; then
     # weldpath place writes "placement_arg": "x,y,z,yaw" and "theta_lambda_rad": [ ... ].
     placement=$(sed -n 's/^ *"placement_arg": "\([^"]*\)".*/\1/p' "$ARCSYM_DEMO_PLACEMENT_JSON")
@@ -66,11 +70,11 @@ cmd_demo() {
       "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
   cp "$ARCSYM_ROOT/tools/demo/guest.sh" "$out/files/guest.sh"
 
-  log "demo: offline prediction on $cell (strategy $strategy, ${period} s per turn, 1 s ramps)"
+  log "demo: offline prediction on $cell (strategy $strategy, $turns turns of ${period} s, 1 s ramps)"
   # --mean-iterations 0: theta-bar as given, the computation weldctl runs; the seed is the
   # cell's home, where weldctl starts too.
   "$wp" simulate --cell "$out/files/cell.toml" --path pipe-bride --strategy "$strategy" \
-    --period "$period" --ramp-s 1 --turns 1 --placement "$placement" --theta-bar "$theta_bar" \
+    --period "$period" --ramp-s 1 --turns "$turns" --placement "$placement" --theta-bar "$theta_bar" \
     --k-null "$k_null" --mean-iterations 0 --out "$out/offline" \
     >"$out/offline.txt" || { cat "$out/offline.txt"; die "demo: the offline prediction failed"; }
 
@@ -90,7 +94,7 @@ cmd_demo() {
     sleep 0.5
   done
   local send_rc=0
-  "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period "$period" --ramp-s 1 --turns 1 || send_rc=$?
+  "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period "$period" --ramp-s 1 --turns "$turns" || send_rc=$?
   local target_rc=0
   wait "$target_pid" || target_rc=$?
 
@@ -103,7 +107,8 @@ cmd_demo() {
   if [ -s "$out/target/executed.csv" ]; then
     echo "== executed run vs offline prediction =="
     "$wp" compare --cell "$out/files/cell.toml" --predicted "$out/offline/trajectory.csv" \
-      --executed "$out/target/executed.csv" --out "$out/compare" || cmp_rc=$?
+      --executed "$out/target/executed.csv" --out "$out/compare" >"$out/compare.txt" || cmp_rc=$?
+    cat "$out/compare.txt"
   else
     echo "no executed trajectory was recorded"; cmp_rc=1
   fi
@@ -112,6 +117,8 @@ cmd_demo() {
   echo "  path sent: $([ $send_rc -eq 0 ] && echo completed || echo "FAILED (weldpath send exit $send_rc)")"
   echo "  target: weldctl exit $target_rc"
   grep -E 'max tip error|min limit margin|limits respected' "$out/offline.txt" | sed 's/^ */  prediction: /'
+  # Turn by turn as the robot executed it: the first turn is the start-up, the rest repeat.
+  grep -E '^executed: ' "$out/compare.txt" 2>/dev/null | sed 's/^executed: /  executed: /'
   grep -E '^weldctl: [0-9]+ cycles' "$out/target.log" | sed 's/^weldctl:/  cycle statistics (qemu TCG, says nothing about real-time latency):/'
   echo "  pictures: $out/offline/joints.png (prediction), $out/compare/joints.png (executed vs predicted)"
   echo "  demo took $((SECONDS - t0)) s"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One end-to-end case of weldctl on the Linux target, driven from the host by weldpath:
-#   weld    the pipe-bride at the default 4 ms cycle; the executed commands equal the offline
-#           prediction (same core code on both sides), the drives end within one encoder count,
-#           no heap allocation during the run
+#   weld    the demo's weld: four turns of the pipe-bride at the default 4 ms cycle; the
+#           executed commands equal the offline prediction (same core code on both sides), turns
+#           2 and 3 end where the turn before ended (the weld repeats; turn 4 ends with the stop
+#           ramp), the drives end within one encoder count, no heap allocation during the run
 #   reject  a path with a jump is refused before anything moves; weldctl stays idle and the
 #           drives never leave their start
 #   kill    drive 3 stops answering mid-path: weldpath reports the fault and exits non-zero,
@@ -17,12 +18,14 @@ rm -rf "$out" && mkdir -p "$out/share" "$out/files"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
 
-# The demo's run: mean-joint strategy at the optimised placement, 56 s per turn.
+# The demo's run (tools/arcsym.d/demo.sh): mean-joint strategy at the optimised placement, four
+# turns of 14 s (the paper's 280 s time-scaled by 20, and k_null scaled by the same 20).
+period=14 turns=4 k_null=20
 home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
 tb=1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912
 placement=0.356592,0.0620453,0.151352,0.282006
 sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar = [${tb//,/, }]|" \
-    -e 's|^k_null = .*|k_null = 5|' -e 's|^address = .*|address = "0.0.0.0"|' \
+    -e "s|^k_null = .*|k_null = $k_null|" -e 's|^address = .*|address = "0.0.0.0"|' \
     -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
     -e "s|^theta = .*|theta = [${home//,/, }]|" \
     -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
@@ -53,9 +56,11 @@ done
 
 case $case in
   weld)
-    "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null 5 \
-      --period 56 --ramp-s 1 --placement "$placement" --seed "$home" --no-plots --quiet --out "$out/offline"
-    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null $k_null \
+      --period $period --turns $turns --ramp-s 1 --placement "$placement" --seed "$home" --no-plots \
+      --quiet --out "$out/offline"
+    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period $period --turns $turns --ramp-s 1 \
+      --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/send.log"
@@ -66,6 +71,12 @@ case $case in
     check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
     check "executed commands equal the offline prediction (< 1e-9 rad)" \
       "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-9) }' '$out/compare/compare.json'"
+    # The paper's point, as the demo's summary says it: from turn 2 on each full-speed turn of the
+    # executed weld ends where the one before ended (per_turn from the prediction's turn
+    # boundaries; the last turn ends with the stop ramp and is not judged).
+    check "executed: $turns turns, turns 2-$((turns - 1)) end where the turn before ended (< 1e-6 rad)" \
+      "awk -F': ' '/\"cyclic_error_rad\"/ { n++; if (n > 1 && n < $turns && !(\$2 + 0 < 1e-6)) bad = 1 } END { exit !(n == $turns && !bad) }' '$out/compare/compare.json'"
+    check "the report says so in words" "grep -q '^executed: turn 3 ends where turn 2 ended, to ' '$out/compare.log'"
     check "drives end within one encoder count" \
       "awk -F': ' '/final_max_counts/ { exit !(\$2 + 0 <= 1.0) }' '$out/compare/compare.json'"
     check "no heap allocation during the run" "grep -q 'heap allocations during the run: 0' '$out/target.log'"
@@ -96,7 +107,8 @@ case $case in
     check "weldctl stopped by SIGTERM exits 0" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   kill)
-    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    "$wp" send --to "127.0.0.1:$port" --path pipe-bride --period $period --turns $turns --ramp-s 1 \
+      --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/send.log"

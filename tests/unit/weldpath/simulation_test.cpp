@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "simulation.hpp"
+#include "turn_report.hpp"
 
 namespace weldpath {
 namespace {
@@ -97,6 +98,54 @@ TEST(Simulation, UnreachablePlacementIsAClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("unreachable"), std::string::npos) << e.what();
   }
+}
+
+TEST(Simulation, ARampedRunOfSeveralTurnsIsReportedTurnByTurnWhereThePathEndsEachTurn) {
+  // Three 20 s turns from rest to rest with 1 s ramps: turn j ends at 20 j + 0.5 s (the ramp's
+  // half second of lost path time), the last at 61 s; at each end the tip is back where the
+  // weld began.
+  const auto path = make_pipe_bride_run({arcsym::PipeBride{.period_s = 20.0}, 3, 1.0});
+  SimulationOptions o = options(arcsym::Strategy::mid, 1);
+  o.controller.k_null = 14.0;
+  const SimulationResult r = simulate(*path, o);
+  ASSERT_EQ(r.per_turn.size(), 3u);
+  const double ends[3] = {20.5, 40.5, 61.0};
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_NEAR(r.per_turn[j].start_s, j == 0 ? 0.0 : ends[j - 1], 1e-9);
+    EXPECT_NEAR(r.per_turn[j].end_s, ends[j], 1e-9);
+    const auto row = static_cast<std::size_t>(std::llround(ends[j] / o.controller.dt));
+    EXPECT_LT((r.rows[row].p - r.rows[0].p).norm(), 1e-6) << "turn " << j + 1;
+  }
+  // Between the ends the tip is elsewhere on the circle (a boundary at the wrong time fails).
+  const auto mid_turn = static_cast<std::size_t>(std::llround(30.5 / o.controller.dt));
+  EXPECT_GT((r.rows[mid_turn].p - r.rows[0].p).norm(), 0.1);
+  EXPECT_DOUBLE_EQ(r.whole.cyclic_error, r.per_turn.back().cyclic_error);
+  EXPECT_FALSE(r.per_turn[1].ends_at_rest);
+  EXPECT_TRUE(r.per_turn[2].ends_at_rest);  // the stop ramp
+}
+
+TEST(TurnReport, SaysInWordsWhetherEachTurnEndsWhereThePreviousEnded) {
+  EXPECT_EQ(turn_line(2, {1.5e-7, 0.25, true}),
+            "turn 2 ends where turn 1 ended, to 1.5e-07 rad; closest to a joint limit 14.32 deg");
+  EXPECT_NE(turn_line(1, {4.29, 0.25, true}).find("start-up"), std::string::npos);
+  EXPECT_NE(turn_line(3, {2e-3, 0.25, true}).find("not repeating yet"), std::string::npos);
+  EXPECT_NE(turn_line(2, {1e-9, -0.01, false}).find("EXCEEDED"), std::string::npos);
+  EXPECT_EQ(repeat_line({{4.29, 0.2, true}, {1.5e-7, 0.2, true}, {6e-15, 0.2, true}}),
+            "the weld repeats from turn 2 on: turns 2-3 end where the one before ended, to "
+            "1.5e-07 rad at worst");
+  EXPECT_EQ(repeat_line({{4.29, 0.2, true}, {0.2, 0.2, true}, {6e-15, 0.2, true}}),
+            "the weld repeats from turn 3 on: turn 3 ends where the one before ended, to 6e-15 "
+            "rad at worst");
+  EXPECT_NE(repeat_line({{4.29, 0.2, true}, {0.2, 0.2, true}}).find("does not repeat"),
+            std::string::npos);
+  EXPECT_NE(repeat_line({{4.29, 0.2, true}}).find("no full-speed turn"), std::string::npos);
+  // The stop turn is named, not judged: turns 2-3 repeat, turn 4 slows to rest.
+  const std::vector<TurnFigures> with_stop = {
+      {4.29, 0.2, true}, {1.4e-7, 0.2, true}, {2e-15, 0.2, true}, {0.011, 0.2, true, true}};
+  EXPECT_EQ(repeat_line(with_stop),
+            "the weld repeats from turn 2 on: turns 2-3 end where the one before ended, to "
+            "1.4e-07 rad at worst; turn 4 ends with the stop ramp");
+  EXPECT_NE(turn_line(4, with_stop[3]).find("ends at rest after the stop ramp"), std::string::npos);
 }
 
 }  // namespace

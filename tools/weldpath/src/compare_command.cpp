@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -18,6 +19,7 @@
 #include "plots.hpp"
 #include "simulation.hpp"
 #include "trajectory_csv.hpp"
+#include "turn_report.hpp"
 
 namespace weldpath {
 
@@ -37,6 +39,28 @@ arcsym::Vec6 run_theta_bar(const std::string& predicted_csv, const arcsym::Vec6&
   arcsym::Vec6 t;
   for (int i = 0; i < 6; ++i) t(i) = j["theta_bar"][static_cast<std::size_t>(i)].get<double>();
   return t;
+}
+
+/// One turn of the predicted run: its start and end times [s] and whether it ends at rest.
+struct RunTurn {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  bool ends_at_rest = false;
+};
+
+/// The turns of the predicted run, from its summary.json's per_turn; empty when there is none.
+std::vector<RunTurn> run_turns(const std::string& predicted_csv) {
+  const auto summary = std::filesystem::path(predicted_csv).parent_path() / "summary.json";
+  std::ifstream f(summary);
+  if (!f) return {};
+  const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
+  std::vector<RunTurn> turns;
+  if (j.is_discarded() || !j.contains("per_turn") || !j["per_turn"].is_array()) return turns;
+  for (const nlohmann::json& t : j["per_turn"])
+    if (t.contains("start_s") && t.contains("end_s"))
+      turns.push_back(
+          {t["start_s"].get<double>(), t["end_s"].get<double>(), t.value("ends_at_rest", false)});
+  return turns;
 }
 
 /// Rows of a CSV file as numbers; the first `columns` fields must parse, extra fields are kept
@@ -100,6 +124,12 @@ int run_compare(const CompareArgs& a) {
   const arcsym::RobotModel& model = cell.model;
 
   std::vector<TrajectoryRow> executed_path;
+  // The executed command by path index; the start (index 0) is the predicted one, which the
+  // controller starts from too.
+  std::vector<arcsym::Vec6> executed_by_index(pred.size());
+  std::vector<bool> have_index(pred.size(), false);
+  for (int i = 0; i < 6; ++i) executed_by_index[0](i) = pred[0].v[1 + i];
+  have_index[0] = true;
   double max_dtheta = 0.0, max_tip = 0.0;
   std::size_t compared = 0, last_index = 0;
   for (const CsvRow& r : exec) {
@@ -120,6 +150,8 @@ int run_compare(const CompareArgs& a) {
     const arcsym::Pose fp = arcsym::forward_kinematics(model.chain, thp);
     max_tip = std::max(max_tip, (fa.p - fp.p).norm());
     ++compared;
+    executed_by_index[j] = th.head<6>();
+    have_index[j] = true;
     const arcsym::Pose fc = arcsym::forward_kinematics(model.chain, th);
     executed_path.push_back({static_cast<double>(j) * a.cycle_ms * 1e-3, th, fc.p, fc.R.col(2)});
   }
@@ -150,6 +182,31 @@ int run_compare(const CompareArgs& a) {
   j["max_tip_deviation_of_drives_m"] = max_tip;
   j["final_actual_minus_command_counts"] = final_counts;
   j["final_max_counts"] = worst_counts;
+  // Turn by turn, as executed: where each turn ended against where the one before ended, and
+  // the closest approach to a joint limit, at the predicted run's turn boundaries.
+  const double dt = a.cycle_ms * 1e-3;
+  std::vector<TurnFigures> turns;
+  j["per_turn"] = nlohmann::json::array();
+  for (const auto& [start_s, end_s, ends_at_rest] : run_turns(a.predicted)) {
+    const auto first = static_cast<std::size_t>(std::llround(start_s / dt));
+    const auto last = static_cast<std::size_t>(std::llround(end_s / dt));
+    if (last >= pred.size() || first >= last || !have_index[first] || !have_index[last]) break;
+    TurnFigures t;
+    t.cyclic_error_rad = (executed_by_index[last] - executed_by_index[first]).cwiseAbs().maxCoeff();
+    t.min_margin_rad = std::numeric_limits<double>::infinity();
+    for (std::size_t k = first; k <= last; ++k)
+      if (have_index[k])
+        t.min_margin_rad = std::min(
+            t.min_margin_rad, arcsym::limit_margins(model.limits, executed_by_index[k]).minCoeff());
+    t.limits_respected = t.min_margin_rad >= 0.0;
+    t.ends_at_rest = ends_at_rest;
+    turns.push_back(t);
+    j["per_turn"].push_back({{"start_s", start_s},
+                             {"end_s", end_s},
+                             {"cyclic_error_rad", t.cyclic_error_rad},
+                             {"min_limit_margin_rad", t.min_margin_rad},
+                             {"ends_at_rest", ends_at_rest}});
+  }
   std::ofstream(a.out + "/compare.json") << j.dump(2) << "\n";
   if (!a.no_plots)
     plot_joints({{a.predicted, "offline prediction"}, {exec_csv, "executed on the target"}},
@@ -160,6 +217,9 @@ int run_compare(const CompareArgs& a) {
       "compared %zu samples: path %s; max command difference %.3g rad; drives within %.3g m "
       "of the predicted tip; final position %.2f counts from the command\n",
       compared, complete ? "complete" : "NOT complete", max_dtheta, max_tip, worst_counts);
+  if (!turns.empty()) std::printf("executed: %s\n", repeat_line(turns).c_str());
+  for (std::size_t t = 0; t < turns.size(); ++t)
+    std::printf("executed: %s\n", turn_line(t + 1, turns[t]).c_str());
   return complete ? 0 : 1;
 }
 

@@ -1,5 +1,7 @@
 #include "weld_path.hpp"
 
+#include <algorithm>
+
 namespace weldpath {
 
 namespace {
@@ -28,6 +30,18 @@ class PipeBrideRunPath final : public WeldPath {
     return "pipe-bride (" + std::to_string(r_.turns) + " turn(s) of " +
            std::to_string(r_.path.period_s) + " s, ramps " + std::to_string(r_.ramp_s) + " s)";
   }
+  /// Turn j ends where the path parameter reaches j T: at j T + ramp/2 while the run is at full
+  /// speed (arcsym::pipe_bride_run_sample), the last at the end of the run, at rest. Turns
+  /// shorter than the ramp have no full-speed stretch to end in: then one pass, no turns.
+  std::vector<double> turn_ends() const override {
+    const double T = r_.path.period_s;
+    if (r_.turns < 2 || T < r_.ramp_s) return {};
+    std::vector<double> ends;
+    for (int j = 1; j < r_.turns; ++j) ends.push_back(j * T + 0.5 * std::max(r_.ramp_s, 0.0));
+    ends.push_back(duration());
+    return ends;
+  }
+  bool ends_at_rest() const override { return r_.ramp_s > 0.0; }
 
  private:
   arcsym::PipeBrideRun r_;

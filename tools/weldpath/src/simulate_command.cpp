@@ -18,6 +18,7 @@
 #include "simulation.hpp"
 #include "summary_json.hpp"
 #include "trajectory_csv.hpp"
+#include "turn_report.hpp"
 
 namespace weldpath {
 
@@ -178,12 +179,14 @@ int run_simulate(const SimulateArgs& a) {
     print_vec_deg("theta-bar [deg]", r.theta_bar);
     print_vec_deg("joint range [deg]", r.whole.range);
     print_vec_deg("min limit margin [deg]", r.whole.min_margin);
-    std::printf("  limits respected: %s; cyclic error of the last turn: %.3g rad\n",
-                r.whole.limits_respected ? "yes" : "NO", r.whole.cyclic_error);
-    for (std::size_t j = 0; j < r.per_turn.size(); ++j)
-      std::printf("  turn %zu: min margin %7.2f deg, cyclic error %.3g rad, limits %s\n", j + 1,
-                  r.per_turn[j].min_margin.minCoeff() * 180.0 / std::numbers::pi,
-                  r.per_turn[j].cyclic_error, r.per_turn[j].limits_respected ? "ok" : "EXCEEDED");
+    std::vector<TurnFigures> turns;
+    for (const JointFigures& f : r.per_turn)
+      turns.push_back(
+          {f.cyclic_error, f.min_margin.minCoeff(), f.limits_respected, f.ends_at_rest});
+    std::printf("  limits respected: %s; %s\n", r.whole.limits_respected ? "yes" : "NO",
+                repeat_line(turns).c_str());
+    for (std::size_t j = 0; j < turns.size(); ++j)
+      std::printf("  %s\n", turn_line(j + 1, turns[j]).c_str());
     std::printf("  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
                 r.max_position_error, r.max_axis_error, r.min_rcond);
     std::printf("  wrote %s/{trajectory.csv,summary.json%s}\n", a.out.c_str(),

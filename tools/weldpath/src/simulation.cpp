@@ -91,6 +91,8 @@ JointFigures figures(const std::vector<TrajectoryRow>& rows, std::size_t first, 
   f.min_margin = (f.min - limits.min).cwiseMin(limits.max - f.max);
   f.cyclic_error = (rows[last].theta.head<6>() - rows[first].theta.head<6>()).cwiseAbs().maxCoeff();
   f.limits_respected = (f.min_margin.array() >= margin).all();
+  f.start_s = rows[first].t;
+  f.end_s = rows[last].t;
   return f;
 }
 
@@ -200,7 +202,18 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
   }
 
   r.whole = figures(r.rows, 0, cycles, cfg.model.limits, o.limit_margin);
-  for (int j = 0; j < o.turns; ++j)
+  // A pass holding several turns (a ramped pipe-bride run): each turn from where the previous
+  // one ended, at the cycle nearest to where the path says it ends.
+  const std::vector<double> ends = path.closed() ? std::vector<double>{} : path.turn_ends();
+  std::size_t first = 0;
+  for (const double end : ends) {
+    const auto last = std::min(cycles, static_cast<std::size_t>(std::llround(end / cfg.dt)));
+    if (last <= first) continue;
+    r.per_turn.push_back(figures(r.rows, first, last, cfg.model.limits, o.limit_margin));
+    first = last;
+  }
+  if (!ends.empty()) r.per_turn.back().ends_at_rest = path.ends_at_rest();
+  for (int j = 0; ends.empty() && j < o.turns; ++j)
     r.per_turn.push_back(figures(r.rows, static_cast<std::size_t>(j) * steps,
                                  static_cast<std::size_t>(j + 1) * steps, cfg.model.limits,
                                  o.limit_margin));

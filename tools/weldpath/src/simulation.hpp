@@ -46,6 +46,9 @@ struct JointFigures {
   arcsym::Vec6 min = arcsym::Vec6::Zero();
   arcsym::Vec6 max = arcsym::Vec6::Zero();
   double cyclic_error = 0.0;  ///< max_i |theta_i(end) - theta_i(start)|, joints 1-6
+  double start_s = 0.0;       ///< run time of the first row [s]
+  double end_s = 0.0;         ///< run time of the last row [s]
+  bool ends_at_rest = false;  ///< the turn ends with the run's stop ramp
   bool limits_respected = true;
 };
 

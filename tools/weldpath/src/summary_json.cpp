@@ -14,9 +14,15 @@ nlohmann::json array_of(const V& v) {
 }
 
 nlohmann::json figures_json(const JointFigures& f) {
-  return {{"joint_range_rad", array_of(f.range)}, {"min_limit_margin_rad", array_of(f.min_margin)},
-          {"joint_min_rad", array_of(f.min)},     {"joint_max_rad", array_of(f.max)},
-          {"cyclic_error_rad", f.cyclic_error},   {"limits_respected", f.limits_respected}};
+  return {{"joint_range_rad", array_of(f.range)},
+          {"min_limit_margin_rad", array_of(f.min_margin)},
+          {"joint_min_rad", array_of(f.min)},
+          {"joint_max_rad", array_of(f.max)},
+          {"cyclic_error_rad", f.cyclic_error},
+          {"limits_respected", f.limits_respected},
+          {"start_s", f.start_s},
+          {"end_s", f.end_s},
+          {"ends_at_rest", f.ends_at_rest}};
 }
 
 std::string hex(std::uint64_t v) {

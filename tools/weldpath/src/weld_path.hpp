@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "arcsym/pipe_bride.hpp"
 
@@ -19,6 +20,12 @@ class WeldPath {
   /// True when the path ends where it starts (so turns can repeat).
   virtual bool closed() const = 0;
   virtual std::string name() const = 0;
+  /// Times [s] at which the turns inside one pass end (the last is duration()), for a pass that
+  /// holds several turns; empty when the pass is a single turn or has no turns.
+  virtual std::vector<double> turn_ends() const { return {}; }
+  /// True when the pass ends at rest (a ramp down to zero speed), so its last turn does not end
+  /// as the turns before it did.
+  virtual bool ends_at_rest() const { return false; }
 };
 
 std::unique_ptr<WeldPath> make_pipe_bride(const arcsym::PipeBride& params = {});
