@@ -5,11 +5,12 @@
 set -euo pipefail
 build=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
-(cd "$build" && cpack -G DEB -B "$work/out" >"$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
+(cd "$build" && cpack -G DEB -B "$work/out" >"$work/cpack.log" 2>&1) || { cat "$work/cpack.log"; exit 1; }
 deb=$(ls "$work"/out/arcsym_*.deb)
 dpkg-deb --info "$deb" | grep -E '^ (Package|Version|Architecture|Depends):'
-dpkg-deb --contents "$deb" | grep -q '\./usr/bin/weldpath$' || { echo "FAIL: no /usr/bin/weldpath"; exit 1; }
-dpkg-deb --contents "$deb" | grep -q '\./usr/lib/cmake/arcsym/arcsymConfig.cmake$' ||
+dpkg-deb --contents "$deb" >"$work/contents.txt"
+grep -q '\./usr/bin/weldpath$' "$work/contents.txt" || { echo "FAIL: no /usr/bin/weldpath"; exit 1; }
+grep -q '\./usr/lib/cmake/arcsym/arcsymConfig.cmake$' "$work/contents.txt" ||
   { echo "FAIL: no CMake package in the .deb"; exit 1; }
 dpkg -x "$deb" "$work/root"
 "$work/root/usr/bin/weldpath" --help >"$work/help.txt"
