@@ -46,6 +46,7 @@ class DhChain {
   /// has) or no common normal (a == 0): chain_state() then leaves out the products by exact zeros
   /// and ones, which cannot change a result (see chain_state()).
   bool untwisted(int i) const { return untwisted_[i]; }
+  /// Whether row i has no common normal (a == 0), the second case above.
   bool no_normal(int i) const { return no_normal_[i]; }
 
   /// The homogeneous transform of row i (0 <= i < kChainJoints) at joint value theta.
