@@ -53,7 +53,7 @@ endfunction()
 enable_testing()
 
 add_subdirectory(kinematics)
-foreach(dir hal firmware tools)
+foreach(dir hal firmware tools docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -64,6 +64,9 @@ endif()
 if(ARCSYM_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# cmake --install and cpack (tools/package/).
+include(tools/package/install.cmake)
 
 get_property(arcsym_target_binaries GLOBAL PROPERTY ARCSYM_TARGET_BINARIES)
 list(JOIN arcsym_target_binaries "\n" arcsym_target_manifest)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One end-to-end case of weldctl on the Linux target, driven from the host by weldpath:
-#   weld    the pipe-bride at the default 4 ms cycle; the executed commands equal the offline
-#           prediction (same core code on both sides), the drives end within one encoder count,
-#           no heap allocation during the run
+#   weld    the demo's weld: four turns of the pipe-bride at the default 4 ms cycle; the
+#           executed commands equal the offline prediction (same core code on both sides), turns
+#           2 and 3 end where the turn before ended (the weld repeats; turn 4 ends with the stop
+#           ramp), the drives end within one encoder count, no heap allocation during the run
 #   reject  a path with a jump is refused before anything moves; weldctl stays idle and the
 #           drives never leave their start
 #   kill    drive 3 stops answering mid-path: weldpath reports the fault and exits non-zero,
@@ -28,12 +29,14 @@ json_true() {
   python3 -c 'import json, sys; j = json.load(open(sys.argv[1])); sys.exit(0 if eval(sys.argv[2]) else 1)' "$1" "$2"
 }
 
-# The demo's run: mean-joint strategy at the optimised placement, 56 s per turn.
+# The demo's run (tools/arcsym.d/demo.sh): mean-joint strategy at the optimised placement, four
+# turns of 14 s (the paper's 280 s time-scaled by 20, and k_null scaled by the same 20).
+period=14 turns=4 k_null=20
 home=1.5707963267948966,-1.0471975511965976,3.141592653589793,0,1.0471975511965976,0
 tb=1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912
 placement=0.356592,0.0620453,0.151352,0.282006
 sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar = [${tb//,/, }]|" \
-    -e 's|^k_null = .*|k_null = 5|' -e 's|^address = .*|address = "0.0.0.0"|' -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"|' \
+    -e "s|^k_null = .*|k_null = $k_null|" -e 's|^address = .*|address = "0.0.0.0"|' -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"|' \
     -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
     -e "s|^theta = .*|theta = [${home//,/, }]|" \
     -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
@@ -47,7 +50,7 @@ sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar =
 # fault under test), so 1 s here as in the fault campaign.
 case $case in
   csv|program)
-    sed -e 's|^address = .*|address = "0.0.0.0"|' \
+    sed -e 's|^address = .*|address = "0.0.0.0"|' -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"|' \
         -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 1000|' \
         -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
         "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml" ;;
@@ -75,9 +78,11 @@ done
 
 case $case in
   weld)
-    "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null 5 \
-      --period 56 --ramp-s 1 --placement "$placement" --seed "$home" --seed-from-drives --no-plots --quiet --out "$out/offline"
-    "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    "$wp" simulate --path pipe-bride --strategy mean --mean-iterations 0 --theta-bar "$tb" --k-null $k_null \
+      --period $period --turns $turns --ramp-s 1 --placement "$placement" --seed "$home" --seed-from-drives \
+      --no-plots --quiet --out "$out/offline"
+    "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period $period --turns $turns --ramp-s 1 \
+      --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/send.log"
@@ -93,6 +98,12 @@ case $case in
     check "every sample compared ($want)" "json_true '$cj' 'j[\"samples_compared\"] == $want'"
     check "executed commands equal the offline prediction (< 1e-9 rad)" \
       "json_true '$cj' 'j[\"max_command_difference_rad\"] < 1e-9'"
+    # The paper's point, as the demo's summary says it: from turn 2 on each full-speed turn of the
+    # executed weld ends where the one before ended (per_turn from the prediction's turn
+    # boundaries; the last turn ends with the stop ramp and is not judged).
+    check "executed: $turns turns, turns 2-$((turns - 1)) end where the turn before ended (< 1e-6 rad)" \
+      "awk -F': ' '/\"cyclic_error_rad\"/ { n++; if (n > 1 && n < $turns && !(\$2 + 0 < 1e-6)) bad = 1 } END { exit !(n == $turns && !bad) }' '$out/compare/compare.json'"
+    check "the report says so in words" "grep -q '^executed: turn 3 ends where turn 2 ended, to ' '$out/compare.log'"
     check "drives end within one encoder count" "json_true '$cj' 'j[\"final_max_counts\"] <= 1.0'"
     check "no trace record dropped" "grep -q 'weldctl-exit=' '$out/target.log' && ! grep -q 'trace records dropped' '$out/target.log'"
     check "no heap allocation during the run" "grep -q 'heap allocations during the run: 0' '$out/target.log'"
@@ -128,7 +139,7 @@ case $case in
     "$wp" check "$file" --config "$out/files/weldctl.toml" >"$out/check.log" 2>&1
     check_rc=$?
     "$wp" simulate --path "$file" --strategy mid --seed "$home" --no-plots --quiet --out "$out/offline"
-    "$wp" send --to "127.0.0.1:$port" "$file" --quiet >"$out/send.log" 2>&1
+    "$wp" send --key "$key" --to "127.0.0.1:$port" "$file" --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/check.log" "$out/send.log"
@@ -146,7 +157,8 @@ case $case in
     check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   kill)
-    "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period 56 --ramp-s 1 --quiet >"$out/send.log" 2>&1
+    "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period $period --turns $turns --ramp-s 1 \
+      --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
     cat "$out/send.log"

@@ -143,7 +143,7 @@ TEST_F(KeyedSendTest, WithTheKeyAPathCompletesAndStatusAnswers) {
   args.path = csv("keyed.csv", 4.0);
   args.key = right;
   EXPECT_EQ(run_send(args), 0);
-  EXPECT_EQ(cycle->executed.load(), 101u);
+  EXPECT_EQ(cycle->executed.load(), 114u);  // 4 s and a 0.5 s ramp at 40 ms, both ends
   StatusArgs st;
   st.to = args.to;
   st.key = right;

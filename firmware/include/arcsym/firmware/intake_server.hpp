@@ -1,33 +1,35 @@
-// IntakeServer: weldctl's path intake, a TCP server speaking the protocol of protocol.hpp, run on
-// its own non-real-time thread. It validates every path with PathValidator before a sample of
-// it enters the ring, posts START/STOP to the cycle (refuses RESET_FAULT) through the
-// CommandMailbox, and answers STATUS/TELEMETRY/RUN_END from the StatusBoard (which also gives it
-// the current joints a path is validated from).
-//
-// After construction it does not allocate: fixed client slots, fixed buffers, poll() on at most
-// kMaxClients + 1 descriptors, IPv4 only (inet_pton; no getaddrinfo, the binary is static).
-// Bad input of any kind is answered with ERROR; it never stops the server.
-//
-// With a key (config.intake_key set) every connection must first pass the handshake of
-// protocol_auth.hpp, and every frame after it must carry its tag and the next sequence number:
-// anything else is logged (stderr, one line) and the connection dropped (intake_server_auth.cpp).
-// Whether or not there is a key, config.intake_limits bound what one connection may take:
-// connections at once, bytes per frame, time to the handshake, idle time, time to finish a
-// frame (a client trickling bytes) and time its replies may wait unread (a client that reads
-// nothing); a client beyond a limit is logged and dropped. refusals() counts each kind.
-//
-// Contract with the cycle (WeldController): the cycle pops the ring only while running, takes
-// START only from idle (setting last_token, state running and last_stop none in one status),
-// and clears the ring when a stop comes to rest. The intake pushes only samples of the path it
-// is loading or running, and clears the ring itself when a new path begins while idle, so
-// samples left by a stopped run can never start the next one.
-//
-// Usage in weldctl's main (start-up may allocate; make the object static or allocate it then,
-// it is ~120 KB):
-//   static IntakeServer intake(config, ring, mailbox, board);
-//   char err[160];
-//   if (!intake.listen(err, sizeof err)) { report err; exit }
-//   std::thread t([&] { intake.run(quit); });   // returns once quit is true (<= 20 ms)
+/// \file
+/// IntakeServer: weldctl's path intake, a TCP server speaking the protocol of protocol.hpp, run on
+/// its own non-real-time thread. It validates every path with PathValidator before a sample of
+/// it enters the ring, posts START/STOP to the cycle (refuses RESET_FAULT) through the
+/// CommandMailbox, and answers STATUS/TELEMETRY/RUN_END from the StatusBoard (which also gives it
+/// the current joints a path is validated from).
+///
+/// After construction it does not allocate: fixed client slots, fixed buffers, poll() on at most
+/// kMaxClients + 1 descriptors, IPv4 only (inet_pton; no getaddrinfo, the binary is static).
+/// Bad input of any kind is answered with ERROR; it never stops the server.
+///
+/// With a key (config.intake_key set) every connection must first pass the handshake of
+/// protocol_auth.hpp, and every frame after it must carry its tag and the next sequence number:
+/// anything else is logged (stderr, one line) and the connection dropped (intake_server_auth.cpp).
+/// Whether or not there is a key, config.intake_limits bound what one connection may take:
+/// connections at once, bytes per frame, time to the handshake, idle time, time to finish a
+/// frame (a client trickling bytes) and time its replies may wait unread (a client that reads
+/// nothing); a client beyond a limit is logged and dropped. refusals() counts each kind.
+///
+/// Contract with the cycle (WeldController): the cycle pops the ring only while running, takes
+/// START only from idle (setting last_token, state running and last_stop none in one status),
+/// and clears the ring when a stop comes to rest. The intake pushes only samples of the path it
+/// is loading or running, and clears the ring itself when a new path begins while idle, so
+/// samples left by a stopped run can never start the next one.
+///
+/// Usage in weldctl's main (start-up may allocate; make the object static or allocate it then,
+/// it is ~120 KB):
+///   static IntakeServer intake(config, ring, mailbox, board);
+///   char err[160];
+///   if (!intake.listen(err, sizeof err)) { report err; exit }
+///   std::thread t([&] { intake.run(quit); });   // returns once quit is true (<= 20 ms)
+/// Construction and listen() are set-up; serving never allocates, and nothing throws.
 #pragma once
 
 #include <array>
@@ -48,23 +50,29 @@ namespace arcsym::firmware {
 
 /// Connections the intake dropped or turned away, by reason (read from any thread).
 struct IntakeRefusals {
-  std::atomic<std::uint32_t> unauthenticated{0};  ///< a frame other than the handshake's first
-  std::atomic<std::uint32_t> bad_proof{0};        ///< the client's key proof is wrong
-  std::atomic<std::uint32_t> bad_tag{0};          ///< a frame's tag (or CRC) fails: tampered
-  std::atomic<std::uint32_t> bad_sequence{0};     ///< replayed or reordered
-  std::atomic<std::uint32_t> oversize{0};         ///< a frame beyond server.max_frame_bytes
-  std::atomic<std::uint32_t> handshake_timeout{0};
-  std::atomic<std::uint32_t> idle{0};
+  std::atomic<std::uint32_t> unauthenticated{0};    ///< a frame other than the handshake's first
+  std::atomic<std::uint32_t> bad_proof{0};          ///< the client's key proof is wrong
+  std::atomic<std::uint32_t> bad_tag{0};            ///< a frame's tag (or CRC) fails: tampered
+  std::atomic<std::uint32_t> bad_sequence{0};       ///< replayed or reordered
+  std::atomic<std::uint32_t> oversize{0};           ///< a frame beyond server.max_frame_bytes
+  std::atomic<std::uint32_t> handshake_timeout{0};  ///< no key proof (or HELLO) in time
+  std::atomic<std::uint32_t> idle{0};               ///< no whole frame within idle_timeout_ms
   std::atomic<std::uint32_t> trickle{0};      ///< a frame not finished within frame_timeout_ms
   std::atomic<std::uint32_t> not_reading{0};  ///< replies not taken (send buffer full or stalled)
   std::atomic<std::uint32_t> too_many{0};     ///< turned away or evicted: all slots were taken
 };
 
+/// The path intake: a TCP server (non-blocking sockets, poll) on its own non-real-time thread that
+/// validates paths with PathValidator and feeds the cycle through the path ring and the command
+/// mailbox. All buffers are fixed at construction: serving never allocates; errors go to clients as
+/// protocol errors, never as exceptions.
 class IntakeServer {
  public:
-  static constexpr std::size_t kMaxClients = kMaxIntakeClients;
+  static constexpr std::size_t kMaxClients = kMaxIntakeClients;  ///< client slots
   static constexpr int kPollMs = 10;  ///< loop period when idle: telemetry and status watching
 
+  /// An intake feeding `ring` and `mailbox` and reading `status`, all of which must outlive it;
+  /// copies what it needs of config.
   IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, CommandMailbox& mailbox,
                const StatusBoard& status);
   ~IntakeServer();
@@ -87,6 +95,7 @@ class IntakeServer {
   /// the newcomer told `busy`) when no slot is free.
   bool adopt(int fd, std::uint32_t peer_ip = 0, std::uint16_t peer_port = 0);
 
+  /// The connections dropped or turned away so far, by reason.
   const IntakeRefusals& refusals() const { return refusals_; }
   /// Where refusals are logged (default 2, stderr; -1: nowhere).
   void set_log_fd(int fd) { log_fd_ = fd; }

@@ -1,20 +1,22 @@
-// The intake's authentication: a pre-shared key (a 0600 file, 32 random bytes as 64 hex digits),
-// an HMAC-SHA256 challenge-response per connection in which both sides prove the key over
-// fresh nonces from both, and then an HMAC-SHA256 tag on every frame, under a key derived for
-// that connection alone, over the sender, type, sequence, length and payload. Layered around the
-// plain framing of protocol.hpp (decode_frame and the message decoders are unchanged): an
-// authenticated frame is an ordinary frame whose payload ends with the 32-byte tag.
-//
-// Handshake (the first three frames of a connection, before HELLO; plain frames):
-//   client -> AUTH_HELLO      u8 auth version (kAuthVersion), u8[32] client nonce Nc
-//   server -> AUTH_CHALLENGE  u8[32] server nonce Ns, u8[32] HMAC(K, "arcsym-intake server" Nc Ns)
-//   client -> AUTH_PROOF      u8[32] HMAC(K, "arcsym-intake client" Nc Ns)
-// Then both sides use S = HMAC(K, "arcsym-intake session" Nc Ns), and every frame's payload is
-//   message payload, u8[32] HMAC(S, role byte ('C' or 'S'), type, sequence u32, message length
-//   u16, message payload)
-// with each side's sequence numbers consecutive from its AUTH frame on: a frame replayed from
-// this or another connection, reordered, tampered with or sent without a tag is refused, and
-// the server drops the connection.
+/// \file
+/// The intake's authentication: a pre-shared key (a 0600 file, 32 random bytes as 64 hex digits),
+/// an HMAC-SHA256 challenge-response per connection in which both sides prove the key over
+/// fresh nonces from both, and then an HMAC-SHA256 tag on every frame, under a key derived for
+/// that connection alone, over the sender, type, sequence, length and payload. Layered around the
+/// plain framing of protocol.hpp (decode_frame and the message decoders are unchanged): an
+/// authenticated frame is an ordinary frame whose payload ends with the 32-byte tag.
+///
+/// Handshake (the first three frames of a connection, before HELLO; plain frames):
+///   client -> AUTH_HELLO      u8 auth version (kAuthVersion), u8[32] client nonce Nc
+///   server -> AUTH_CHALLENGE  u8[32] server nonce Ns, u8[32] HMAC(K, "arcsym-intake server" Nc Ns)
+///   client -> AUTH_PROOF      u8[32] HMAC(K, "arcsym-intake client" Nc Ns)
+/// Then both sides use S = HMAC(K, "arcsym-intake session" Nc Ns), and every frame's payload is
+///   message payload, u8[32] HMAC(S, role byte ('C' or 'S'), type, sequence u32, message length
+///   u16, message payload)
+/// with each side's sequence numbers consecutive from its AUTH frame on: a frame replayed from
+/// this or another connection, reordered, tampered with or sent without a tag is refused, and
+/// the server drops the connection.
+/// Nothing here allocates or throws; every call is bounded.
 #pragma once
 
 #include <array>
@@ -26,16 +28,17 @@
 
 namespace arcsym::firmware::protocol {
 
-inline constexpr std::uint8_t kAuthVersion = 1;
-inline constexpr std::size_t kKeySize = 32;
-inline constexpr std::size_t kNonceSize = 32;
-inline constexpr std::size_t kMacSize = kSha256Size;
+inline constexpr std::uint8_t kAuthVersion = 1;       ///< the handshake's version byte
+inline constexpr std::size_t kKeySize = 32;           ///< bytes of the pre-shared key
+inline constexpr std::size_t kNonceSize = 32;         ///< bytes of each side's nonce
+inline constexpr std::size_t kMacSize = kSha256Size;  ///< bytes of a frame's tag
 /// The largest message payload an authenticated frame carries (the tag takes the rest).
 inline constexpr std::size_t kMaxSealedPayload = kMaxPayload - kMacSize;
 
+/// The intake's pre-shared key, as read from its file.
 struct IntakeKey {
-  std::array<std::uint8_t, kKeySize> bytes{};
-  bool set = false;
+  std::array<std::uint8_t, kKeySize> bytes{};  ///< the key
+  bool set = false;                            ///< false: no key (authentication off)
 };
 
 /// "64 hex digits" (surrounding whitespace allowed) -> key; false for anything else.
@@ -49,25 +52,39 @@ bool load_key_file(const char* path, IntakeKey& key, char* error, std::size_t n)
 /// Fresh random bytes from the kernel (getrandom); false if it has none to give.
 bool random_bytes(std::uint8_t* out, std::size_t n);
 
-enum class Role : std::uint8_t { client = 'C', server = 'S' };
+/// Which side sealed a frame (the tag covers it, so a frame cannot be reflected to its sender).
+enum class Role : std::uint8_t {
+  client = 'C',  ///< weldpath
+  server = 'S'   ///< weldctl
+};
 
+/// AUTH_HELLO: the client opens the handshake.
 struct AuthHello {
-  std::uint8_t version = kAuthVersion;
-  std::array<std::uint8_t, kNonceSize> nonce{};
+  std::uint8_t version = kAuthVersion;           ///< kAuthVersion
+  std::array<std::uint8_t, kNonceSize> nonce{};  ///< the client's fresh nonce Nc
 };
+/// AUTH_CHALLENGE: the server's nonce and its proof of the key.
 struct AuthChallenge {
-  std::array<std::uint8_t, kNonceSize> nonce{};
-  Digest proof{};
+  std::array<std::uint8_t, kNonceSize> nonce{};  ///< the server's fresh nonce Ns
+  Digest proof{};                                ///< HMAC(K, "arcsym-intake server" Nc Ns)
 };
+/// AUTH_PROOF: the client's proof of the key.
 struct AuthProof {
-  Digest proof{};
+  Digest proof{};  ///< HMAC(K, "arcsym-intake client" Nc Ns)
 };
 
+/// Writes AuthHello's payload to `out`; its size, 0 if `cap` is too small.
 std::size_t encode(const AuthHello& m, std::uint8_t* out, std::size_t cap);
+/// Writes AuthChallenge's payload to `out`; its size, 0 if `cap` is too small.
 std::size_t encode(const AuthChallenge& m, std::uint8_t* out, std::size_t cap);
+/// Writes AuthProof's payload to `out`; its size, 0 if `cap` is too small.
 std::size_t encode(const AuthProof& m, std::uint8_t* out, std::size_t cap);
+/// Reads AuthHello from the `n`-byte payload `p`; false for a payload of the wrong size or version.
 bool decode(const std::uint8_t* p, std::size_t n, AuthHello& m);
+/// Reads AuthChallenge from the `n`-byte payload `p`; false for a payload of the wrong size or
+/// version.
 bool decode(const std::uint8_t* p, std::size_t n, AuthChallenge& m);
+/// Reads AuthProof from the `n`-byte payload `p`; false for a payload of the wrong size or version.
 bool decode(const std::uint8_t* p, std::size_t n, AuthProof& m);
 
 /// What `who` sends to prove the key for the nonces Nc (client's) and Ns (server's).

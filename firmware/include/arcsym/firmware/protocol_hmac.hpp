@@ -1,8 +1,9 @@
-// SHA-256 (FIPS 180-4) and HMAC-SHA256 (RFC 2104) for the intake's authentication: fixed-size
-// state, no heap, no exceptions, so the intake thread stays allocation-free after start-up.
-// OpenSSL's libcrypto (which fwupdate links) allocates on every HMAC (13 mallocs for HMAC(),
-// 2 for an EVP_MAC re-init, counted with --wrap=malloc), which the intake's no-heap rule forbids.
-// The unit tests check these functions against libcrypto and RFC 4231's vectors.
+/// \file
+/// SHA-256 (FIPS 180-4) and HMAC-SHA256 (RFC 2104) for the intake's authentication: fixed-size
+/// state, no heap, no exceptions, so the intake thread stays allocation-free after start-up.
+/// OpenSSL's libcrypto (which fwupdate links) allocates on every HMAC (13 mallocs for HMAC(),
+/// 2 for an EVP_MAC re-init, counted with --wrap=malloc), which the intake's no-heap rule forbids.
+/// The unit tests check these functions against libcrypto and RFC 4231's vectors.
 #pragma once
 
 #include <array>
@@ -11,13 +12,16 @@
 
 namespace arcsym::firmware::protocol {
 
-inline constexpr std::size_t kSha256Size = 32;
-using Digest = std::array<std::uint8_t, kSha256Size>;
+inline constexpr std::size_t kSha256Size = 32;         ///< bytes of a SHA-256 digest
+using Digest = std::array<std::uint8_t, kSha256Size>;  ///< a SHA-256 digest or HMAC tag
 
+/// An incremental SHA-256 hash (fixed-size state on the stack or in the object).
 class Sha256 {
  public:
-  Sha256();
+  Sha256();  ///< the initial hash state
+  /// Feeds `n` bytes at `data`.
   void update(const std::uint8_t* data, std::size_t n);
+  /// Pads and returns the digest of everything fed; the object is spent afterwards.
   Digest finish();
 
  private:
@@ -33,8 +37,11 @@ class Sha256 {
 class HmacKey {
  public:
   HmacKey() = default;
+  /// Prepares the `n`-byte key at `key` (hashed first if longer than a block, as RFC 2104 says).
   HmacKey(const std::uint8_t* key, std::size_t n);
+  /// A copy of the inner hash, keyed: feed it the message, then hand it to finish().
   Sha256 inner() const { return inner_; }
+  /// The HMAC of what `inner` was fed (`inner` is spent).
   Digest finish(Sha256& inner) const;
 
  private:
