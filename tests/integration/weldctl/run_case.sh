@@ -110,8 +110,10 @@ case $case in
     check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   reject)
-    # The pipe-bride as a CSV path (part frame), with a 20 cm jump halfway (4 cm per 4 ms cycle
-    # once resampled: beyond the 1 cm jump limit).
+    # The pipe-bride as a CSV path (part frame), with a 20 cm jump halfway. weldpath's C2 spline
+    # turns the step into a steep curve that rings on the intervals before it, so weldctl's
+    # validator refuses it at the first limit the samples break (an acceleration before the
+    # 4 cm-per-cycle jump itself); the jump verdict alone is a unit test (PathValidator).
     awk 'BEGIN {
       pi = 3.141592653589793; w = 2 * pi / 2800; b = -0.75 * pi  # slow: starts from rest within the limits
       print "t,px,py,pz,qx,qy,qz"
@@ -128,7 +130,8 @@ case $case in
     wait $target
     cat "$out/send.log"
     check "weldpath send exits non-zero on the rejection" "[ $send_rc -ne 0 ]"
-    check "the rejection names the jump" "grep -qi 'jump' '$out/send.log'"
+    check "weldctl's validator refuses it, naming the sample and the limit" \
+      "grep -Eq 'path rejected: sample [0-9]+: (joint [0-9] (acceleration|velocity)|.*jump)' '$out/send.log'"
     check "weldctl stays idle" "grep -qi 'idle' '$out/status.log'"
     check "nothing moved: no run was recorded" "[ ! -s '$out/share/executed.csv' ] || [ \$(wc -l <'$out/share/executed.csv') -le 1 ]"
     check "weldctl stopped by SIGTERM exits 0" "grep -q 'weldctl-exit=0' '$out/target.log'"
