@@ -20,3 +20,21 @@ endif()
 if(ARCSYM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# arcsym_host_suite: what `ctest --preset debug` runs and nothing else (the sanitizer build is the
+# slowest to compile; tools that only the target or the deploy tests run are left out of it).
+# Every target the test areas define, and the two programs their command-line tests drive.
+if(ARCSYM_BUILD_TESTS)
+  function(arcsym_collect_targets dir out)
+    get_property(here DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    foreach(sub ${subdirs})
+      arcsym_collect_targets(${sub} below)
+      list(APPEND here ${below})
+    endforeach()
+    set(${out} ${here} PARENT_SCOPE)
+  endfunction()
+  arcsym_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} arcsym_test_targets)
+  list(FILTER arcsym_test_targets EXCLUDE REGEX "^arcsym_bench")
+  add_custom_target(arcsym_host_suite DEPENDS ${arcsym_test_targets} weldctl weldpath)
+endif()

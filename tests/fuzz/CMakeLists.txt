@@ -18,10 +18,10 @@ arcsym_fuzzer(protocol_messages arcsym_firmware_intake)
 arcsym_fuzzer(intake_session arcsym_firmware_intake)
 arcsym_fuzzer(path_validator arcsym_firmware_intake)
 
-# Path files: weldpath's three loader files only (not the whole of weldpath_lib).
+# Path files: weldpath's loader files and the interpolation they use only (not the whole of weldpath_lib).
 set(weldpath_src ${PROJECT_SOURCE_DIR}/tools/weldpath/src)
 add_library(fuzz_path_files STATIC ${weldpath_src}/csv_path.cpp ${weldpath_src}/aptcl_path.cpp
-                                   ${weldpath_src}/path_files.cpp)
+                                   ${weldpath_src}/path_files.cpp ${weldpath_src}/path_interpolation.cpp)
 target_include_directories(fuzz_path_files PUBLIC ${weldpath_src})
 target_link_libraries(fuzz_path_files PUBLIC arcsym_kinematics PRIVATE arcsym_warnings)
 arcsym_fuzzer(csv_path fuzz_path_files arcsym_firmware_intake)
