@@ -4,11 +4,12 @@
 /// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
-#include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 
 #include "arcsym/firmware/controller_status.hpp"
+#include "arcsym/firmware/spsc_ring.hpp"
 
 namespace arcsym::firmware {
 
@@ -39,37 +40,21 @@ struct LogRecord {
   RunPhase phase = RunPhase::none;       ///< where the run was
 };
 
-/// Single producer, single consumer, fixed capacity; a full ring counts a drop.
+/// An SpscRing whose producer never waits: a full ring counts a drop instead.
 template <std::size_t Capacity, typename Record = LogRecord>
 class LogRing {
-  static_assert((Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
-
  public:
   /// Producer: queues r, or counts a drop when the ring is full (never blocks).
   void push(const Record& r) {
-    const std::size_t head = head_.load(std::memory_order_relaxed);
-    if (head - tail_.load(std::memory_order_acquire) == Capacity) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
-    slots_[head & (Capacity - 1)] = r;
-    head_.store(head + 1, std::memory_order_release);
+    if (!ring_.push(r)) dropped_.fetch_add(1, std::memory_order_relaxed);
   }
   /// Consumer: false when empty, else the oldest record into out.
-  bool pop(Record& out) {
-    const std::size_t tail = tail_.load(std::memory_order_relaxed);
-    if (tail == head_.load(std::memory_order_acquire)) return false;
-    out = slots_[tail & (Capacity - 1)];
-    tail_.store(tail + 1, std::memory_order_release);
-    return true;
-  }
+  bool pop(Record& out) { return ring_.pop(out); }
   /// Records dropped because the ring was full.
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
-  std::array<Record, Capacity> slots_{};
-  alignas(64) std::atomic<std::size_t> head_{0};
-  alignas(64) std::atomic<std::size_t> tail_{0};
+  SpscRing<Record, Capacity> ring_;
   std::atomic<std::uint64_t> dropped_{0};
 };
 
