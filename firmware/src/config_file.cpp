@@ -69,13 +69,7 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
     c.controller.dt = cycle_ms * 1e-3;
     std::string s = "mid";
     r.text(t, "controller", "strategy", s);
-    if (s == "none") {
-      c.controller.strategy = Strategy::none;
-    } else if (s == "mid") {
-      c.controller.strategy = Strategy::mid;
-    } else if (s == "mean") {
-      c.controller.strategy = Strategy::mean;
-    } else {
+    if (!parse_strategy(s, c.controller.strategy)) {
       r.fail(r.node(t, "strategy"),
              "controller.strategy must be none, mid or mean (got " + s + ")");
     }

@@ -343,15 +343,14 @@ void print_self_test_failure(const char* reason) {
 int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic<bool>& quit) {
   WeldctlConfig cfg = cfg_in;
   const bool self_test = opts.self_test_s > 0.0;
-  const char* strategy = cfg.controller.strategy == Strategy::none  ? "none"
-                         : cfg.controller.strategy == Strategy::mid ? "mid"
-                                                                    : "mean";
+  const std::string strategy(strategy_name(cfg.controller.strategy));
   std::printf("weldctl: cell %s (%s)\n", cfg.cell.name.c_str(), cfg.cell.file.c_str());
   if (self_test)
-    std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, self-test of %.3g s\n", strategy,
-                cfg.controller.dt * 1e3, cfg.bus.interface.c_str(), opts.self_test_s);
+    std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, self-test of %.3g s\n",
+                strategy.c_str(), cfg.controller.dt * 1e3, cfg.bus.interface.c_str(),
+                opts.self_test_s);
   else
-    std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, listen %s:%u\n", strategy,
+    std::printf("weldctl: strategy %s, cycle %.3g ms, bus %s, listen %s:%u\n", strategy.c_str(),
                 cfg.controller.dt * 1e3, cfg.bus.interface.c_str(), cfg.listen_address.c_str(),
                 cfg.listen_port);
   if (!check_bus_load(cfg))

@@ -6,7 +6,10 @@
 /// fixed bound.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "arcsym/path_sample.hpp"
 #include "arcsym/redundancy.hpp"
@@ -20,6 +23,25 @@ enum class Strategy : std::uint8_t {
   mid,   ///< augmented solve, theta_bar = theta_R (eq. 7)
   mean,  ///< augmented solve, theta_bar = theta_Lambda (eq. 8), supplied by the caller
 };
+
+/// The strategies' names as configuration files and command lines spell them, in enum order.
+inline constexpr std::array<std::string_view, 3> kStrategyNames = {"none", "mid", "mean"};
+
+/// The name of s ("none", "mid", "mean").
+constexpr std::string_view strategy_name(Strategy s) {
+  return kStrategyNames[static_cast<std::size_t>(s)];
+}
+
+/// The strategy called name into out; false (out untouched) when no strategy has that name.
+constexpr bool parse_strategy(std::string_view name, Strategy& out) {
+  for (std::size_t i = 0; i < kStrategyNames.size(); ++i) {
+    if (kStrategyNames[i] == name) {
+      out = static_cast<Strategy>(i);
+      return true;
+    }
+  }
+  return false;
+}
 
 /// The controller's configuration: the robot, the strategy and its gains, the cycle period. Plain
 /// data, set up once before the cycle; units in each member.

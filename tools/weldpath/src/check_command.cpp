@@ -86,7 +86,7 @@ void add_check_command(CLI::App& app, CheckArgs& a) {
       "--placement", a.placement,
       "part frame in the base frame: x,y,z,yaw[,roll,pitch] [m, rad] or a placement.json");
   s->add_option("--strategy", a.strategy, "none | mid | mean")
-      ->check(CLI::IsMember({"none", "mid", "mean"}))
+      ->check(CLI::IsMember(strategy_names()))
       ->capture_default_str();
   s->add_option("--margin", a.margin, "joint-limit margin [rad] (default: weldctl's, 0.05)");
   s->add_option("--speed", a.speed, "APT-CL travel speed [m/s]")
@@ -120,7 +120,7 @@ int run_check(const CheckArgs& a) {
   }
   const double dt = cfg.controller.dt;
   const double cycle_ms = dt * 1e3;
-  const std::string strategy = strategy_name(cfg.controller.strategy);
+  const std::string strategy(arcsym::strategy_name(cfg.controller.strategy));
   const bool pipe = a.path == "pipe-bride";
 
   // The path: the parametric pipe-bride as weldctl generates it, or a file's samples.

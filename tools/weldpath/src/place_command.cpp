@@ -169,7 +169,7 @@ nlohmann::json placement_json(const PlaceResult& r, const PlaceOptions& o,
   j["placement_convention"] =
       "part frame in the robot base frame: origin (x, y, z) [m], R = Rz(yaw) Ry(pitch) Rx(roll) "
       "[rad]";
-  j["strategy"] = "mean";
+  j["strategy"] = std::string(arcsym::strategy_name(arcsym::Strategy::mean));
   // The headline figures are the verified ones (fine cycle).
   j["theta_lambda_rad"] = array_of(v.theta_lambda);
   j["theta_R_rad"] = array_of(o.controller.model.theta_R);

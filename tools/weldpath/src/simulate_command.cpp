@@ -69,7 +69,7 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   s->add_option("--strategy", a.strategy, "none | mid | mean")
-      ->check(CLI::IsMember({"none", "mid", "mean"}))
+      ->check(CLI::IsMember(strategy_names()))
       ->capture_default_str();
   s->add_option("--turns", a.turns, "consecutive turns of the path")
       ->check(CLI::Range(1, 1000))

@@ -16,23 +16,15 @@ namespace weldpath {
 using arcsym::Vec6;
 using arcsym::Vec7;
 
-std::string strategy_name(arcsym::Strategy s) {
-  switch (s) {
-    case arcsym::Strategy::none:
-      return "none";
-    case arcsym::Strategy::mid:
-      return "mid";
-    case arcsym::Strategy::mean:
-      return "mean";
-  }
-  return "?";
+arcsym::Strategy parse_strategy(const std::string& s) {
+  arcsym::Strategy out{};
+  if (!arcsym::parse_strategy(s, out))
+    throw std::runtime_error("unknown strategy '" + s + "' (none, mid, mean)");
+  return out;
 }
 
-arcsym::Strategy parse_strategy(const std::string& s) {
-  if (s == "none") return arcsym::Strategy::none;
-  if (s == "mid") return arcsym::Strategy::mid;
-  if (s == "mean") return arcsym::Strategy::mean;
-  throw std::runtime_error("unknown strategy '" + s + "' (none, mid, mean)");
+std::vector<std::string> strategy_names() {
+  return {arcsym::kStrategyNames.begin(), arcsym::kStrategyNames.end()};
 }
 
 namespace {

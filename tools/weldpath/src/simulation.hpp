@@ -76,7 +76,7 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& options
 /// FNV-1a over the bytes of every trajectory value: equal checksums mean bit-identical runs.
 std::uint64_t trajectory_checksum(const std::vector<TrajectoryRow>& rows);
 
-std::string strategy_name(arcsym::Strategy s);
 arcsym::Strategy parse_strategy(const std::string& s);  ///< throws on an unknown name
+std::vector<std::string> strategy_names();              ///< for command-line choices
 
 }  // namespace weldpath

@@ -38,7 +38,7 @@ nlohmann::json summary_json(const SimulationResult& r, const RunInfo& info,
   nlohmann::json j;
   j["path"] = info.path_name;
   j["cell"] = info.cell_name;
-  j["strategy"] = strategy_name(r.strategy);
+  j["strategy"] = std::string(arcsym::strategy_name(r.strategy));
   j["turns"] = info.turns;
   j["cycle_ms"] = info.cycle_ms;
   j["cycles"] = r.rows.empty() ? 0 : r.rows.size() - 1;
