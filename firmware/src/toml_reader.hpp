@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <fstream>
 #include <initializer_list>
-#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -20,6 +19,7 @@
 #define TOML_ASSERT(expr) static_assert(true)
 #include <toml++/toml.h>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/types.hpp"
 
 namespace arcsym::firmware::detail {
@@ -155,7 +155,8 @@ class TomlReader {
   }
 
   /// `key` in radians or `key_deg` in degrees (one of them), range given in radians. The degree
-  /// value is converted as value * (pi / 180), the way the built-in tables are written.
+  /// value is converted as deg_to_rad (value * (pi / 180)), the way the built-in tables are
+  /// written.
   void angle(const toml::table* t, const std::string& sec, const char* key, double& out, double lo,
              double hi) {
     if (!t) return;
@@ -164,8 +165,8 @@ class TomlReader {
     if (nd && t->get(key)) return fail(nd, sec + ": give " + key + " or " + deg + ", not both");
     if (!nd) return number(t, sec, key, out, lo, hi);
     double d = 0.0;
-    number(t, sec, deg.c_str(), d, lo / kDeg, hi / kDeg);
-    if (!failed()) out = d * kDeg;
+    number(t, sec, deg.c_str(), d, lo / kRadPerDeg, hi / kRadPerDeg);
+    if (!failed()) out = deg_to_rad(d);
   }
 
   template <typename Int>
@@ -223,9 +224,9 @@ class TomlReader {
     if (nd && t->get(key)) return fail(nd, sec + ": give " + key + " or " + deg + ", not both");
     if (!nd) return numbers<N>(t, sec, key, out, lo, hi);
     Eigen::Matrix<double, N, 1> d;
-    numbers<N>(t, sec, deg.c_str(), d, lo / kDeg, hi / kDeg);
+    numbers<N>(t, sec, deg.c_str(), d, lo / kRadPerDeg, hi / kRadPerDeg);
     if (!failed())
-      for (int i = 0; i < N; ++i) out(i) = d(i) * kDeg;
+      for (int i = 0; i < N; ++i) out(i) = deg_to_rad(d(i));
   }
 
   /// Whether t has `key` or `key_deg`.
@@ -242,8 +243,6 @@ class TomlReader {
     s << v;
     return s.str();
   }
-
-  static constexpr double kDeg = std::numbers::pi / 180.0;
 
  private:
   const toml::table& root_;

@@ -2,19 +2,21 @@
 
 #include <numbers>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/robot_model.hpp"
 
 namespace arcsym {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 }  // namespace
 
 JointLimits puma560_limits() {
   JointLimits l;
-  l.min << -160 * kDeg, -225 * kDeg, -45 * kDeg, -110 * kDeg, -100 * kDeg, -266 * kDeg;
-  l.max << 160 * kDeg, 45 * kDeg, 225 * kDeg, 170 * kDeg, 100 * kDeg, 266 * kDeg;
+  l.min << deg_to_rad(-160), deg_to_rad(-225), deg_to_rad(-45), deg_to_rad(-110), deg_to_rad(-100),
+      deg_to_rad(-266);
+  l.max << deg_to_rad(160), deg_to_rad(45), deg_to_rad(225), deg_to_rad(170), deg_to_rad(100),
+      deg_to_rad(266);
   return l;
 }
 

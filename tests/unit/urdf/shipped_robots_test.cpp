@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/firmware/cell_file.hpp"
 #include "arcsym/kinematics.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
@@ -16,8 +17,6 @@
 
 namespace arcsym {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 /// The flange (tip link) of a shipped URDF at joint values theta.
 Pose flange_at(const std::string& urdf_file, const Vec6& theta) {
@@ -34,7 +33,7 @@ TEST(ShippedRobots, Ur5eZeroPoseIsUrsDhTable) {
   // the base's -y (alpha1 + alpha4 + alpha5 = pi/2 about x).
   const Pose f = flange_at("ur5e.urdf", Vec6::Zero());
   EXPECT_LT((f.p - Vec3(-0.425 - 0.3922, -(0.1333 + 0.0996), 0.1625 - 0.0997)).norm(), 1e-15);
-  const Mat3 R = Eigen::AngleAxisd(90 * kDeg, Vec3::UnitX()).toRotationMatrix();
+  const Mat3 R = Eigen::AngleAxisd(90 * kRadPerDeg, Vec3::UnitX()).toRotationMatrix();
   EXPECT_LT((f.R - R).cwiseAbs().maxCoeff(), 1e-15);
 }
 
@@ -59,7 +58,7 @@ TEST_P(ShippedCell, LoadsWithTheGenericTorchTheUrdfsSpeedsAndAGoodHome) {
   EXPECT_EQ(c.source, firmware::ChainSource::urdf);
 
   // The torch: 0.16 m neck bent 22 deg about the flange's x, after a 0.25 m body along its z.
-  const Mat3 bend = Eigen::AngleAxisd(22 * kDeg, Vec3::UnitX()).toRotationMatrix();
+  const Mat3 bend = Eigen::AngleAxisd(22 * kRadPerDeg, Vec3::UnitX()).toRotationMatrix();
   EXPECT_LT((c.model.tool.R - bend).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_LT((c.model.tool.p - (Vec3(0, 0, 0.25) + 0.16 * bend.col(2))).norm(), 1e-15);
 
@@ -74,7 +73,7 @@ TEST_P(ShippedCell, LoadsWithTheGenericTorchTheUrdfsSpeedsAndAGoodHome) {
 
   // Home: 40 deg or more inside every limit, and the robot's Jacobian well conditioned there.
   const Vec6 margins = limit_margins(c.model.limits, c.home);
-  EXPECT_GT(margins.minCoeff(), 40 * kDeg) << margins.transpose() / kDeg;
+  EXPECT_GT(margins.minCoeff(), 40 * kRadPerDeg) << margins.transpose() / kRadPerDeg;
   Vec7 q = Vec7::Zero();
   q.head<6>() = c.home;
   const ChainState s = chain_state(c.model.chain, q);

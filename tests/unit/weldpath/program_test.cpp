@@ -6,10 +6,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/kinematics.hpp"
 #include "path_interpolation.hpp"
 #include "program_file.hpp"
@@ -20,8 +20,8 @@
 namespace weldpath {
 namespace {
 
+using arcsym::kRadPerDeg;
 using arcsym::Vec3;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string write(const std::string& name, const std::string& text) {
   const auto dir = std::filesystem::temp_directory_path() / "arcsym_program_test";
@@ -74,21 +74,22 @@ TEST(AxisChart, RoundTripsAndIsSlerpOnAGreatCircleThroughItsReference) {
   EXPECT_NEAR((c.exp(a) - axes[0]).norm(), 0.0, 1e-15);
   for (int i = 0; i < 2; ++i) m[i] = 0.25 * a[i] + 0.75 * b[i];
   // Three quarters of the way from x to y: 67.5 degrees.
-  EXPECT_NEAR(c.exp(m).dot(Vec3(std::cos(67.5 * kDeg), std::sin(67.5 * kDeg), 0)), 1.0, 1e-14);
+  EXPECT_NEAR(c.exp(m).dot(Vec3(std::cos(67.5 * kRadPerDeg), std::sin(67.5 * kRadPerDeg), 0)), 1.0,
+              1e-14);
 }
 
 TEST(TorchAngles, WorkAndTravelAnglesAsWeldersDefineThem) {
   // A T-joint along +x: plate facing up (n1 = z), wall facing the torch (n2 = y).
   SeamFrame f{Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ(), Vec3::UnitY(), true};
-  TorchAxes t = torch_axes(f, 45 * kDeg, 0.0);
+  TorchAxes t = torch_axes(f, 45 * kRadPerDeg, 0.0);
   // 45 degrees: the electrode bisects plate and wall and points into the corner.
   EXPECT_NEAR((t.q - Vec3(0, -1, -1).normalized()).norm(), 0.0, 1e-15);
   // 90 degrees: perpendicular to the plate.
-  EXPECT_NEAR((torch_axes(f, 90 * kDeg, 0.0).q - Vec3(0, 0, -1)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((torch_axes(f, 90 * kRadPerDeg, 0.0).q - Vec3(0, 0, -1)).norm(), 0.0, 1e-15);
   // Push by 20 degrees: the electrode points ahead along the travel (+x), 20 degrees off the
   // plane perpendicular to the seam.
-  t = torch_axes(f, 45 * kDeg, 20 * kDeg);
-  EXPECT_NEAR(t.q.x(), std::sin(20 * kDeg), 1e-15);
+  t = torch_axes(f, 45 * kRadPerDeg, 20 * kRadPerDeg);
+  EXPECT_NEAR(t.q.x(), std::sin(20 * kRadPerDeg), 1e-15);
   // The weave swings across the seam, perpendicular to the electrode and the travel.
   EXPECT_NEAR(t.weave.dot(t.q), 0.0, 1e-15);
   EXPECT_NEAR(t.weave.dot(f.t), 0.0, 1e-15);
@@ -122,7 +123,7 @@ TEST(Weave, ShapesReachTheirSidesDwellAndHaveNoVelocityStep) {
 
 TEST(Saddle, PointsLieOnBothPipesAndTheNormalsAreTheirs) {
   SaddleGeometry g;
-  g.axis_angle = 70 * kDeg;
+  g.axis_angle = 70 * kRadPerDeg;
   g.offset = 0.03;
   g.main_axis_point = Vec3(0.1, 0.2, 0.3);
   for (const SeamPoint& s : saddle_seam(g)) {

@@ -2,11 +2,11 @@
 
 #include <cstdio>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/firmware/cell_file.hpp"
 #include "arcsym/kinematics.hpp"
 #include "cell_option.hpp"
@@ -19,7 +19,6 @@ namespace {
 namespace fw = arcsym::firmware;
 using arcsym::Pose;
 using arcsym::Vec3;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 Vec3 rpy_of(const arcsym::Mat3& R) {
   // R = Rz(yaw) Ry(pitch) Rx(roll), URDF's convention.
@@ -130,8 +129,8 @@ void show(const fw::Cell& c) {
     for (int i = 0; i < arcsym::kChainJoints; ++i) {
       const arcsym::DhRow& r = c.model.chain.dh().rows()[i];
       std::printf("  %-5d %-12s %10.4f %10.4f %10.3f %10.3f\n", i + 1,
-                  i < 6 ? c.joint_names[i].c_str() : "virtual", r.a, r.b, r.alpha * kDeg,
-                  r.theta_offset * kDeg);
+                  i < 6 ? c.joint_names[i].c_str() : "virtual", r.a, r.b,
+                  r.alpha * arcsym::kDegPerRad, r.theta_offset * arcsym::kDegPerRad);
     }
   } else {
     std::printf("\n  %-5s %-22s %9s %9s %9s %8s %8s %8s  %s\n", "joint", "name", "x [m]", "y [m]",
@@ -139,7 +138,7 @@ void show(const fw::Cell& c) {
                 "axis (origin: fixed transform from the joint before, deg)");
     const auto& js = c.model.chain.joints().joints();
     for (int i = 0; i < arcsym::kChainJoints; ++i) {
-      const Vec3 rpy = rpy_of(js[i].origin.R) * kDeg;
+      const Vec3 rpy = rpy_of(js[i].origin.R) * arcsym::kDegPerRad;
       std::printf("  %-5d %-22s %9.4f %9.4f %9.4f %8.2f %8.2f %8.2f  [%.3f, %.3f, %.3f]\n", i + 1,
                   i < 6 ? c.joint_names[i].c_str() : "virtual (flange * tool)", js[i].origin.p.x(),
                   js[i].origin.p.y(), js[i].origin.p.z(), rpy.x(), rpy.y(), rpy.z(), js[i].axis.x(),
@@ -150,7 +149,7 @@ void show(const fw::Cell& c) {
   for (int i = 0; i < 6; ++i) std::printf(" %9s%d", "joint ", i + 1);
   auto row = [](const char* label, const arcsym::Vec6& v) {
     std::printf("\n  %-22s", label);
-    for (int i = 0; i < 6; ++i) std::printf(" %10.2f", v(i) * kDeg);
+    for (int i = 0; i < 6; ++i) std::printf(" %10.2f", v(i) * arcsym::kDegPerRad);
   };
   row("min limit", c.model.limits.min);
   row("max limit", c.model.limits.max);
@@ -163,7 +162,7 @@ void show(const fw::Cell& c) {
   }
   row("max velocity [/s]", vmax);
   row("max accel [/s^2]", amax);
-  const Vec3 trpy = rpy_of(c.model.tool.R) * kDeg;
+  const Vec3 trpy = rpy_of(c.model.tool.R) * arcsym::kDegPerRad;
   const Vec3 z = c.model.tool.R.col(2);
   std::printf(
       "\n\n  torch (electrode frame on the flange): xyz [%.4f, %.4f, %.4f] m, rpy [%.2f, "

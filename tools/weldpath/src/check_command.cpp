@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <optional>
 #include <stdexcept>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/firmware/config_file.hpp"
 #include "arcsym/firmware/path_validator.hpp"
 #include "arcsym/pipe_bride.hpp"
@@ -23,7 +23,6 @@ namespace weldpath {
 namespace {
 
 namespace fw = arcsym::firmware;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 void print_row(const char* label, const arcsym::Vec6& v, double scale, const char* fmt = " %8.2f") {
   std::printf("  %-26s", label);
@@ -200,17 +199,17 @@ int run_check(const CheckArgs& a) {
   const fw::ValidationFigures& f = v.figures();
   if (v.started()) {
     std::printf("  reachable: yes (start configuration from weldctl's home pose)\n");
-    print_row("start theta [deg]", v.start_theta().head<6>(), kDeg);
+    print_row("start theta [deg]", v.start_theta().head<6>(), arcsym::kDegPerRad);
   } else if (v.rejected()) {
     std::printf("  reachable: NO\n");
   }
   if (f.samples > 0) {
     std::printf("  over %u validated samples:\n", f.samples);
-    print_row("min limit margin [deg]", f.min_margin, kDeg);
-    print_row("max joint rate [deg/s]", f.max_rate, kDeg);
-    print_row("  limit [deg/s]", cfg.supervision.max_velocity, kDeg);
-    print_row("max joint accel [deg/s2]", f.max_acceleration, kDeg, " %8.1f");
-    print_row("  limit [deg/s2]", cfg.supervision.max_acceleration, kDeg, " %8.1f");
+    print_row("min limit margin [deg]", f.min_margin, arcsym::kDegPerRad);
+    print_row("max joint rate [deg/s]", f.max_rate, arcsym::kDegPerRad);
+    print_row("  limit [deg/s]", cfg.supervision.max_velocity, arcsym::kDegPerRad);
+    print_row("max joint accel [deg/s2]", f.max_acceleration, arcsym::kDegPerRad, " %8.1f");
+    print_row("  limit [deg/s2]", cfg.supervision.max_acceleration, arcsym::kDegPerRad, " %8.1f");
     std::printf(
         "  max tip error %.3g m, axis error %.3g rad, min rcond %.3g; largest step %.3g m, "
         "%.3g rad\n",

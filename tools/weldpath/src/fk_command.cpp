@@ -1,8 +1,8 @@
 #include "fk_command.hpp"
 
 #include <cstdio>
-#include <numbers>
 
+#include "arcsym/angles.hpp"
 #include "arcsym/kinematics.hpp"
 #include "cell_option.hpp"
 #include "cli_values.hpp"
@@ -22,7 +22,7 @@ void add_fk_command(CLI::App& app, FkArgs& a) {
 int run_fk(const FkArgs& a) {
   const arcsym::firmware::Cell cell = load_cell(a.cell);
   arcsym::Vec6 q = parse_vec6(a.theta, "--theta");
-  if (a.degrees) q *= std::numbers::pi / 180.0;
+  if (a.degrees) q *= arcsym::kRadPerDeg;
   arcsym::Pose T;
   if (a.flange) {
     T = arcsym::flange_frame(cell.model.chain, cell.model.tool, q);

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "arcsym/angles.hpp"
+
 namespace weldpath {
 
 using arcsym::Vec3;
@@ -114,7 +116,7 @@ SmoothPath::SmoothPath(std::vector<Knot> knots) {
   std::vector<Vec3> axes;
   for (const Knot& n : k) axes.push_back(n.point.q);
   chart_ = AxisChart::around(axes);
-  if (chart_.widest(axes) > 150.0 * std::numbers::pi / 180.0)
+  if (chart_.widest(axes) > arcsym::deg_to_rad(150.0))
     throw std::runtime_error(
         "the tool axis turns more than 150 degrees from its mean direction: split the path");
   std::vector<double> x;

@@ -8,12 +8,13 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include <unistd.h>
+
+#include "arcsym/angles.hpp"
 
 #include "cell_option.hpp"
 #include "cli_values.hpp"
@@ -22,8 +23,6 @@
 namespace weldpath {
 
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 template <typename V>
 nlohmann::json array_of(const V& v) {
@@ -95,7 +94,8 @@ void write_heat_map(const std::vector<PlacementEvaluation>& grid, int nx, const 
   std::snprintf(title, sizeof title,
                 "|W^{1/2}(theta_Lambda - theta_R)| at z = %.3f m, yaw = %.1f deg (%.0f ms cycle);"
                 " x: infeasible (margin %.1f deg, %d turns)",
-                b.z, b.yaw * kDeg, o.search_cycle_s * 1e3, o.margin * kDeg, o.check_turns);
+                b.z, b.yaw * arcsym::kDegPerRad, o.search_cycle_s * 1e3,
+                o.margin * arcsym::kDegPerRad, o.check_turns);
   std::ostringstream g;
   g << "set terminal pngcairo size 1000,820 font 'Sans,10'\n"
     << "set output " << gnuplot_quote(dir + "/objective.png") << "\n"
@@ -144,7 +144,7 @@ void write_history(const PlaceResult& r, const std::string& dir) {
 
 void print_deg(const char* label, const arcsym::Vec6& v) {
   std::printf("  %-26s", label);
-  for (int i = 0; i < 6; ++i) std::printf(" %8.2f", v(i) * kDeg);
+  for (int i = 0; i < 6; ++i) std::printf(" %8.2f", v(i) * arcsym::kDegPerRad);
   std::printf("\n");
 }
 
@@ -383,8 +383,10 @@ int run_place(const PlaceArgs& a) {
   const PlacementEvaluation& v = r.verified;
   const PlacementParams& b = r.best.params;
   std::printf("%s on %s: best placement x %.4f m, y %.4f m, z %.4f m, yaw %.2f deg",
-              path->name().c_str(), cell.name.c_str(), b.x, b.y, b.z, b.yaw * kDeg);
-  if (o.bounds.tilt) std::printf(", roll %.2f deg, pitch %.2f deg", b.roll * kDeg, b.pitch * kDeg);
+              path->name().c_str(), cell.name.c_str(), b.x, b.y, b.z, b.yaw * arcsym::kDegPerRad);
+  if (o.bounds.tilt)
+    std::printf(", roll %.2f deg, pitch %.2f deg", b.roll * arcsym::kDegPerRad,
+                b.pitch * arcsym::kDegPerRad);
   std::printf("\n  %d evaluations (%s) at %.3g ms, verified at %.3g ms (candidate %d); %.1f s\n",
               r.evaluations, r.algorithm.c_str(), a.search_cycle_ms, a.verify_cycle_ms,
               r.verify_attempts, r.wall_time_s);
@@ -393,8 +395,8 @@ int run_place(const PlaceArgs& a) {
   print_deg("min limit margin [deg]", v.joint_min_margin);
   std::printf("  objective |W^1/2 (theta_Lambda - theta_R)| %.4f (search %.4f)\n", v.objective,
               r.best.objective);
-  std::printf("  minimum joint-limit margin %.2f deg (required %.2f deg)\n", v.min_margin * kDeg,
-              o.margin * kDeg);
+  std::printf("  minimum joint-limit margin %.2f deg (required %.2f deg)\n",
+              v.min_margin * arcsym::kDegPerRad, o.margin * arcsym::kDegPerRad);
   std::printf("  consecutive turns within limits: %d of %d\n", v.turns_within_limits,
               o.check_turns);
   std::printf("  cyclic error per turn [rad]:");

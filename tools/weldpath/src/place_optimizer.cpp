@@ -15,6 +15,8 @@
 
 #include <nlopt.hpp>
 
+#include "arcsym/angles.hpp"
+
 #include "cli_values.hpp"
 
 namespace weldpath {
@@ -82,8 +84,6 @@ SimulationOptions placement_simulation_options(const PlaceOptions& o, const Plac
 }
 
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
   char buf[160];
@@ -181,8 +181,8 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
     int joint = 0;
     e.joint_min_margin.minCoeff(&joint);
     why.push_back("joint " + std::to_string(joint + 1) +
-                  fmt(" comes within %.1f deg of a limit (margin %.1f deg); ", e.min_margin * kDeg,
-                      margin * kDeg) +
+                  fmt(" comes within %.1f deg of a limit (margin %.1f deg); ",
+                      e.min_margin * arcsym::kDegPerRad, margin * arcsym::kDegPerRad) +
                   std::to_string(e.turns_within_limits) + " turn(s) inside");
   }
   double worst_cyclic = 0.0;

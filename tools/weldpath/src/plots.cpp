@@ -4,16 +4,15 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "arcsym/angles.hpp"
+
 namespace weldpath {
 
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 /// Rows handed to gnuplot per line: two per pixel column of a panel (each is under 700 pixels
 /// wide), so the line looks the same as with every row; gnuplot's pngcairo time grows with the
@@ -105,7 +104,7 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
     << "set multiplot layout 3,2 title " << gnuplot_quote(title) << "\n"
     << "set grid\nset xlabel 't [s]'\nset key top right font ',8'\n";
   for (int j = 0; j < 6; ++j) {
-    const double lo = limits.min(j) * kDeg, hi = limits.max(j) * kDeg;
+    const double lo = limits.min(j) * arcsym::kDegPerRad, hi = limits.max(j) * arcsym::kDegPerRad;
     const double span = hi - lo;
     g << "set ylabel 'theta" << j + 1
       << " [deg]'\n"
@@ -113,11 +112,11 @@ void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimit
       << "set yrange [* < " << lo - 0.08 * span << " : " << hi + 0.08 * span << " < *]\n"
       << "plot ";
     for (std::size_t s = 0; s < series.size(); ++s) {
-      g << gnuplot_quote(data[s]->file) << " using 1:($" << j + 2 << "*" << kDeg
+      g << gnuplot_quote(data[s]->file) << " using 1:($" << j + 2 << "*" << arcsym::kDegPerRad
         << ") with lines lw 2 title " << gnuplot_quote(series[s].label) << ", ";
     }
     g << lo << " with lines dt 2 lc rgb 'red' title 'limits', " << hi
-      << " with lines dt 2 lc rgb 'red' notitle, " << theta_bar(j) * kDeg
+      << " with lines dt 2 lc rgb 'red' notitle, " << theta_bar(j) * arcsym::kDegPerRad
       << " with lines dt 3 lc rgb 'gray40' title 'theta-bar'\n";
   }
   g << "unset multiplot\n";

@@ -9,6 +9,8 @@
 
 #include <toml++/toml.h>
 
+#include "arcsym/angles.hpp"
+
 #include "toml_reader.hpp"
 
 namespace weldpath {
@@ -19,7 +21,6 @@ using arcsym::firmware::detail::TomlReader;
 namespace {
 
 constexpr double kMm = 1e-3;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// mm -> m, deg -> rad readers on top of TomlReader's checked numbers.
 struct Reader {
@@ -32,9 +33,9 @@ struct Reader {
     out = v * kMm;
   }
   void deg(const char* key, double& out, double lo, double hi) {
-    double v = out / kDeg;
+    double v = out / arcsym::kRadPerDeg;
     r.number(t, sec, key, v, lo, hi);
-    out = v * kDeg;
+    out = arcsym::deg_to_rad(v);
   }
   void mm3(const char* key, Vec3& out) {
     Vec3 v = out / kMm;

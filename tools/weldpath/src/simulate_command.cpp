@@ -5,12 +5,13 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include <unistd.h>
+
+#include "arcsym/angles.hpp"
 
 #include "cell_option.hpp"
 #include "cli_values.hpp"
@@ -52,7 +53,7 @@ std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::firmwar
 
 void print_vec_deg(const char* label, const arcsym::Vec6& v) {
   std::printf("  %-22s", label);
-  for (int i = 0; i < 6; ++i) std::printf(" %8.2f", v(i) * 180.0 / std::numbers::pi);
+  for (int i = 0; i < 6; ++i) std::printf(" %8.2f", arcsym::rad_to_deg(v(i)));
   std::printf("\n");
 }
 

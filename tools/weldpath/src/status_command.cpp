@@ -1,8 +1,9 @@
 #include "status_command.hpp"
 
 #include <cstdio>
-#include <numbers>
 #include <stdexcept>
+
+#include "arcsym/angles.hpp"
 
 #include "client.hpp"
 
@@ -14,7 +15,7 @@ namespace {
 
 void row(const char* label, const std::array<double, 6>& v) {
   std::printf("  %-20s", label);
-  for (double x : v) std::printf(" %8.2f", x * 180.0 / std::numbers::pi);
+  for (double x : v) std::printf(" %8.2f", arcsym::rad_to_deg(x));
   std::printf("\n");
 }
 
@@ -51,7 +52,7 @@ void print_status(const std::string& peer, const fw::protocol::StatusMessage& m)
   std::printf(
       "  virtual joint %.2f deg; tip error %.2e m (max %.2e m), axis error %.2e rad, "
       "rcond %.3g\n",
-      s.virtual_joint * 180.0 / std::numbers::pi, s.position_error_m, s.max_position_error_m,
+      arcsym::rad_to_deg(s.virtual_joint), s.position_error_m, s.max_position_error_m,
       s.axis_error_rad, s.rcond);
   cycle_line(s);
 }

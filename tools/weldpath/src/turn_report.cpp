@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <numbers>
+
+#include "arcsym/angles.hpp"
 
 namespace weldpath {
 
@@ -18,7 +19,7 @@ std::string format(const char* fmt, auto... args) {
 
 std::string turn_line(std::size_t turn, const TurnFigures& f) {
   const std::string margin =
-      format("closest to a joint limit %.2f deg%s", f.min_margin_rad * 180.0 / std::numbers::pi,
+      format("closest to a joint limit %.2f deg%s", arcsym::rad_to_deg(f.min_margin_rad),
              f.limits_respected ? "" : " (LIMIT MARGIN EXCEEDED)");
   if (turn <= 1)
     return format(
