@@ -5,6 +5,7 @@
 add_library(arcsym_firmware STATIC
   src/cell.cpp
   src/controller_status.cpp
+  src/path_step.cpp
   src/supervisor.cpp
   src/timing_histogram.cpp
   src/weld_controller.cpp

@@ -153,9 +153,9 @@ bool PathValidator::solve_start(const PathSample& base, std::uint32_t index) {
     return false;
   }
   start_theta_ = ik.theta;
-  theta_ = th;
-  virtual_ = ik.theta(6);
-  rate_.setZero();  // the cycle's approach ends at rest
+  motion_.theta = th;
+  motion_.virtual_joint = ik.theta(6);
+  motion_.rate.setZero();  // the cycle's approach ends at rest
   figures_.min_margin = limit_margins(core_.config.model.limits, th);
   started_ = true;
   return true;
@@ -200,17 +200,14 @@ void PathValidator::explain_stop(StopReason why, std::uint32_t index, const Vec6
 bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool last,
                             RingSample& out) {
   if (!started_ && !solve_start(base, index)) return false;
-  // What WeldController::step_path does with this sample, in the same order.
-  Vec7 state;
-  state.head<6>() = theta_;
-  state(6) = virtual_;
-  const CycleResult r = control_cycle(core_, state, base);
-  const Vec6 next = r.theta_next.head<6>();
-  const Vec6 rate = (next - theta_) / dt_;
-  const Vec6 accel = (rate - rate_) / dt_;
-  const StopReason why = check_command(limits_, band_, theta_, rate_, next, r, dt_);
-  if (why != StopReason::none) {
-    explain_stop(why, index, next, rate, accel, r);
+  // The step WeldController::step_path will take with this sample.
+  const PathStep step = plan_path_step(core_, limits_, band_, motion_, base, dt_);
+  const CycleResult& r = step.core;
+  const Vec6& next = step.next;
+  const Vec6& rate = step.rate;
+  const Vec6 accel = (rate - motion_.rate) / dt_;
+  if (step.verdict != StopReason::none) {
+    explain_stop(step.verdict, index, next, rate, accel, r);
     return false;
   }
   if (r.position_error > tol_.max_position_error || r.axis_error > tol_.max_axis_error) {
@@ -227,9 +224,7 @@ bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool la
   f.max_axis_error = std::max(f.max_axis_error, r.axis_error);
   f.min_rcond = std::min(f.min_rcond, r.rcond);
   ++f.samples;
-  rate_ = rate;
-  theta_ = next;
-  virtual_ = r.theta_next(6);
+  take_path_step(motion_, step);
   out.sample = base;
   out.index = index;
   out.last = last;

@@ -41,10 +41,10 @@ void WeldController::enter(ControllerState s) {
 }
 
 void WeldController::enable(const hal::CycleFeedback& fb) {
-  for (int i = 0; i < 6; ++i) theta_(i) = fb.axes[static_cast<std::size_t>(i)].position_rad;
-  rate_.setZero();
+  for (int i = 0; i < 6; ++i) motion_.theta(i) = fb.axes[static_cast<std::size_t>(i)].position_rad;
+  motion_.rate.setZero();
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
-    status_.theta[i] = theta_(static_cast<int>(i));  // the first targets the loop publishes
+    status_.theta[i] = motion_.theta(static_cast<int>(i));  // the first targets the loop publishes
     status_.actual[i] = fb.axes[i].position_rad;
   }
   enter(ControllerState::idle);
@@ -68,8 +68,8 @@ void WeldController::stop_here(StopReason r, double value) {
   // published last. Holding here instead would publish a zero rate for one cycle between the
   // run's rate and the ramp's (an acceleration of rate / dt, beyond the limits at speed).
   begin_stop(r, value);
-  controlled_stop_step(band_, cfg_.supervision.stop_deceleration, cfg_.controller.dt, theta_,
-                       rate_);
+  controlled_stop_step(band_, cfg_.supervision.stop_deceleration, cfg_.controller.dt, motion_.theta,
+                       motion_.rate);
 }
 
 void WeldController::enter_fault(StopReason r, std::uint8_t node, std::uint16_t code) {
@@ -77,7 +77,7 @@ void WeldController::enter_fault(StopReason r, std::uint8_t node, std::uint16_t 
   status_.fault_node = node;
   status_.fault_code = code;
   log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), node, code, 0.0, run_phase()});
-  rate_.setZero();
+  motion_.rate.setZero();
   enter(ControllerState::fault);
 }
 
@@ -86,10 +86,10 @@ void WeldController::handle_command(const CommandRequest& c) {
   const bool ok_start = c.command == Command::start && status_.state == ControllerState::idle;
   const bool ok_stop = c.command == Command::stop && status_.state == ControllerState::running;
   if (ok_start) {
-    approach_from_.head<6>() = theta_;
-    approach_from_(6) = virtual_;
+    approach_from_.head<6>() = motion_.theta;
+    approach_from_(6) = motion_.virtual_joint;
     approach_to_ = c.start_theta;
-    approach_steps_ = approach_cycles(cfg_, theta_, approach_to_.head<6>());
+    approach_steps_ = approach_cycles(cfg_, motion_.theta, approach_to_.head<6>());
     approach_k_ = 0;
     phase_ = Phase::approach;
     status_.approach_cycles = 0;
@@ -117,9 +117,9 @@ void WeldController::handle_command(const CommandRequest& c) {
 
 void WeldController::step_approach() {
   if (approach_k_ >= approach_steps_) {
-    theta_ = approach_to_.head<6>();
-    virtual_ = approach_to_(6);
-    rate_.setZero();
+    motion_.theta = approach_to_.head<6>();
+    motion_.virtual_joint = approach_to_(6);
+    motion_.rate.setZero();
     phase_ = Phase::path;
     step_path();
     return;
@@ -131,15 +131,15 @@ void WeldController::step_approach() {
       approach_from_.head<6>() + s * (approach_to_.head<6>() - approach_from_.head<6>());
   // The same joint band, velocity and acceleration checks as the path's commands: a start
   // outside the band, or an approach too fast for the limits, stops here.
-  const StopReason why = next.allFinite() ? check_motion(cfg_.supervision, band_, theta_, rate_,
-                                                         next, cfg_.controller.dt)
+  const StopReason why = next.allFinite() ? check_motion(cfg_.supervision, band_, motion_.theta,
+                                                         motion_.rate, next, cfg_.controller.dt)
                                           : StopReason::bad_sample;
   if (why != StopReason::none) {
     stop_here(why, 0.0);  // the offending command is never published
     return;
   }
-  rate_ = (next - theta_) / cfg_.controller.dt;
-  theta_ = next;
+  motion_.rate = (next - motion_.theta) / cfg_.controller.dt;
+  motion_.theta = next;
 }
 
 void WeldController::step_path() {
@@ -151,31 +151,25 @@ void WeldController::step_path() {
     stop_here(complete ? StopReason::path_complete : StopReason::path_underrun, 0.0);
     return;
   }
-  Vec7 state;
-  state.head<6>() = theta_;
-  state(6) = virtual_;
-  const CycleResult r = control_cycle(core_, state, rs.sample);
-  const Vec6 next = r.theta_next.head<6>();
+  const PathStep step =
+      plan_path_step(core_, cfg_.supervision, band_, motion_, rs.sample, cfg_.controller.dt);
+  const CycleResult& r = step.core;
   status_.rcond = r.rcond;
   status_.position_error_m = r.position_error;
   status_.axis_error_rad = r.axis_error;
   status_.max_position_error_m = std::max(status_.max_position_error_m, r.position_error);
-  const StopReason why =
-      check_command(cfg_.supervision, band_, theta_, rate_, next, r, cfg_.controller.dt);
-  if (why != StopReason::none) {
-    stop_here(why, r.rcond);  // the offending command is never published
+  if (step.verdict != StopReason::none) {
+    stop_here(step.verdict, r.rcond);  // the offending command is never published
     return;
   }
-  rate_ = (next - theta_) / cfg_.controller.dt;
-  theta_ = next;
-  virtual_ = r.theta_next(6);
+  take_path_step(motion_, step);
   status_.path_index = rs.index + 1;
   if (rs.last) begin_stop(StopReason::path_complete, 0.0);
 }
 
 TickOutput WeldController::output(bool quick_stop) const {
   TickOutput o;
-  for (std::size_t i = 0; i < hal::kAxes; ++i) o.targets[i] = theta_(static_cast<int>(i));
+  for (std::size_t i = 0; i < hal::kAxes; ++i) o.targets[i] = motion_.theta(static_cast<int>(i));
   o.quick_stop = quick_stop;
   return o;
 }
@@ -193,7 +187,7 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
                   why == StopReason::bus_error ? static_cast<std::uint16_t>(fault->detail)
                                                : fault->emcy_code);
     } else {
-      const StopReason why = check_feedback(cfg_.supervision, fb, theta_);
+      const StopReason why = check_feedback(cfg_.supervision, fb, motion_.theta);
       if (why != StopReason::none) {
         std::uint8_t node = 0;
         for (std::size_t i = 0; i < hal::kAxes; ++i)
@@ -216,23 +210,23 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
       break;
     case ControllerState::stopping:
       if (controlled_stop_step(band_, cfg_.supervision.stop_deceleration, cfg_.controller.dt,
-                               theta_, rate_)) {
+                               motion_.theta, motion_.rate)) {
         ring_.clear();
         enter(ControllerState::idle);
       }
       break;
     default:  // boot, configured, idle, fault: hold
-      rate_.setZero();
+      motion_.rate.setZero();
       break;
   }
 
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
     const int j = static_cast<int>(i);
-    status_.theta[i] = theta_(j);
-    status_.margin[i] = std::min(theta_(j) - cfg_.controller.model.limits.min(j),
-                                 cfg_.controller.model.limits.max(j) - theta_(j));
+    status_.theta[i] = motion_.theta(j);
+    status_.margin[i] = std::min(motion_.theta(j) - cfg_.controller.model.limits.min(j),
+                                 cfg_.controller.model.limits.max(j) - motion_.theta(j));
   }
-  status_.virtual_joint = virtual_;
+  status_.virtual_joint = motion_.virtual_joint;
   return output(status_.state == ControllerState::fault && before != ControllerState::fault);
 }
 

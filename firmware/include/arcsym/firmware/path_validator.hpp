@@ -18,6 +18,7 @@
 
 #include "arcsym/controller.hpp"
 #include "arcsym/firmware/path_ring.hpp"
+#include "arcsym/firmware/path_step.hpp"
 #include "arcsym/firmware/supervisor.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
 
@@ -112,8 +113,8 @@ class PathValidator {
   /// the cycle commands after executing the same samples from start_theta().
   Vec7 dry_run_theta() const {
     Vec7 t;
-    t.head<6>() = theta_;
-    t(6) = virtual_;
+    t.head<6>() = motion_.theta;
+    t(6) = motion_.virtual_joint;
     return t;
   }
   /// The cycle period the path is judged at [s].
@@ -153,9 +154,7 @@ class PathValidator {
   bool have_last_ = false;
   Vec3 x_hint_ = Vec3::UnitX();  ///< previous frame's x axis (parallel transport)
   std::uint32_t inputs_ = 0;     ///< samples received
-  Vec6 theta_ = Vec6::Zero();    ///< dry run state, as WeldController keeps it
-  double virtual_ = 0.0;
-  Vec6 rate_ = Vec6::Zero();
+  CommandedMotion motion_;       ///< dry run state, as WeldController keeps it
   ValidationFigures figures_;
   PathFault fault_ = PathFault::none;
   std::uint32_t fault_index_ = 0;

@@ -20,6 +20,7 @@
 #include "arcsym/firmware/controller_status.hpp"
 #include "arcsym/firmware/log_ring.hpp"
 #include "arcsym/firmware/path_ring.hpp"
+#include "arcsym/firmware/path_step.hpp"
 #include "arcsym/firmware/supervisor.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
 
@@ -81,9 +82,7 @@ class WeldController {
   WeldLogRing& log_;
   ControllerStatus status_;
 
-  Vec6 theta_ = Vec6::Zero();  ///< commanded joints
-  double virtual_ = 0.0;       ///< theta7: lives only here
-  Vec6 rate_ = Vec6::Zero();   ///< commanded joint rate of the last cycle
+  CommandedMotion motion_;  ///< commanded joints, virtual joint and rate
   Phase phase_ = Phase::approach;
   Vec7 approach_from_ = Vec7::Zero();
   Vec7 approach_to_ = Vec7::Zero();
