@@ -34,7 +34,9 @@ target_link_libraries(arcsym_firmware_config PUBLIC arcsym_firmware PRIVATE $<BU
 # weldctl itself: threads, the hard-timed loop, heap accounting.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/weldctl_main.cpp)
   find_package(Threads REQUIRED)
-  add_executable(weldctl src/weldctl_main.cpp src/weldctl_app.cpp src/cycle_loop.cpp
+  add_executable(weldctl src/weldctl_main.cpp src/weldctl_app.cpp src/weldctl_bus.cpp
+                         src/weldctl_self_test.cpp src/weldctl_log.cpp src/weldctl_report.cpp
+                         src/cycle_loop.cpp
                          src/realtime_setup.cpp src/heap_counter.cpp)
   target_link_libraries(weldctl PRIVATE arcsym_firmware_config $<TARGET_NAME_IF_EXISTS:arcsym_firmware_intake>
                         Threads::Threads arcsym_rt_rules)

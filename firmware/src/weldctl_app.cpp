@@ -8,149 +8,33 @@
 #include <cstdarg>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 #include <thread>
-
-#include <linux/can/error.h>
 
 #include "arcsym/firmware/cycle_loop.hpp"
 #include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/firmware/realtime_setup.hpp"
-#include "arcsym/hal/bus_load.hpp"
-#include "arcsym/hal/sim/sim_drive_bus.hpp"
-#include "arcsym/hal/socketcan/socketcan_drive_bus.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "weldctl_bus.hpp"
+#include "weldctl_log.hpp"
+#include "weldctl_report.hpp"
+#include "weldctl_self_test.hpp"
 
 namespace arcsym::firmware {
 
+// weldctl's parts: the bus, the self-test, the log text, the bench report.
+using app::check_bus_load;
+using app::feed_pipe_bride;
+using app::kSelfTestStartToken;
+using app::open_drive_bus;
+using app::pipe_bride_start;
+using app::print_log;
+using app::self_test_verdict;
+using app::SelfTestWatch;
+using app::watch_self_test;
+using app::WeldctlBus;
+using app::write_json;
+using app::write_trace;
+
 namespace {
-
-hal::canopen::MasterConfig master_config(const WeldctlConfig& c) {
-  hal::canopen::MasterConfig m;
-  m.joints = c.bus.encoders;
-  m.node_ids = c.bus.node_ids;
-  m.drives = c.bus.drives;  // the cell's PDO layout, drive-side limits, quick stop, identity
-  m.cycle_ns = static_cast<std::int64_t>(c.controller.dt * 1e9 + 0.5);
-  m.producer_heartbeat_ms = c.bus.heartbeat_ms;
-  m.consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
-  // The drives watch the master's heartbeat with the same period and timeout.
-  m.master_heartbeat_ms = c.bus.heartbeat_ms;
-  m.drive_consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
-  m.bitrate_bps = c.bus.bitrate;
-  m.bus_kind = c.bus.interface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
-  return m;
-}
-
-/// Prints the bus-load report; false when the configuration must be refused.
-bool check_bus_load(const WeldctlConfig& c) {
-  if (c.bus.interface == "sim") {
-    std::printf("weldctl: bus: in-process simulated drives (no CAN, no bus load)\n");
-    return true;
-  }
-  // The master's own traffic model: the cell's PDO lengths, SYNC, every heartbeat.
-  const hal::canopen::MasterConfig m = master_config(c);
-  const hal::BusLoadConfig lc = hal::canopen::bus_load_config(m);
-  hal::FrameClass classes[8];
-  const std::size_t n = hal::canopen::master_traffic(m, classes);
-  const hal::BusLoad load = hal::compute_bus_load(lc, std::span<const hal::FrameClass>(classes, n));
-  char text[512];
-  hal::format_bus_load(lc, load, text, sizeof text);
-  std::printf("weldctl: bus %s: %s\n", c.bus.interface.c_str(), text);
-  return load.acceptable;
-}
-
-/// " (the CAN transport failed)" or " (CAN error frame: bus-off, class 0x...)" for a bus
-/// error's code (the CAN error class; 0: the transport itself).
-void describe_bus_error(char* out, std::size_t size, std::uint32_t error_class) {
-  if (error_class == 0)
-    std::snprintf(out, size, " (the CAN transport failed)");
-  else
-    std::snprintf(out, size, " (CAN error frame%s, class 0x%03x)",
-                  (error_class & CAN_ERR_BUSOFF) ? ": bus-off" : "", error_class);
-}
-
-void print_log(const LogRecord& r, double dt) {
-  const double t = static_cast<double>(r.cycle) * dt;
-  switch (r.kind) {
-    case LogKind::state_change:
-      std::fprintf(stderr, "weldctl: [%9.3f s] state %s -> %s\n", t,
-                   to_string(static_cast<ControllerState>(r.a)),
-                   to_string(static_cast<ControllerState>(r.b)));
-      break;
-    case LogKind::stop: {
-      const auto why = static_cast<StopReason>(r.a);
-      char detail[80] = "";
-      if (why == StopReason::bus_error)
-        describe_bus_error(detail, sizeof detail, r.code);
-      else if (r.b != 0xFF && r.b != 0)
-        std::snprintf(detail, sizeof detail, " (node %u, code 0x%04x)", r.b, r.code);
-      std::fprintf(stderr, "weldctl: [%9.3f s] stop: %s%s%s\n", t, to_string(why), detail,
-                   r.phase == RunPhase::approach ? " during the approach" : "");
-      break;
-    }
-    case LogKind::drive_fault:
-      std::fprintf(stderr, "weldctl: [%9.3f s] drive fault: node %u code 0x%04x\n", t, r.a, r.code);
-      break;
-    case LogKind::path_started:
-      std::fprintf(stderr, "weldctl: [%9.3f s] path started (%u samples%s)\n", t, r.code,
-                   r.code ? "" : ", streamed");
-      break;
-    case LogKind::path_done:
-      std::fprintf(stderr, "weldctl: [%9.3f s] path complete: %u samples, max tip error %.3g m\n",
-                   t, r.code, r.value);
-      break;
-    case LogKind::command_refused:
-      std::fprintf(stderr, "weldctl: [%9.3f s] command %u refused in state %s\n", t, r.a,
-                   to_string(static_cast<ControllerState>(r.b)));
-      break;
-  }
-}
-
-void write_trace(FILE* f, const TraceRecord& r, double dt) {
-  // Columns 2-8 as in weldpath's trajectory.csv; %.17g carries every bit of a double.
-  std::fprintf(f, "%.6f", static_cast<double>(r.cycle) * dt);
-  for (double v : r.theta) std::fprintf(f, ",%.17g", v);
-  std::fprintf(f, ",%.17g", r.virtual_joint);
-  for (double v : r.actual) std::fprintf(f, ",%.17g", v);
-  std::fprintf(f, ",%u,%s\n", r.path_index, to_string(r.state));
-}
-
-/// Bench feeder: streams pipe-bride samples into the ring for as long as the run lasts. The
-/// path speeds up from rest over one second (a cosine ramp of the path parameter's rate), as a
-/// real weld does, so the first cycles respect the acceleration limits.
-void feed_pipe_bride(WeldPathRing& ring, const WeldctlConfig& cfg, const std::atomic<bool>& stop) {
-  const PipeBride p;
-  const double dt = cfg.controller.dt, ramp_s = 1.0;
-  std::uint32_t k = 0;
-  double tau = 0.0;
-  while (!stop.load(std::memory_order_relaxed)) {
-    int pushed = 0;
-    while (ring.free_slots() > 0 && pushed < 1024) {
-      const double t = k * dt;
-      const double speed = t >= ramp_s ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * t / ramp_s);
-      PathSample s = pipe_bride_sample(p, tau);
-      s.twist *= speed;
-      if (!ring.push({to_base_frame(cfg.placement, s), k, false})) break;
-      tau += speed * dt;
-      ++k;
-      ++pushed;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-}
-
-/// The configuration at the pipe-bride's first sample at the configured placement, solved from
-/// the configured home pose (virtual joint 0); false when it is unreachable.
-bool pipe_bride_start(const WeldctlConfig& cfg, Vec7& out) {
-  const Controller core = make_controller(cfg.controller);
-  Vec7 seed;
-  seed << cfg.home, 0.0;
-  const IkResult ik = solve_initial_configuration(
-      core, to_base_frame(cfg.placement, pipe_bride_sample(PipeBride{}, 0.0)).pose, seed);
-  out = ik.theta;
-  return ik.converged;
-}
 
 /// A failure before the cycle runs: the message on stderr as ever and, in self-test mode, the
 /// verdict line the health check records. Returns `status`.
@@ -172,173 +56,7 @@ bool is_loopback(const std::string& address) {
   return ::inet_pton(AF_INET, address.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
 }
 
-constexpr std::uint32_t kSelfTestStartToken = 1;
-constexpr std::uint32_t kSelfTestStopToken = 2;
-
-/// What the self-test's watcher saw. Written by the watcher thread, read after it is joined.
-struct SelfTestWatch {
-  std::uint32_t samples_needed = 0;
-  std::uint32_t approach_planned = 0;  ///< cycles
-  double deadline_s = 0.0;             ///< from the cycle's start
-  bool stop_posted = false;
-  bool finished = false;  ///< idle again after the start, or fault
-  bool deadline_passed = false;
-  ControllerStatus at_deadline;
-  bool interrupted = false;  ///< quit (a signal) before the run finished
-};
-
-/// The self-test's watcher, on an ordinary thread while the cycle runs (no heap, no text I/O):
-/// posts the operator stop once enough samples were followed, ends the run once the controller
-/// is idle again (or in fault), and gives up at the deadline (a stop, then at most two seconds
-/// for it).
-void watch_self_test(SelfTestWatch& w, const StatusBoard& board, CommandMailbox& mailbox,
-                     std::atomic<bool>& quit) {
-  using clock = std::chrono::steady_clock;
-  const clock::time_point t0 = clock::now();
-  const auto deadline =
-      t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(w.deadline_s));
-  const auto give_up = deadline + std::chrono::seconds(2);
-  ControllerStatus s;
-  while (!quit.load()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (!board.read(s)) continue;
-    const bool started = s.last_token >= kSelfTestStartToken;
-    if (s.state == ControllerState::fault || (started && s.state == ControllerState::idle)) {
-      w.finished = true;
-      break;
-    }
-    const bool overdue = clock::now() > deadline;
-    if (overdue && !w.deadline_passed) {
-      w.deadline_passed = true;
-      w.at_deadline = s;
-    }
-    if (!w.stop_posted && s.state == ControllerState::running &&
-        (s.path_index >= w.samples_needed || overdue))
-      w.stop_posted = mailbox.post({Command::stop, 0, kSelfTestStopToken, Vec7::Zero()});
-    if (clock::now() > give_up) break;
-  }
-  if (!w.finished && !w.deadline_passed) {
-    w.interrupted = true;
-    return;
-  }
-  // Hold a little at rest: a fault right after the stop (a drive that cannot hold) still counts.
-  if (w.finished) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  quit.store(true);
-}
-
-/// Where in the run the controller was: "during the approach (cycle a of A)" or "during the
-/// path after N samples".
-void describe_phase(char* out, std::size_t size, const ControllerStatus& s,
-                    std::uint32_t approach_planned) {
-  if (s.path_cycles == 0)
-    std::snprintf(out, size, "during the approach (cycle %u of %u)", s.approach_cycles,
-                  approach_planned);
-  else
-    std::snprintf(out, size, "during the path after %u samples", s.path_index);
-}
-
-/// The verdict: prints the one line and returns the exit status (0, 5 or 6).
-int self_test_verdict(const WeldctlConfig& cfg, const AppOptions& opts, const SelfTestWatch& w,
-                      const ControllerStatus& st, std::uint64_t heap) {
-  const double dt = cfg.controller.dt;
-  char phase[96];
-  describe_phase(phase, sizeof phase, st, w.approach_planned);
-  char why[256];
-  int status = 6;
-  if (st.state == ControllerState::fault) {
-    status = 5;
-    char detail[96] = "";
-    if (st.last_stop == StopReason::following_error)
-      std::snprintf(detail, sizeof detail, " beyond %.3g rad",
-                    cfg.supervision.max_following_error_rad);
-    else if (st.last_stop == StopReason::bus_error)  // names no drive
-      describe_bus_error(detail, sizeof detail, st.fault_code);
-    else if (st.fault_node != 0)
-      std::snprintf(detail, sizeof detail, " on node %u (code 0x%04x)", st.fault_node,
-                    st.fault_code);
-    std::snprintf(why, sizeof why, "controller fault: %s%s %s", to_string(st.last_stop), detail,
-                  phase);
-  } else if (w.deadline_passed) {
-    char then[96];
-    describe_phase(then, sizeof then, w.at_deadline, w.approach_planned);
-    std::snprintf(why, sizeof why,
-                  "deadline passed (%.1f s) in state %s %s, %u of %u samples followed",
-                  w.deadline_s, to_string(w.at_deadline.state), then, w.at_deadline.path_index,
-                  w.samples_needed);
-  } else if (w.interrupted) {
-    std::snprintf(why, sizeof why, "interrupted in state %s %s", to_string(st.state), phase);
-  } else if (st.state != ControllerState::idle) {
-    std::snprintf(why, sizeof why, "ended in state %s, not idle", to_string(st.state));
-  } else if (st.last_stop != StopReason::operator_stop) {
-    std::snprintf(why, sizeof why, "stopped by the supervisor: %s %s", to_string(st.last_stop),
-                  phase);
-  } else if (st.path_cycles == 0 || st.path_index < w.samples_needed) {
-    std::snprintf(why, sizeof why, "followed %u of %u samples", st.path_index, w.samples_needed);
-  } else if (heap != 0) {
-    std::snprintf(why, sizeof why, "%" PRIu64 " heap allocations during the run (must be 0)", heap);
-  } else {
-    std::printf(
-        "weldctl: self-test passed: approach %u cycles (%.2f s), path %u cycles, %u samples "
-        "followed (%.2f s of %.3g s asked), max tip error %.3g m, %" PRIu64
-        " overruns, heap allocations during the run: %" PRIu64 "\n",
-        st.approach_cycles, st.approach_cycles * dt, st.path_cycles, st.path_index,
-        st.path_index * dt, opts.self_test_s, st.max_position_error_m, st.stats.overruns, heap);
-    std::fflush(stdout);
-    return 0;
-  }
-  print_self_test_failure(why);
-  return status;
-}
-
-void write_histogram(FILE* f, const char* name, const TimingHistogram& h) {
-  std::fprintf(f,
-               "  \"%s\": {\"count\": %" PRIu64 ", \"p50_ns\": %" PRIu64 ", \"p99_ns\": %" PRIu64
-               ", \"p999_ns\": %" PRIu64 ", \"max_ns\": %" PRIu64 ", \"overflow\": %" PRIu64
-               ", \"bin_ns\": %u, \"bins\": [",
-               name, h.count(), h.percentile_ns(0.5), h.percentile_ns(0.99), h.percentile_ns(0.999),
-               h.max_ns(), h.overflow(), TimingHistogram::kBinNs);
-  bool first = true;
-  for (std::uint32_t i = 0; i < TimingHistogram::kBins; ++i) {
-    if (h.bin(i) == 0) continue;
-    std::fprintf(f, "%s[%u, %" PRIu64 "]", first ? "" : ", ", i, h.bin(i));
-    first = false;
-  }
-  std::fprintf(f, "]}");
-}
-
-bool write_json(const std::string& path, const WeldctlConfig& cfg, const LoopTiming& t,
-                const RealtimeReport& rt, std::uint64_t heap, const ControllerStatus& st) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return false;
-  std::fprintf(f, "{\n  \"program\": \"weldctl --bench-cycle\",\n  \"period_ns\": %" PRId64 ",\n",
-               static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5));
-  std::fprintf(f,
-               "  \"cycles\": %" PRIu64 ",\n  \"overruns\": %" PRIu64
-               ",\n  \"missed_releases\": %" PRIu64 ",\n",
-               t.cycles, t.overruns, t.missed_releases);
-  std::fprintf(f, "  \"cpu\": %d,\n  \"pinned\": %s,\n  \"sched_fifo\": %s,\n  \"priority\": %d,\n",
-               cfg.cpu, rt.pinned ? "true" : "false", rt.fifo ? "true" : "false", rt.priority);
-  std::fprintf(f, "  \"memory_locked\": %s,\n  \"heap_allocations\": %" PRIu64 ",\n",
-               rt.memory_locked ? "true" : "false", heap);
-  std::fprintf(f, "  \"state\": \"%s\",\n  \"last_stop\": \"%s\",\n  \"path_samples\": %u,\n",
-               to_string(st.state), to_string(st.last_stop), st.path_index);
-  write_histogram(f, "latency", t.latency);
-  std::fprintf(f, ",\n");
-  write_histogram(f, "compute", t.compute);
-  std::fprintf(f, "\n}\n");
-  return std::fclose(f) == 0;
-}
-
 }  // namespace
-
-void print_self_test_failure(const char* reason) {
-  char line[400];
-  std::snprintf(line, sizeof line, "weldctl: self-test failed: %s", reason);
-  for (char* c = line; *c; ++c)
-    if (static_cast<unsigned char>(*c) < 0x20) *c = ' ';
-  std::printf("%s\n", line);
-  std::fflush(stdout);
-}
 
 int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic<bool>& quit) {
   WeldctlConfig cfg = cfg_in;
@@ -396,27 +114,14 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   // last, just before the cycle: from the first heartbeat the master sends, the drives watch
   // for the next one (0x1016), and every start-up step between bring-up and the cycle (memory
   // locking, threads, the self-test's first samples) would count against their consumer time.
-  std::unique_ptr<hal::sim::SimDriveBus> sim;
-  std::unique_ptr<hal::socketcan::SocketCanDriveBus> can;
-  hal::DriveBus* bus = nullptr;
+  WeldctlBus drive_bus;
+  char open_error[320];
+  if (!open_drive_bus(cfg, drive_bus, open_error, sizeof open_error))
+    return fail_start(opts, 4, "%s", open_error);
+  hal::DriveBus* const bus = drive_bus.bus;
+  hal::socketcan::SocketCanDriveBus* const can = drive_bus.can.get();  // null: simulated drives
+  const hal::sim::SimConfig& sc = drive_bus.sim_config;
   hal::CycleFeedback fb0;
-  hal::sim::SimConfig sc;
-  if (cfg.bus.interface == "sim") {
-    sc.joints = cfg.bus.encoders;
-    sc.node_ids = cfg.bus.node_ids;
-    for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
-    sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5);
-    sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
-    sim = std::make_unique<hal::sim::SimDriveBus>(sc);
-    bus = sim.get();
-  } else {
-    can = std::make_unique<hal::socketcan::SocketCanDriveBus>();
-    const hal::socketcan::OpenStatus os = can->open(cfg.bus.interface.c_str(), master_config(cfg));
-    if (os != hal::socketcan::OpenStatus::Ok)
-      return fail_start(opts, 4, "cannot open CAN interface %s: %s", cfg.bus.interface.c_str(),
-                        hal::socketcan::to_string(os));
-    bus = &can->master();
-  }
 
   WeldController controller(cfg, *ring, mailbox, *log);
   std::unique_ptr<TraceRing> trace;

@@ -1,0 +1,77 @@
+#include "weldctl_bus.hpp"
+
+#include <cstdio>
+#include <span>
+
+#include <linux/can/error.h>
+
+#include "arcsym/hal/bus_load.hpp"
+
+namespace arcsym::firmware::app {
+
+hal::canopen::MasterConfig master_config(const WeldctlConfig& c) {
+  hal::canopen::MasterConfig m;
+  m.joints = c.bus.encoders;
+  m.node_ids = c.bus.node_ids;
+  m.drives = c.bus.drives;  // the cell's PDO layout, drive-side limits, quick stop, identity
+  m.cycle_ns = static_cast<std::int64_t>(c.controller.dt * 1e9 + 0.5);
+  m.producer_heartbeat_ms = c.bus.heartbeat_ms;
+  m.consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
+  // The drives watch the master's heartbeat with the same period and timeout.
+  m.master_heartbeat_ms = c.bus.heartbeat_ms;
+  m.drive_consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
+  m.bitrate_bps = c.bus.bitrate;
+  m.bus_kind = c.bus.interface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
+  return m;
+}
+
+bool check_bus_load(const WeldctlConfig& c) {
+  if (c.bus.interface == "sim") {
+    std::printf("weldctl: bus: in-process simulated drives (no CAN, no bus load)\n");
+    return true;
+  }
+  // The master's own traffic model: the cell's PDO lengths, SYNC, every heartbeat.
+  const hal::canopen::MasterConfig m = master_config(c);
+  const hal::BusLoadConfig lc = hal::canopen::bus_load_config(m);
+  hal::FrameClass classes[8];
+  const std::size_t n = hal::canopen::master_traffic(m, classes);
+  const hal::BusLoad load = hal::compute_bus_load(lc, std::span<const hal::FrameClass>(classes, n));
+  char text[512];
+  hal::format_bus_load(lc, load, text, sizeof text);
+  std::printf("weldctl: bus %s: %s\n", c.bus.interface.c_str(), text);
+  return load.acceptable;
+}
+
+void describe_bus_error(char* out, std::size_t size, std::uint32_t error_class) {
+  if (error_class == 0)
+    std::snprintf(out, size, " (the CAN transport failed)");
+  else
+    std::snprintf(out, size, " (CAN error frame%s, class 0x%03x)",
+                  (error_class & CAN_ERR_BUSOFF) ? ": bus-off" : "", error_class);
+}
+
+bool open_drive_bus(const WeldctlConfig& cfg, WeldctlBus& out, char* error, std::size_t size) {
+  if (cfg.bus.interface == "sim") {
+    hal::sim::SimConfig& sc = out.sim_config;
+    sc.joints = cfg.bus.encoders;
+    sc.node_ids = cfg.bus.node_ids;
+    for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
+    sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5);
+    sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
+    out.sim = std::make_unique<hal::sim::SimDriveBus>(sc);
+    out.bus = out.sim.get();
+    return true;
+  }
+  out.can = std::make_unique<hal::socketcan::SocketCanDriveBus>();
+  const hal::socketcan::OpenStatus os =
+      out.can->open(cfg.bus.interface.c_str(), master_config(cfg));
+  if (os != hal::socketcan::OpenStatus::Ok) {
+    std::snprintf(error, size, "cannot open CAN interface %s: %s", cfg.bus.interface.c_str(),
+                  hal::socketcan::to_string(os));
+    return false;
+  }
+  out.bus = &out.can->master();
+  return true;
+}
+
+}  // namespace arcsym::firmware::app
