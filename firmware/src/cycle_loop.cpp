@@ -1,24 +1,8 @@
 #include "arcsym/firmware/cycle_loop.hpp"
 
-#include <time.h>
-
-#include <cerrno>
+#include "arcsym/hal/clock.hpp"
 
 namespace arcsym::firmware {
-
-namespace {
-constexpr std::int64_t kNsPerS = 1'000'000'000;
-
-std::int64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return std::int64_t{t.tv_sec} * kNsPerS + t.tv_nsec;
-}
-
-timespec to_timespec(std::int64_t ns) {
-  return {static_cast<time_t>(ns / kNsPerS), static_cast<long>(ns % kNsPerS)};
-}
-}  // namespace
 
 CycleExchange::CycleExchange(hal::DriveBus& bus, WeldController& controller)
     : bus_(bus), ctl_(controller) {
@@ -56,20 +40,17 @@ CycleLoop::CycleLoop(hal::DriveBus& bus, WeldController& controller, StatusBoard
 void CycleLoop::run(const std::atomic<bool>& quit, std::uint64_t max_cycles) {
   exchange_.hold_commanded();  // the controller was enabled after construction
   const std::uint64_t heap_at_start = g_heap_calls.load(std::memory_order_relaxed);
-  std::int64_t deadline = now_ns();
+  std::int64_t deadline = hal::monotonic_now_ns();
   while (!quit.load(std::memory_order_relaxed) &&
          (max_cycles == 0 || timing_.cycles < max_cycles)) {
     deadline += period_ns_;
-    const timespec at = to_timespec(deadline);
-    // EINTR (a signal) wakes early: sleep again towards the same deadline, a bounded number
-    // of times.
-    for (int attempt = 0; attempt < 4; ++attempt)
-      if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != EINTR) break;
-    const std::int64_t woke = now_ns();
+    // An absolute deadline; a signal's early wake-up sleeps again towards it (bounded).
+    hal::sleep_until_monotonic_ns(deadline);
+    const std::int64_t woke = hal::monotonic_now_ns();
 
     exchange_.step(woke);
 
-    const std::int64_t done = now_ns();
+    const std::int64_t done = hal::monotonic_now_ns();
     timing_.latency.record(woke - deadline);
     timing_.compute.record(done - woke);
     timing_.latency.scan_step(80);

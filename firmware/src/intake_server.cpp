@@ -11,7 +11,8 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
+
+#include "arcsym/hal/clock.hpp"
 
 namespace arcsym::firmware {
 
@@ -94,9 +95,7 @@ bool IntakeServer::listen(char* error, std::size_t n) {
 }
 
 std::int64_t IntakeServer::now_ms() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000 + ts.tv_nsec / 1'000'000;
+  return hal::monotonic_now_ns() / 1'000'000;
 }
 
 void IntakeServer::run(const std::atomic<bool>& quit) {

@@ -8,7 +8,7 @@ target_link_libraries(puma_drives_core PUBLIC arcsym_hal arcsym_firmware PRIVATE
 
 add_executable(puma-drives src/main.cpp)
 # The cell reader (no URDF reader: the emulator is a static target program).
-target_link_libraries(puma-drives PRIVATE puma_drives_core arcsym_firmware_config CLI11::CLI11
+target_link_libraries(puma-drives PRIVATE puma_drives_core arcsym_firmware_config arcsym_tool_support CLI11::CLI11
                       arcsym_warnings)
 # Static linking and the sanitizers exclude each other; the target image takes the release build.
 if(NOT ARCSYM_SANITIZE)

@@ -27,7 +27,6 @@
 // configuration or bring-up failure.
 #include <poll.h>
 #include <sched.h>
-#include <sys/mman.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -44,6 +43,8 @@
 #include "arcsym/hal/canopen/master.hpp"
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_transport.hpp"
+#include "arcsym/tools/node_list.hpp"
+#include "arcsym/tools/tool_realtime.hpp"
 
 namespace hal = arcsym::hal;
 namespace co = arcsym::hal::canopen;
@@ -55,36 +56,6 @@ std::int64_t clock_ns(clockid_t c) {
   clock_gettime(c, &ts);
   return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
 }
-std::int64_t now_ns() {
-  return clock_ns(CLOCK_MONOTONIC);
-}
-
-void sleep_until(std::int64_t t) {
-  const timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
-  for (int i = 0; i < 16 && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR;
-       ++i) {
-  }
-}
-
-// "1-6", "1,3,5", "2-4,6" -> bit i set for node i+1. Returns 0 on a bad list.
-std::uint8_t parse_mask(const std::string& s) {
-  std::uint8_t m = 0;
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t comma = s.find(',', pos);
-    const std::string item = s.substr(pos, comma == std::string::npos ? comma : comma - pos);
-    const std::size_t dash = item.find('-');
-    char* end = nullptr;
-    const long a = std::strtol(item.c_str(), &end, 10);
-    const long b = dash == std::string::npos ? a : std::strtol(item.c_str() + dash + 1, &end, 10);
-    if (item.empty() || *end != '\0' || a < 1 || b > 6 || a > b) return 0;
-    for (long i = a; i <= b; ++i) m |= static_cast<std::uint8_t>(1u << (i - 1));
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return m;
-}
-
 // Pass-through to the socket that notes when the first frame after arm() is handed to write().
 class TimedTransport final : public hal::FrameTransport {
  public:
@@ -96,7 +67,7 @@ class TimedTransport final : public hal::FrameTransport {
   std::int64_t first_send_ns() const { return first_send_ns_; }
   hal::TxResult send(const co::Frame& f) override {
     if (armed_) {
-      first_send_ns_ = now_ns();
+      first_send_ns_ = hal::monotonic_now_ns();
       armed_ = false;
     }
     return inner_.send(f);
@@ -178,15 +149,17 @@ int main(int argc, char** argv) {
   co::MasterConfig cfg;
   cfg.cycle_ns = static_cast<std::int64_t>(std::llround(cycle_ms * 1e6));
   cfg.bus_kind = iface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
-  cfg.axis_mask = parse_mask(nodes);
+  try {
+    cfg.axis_mask = arcsym::tools::axis_mask(arcsym::tools::parse_node_list(nodes, 6));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "can-rtt: --nodes: %s (a list of node ids 1..6, e.g. 1-6 or 1,3)\n",
+                 e.what());
+    return 2;
+  }
   // A cycle may wait up to --max-wait-ms for its answers, sending nothing meanwhile (the
   // master's heartbeat included): the drives' watch of the master must outlast that wait.
   cfg.drive_consumer_heartbeat_ms =
       static_cast<std::uint16_t>(std::clamp(max_wait_ms + 2.0 * cycle_ms + 60.0, 60.0, 60'000.0));
-  if (cfg.axis_mask == 0) {
-    std::fprintf(stderr, "can-rtt: --nodes: a list of node ids 1..6, e.g. 1-6 or 1,3\n");
-    return 2;
-  }
   std::uint8_t all = 0;  // bit i: the TPDO1 of axis i is expected every cycle
   can_filter filters[hal::kAxes];
   std::size_t nf = 0;
@@ -241,17 +214,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "can-rtt: %s: %s\n", hal::to_string(v), m.failure());
     return 2;
   }
-  bool fifo = false;
-  if (priority > 0) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-      std::fprintf(stderr, "can-rtt: warning: mlockall: %s\n", std::strerror(errno));
-    sched_param p{};
-    p.sched_priority = priority;
-    fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
-    if (!fifo)
-      std::fprintf(stderr, "can-rtt: warning: SCHED_FIFO %d refused (%s); normal priority\n",
-                   priority, std::strerror(errno));
-  }
+  const bool fifo = priority > 0 && arcsym::tools::request_realtime("can-rtt", priority);
 
   const hal::BusStatus up = m.bring_up();
   if (up != hal::BusStatus::Ok) {
@@ -281,13 +244,13 @@ int main(int argc, char** argv) {
   hal::CycleFeedback fb{};
   const double omega = 2.0 * std::numbers::pi / swing_period_s;
   const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
-  std::int64_t next = now_ns() + cfg.cycle_ns;
+  std::int64_t next = hal::monotonic_now_ns() + cfg.cycle_ns;
   std::printf("can-rtt: %zu drive(s) up on %s; %zu warm-up + %zu measured cycles of %.3f ms\n", nf,
               iface.c_str(), warmup, cycles, cycle_ms);
   std::fflush(stdout);
   for (std::size_t k = 0; k < total; ++k) {
-    sleep_until(next);
-    const std::int64_t woke = now_ns();
+    hal::sleep_until_monotonic_ns(next);
+    const std::int64_t woke = hal::monotonic_now_ns();
     const std::int64_t late = woke - next;
     late_max = std::max(late_max, late);
     if (late > cfg.cycle_ns) {  // re-anchor after a stall rather than bursting SYNCs
@@ -309,9 +272,9 @@ int main(int argc, char** argv) {
     const bool measured = k >= warmup;
     if (measured && real_first == 0) real_first = clock_ns(CLOCK_REALTIME);
     timed.arm();
-    const std::int64_t t0 = now_ns();
+    const std::int64_t t0 = hal::monotonic_now_ns();
     const hal::BusStatus st = m.cycle(q, fb);
-    const std::int64_t t2 = now_ns();
+    const std::int64_t t2 = hal::monotonic_now_ns();
     const std::int64_t t1 = timed.first_send_ns() >= 0 ? timed.first_send_ns() : t2;
     if (st == hal::BusStatus::TransportError) transport_error = true;
     if (st == hal::BusStatus::Fault) ++faults;
@@ -320,7 +283,7 @@ int main(int argc, char** argv) {
     std::int64_t t3 = -1;
     const std::int64_t give_up = t2 + max_wait_ns;
     for (int polls = 0; polls < 4096 && got != all; ++polls) {
-      const std::int64_t wait = give_up - now_ns();
+      const std::int64_t wait = give_up - hal::monotonic_now_ns();
       if (wait <= 0) break;
       pollfd p{observer.fd(), POLLIN, 0};
       const timespec ts{static_cast<time_t>(wait / 1'000'000'000),
@@ -331,7 +294,7 @@ int main(int argc, char** argv) {
         for (std::size_t a = 0; a < hal::kAxes; ++a)
           if (c.function == co::CobFunction::Tpdo1 && c.node == cfg.node_ids[a])
             got |= static_cast<std::uint8_t>((1u << a) & all);
-        if (got == all) t3 = now_ns();
+        if (got == all) t3 = hal::monotonic_now_ns();
       }
     }
     if (measured) {
@@ -349,7 +312,7 @@ int main(int argc, char** argv) {
     }
     prev_timeout = got != all;
     // The releases that passed while waiting are skipped, as an overrunning cycle would.
-    const std::int64_t after = now_ns();
+    const std::int64_t after = hal::monotonic_now_ns();
     for (std::int64_t i = 0; i <= max_wait_ns / cfg.cycle_ns + 1 && next <= after; ++i) {
       next += cfg.cycle_ns;
       ++skipped_waiting;

@@ -10,9 +10,6 @@
 // Exit status: 0 success; 1 a drive faulted or was lost; 2 usage, configuration or bring-up
 // failure; 3 final positions off by more than one count; 4 a SYNC deadline missed by more
 // than --max-late-cycles cycles (when given).
-#include <sched.h>
-#include <sys/mman.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
@@ -23,60 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_drive_bus.hpp"
+#include "arcsym/tools/node_list.hpp"
+#include "arcsym/tools/tool_realtime.hpp"
 #include "trajectory.hpp"
 
 namespace hal = arcsym::hal;
 namespace co = arcsym::hal::canopen;
-
-namespace {
-
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
-
-void sleep_until(std::int64_t t) {
-  timespec ts{static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
-std::uint8_t parse_mask(const std::string& s) {
-  std::uint8_t m = 0;
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t comma = s.find(',', pos);
-    const std::string item =
-        s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    const std::size_t dash = item.find('-');
-    const int a = std::stoi(item.substr(0, dash));
-    const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
-    for (int i = a; i <= b; ++i) {
-      if (i < 1 || i > 6) throw std::runtime_error("--nodes: node ids are 1..6");
-      m |= static_cast<std::uint8_t>(1u << (i - 1));
-    }
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return m;
-}
-
-// Real-time set-up as DESIGN.md asks: lock memory, SCHED_FIFO; warn and go on without.
-void try_realtime() {
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-    std::fprintf(stderr, "drive-master: warning: mlockall: %s\n", std::strerror(errno));
-  sched_param p{};
-  p.sched_priority = 80;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0)
-    std::fprintf(
-        stderr,
-        "drive-master: warning: SCHED_FIFO not permitted (%s); running at normal priority\n",
-        std::strerror(errno));
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"drive-master: CANopen CiA 402 master streaming a joint trajectory to six drives"};
@@ -136,9 +87,9 @@ int main(int argc, char** argv) {
   cfg.master_heartbeat_ms = master_hb_ms != 0 ? master_hb_ms : heartbeat_ms;
   cfg.drive_consumer_heartbeat_ms = drive_consumer_ms != 0 ? drive_consumer_ms : consumer_ms;
   try {
-    cfg.axis_mask = parse_mask(nodes);
+    cfg.axis_mask = arcsym::tools::axis_mask(arcsym::tools::parse_node_list(nodes, 6));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "drive-master: %s\n", e.what());
+    std::fprintf(stderr, "drive-master: --nodes: %s\n", e.what());
     return 2;
   }
   const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
@@ -168,9 +119,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "drive-master: %s: %s\n", hal::to_string(v), m.failure());
     return 2;
   }
-  if (!no_rt) try_realtime();
+  if (!no_rt) arcsym::tools::request_realtime("drive-master", 80);
 
-  const std::int64_t t_up = now_ns();
+  const std::int64_t t_up = hal::monotonic_now_ns();
   const hal::BusStatus up = m.bring_up();
   if (up != hal::BusStatus::Ok) {
     std::fprintf(stderr, "drive-master: bring-up failed: %s: %s\n", hal::to_string(up),
@@ -181,7 +132,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("drive-master: bring-up ok in %.1f ms: all drives Operation Enabled (CSP)\n",
-              (now_ns() - t_up) / 1e6);
+              (hal::monotonic_now_ns() - t_up) / 1e6);
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
     if (!((cfg.axis_mask >> i) & 1u)) continue;
     const co::DriveIdentity& id = m.identity(i);
@@ -210,7 +161,7 @@ int main(int argc, char** argv) {
   // The cycle: absolute deadlines (clock_nanosleep TIMER_ABSTIME). Lateness = wake-up minus
   // deadline; work = wake-up to the SYNC written (what the master itself costs per cycle).
   hal::CycleFeedback fb{};
-  std::int64_t next = now_ns() + cfg.cycle_ns;
+  std::int64_t next = hal::monotonic_now_ns() + cfg.cycle_ns;
   std::int64_t late_max = 0, late_sum = 0, work_max = 0;
   std::uint64_t late_over_cycle = 0, skipped = 0, cycles = 0, late_over_tenth = 0;
   std::uint64_t late_max_cycle = 0;
@@ -220,8 +171,8 @@ int main(int argc, char** argv) {
   std::int64_t fault_deadline = 0;
   hal::JointVector last_cmd = start;
   for (std::size_t k = 0; faulted || k < plan.size(); ++k) {
-    sleep_until(next);
-    const std::int64_t woke = now_ns();
+    hal::sleep_until_monotonic_ns(next);
+    const std::int64_t woke = hal::monotonic_now_ns();
     const std::int64_t late = woke - next;
     if (late > late_max) {
       late_max = late;
@@ -242,7 +193,7 @@ int main(int argc, char** argv) {
     const std::size_t idx = std::min(k, plan.size() - 1);
     last_cmd = plan[idx];
     const hal::BusStatus s = m.cycle(plan[idx], fb);
-    work_max = std::max(work_max, now_ns() - woke);
+    work_max = std::max(work_max, hal::monotonic_now_ns() - woke);
     ++cycles;
     if (s == hal::BusStatus::TransportError) {
       std::fprintf(stderr, "drive-master: transport error on %s\n", iface.c_str());
@@ -250,12 +201,12 @@ int main(int argc, char** argv) {
     }
     if (s == hal::BusStatus::Fault && !faulted) {
       faulted = true;
-      fault_deadline = now_ns() + static_cast<std::int64_t>(after_fault_ms * 1e6);
+      fault_deadline = hal::monotonic_now_ns() + static_cast<std::int64_t>(after_fault_ms * 1e6);
       std::printf("drive-master: fault at cycle %llu (%.3f s); quick stop\n",
                   static_cast<unsigned long long>(cycles), cycles * dt);
     }
     // After a fault keep cycling (the master sends quick stop) until the after-fault time ends.
-    if (faulted && now_ns() > fault_deadline) break;
+    if (faulted && hal::monotonic_now_ns() > fault_deadline) break;
   }
 
   // Final report.

@@ -11,8 +11,6 @@
 // motion" without knowing how long bring-up took.
 #include <fcntl.h>
 #include <poll.h>
-#include <sched.h>
-#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -24,12 +22,16 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "arcsym/firmware/cell_file.hpp"
 #include "arcsym/hal/canopen/cob_id.hpp"
+#include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_transport.hpp"
+#include "arcsym/tools/node_list.hpp"
+#include "arcsym/tools/tool_realtime.hpp"
 #include "puma_drives/drive_set.hpp"
 
 namespace {
@@ -37,32 +39,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) {
   g_stop = 1;
-}
-
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
-
-std::vector<std::uint8_t> parse_nodes(const std::string& s) {
-  std::vector<std::uint8_t> out;
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t comma = s.find(',', pos);
-    const std::string item =
-        s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    const std::size_t dash = item.find('-');
-    const int a = std::stoi(item.substr(0, dash));
-    const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
-    for (int i = a; i <= b; ++i) {
-      if (i < 1 || i > 127) throw CLI::ValidationError("--nodes", "node ids are 1..127");
-      out.push_back(static_cast<std::uint8_t>(i));
-    }
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return out;
 }
 
 struct Scheduled {
@@ -175,7 +151,13 @@ int main(int argc, char** argv) {
   }
   std::vector<Scheduled> schedule;
   try {
-    if (!nodes_arg.empty()) cfg.nodes = parse_nodes(nodes_arg);
+    if (!nodes_arg.empty()) {
+      try {
+        cfg.nodes = arcsym::tools::parse_node_list(nodes_arg, 127);
+      } catch (const std::invalid_argument& e) {
+        throw CLI::ValidationError("--nodes", e.what());
+      }
+    }
     for (std::uint8_t id : cfg.nodes)
       if (std::find(cfg.node_ids.begin(), cfg.node_ids.end(), id) == cfg.node_ids.end())
         throw CLI::ValidationError("--nodes", "node " + std::to_string(id) + " is none of cell " +
@@ -225,17 +207,11 @@ int main(int argc, char** argv) {
                  std::strerror(errno));
     return 2;
   }
-  if (rt_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = rt_priority;
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
-      std::fprintf(stderr, "puma-drives: warning: real-time priority not granted: %s\n",
-                   std::strerror(errno));
-  }
+  if (rt_priority > 0) arcsym::tools::request_realtime("puma-drives", rt_priority);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  const std::int64_t start = now_ns();
+  const std::int64_t start = arcsym::hal::monotonic_now_ns();
   for (int n : silence) set.command("silence " + std::to_string(n), start);
   if (drop > 0.0) set.command("drop " + std::to_string(drop), start);
   if (delay_ms > 0.0) set.command("delay " + std::to_string(delay_ms), start);
@@ -253,7 +229,7 @@ int main(int argc, char** argv) {
   std::uint64_t unsent = 0;
   std::vector<puma_drives::Cia402State> last_state(set.nodes().size());
   while (!g_stop) {
-    std::int64_t now = now_ns();
+    std::int64_t now = arcsym::hal::monotonic_now_ns();
     if (duration > 0.0 && now - start > static_cast<std::int64_t>(duration * 1e9)) break;
     std::int64_t wake = std::min(set.next_deadline_ns(), now + 50'000'000);
     for (const Scheduled& s : schedule)
@@ -266,7 +242,8 @@ int main(int argc, char** argv) {
 
     arcsym::hal::canopen::Frame f{};
     for (int i = 0; i < 512 && can.receive(f) == arcsym::hal::RxResult::Frame; ++i) {
-      now = now_ns();  // each frame at its own arrival time, as hardware would see it
+      now = arcsym::hal::monotonic_now_ns();  // each frame at its own arrival time, as hardware
+                                              // would see it
       if (first_sync < 0 && (f.can_id & CAN_SFF_MASK) == arcsym::hal::canopen::kSyncCobId)
         first_sync = now;
       set.on_frame(f, now);
@@ -282,13 +259,13 @@ int main(int argc, char** argv) {
             recvfrom(ctl, buf, sizeof buf - 1, 0, reinterpret_cast<sockaddr*>(&from), &fl);
         if (n <= 0) break;
         buf[n] = '\0';
-        const std::string reply = set.command(buf, now_ns());
+        const std::string reply = set.command(buf, arcsym::hal::monotonic_now_ns());
         if (verbose) std::fprintf(stderr, "puma-drives: control '%s' -> %s\n", buf, reply.c_str());
         if (fl > sizeof(sa_family_t))
           sendto(ctl, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&from), fl);
       }
     }
-    now = now_ns();
+    now = arcsym::hal::monotonic_now_ns();
     for (Scheduled& s : schedule) {
       if (s.done || first_sync < 0 || now < first_sync + static_cast<std::int64_t>(s.at_s * 1e9))
         continue;
@@ -309,7 +286,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("%s\n", set.command("status", now_ns()).c_str());
+  std::printf("%s\n", set.command("status", arcsym::hal::monotonic_now_ns()).c_str());
   std::printf("frames in %llu out %llu unsent %llu dropped-by-injection %llu\n",
               static_cast<unsigned long long>(set.counters().frames_in),
               static_cast<unsigned long long>(set.counters().frames_out),

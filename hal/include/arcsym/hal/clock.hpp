@@ -9,6 +9,14 @@
 
 namespace arcsym::hal {
 
+/// clock_gettime(CLOCK_MONOTONIC) [ns]: the one reading of the monotonic clock for the HAL, the
+/// cycle, the intake and the tools.
+std::int64_t monotonic_now_ns();
+
+/// Sleeps until the absolute time t_ns of CLOCK_MONOTONIC [ns] (clock_nanosleep TIMER_ABSTIME),
+/// retried on EINTR a bounded number of times; returns at once when it has passed.
+void sleep_until_monotonic_ns(std::int64_t t_ns);
+
 /// Time for the HAL: a monotonic clock in nanoseconds and an absolute sleep. An interface so that
 /// tests can give simulated time; implementations never allocate or throw.
 class Clock {
