@@ -4,11 +4,11 @@
 // cycle was well conditioned; the last line says how it went.
 #include <cstdio>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/path_sample.hpp"
-#include "arcsym/pipe_bride.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 
 int main() {
   arcsym::ControllerConfig config;  // the Puma of Table 1, theta_bar = theta_R, 4 ms cycles

@@ -25,7 +25,7 @@
 
      Joint limits: Wang & Chen (1991) as Corke's Robotics Toolbox (mdl_puma560) lists them, mapped
      to Table 1's frames (theta2 = q2 - pi, theta3 = q3 + pi; see puma560_limits() in
-     kinematics/include/arcsym/robot_model.hpp), in degrees:
+     kinematics/include/arcsym/kinematics/robot_model.hpp), in degrees:
        theta1 [-160, 160], theta2 [-225, 45], theta3 [-45, 225],
        theta4 [-110, 170], theta5 [-100, 100], theta6 [-266, 266].
      Velocities: no maker figure is used; these are the project's supervision bounds for the

@@ -5,8 +5,8 @@
 #include <cstdarg>
 #include <cstdio>
 
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 
 namespace arcsym::firmware {
 

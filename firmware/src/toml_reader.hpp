@@ -19,8 +19,8 @@
 #define TOML_ASSERT(expr) static_assert(true)
 #include <toml++/toml.h>
 
-#include "arcsym/angles.hpp"
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/types.hpp"
 
 namespace arcsym::firmware::detail {
 

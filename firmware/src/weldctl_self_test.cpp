@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "arcsym/firmware/weld_controller.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "weldctl_bus.hpp"
 
 namespace arcsym::firmware {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "arcsym/chain.hpp"
+#include "arcsym/kinematics/chain.hpp"
 
 namespace arcsym {
 

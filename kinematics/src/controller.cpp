@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 
 namespace arcsym {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "arcsym/dh_chain.hpp"
+#include "arcsym/kinematics/dh_chain.hpp"
 #include "dh_transform.hpp"
 
 namespace arcsym {

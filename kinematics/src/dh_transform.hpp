@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "arcsym/dh_chain.hpp"
+#include "arcsym/kinematics/dh_chain.hpp"
 
 namespace arcsym::detail {
 

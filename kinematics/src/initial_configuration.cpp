@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 
 namespace arcsym {
 

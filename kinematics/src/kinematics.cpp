@@ -1,6 +1,6 @@
 #include "eigen_checked.hpp"
 
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "dh_transform.hpp"
 
 namespace arcsym {

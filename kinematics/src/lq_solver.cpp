@@ -5,7 +5,7 @@
 #include <limits>
 #include <utility>
 
-#include "arcsym/lq_solver.hpp"
+#include "arcsym/kinematics/lq_solver.hpp"
 
 namespace arcsym {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "arcsym/path_sample.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
 
 namespace arcsym {
 

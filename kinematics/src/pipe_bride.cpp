@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace arcsym {
 

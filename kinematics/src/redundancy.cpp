@@ -1,6 +1,6 @@
 #include "eigen_checked.hpp"
 
-#include "arcsym/redundancy.hpp"
+#include "arcsym/kinematics/redundancy.hpp"
 
 namespace arcsym {
 

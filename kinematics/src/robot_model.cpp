@@ -2,8 +2,8 @@
 
 #include <numbers>
 
-#include "arcsym/angles.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 
 namespace arcsym {
 

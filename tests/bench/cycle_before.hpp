@@ -4,9 +4,9 @@
 // chain_state, the LQ and the cycle around them; pose_error and the objective are the core's.
 #pragma once
 
-#include "arcsym/controller.hpp"
-#include "arcsym/kinematics.hpp"
-#include "arcsym/lq_solver.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/lq_solver.hpp"
 
 namespace arcsym_before {
 

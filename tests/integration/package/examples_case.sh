@@ -9,7 +9,7 @@ rm -rf "$work" && mkdir -p "$work"
 stage="$work/stage"
 cmake --install "$build" --prefix "$stage" >"$work/install.log"
 for f in lib/cmake/arcsym/arcsymConfig.cmake lib/pkgconfig/arcsym.pc lib/libarcsym_kinematics.a \
-         include/arcsym/controller.hpp include/arcsym/hal/drive_bus.hpp bin/weldpath; do
+         include/arcsym/kinematics/controller.hpp include/arcsym/hal/drive_bus.hpp bin/weldpath; do
   [ -e "$stage/$f" ] || { echo "FAIL: the install lacks $f"; exit 1; }
 done
 # Nothing of the build tree or the source tree may leak into the installed package files.

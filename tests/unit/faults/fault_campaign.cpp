@@ -13,8 +13,8 @@
 #include "arcsym/firmware/cycle_loop.hpp"
 #include "arcsym/firmware/weld_controller.hpp"
 #include "arcsym/hal/sim/sim_drive_bus.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace arcsym::faults {
 

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "arcsym/firmware/cell_file.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 
 namespace arcsym::firmware {
 namespace {

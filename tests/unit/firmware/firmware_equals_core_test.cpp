@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "arcsym/firmware/path_validator.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "firmware_run.hpp"
 
 namespace arcsym::firmware {

@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "arcsym/firmware/intake_server.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "test_client.hpp"
 
 namespace arcsym::firmware {

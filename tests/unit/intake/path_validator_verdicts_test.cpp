@@ -7,7 +7,7 @@
 #include <string>
 
 #include "arcsym/firmware/path_validator.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace arcsym::firmware {
 namespace {

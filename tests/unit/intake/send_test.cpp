@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "arcsym/firmware/intake_server.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "fake_cycle.hpp"
 #include "send_command.hpp"
 #include "status_command.hpp"

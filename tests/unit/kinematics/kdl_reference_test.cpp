@@ -7,8 +7,8 @@
 #include <kdl/chainjnttojacsolver.hpp>
 #include <numbers>
 
-#include "arcsym/kinematics.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 #include "test_support.hpp"
 
 namespace arcsym {

@@ -4,9 +4,9 @@
 #include <cstring>
 #include <iterator>
 
-#include "arcsym/kinematics.hpp"
-#include "arcsym/path_sample.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 #include "test_support.hpp"
 
 namespace arcsym {

@@ -6,7 +6,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "arcsym/lq_solver.hpp"
+#include "arcsym/kinematics/lq_solver.hpp"
 #include "test_support.hpp"
 
 namespace arcsym {

@@ -18,10 +18,10 @@
 #include <numbers>
 #include <vector>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/kinematics.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "test_support.hpp"
 
 namespace arcsym {

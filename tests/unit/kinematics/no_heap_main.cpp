@@ -5,9 +5,9 @@
 #include <new>
 #include <numbers>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace {
 bool g_counting = false;

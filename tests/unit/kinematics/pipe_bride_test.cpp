@@ -3,9 +3,9 @@
 
 #include <numbers>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace arcsym {
 namespace {

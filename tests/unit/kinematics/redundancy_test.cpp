@@ -1,8 +1,8 @@
 // Eq. 5: the null-space term descends z and leaves the tool tip and axis where they are.
 #include <gtest/gtest.h>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace arcsym {

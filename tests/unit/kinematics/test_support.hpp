@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/types.hpp"
 
 namespace arcsym::test {
 

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "arcsym/firmware/cell_file.hpp"
-#include "arcsym/kinematics.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 #include "test_files.hpp"
 

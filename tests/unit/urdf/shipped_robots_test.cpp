@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "arcsym/angles.hpp"
 #include "arcsym/firmware/cell_file.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 #include "test_files.hpp"
 

@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "arcsym/angles.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "path_interpolation.hpp"
 #include "program_file.hpp"
 #include "program_plan.hpp"

@@ -12,7 +12,7 @@
 
 #include "../firmware/firmware_run.hpp"
 #include "arcsym/firmware/path_validator.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "cell_option.hpp"
 #include "simulation.hpp"
 #include "weld_path.hpp"

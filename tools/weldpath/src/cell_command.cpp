@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "arcsym/angles.hpp"
 #include "arcsym/firmware/cell_file.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "cell_option.hpp"
 #include "plots.hpp"
 

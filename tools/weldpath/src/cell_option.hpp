@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "arcsym/controller.hpp"
 #include "arcsym/firmware/cell.hpp"
+#include "arcsym/kinematics/controller.hpp"
 
 namespace weldpath {
 

@@ -5,10 +5,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include "arcsym/angles.hpp"
 #include "arcsym/firmware/config_file.hpp"
 #include "arcsym/firmware/path_validator.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 #include "cell_option.hpp"
 #include "cli_values.hpp"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/types.hpp"
 
 namespace weldpath {
 

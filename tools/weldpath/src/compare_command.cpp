@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "arcsym/hal/joint_encoder.hpp"
-#include "arcsym/kinematics.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 #include "cell_option.hpp"
 #include "plots.hpp"
 #include "robot_pictures.hpp"

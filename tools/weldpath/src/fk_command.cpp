@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "arcsym/angles.hpp"
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/angles.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "cell_option.hpp"
 #include "cli_values.hpp"
 

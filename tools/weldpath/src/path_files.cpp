@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "aptcl_path.hpp"
-#include "arcsym/path_sample.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
 #include "csv_path.hpp"
 #include "path_interpolation.hpp"
 

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 namespace weldpath {
 

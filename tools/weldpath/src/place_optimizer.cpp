@@ -15,7 +15,7 @@
 
 #include <nlopt.hpp>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 #include "cli_values.hpp"
 

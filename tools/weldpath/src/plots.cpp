@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 namespace weldpath {
 

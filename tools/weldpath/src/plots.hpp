@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 
 namespace weldpath {
 

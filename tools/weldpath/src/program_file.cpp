@@ -9,7 +9,7 @@
 
 #include <toml++/toml.h>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 #include "toml_reader.hpp"
 

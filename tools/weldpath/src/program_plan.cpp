@@ -6,10 +6,10 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/initial_configuration.hpp"
-#include "arcsym/kinematics.hpp"
-#include "arcsym/path_sample.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
 #include "path_interpolation.hpp"
 
 namespace weldpath {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 #include "path_files.hpp"
 #include "weld_program.hpp"
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "arcsym/joint_chain.hpp"
+#include "arcsym/kinematics/joint_chain.hpp"
 #include "plots.hpp"
 
 namespace weldpath {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 #include "simulation.hpp"
 
 namespace weldpath {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/types.hpp"
 #include "path_interpolation.hpp"
 
 namespace weldpath {

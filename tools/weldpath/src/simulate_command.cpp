@@ -11,7 +11,7 @@
 
 #include <unistd.h>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 #include "cell_option.hpp"
 #include "cli_values.hpp"

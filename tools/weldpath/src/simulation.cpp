@@ -9,7 +9,7 @@
 
 #include <Eigen/QR>
 
-#include "arcsym/kinematics.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 
 namespace weldpath {
 

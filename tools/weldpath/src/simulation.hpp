@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/controller.hpp"
-#include "arcsym/initial_configuration.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/initial_configuration.hpp"
 #include "weld_path.hpp"
 
 namespace weldpath {

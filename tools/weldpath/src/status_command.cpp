@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 #include "client.hpp"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "arcsym/angles.hpp"
+#include "arcsym/kinematics/angles.hpp"
 
 namespace weldpath {
 

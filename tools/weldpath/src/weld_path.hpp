@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace weldpath {
 

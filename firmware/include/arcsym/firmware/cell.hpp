@@ -11,10 +11,10 @@
 #include <cstdint>
 #include <string>
 
-#include "arcsym/controller.hpp"
 #include "arcsym/hal/canopen/drive_setup.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/controller.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 
 namespace arcsym::firmware {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "arcsym/firmware/controller_status.hpp"
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/types.hpp"
 
 namespace arcsym::firmware {
 

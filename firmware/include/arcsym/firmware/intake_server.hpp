@@ -44,7 +44,7 @@
 #include "arcsym/firmware/protocol_auth.hpp"
 #include "arcsym/firmware/protocol_messages.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
-#include "arcsym/pipe_bride.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace arcsym::firmware {
 

@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "arcsym/firmware/spsc_ring.hpp"
-#include "arcsym/path_sample.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
 
 namespace arcsym::firmware {
 

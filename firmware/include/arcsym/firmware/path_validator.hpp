@@ -16,11 +16,11 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "arcsym/controller.hpp"
 #include "arcsym/firmware/path_ring.hpp"
 #include "arcsym/firmware/path_step.hpp"
 #include "arcsym/firmware/supervisor.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
+#include "arcsym/kinematics/controller.hpp"
 
 namespace arcsym::firmware {
 

@@ -5,10 +5,10 @@
 /// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
-#include "arcsym/controller.hpp"
 #include "arcsym/firmware/controller_status.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
 #include "arcsym/hal/drive_bus.hpp"
+#include "arcsym/kinematics/controller.hpp"
 
 namespace arcsym::firmware {
 

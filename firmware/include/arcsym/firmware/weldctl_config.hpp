@@ -9,11 +9,11 @@
 #include <cstdint>
 #include <string>
 
-#include "arcsym/controller.hpp"
 #include "arcsym/firmware/cell.hpp"
 #include "arcsym/firmware/protocol_auth.hpp"
 #include "arcsym/hal/canopen/drive_setup.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
+#include "arcsym/kinematics/controller.hpp"
 
 namespace arcsym::firmware {
 

@@ -7,8 +7,8 @@
 /// fixed bound.
 #pragma once
 
-#include "arcsym/dh_chain.hpp"
-#include "arcsym/joint_chain.hpp"
+#include "arcsym/kinematics/dh_chain.hpp"
+#include "arcsym/kinematics/joint_chain.hpp"
 
 namespace arcsym {
 

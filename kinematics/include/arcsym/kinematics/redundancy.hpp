@@ -5,7 +5,7 @@
 /// fixed bound.
 #pragma once
 
-#include "arcsym/lq_solver.hpp"
+#include "arcsym/kinematics/lq_solver.hpp"
 
 namespace arcsym {
 

@@ -6,7 +6,7 @@
 /// fixed bound.
 #pragma once
 
-#include "arcsym/controller.hpp"
+#include "arcsym/kinematics/controller.hpp"
 
 namespace arcsym {
 

@@ -5,7 +5,7 @@
 /// fixed bound.
 #pragma once
 
-#include "arcsym/chain.hpp"
+#include "arcsym/kinematics/chain.hpp"
 
 namespace arcsym {
 

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "arcsym/path_sample.hpp"
-#include "arcsym/redundancy.hpp"
-#include "arcsym/robot_model.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
+#include "arcsym/kinematics/redundancy.hpp"
+#include "arcsym/kinematics/robot_model.hpp"
 
 namespace arcsym {
 

@@ -15,7 +15,7 @@
 
 #include <array>
 
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/types.hpp"
 
 namespace arcsym {
 

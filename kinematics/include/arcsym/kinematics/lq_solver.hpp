@@ -21,7 +21,7 @@
 /// fixed bound.
 #pragma once
 
-#include "arcsym/types.hpp"
+#include "arcsym/kinematics/types.hpp"
 
 namespace arcsym {
 

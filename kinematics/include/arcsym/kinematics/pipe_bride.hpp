@@ -9,7 +9,7 @@
 /// fixed bound.
 #pragma once
 
-#include "arcsym/path_sample.hpp"
+#include "arcsym/kinematics/path_sample.hpp"
 
 namespace arcsym {
 
