@@ -213,7 +213,10 @@ bool IntakeServer::on_path_samples(std::size_t i, const FrameHeader& h, const st
     s.p = Vec3(w.p[0], w.p[1], w.p[2]);
     s.q = Vec3(w.q[0], w.q[1], w.q[2]);
     ++received_;
-    if (validator_.push(s, rs)) push(rs);  // room was checked above
+    // Room and may_push() were checked once for the whole batch above: a validated sample is
+    // never dropped here (a status read that fails mid-batch, the cycle thread caught inside a
+    // publish, used to read as "run over" and lose one sample, a jump the cycle then refused).
+    if (validator_.push(s, rs)) ring_.push(rs);
     if (validator_.rejected()) {
       reject_path(h.sequence);
       return true;
@@ -240,13 +243,13 @@ bool IntakeServer::on_path_end(std::size_t i, const FrameHeader& h, const std::u
                "PATH_END says %u samples, %u received of %u announced", sent, received_, total_);
     return true;
   }
-  if (ring_.free_slots() == 0) {
-    if (run_active_) return false;
+  if (ring_.free_slots() == 0 || !may_push()) {
+    if (run_active_) return false;  // wait for the cycle
     send_error(c, h.sequence, ErrorCode::protocol_order, kNoSample, "ring full: send START first");
     return true;
   }
   RingSample rs;
-  if (validator_.finish(rs)) push(rs);
+  if (validator_.finish(rs)) ring_.push(rs);  // room and may_push() checked above
   if (validator_.rejected()) {
     reject_path(h.sequence);
     return true;
