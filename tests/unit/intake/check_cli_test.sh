@@ -39,8 +39,8 @@ FINI
 APT
 expect 0 "APT-CL, 2 GOTO points in mm" -- "$weldpath" check "$dir/seam.apt" --speed 0.01 --ramp-s 0.5
 expect 0 "not closed" -- "$weldpath" check "$dir/seam.apt"
-# The same seam given in metres by mistake lands 5 m away: unreachable.
-sed 's/^GOTO\/100.0,600.0,-590.0/GOTO\/100000.0,600.0,-590.0/' "$dir/seam.apt" > "$dir/far.apt"
+# The same seam's start 5 m away: unreachable.
+sed 's/^GOTO\/100.0,600.0,-590.0/GOTO\/5000.0,600.0,-590.0/' "$dir/seam.apt" > "$dir/far.apt"
 expect 1 "unreachable" -- "$weldpath" check "$dir/far.apt"
 # A rejected open path has no pass to offer.
 expect 1 "turns possible: none (the path is not closed, and its one pass is rejected)" -- \
@@ -49,6 +49,10 @@ if "$weldpath" check "$dir/far.apt" 2>&1 | grep -q "turns possible: 1 pass"; the
   echo "FAIL: check far.apt (rejected) still says 'turns possible: 1 pass'"
   fail=1
 fi
+# Given in metres read as millimetres, 100 m away: 2.8 hours at 10 mm/s, refused before sampling.
+sed 's/^GOTO\/100.0,600.0,-590.0/GOTO\/100000.0,600.0,-590.0/' "$dir/seam.apt" > "$dir/metres.apt"
+expect 1 "metres.apt: the path would run 9991 s; one path may run at most 3600 s" -- \
+  "$weldpath" check "$dir/metres.apt"
 
 printf 't,px,py,pz,qx,qy,qz\n0,0.1,0.6,-0.59,-1,0,-1\n1,0.1,0.61,-0.59,-1,0,-1\n2,0.1,0.62,oops,-1,0,-1\n' > "$dir/bad.csv"
 expect 1 "bad.csv:4: 'oops' is not a finite number" -- "$weldpath" check "$dir/bad.csv"

@@ -139,6 +139,32 @@ TEST(AptPath, BadFilesNameTheLine) {
             std::string::npos);
 }
 
+TEST(PathFiles, AFileThatWouldRunLongerThanAnHourIsRefusedBeforeItIsSampled) {
+  // 640 km at 10 mm/s: a file in metres read as millimetres. Sampling it every 4 ms would take
+  // 1.6e10 samples (~770 GB); the loader refuses it from its duration alone.
+  const Timing t = file_timing(0.01, 0.5);
+  const std::string apt = write("far.apt",
+                                "GOTO/100.0,600.0,-590.0,0,0,1\n"
+                                "GOTO/100.0,640.0e6,-590.0\n");
+  const std::string e = error_of([&] { load_path_file(apt, 0.004, t); });
+  EXPECT_NE(e.find("far.apt: the path would run 6.4e+07 s; one path may run at most 3600 s"),
+            std::string::npos)
+      << e;
+  // A CSV whose time column counts milliseconds as seconds: refused the same way.
+  const std::string csv =
+      write("slow.csv", "t,px,py,pz,qx,qy,qz\n0,0.1,0.6,-0.5,0,0,1\n4000,0.2,0.6,-0.5,0,0,1\n");
+  EXPECT_NE(error_of([&] { load_path_file(csv, 0.004, t); }).find("slow.csv: the path would run"),
+            std::string::npos);
+  // Just under the bound is sampled (the bound is not off by a unit).
+  const std::string edge = write("edge.apt",
+                                 "GOTO/0,0,0,0,0,1\n"
+                                 "GOTO/35000,0,0\n");
+  EXPECT_NEAR(load_path_file(edge, 0.004, t).duration_s, 3500.5, 1e-6);
+  EXPECT_NE(error_of([] { check_path_duration(std::nan(""), "x"); }).find("x would run nan s"),
+            std::string::npos);
+  EXPECT_EQ(error_of([] { check_path_duration(kMaxPathSeconds, "x"); }), "");
+}
+
 TEST(Polyline, TimedBySpeedWithRampsFromRestToRest) {
   // 100 mm straight at 10 mm/s with 1 s ramps: 1 s + 10 s = 11 s.
   const std::vector<PathPoint> v = {{arcsym::Vec3(0, 0, 0), arcsym::Vec3::UnitZ()},

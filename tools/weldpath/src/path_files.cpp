@@ -29,6 +29,7 @@ LoadedPath load_path_file(const std::string& file, double dt, const Timing& timi
   if (csv) {
     const std::vector<TimedPoint> rows = read_csv_path(file);
     const TimeLaw law = TimeLaw::make(rows.back().t - rows.front().t, timing.ramp_s);
+    check_path_duration(law.total, file + ": the path");
     out.samples = sample_retimed(SmoothPath(knots_from_timed(rows)), law, dt);
     out.duration_s = law.total;
     char text[128];
@@ -39,6 +40,7 @@ LoadedPath load_path_file(const std::string& file, double dt, const Timing& timi
     const AptPath apt = read_aptcl(file);
     const std::vector<Knot> knots = knots_from_polyline(apt.points, timing);
     const TimeLaw law = TimeLaw::make(knots.back().tau, timing.ramp_s);
+    check_path_duration(law.total, file + ": the path");
     out.samples = sample_retimed(SmoothPath(knots), law, dt);
     out.duration_s = law.total;
     char text[128];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -171,8 +172,19 @@ double TimeLaw::speed_fraction(double t) const {
   return 1.0;
 }
 
+void check_path_duration(double seconds, const std::string& what) {
+  if (seconds >= 0.0 && seconds <= kMaxPathSeconds) return;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "%s would run %.4g s; one path may run at most %g s: check the units and the "
+                "speeds, or split it into several paths",
+                what.c_str(), seconds, kMaxPathSeconds);
+  throw std::runtime_error(text);
+}
+
 std::vector<PathPoint> sample_retimed(const SmoothPath& path, const TimeLaw& law, double dt) {
   if (!(dt > 0.0)) throw std::runtime_error("the cycle must be > 0");
+  check_path_duration(law.total, "the path");
   const auto n = static_cast<std::size_t>(std::ceil(law.total / dt - 1e-9));
   std::vector<PathPoint> out;
   out.reserve(n + 1);

@@ -7,6 +7,7 @@
 // stops with a velocity step. check, simulate and send all sample paths through here.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "path_files.hpp"
@@ -80,7 +81,17 @@ struct TimeLaw {
   bool in_ramp(double t) const { return ramp > 0.0 && (t < ramp || t > total - ramp); }
 };
 
+/// The longest one path may run [s]: an hour, ~900k samples at weldctl's 4 ms cycle (~43 MB).
+/// The intake streams any length; the bound stops a file read in the wrong units (metres as
+/// millimetres, a time column in ms) or a mistyped speed from filling memory before it is judged.
+inline constexpr double kMaxPathSeconds = 3600.0;
+
+/// Throws std::runtime_error ("<what> would run N s; one path may run at most 3600 s: ...")
+/// unless 0 <= seconds <= kMaxPathSeconds (a NaN or an infinity is refused too).
+void check_path_duration(double seconds, const std::string& what);
+
 /// Samples every dt from t = 0 to the end (the last sample is the path's end exactly).
+/// Throws std::runtime_error when law.total exceeds kMaxPathSeconds.
 std::vector<PathPoint> sample_retimed(const SmoothPath& path, const TimeLaw& law, double dt);
 
 /// The knots of a CSV file's rows (nominal time from the first row's time).

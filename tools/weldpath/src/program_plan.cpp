@@ -167,6 +167,8 @@ class Planner {
     if (s.empty()) return;
     const bool join = !plan_.samples.empty();
     const std::size_t first = join ? plan_.samples.size() - 1 : 0;  // shares the joint sample
+    check_path_duration(static_cast<double>(plan_.samples.size() + s.size()) * ctx_.dt,
+                        prog_.file + ": the program");
     plan_.samples.insert(plan_.samples.end(), s.begin() + (join ? 1 : 0), s.end());
     plan_.moves.push_back({kind, seam, first, plan_.samples.size() - 1});
   }
@@ -176,6 +178,7 @@ class Planner {
     const double length = (b - a).norm();
     if (length <= 0.0) return {};
     const TimeLaw law = TimeLaw::make(length / speed, prog_.ramp_s);
+    check_path_duration(law.total, "a straight move");
     std::vector<PathPoint> out;
     const auto n = static_cast<std::size_t>(std::ceil(law.total / ctx_.dt - 1e-9));
     for (std::size_t k = 0; k <= n; ++k) {
@@ -195,6 +198,7 @@ class Planner {
       T = std::max({T, kPi * d / (2.0 * f * ctx_.max_velocity(j)),
                     std::sqrt(kPi * kPi * d / (2.0 * f * ctx_.max_acceleration(j)))});
     }
+    check_path_duration(T, "an air move");
     const auto n = static_cast<std::size_t>(std::ceil(T / ctx_.dt));
     T = static_cast<double>(n) * ctx_.dt;
     std::vector<PathPoint> out;
@@ -234,6 +238,8 @@ class Planner {
     append(line(above_start.p, start.p, start.q, prog_.approach_speed), MoveKind::approach, index);
     // The weld: travel from rest to rest; the weave grows and fades with the travel speed.
     const TimeLaw law = TimeLaw::make((s.arc_end - s.arc_start) / s.speed, prog_.ramp_s);
+    check_path_duration(law.total,
+                        prog_.file + ":" + std::to_string(s.line) + ": " + s.name + "'s weld");
     std::vector<PathPoint> weld;
     const auto n = static_cast<std::size_t>(std::ceil(law.total / ctx_.dt - 1e-9));
     const double amp = s.weave.pattern == WeavePattern::none ? 0.0 : s.weave.amplitude;
