@@ -227,6 +227,52 @@ TEST(Program, BadInputIsRefusedWithFileLineAndReason) {
             std::string::npos);
 }
 
+/// Two straight fillets along x at y = 470 mm: the first from x0 to x1, the second from x2 to x3
+/// [mm], both at `speed` [mm/s].
+std::string two_fillets(double x0, double x1, double x2, double x3, double speed = 200) {
+  std::string text = "[program]\n";
+  const double xs[2][2] = {{x0, x1}, {x2, x3}};
+  for (const auto& x : xs)
+    text += "[[seam]]\ntype = \"fillet\"\nstart_mm = [" + std::to_string(x[0]) +
+            ", 470, -590]\nend_mm = [" + std::to_string(x[1]) +
+            ", 470, -590]\nwall_normal = [0, -1, 0]\nspeed_mm_s = " + std::to_string(speed) + "\n";
+  return text;
+}
+
+TEST(Program, OverlapsAreMeasuredAlongTheSeamAndLongSeamsStayCheap) {
+  // The second fillet runs back over the last 30 mm of the first, then beyond: 30 mm shared
+  // (to the 0.5 mm sampling), found wherever the seams sit.
+  const std::string shared =
+      error_of([] { read_program_file(write("shared.toml", two_fillets(0, 100, 130, 70))); });
+  EXPECT_NE(shared.find("shared.toml:8: seam 2 ('seam 2') welds over seam 1 ('seam 1') for 3"),
+            std::string::npos)
+      << shared;
+  // 2 mm apart along the line, end to end: no overlap.
+  EXPECT_EQ(error_of([] { read_program_file(write("apart.toml", two_fillets(0, 100, 102, 200))); }),
+            "");
+  // Two 100 m seams over each other, 200,000 samples each: every sample against every other
+  // would be 4e10 distances (many minutes); the check by 0.5 mm cubes is a fraction of a second.
+  const std::string full = error_of(
+      [] { read_program_file(write("long.toml", two_fillets(-50000, 50000, -50000, 50000))); });
+  EXPECT_NE(full.find("welds over seam 1 ('seam 1') for 1000"), std::string::npos) << full;
+}
+
+TEST(Program, AProgramThatWouldWeldLongerThanAnHourIsRefusedWithItsLine) {
+  // 70 m at 10 mm/s: 7000 s.
+  const std::string text =
+      "[program]\n[[seam]]\ntype = \"fillet\"\nstart_mm = [0, 470, -590]\n"
+      "end_mm = [70000, 470, -590]\nwall_normal = [0, -1, 0]\nspeed_mm_s = 10\n";
+  EXPECT_NE(error_of([&] { read_program_file(write("hours.toml", text)); })
+                .find("hours.toml:7: seam[0]'s weld at 10 mm/s would run 7000 s; one path may "
+                      "run at most 3600 s"),
+            std::string::npos);
+  // Each of two seams under the hour (100 m at 50 mm/s), together over it.
+  EXPECT_NE(error_of([] {
+              read_program_file(write("day.toml", two_fillets(0, 100000, 0, -100000, 50)));
+            }).find("day.toml: the program's welds together would run 4000 s"),
+            std::string::npos);
+}
+
 TEST(Program, ASeamOutOfReachIsNamedWithItsLine) {
   std::string text = kProgram;
   text.replace(text.find("start_mm = [-30, 470, -590]"), 27, "start_mm = [-30, 2470, -590]");

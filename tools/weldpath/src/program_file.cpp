@@ -3,14 +3,20 @@
 // mode, as there.
 #include "program_file.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <toml++/toml.h>
 
 #include "arcsym/kinematics/angles.hpp"
 
+#include "path_interpolation.hpp"
 #include "toml_reader.hpp"
 
 namespace weldpath {
@@ -191,6 +197,12 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
     return r.fail(
         t.get("arc_start_mm") ? t.get("arc_start_mm") : &t,
         sec + ": the arc must start at least 1 mm before it ends (arc_start_mm < arc_end_mm)");
+  try {
+    check_path_duration((s.arc_end - s.arc_start) / s.speed,
+                        sec + "'s weld at " + TomlReader::num(s.speed / kMm) + " mm/s");
+  } catch (const std::runtime_error& e) {
+    return r.fail(t.get("speed_mm_s"), e.what());
+  }
   if (s.weave.pattern != WeavePattern::none && 2.0 * s.weave.amplitude > s.bead_width)
     return r.fail(t.get("weave"), sec +
                                       ".weave: " + TomlReader::num(2.0 * s.weave.amplitude / kMm) +
@@ -198,21 +210,66 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
                                       TomlReader::num(s.bead_width / kMm));
 }
 
-/// Length of seam b's arc segment that runs within 0.5 mm of seam a's [m].
-double overlap(const Seam& a, const Seam& b) {
-  const SeamCurve ca(a.points), cb(b.points);
-  std::vector<Vec3> pa;
-  for (double s = a.arc_start; s <= a.arc_end + 1e-9; s += 5e-4) pa.push_back(ca.at(s).p);
+/// Two seams whose arc segments run within 0.5 mm of each other for `shared` metres.
+struct Overlap {
+  std::size_t earlier = 0, later = 0;
   double shared = 0.0;
-  for (double s = b.arc_start; s <= b.arc_end + 1e-9; s += 5e-4) {
-    const Vec3 p = cb.at(s).p;
-    for (const Vec3& q : pa)
-      if ((p - q).norm() < 5e-4) {
-        shared += 5e-4;
-        break;
+};
+
+/// The first pair (in the order of the later seam, then of the earlier) whose arc segments run
+/// within 0.5 mm of each other for more than `limit` [m]. Every arc segment is sampled every
+/// 0.5 mm and the samples sorted by the 0.5 mm cube they lie in; a sample is compared with those
+/// of its own and the 26 neighbouring cubes only, so the check costs O(n log n) in the samples
+/// of all the seams together rather than O(n^2) for every pair of seams.
+bool first_overlap(const std::vector<Seam>& seams, double limit, Overlap& found) {
+  constexpr double kStep = 5e-4;
+  using Cube = std::array<double, 3>;  // floor(p / kStep): exact in a double at any magnitude
+  struct Sample {
+    Cube cube;
+    std::size_t seam;
+    Vec3 p;
+  };
+  auto cube_of = [](const Vec3& p) {
+    return Cube{std::floor(p.x() / kStep), std::floor(p.y() / kStep), std::floor(p.z() / kStep)};
+  };
+  std::vector<Sample> all;
+  std::vector<std::size_t> first(seams.size() + 1, 0);  // seam k's samples in order, before sorting
+  for (std::size_t k = 0; k < seams.size(); ++k) {
+    first[k] = all.size();
+    const SeamCurve c(seams[k].points);
+    for (double s = seams[k].arc_start; s <= seams[k].arc_end + 1e-9; s += kStep) {
+      const Vec3 p = c.at(s).p;
+      all.push_back({cube_of(p), k, p});
+    }
+  }
+  first[seams.size()] = all.size();
+  std::vector<Sample> sorted = all;
+  auto by_cube = [](const Sample& x, const Sample& y) { return x.cube < y.cube; };
+  std::sort(sorted.begin(), sorted.end(), by_cube);
+  std::vector<std::size_t> counted(seams.size(), SIZE_MAX);  // the sample that last counted seam i
+  for (std::size_t j = 1; j < seams.size(); ++j) {
+    std::vector<double> shared(j, 0.0);
+    for (std::size_t n = first[j]; n < first[j + 1]; ++n) {
+      const Cube& c = all[n].cube;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const Sample key{{c[0] + dx, c[1] + dy, c[2] + dz}, 0, Vec3::Zero()};
+            const auto [lo, hi] = std::equal_range(sorted.begin(), sorted.end(), key, by_cube);
+            for (auto it = lo; it != hi; ++it)
+              if (it->seam < j && counted[it->seam] != n && (all[n].p - it->p).norm() < kStep) {
+                counted[it->seam] = n;
+                shared[it->seam] += kStep;
+              }
+          }
+    }
+    for (std::size_t i = 0; i < j; ++i)
+      if (shared[i] > limit) {
+        found = {i, j, shared[i]};
+        return true;
       }
   }
-  return shared;
+  return false;
 }
 
 }  // namespace
@@ -261,16 +318,16 @@ WeldProgram read_program_file(const std::string& file) {
     p.seams.push_back(std::move(s));
   }
   if (r.failed()) throw std::runtime_error(r.error());
-  for (std::size_t j = 1; j < p.seams.size(); ++j)
-    for (std::size_t i = 0; i < j; ++i) {
-      const double shared = overlap(p.seams[i], p.seams[j]);
-      if (shared > 2e-3)
-        throw std::runtime_error(
-            file + ":" + std::to_string(p.seams[j].line) + ": seam " + std::to_string(j + 1) +
-            " ('" + p.seams[j].name + "') welds over seam " + std::to_string(i + 1) + " ('" +
-            p.seams[i].name + "') for " + TomlReader::num(std::round(shared / kMm)) +
-            " mm (overlapping arc segments)");
-    }
+  double welding = 0.0;
+  for (const Seam& s : p.seams) welding += (s.arc_end - s.arc_start) / s.speed;
+  check_path_duration(welding, file + ": the program's welds together");
+  Overlap o;
+  if (first_overlap(p.seams, 2e-3, o))
+    throw std::runtime_error(
+        file + ":" + std::to_string(p.seams[o.later].line) + ": seam " +
+        std::to_string(o.later + 1) + " ('" + p.seams[o.later].name + "') welds over seam " +
+        std::to_string(o.earlier + 1) + " ('" + p.seams[o.earlier].name + "') for " +
+        TomlReader::num(std::round(o.shared / kMm)) + " mm (overlapping arc segments)");
   if (p.name.empty()) p.name = file;
   return p;
 }
