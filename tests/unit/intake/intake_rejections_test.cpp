@@ -1,10 +1,14 @@
 // Intake rejections that had no test, each answered with its ERROR code and text to the request
 // that caused it (a timeout is a failure): samples without PATH_BEGIN, a wrong first index, each
-// PATH_END error, another client loading, a controller not idle, a bad sample period, a bad
-// telemetry period, START without a path. The cycle is a published status (idle or fault).
+// PATH_END error, another client loading, a controller not idle (on PATH_BEGIN and on START), a
+// bad sample period, a bad telemetry period, START without a path, samples beyond the credit, a
+// mailbox the cycle has not emptied, and a client that leaves while loading or streaming. The
+// cycle is a published status (idle or fault) and the mailbox the test reads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -65,19 +69,55 @@ class IntakeRejections : public ::testing::Test {
     ASSERT_TRUE(c.expect(MsgType::ack, a)) << "PATH_BEGIN not acknowledged";
   }
 
-  /// `count` pipe-bride samples from index `first`, as one PATH_SAMPLES.
-  static PathSamples samples(std::uint32_t first, std::uint16_t count) {
+  /// `count` pipe-bride samples from index `first`, as one PATH_SAMPLES; with `held`, the
+  /// path's start pose held instead (a path as long as wanted that stays within the limits).
+  static PathSamples samples(std::uint32_t first, std::uint16_t count, bool held = false) {
     PathSamples m;
     m.first = first;
     m.count = count;
     for (std::uint16_t k = 0; k < count; ++k) {
-      const PathSample s = pipe_bride_sample(PipeBride{}, (first + k) * kDt);
+      const PathSample s = pipe_bride_sample(PipeBride{}, held ? 0.0 : (first + k) * kDt);
       for (int i = 0; i < 3; ++i) {
         m.samples[k].p[static_cast<std::size_t>(i)] = s.pose.p(i);
         m.samples[k].q[static_cast<std::size_t>(i)] = s.pose.R(i, 2);
       }
     }
     return m;
+  }
+
+  /// Loads a whole two-sample path: PATH_BEGIN, PATH_SAMPLES, PATH_END, each acknowledged.
+  static void load(TestClient& c) {
+    begin(c, 2);
+    c.send(MsgType::path_samples, samples(0, 2));
+    Ack a;
+    ASSERT_TRUE(c.expect(MsgType::ack, a)) << "PATH_SAMPLES not acknowledged";
+    c.send_u32(MsgType::path_end, 2);
+    ASSERT_TRUE(c.expect(MsgType::ack, a)) << "PATH_END not acknowledged";
+  }
+
+  /// Sends held samples in full batches, each acknowledged, until the credit the ACKs grant is
+  /// spent (the ring is full): the samples sent.
+  static std::uint32_t fill_the_credit(TestClient& c, std::uint32_t credit) {
+    std::uint32_t sent = 0;
+    for (int batch = 0; batch < 100 && credit > 0; ++batch) {
+      const auto n =
+          static_cast<std::uint16_t>(std::min<std::uint32_t>(credit, kMaxSamplesPerBatch));
+      c.send(MsgType::path_samples, samples(sent, n, true));
+      Ack a;
+      EXPECT_TRUE(c.expect(MsgType::ack, a)) << "batch at " << sent << " not acknowledged";
+      sent += n;
+      credit = a.credit;
+    }
+    return sent;
+  }
+
+  /// The next command the intake posts, within `ms` (false when none comes).
+  bool next_command(CommandRequest& r, int ms = 5000) {
+    for (int waited = 0; waited < ms; waited += 5) {
+      if (mailbox.take(r)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
   }
 
   /// The next frame must be an ERROR with `code` answering the last request sent: its text.
@@ -180,6 +220,102 @@ TEST_F(IntakeRejections, StartWithoutAPath) {
   EXPECT_EQ(refusal(*c, ErrorCode::no_path), "no path loaded by this client");
   CommandRequest r;
   EXPECT_FALSE(mailbox.take(r));
+}
+
+TEST_F(IntakeRejections, NotIdleOnStart) {
+  auto c = hello();
+  load(*c);
+  publish(ControllerState::fault);  // the cycle faulted after the path was validated
+  c->send(MsgType::start, Token{1});
+  const std::string text = refusal(*c, ErrorCode::not_idle);
+  EXPECT_NE(text.find("controller is fault, not idle"), std::string::npos) << text;
+  CommandRequest r;
+  EXPECT_FALSE(mailbox.take(r));  // nothing posted
+}
+
+TEST_F(IntakeRejections, AMailboxTheCycleHasNotEmptied) {
+  auto c = hello();
+  load(*c);
+  CommandRequest earlier;
+  earlier.command = Command::stop;
+  ASSERT_TRUE(mailbox.post(earlier));  // a command the cycle has not taken yet
+  c->send(MsgType::start, Token{1});
+  EXPECT_EQ(refusal(*c, ErrorCode::command_refused),
+            "the cycle has not taken the previous command yet");
+  CommandRequest r;
+  ASSERT_TRUE(mailbox.take(r));
+  EXPECT_EQ(r.command, Command::stop);  // the earlier one, not overwritten by START
+  // Once the mailbox is free, the same START goes through.
+  c->send(MsgType::start, Token{2});
+  Ack a;
+  EXPECT_TRUE(c->expect(MsgType::ack, a));
+  ASSERT_TRUE(mailbox.take(r));
+  EXPECT_EQ(r.command, Command::start);
+}
+
+TEST_F(IntakeRejections, SamplesBeyondTheCredit) {
+  auto c = hello();
+  c->send(MsgType::path_begin, PathBegin{10000, kDt});
+  Ack a;
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  const std::uint32_t sent = fill_the_credit(*c, a.credit);
+  // A ring's worth: 4095 validated into the ring, its last slot kept for the sample the
+  // validator still holds back (its twist needs the next).
+  EXPECT_EQ(sent, kPathRingCapacity);
+  EXPECT_EQ(ring.size(), kPathRingCapacity - 1);
+  c->send(MsgType::path_samples, samples(sent, 2, true));
+  EXPECT_EQ(refusal(*c, ErrorCode::protocol_order),
+            "2 samples beyond the credit of 0: send START to drain the ring");
+}
+
+TEST_F(IntakeRejections, AClientThatLeavesWhileLoadingFreesTheIntake) {
+  auto a = hello();
+  begin(*a, 10);
+  a->send(MsgType::path_samples, samples(0, 4));
+  Ack ack;
+  ASSERT_TRUE(a->expect(MsgType::ack, ack));
+  a.reset();  // gone with six samples still to come
+  // Another client may load as soon as the intake has seen the first one leave: until then its
+  // PATH_BEGIN is refused as busy; never accepted before, never refused for good after.
+  auto b = hello();
+  bool accepted = false;
+  for (int tries = 0; tries < 500 && !accepted; ++tries) {
+    b->send(MsgType::path_begin, PathBegin{10, kDt});
+    if (b->expect(MsgType::ack, ack)) {
+      accepted = true;
+    } else {
+      ASSERT_EQ(b->last().type, MsgType::error);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  EXPECT_TRUE(accepted) << "the path of a client that left still holds the intake";
+  // And the new path starts at index 0: nothing of the old one was kept.
+  b->send(MsgType::path_samples, samples(0, 2));
+  EXPECT_TRUE(b->expect(MsgType::ack, ack));
+  CommandRequest r;
+  EXPECT_FALSE(mailbox.take(r));  // nothing was running, so nothing to stop
+}
+
+TEST_F(IntakeRejections, AClientThatLeavesWhileStreamingStopsTheRun) {
+  auto c = hello();
+  c->send(MsgType::path_begin, PathBegin{10000, kDt});
+  Ack a;
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  fill_the_credit(*c, a.credit);  // a long path whose validated part fills the ring
+  c->send(MsgType::start, Token{1});
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  CommandRequest r;
+  ASSERT_TRUE(next_command(r));
+  ASSERT_EQ(r.command, Command::start);
+  // The cycle takes START and runs.
+  ControllerStatus st;
+  st.state = ControllerState::running;
+  st.last_token = r.token;
+  board.publish(st);
+  c.reset();  // the host leaves with most of the path unsent: the ring would run dry
+  ASSERT_TRUE(next_command(r)) << "no STOP after the streaming client left";
+  EXPECT_EQ(r.command, Command::stop);
+  EXPECT_EQ(r.reason, StopReason::host_lost);
 }
 
 }  // namespace
