@@ -1,7 +1,8 @@
 # The path intake: validator (dry run of the core) and the TCP server against a fake cycle.
 find_package(Threads REQUIRED)
 add_executable(intake_tests path_validator_test.cpp path_validator_verdicts_test.cpp intake_server_test.cpp
-                            intake_auth_test.cpp reset_fault_test.cpp intake_rejections_test.cpp)
+                            intake_auth_test.cpp reset_fault_test.cpp intake_rejections_test.cpp
+                            intake_stalled_status_test.cpp)
 target_link_libraries(intake_tests PRIVATE arcsym_firmware_intake GTest::gtest_main Threads::Threads
                       arcsym_warnings)
 gtest_discover_tests(intake_tests PROPERTIES LABELS unit)

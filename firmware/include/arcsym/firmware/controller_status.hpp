@@ -91,12 +91,22 @@ class StatusBoard {
  public:
   /// The cycle's side: publishes s (never blocks, allocates or throws).
   void publish(const ControllerStatus& s) {
+    publish_begin();
+    publish_end(s);
+  }
+
+  /// publish() in its two halves, for a test to stop between them: after publish_begin()
+  /// every read() fails, as it does while the cycle's thread is stalled inside a publish (a
+  /// preempted vCPU), until publish_end(s) writes s and completes it.
+  void publish_begin() {
     const std::uint32_t v = seq_.load(std::memory_order_relaxed);
     seq_.store(v + 1, std::memory_order_relaxed);  // odd: writing
     std::atomic_thread_fence(std::memory_order_release);
+  }
+  void publish_end(const ControllerStatus& s) {
     data_ = s;
     std::atomic_thread_fence(std::memory_order_release);
-    seq_.store(v + 2, std::memory_order_release);
+    seq_.store(seq_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
   }
 
   /// Copies a consistent snapshot; false if 64 attempts all collided with writes.

@@ -1,0 +1,143 @@
+// The intake server on 127.0.0.1 (ephemeral port) with no cycle: the test publishes the
+// controller's status, reads the mailbox and, where it plays the cycle, pops the ring. Helpers
+// for a session: HELLO, PATH_BEGIN, sample batches, filling the credit, the next command posted,
+// an ERROR answering the last request.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "arcsym/firmware/intake_server.hpp"
+#include "arcsym/kinematics/pipe_bride.hpp"
+#include "test_client.hpp"
+
+namespace arcsym::firmware::testing {
+
+using namespace protocol;
+
+constexpr double kDt = 0.04;
+
+class IntakeFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config.controller.dt = kDt;
+    config.controller.strategy = Strategy::none;
+    config.listen_address = "127.0.0.1";
+    config.listen_port = 0;
+    publish(ControllerState::idle);
+    server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
+    char err[160];
+    ASSERT_TRUE(server->listen(err, sizeof err)) << err;
+    thread = std::thread([this] { server->run(quit); });
+  }
+  void TearDown() override {
+    quit = true;
+    if (thread.joinable()) thread.join();
+  }
+
+  void publish(ControllerState s) {
+    ControllerStatus st;
+    for (int j = 0; j < 6; ++j) st.theta[static_cast<std::size_t>(j)] = config.home(j);
+    st.state = s;
+    board.publish(st);
+  }
+
+  std::unique_ptr<TestClient> hello() {
+    auto c = std::make_unique<TestClient>(server->port());
+    EXPECT_TRUE(c->connected());
+    Hello h;
+    std::strcpy(h.client.data(), "test");
+    c->send(MsgType::hello, h);
+    HelloAck a;
+    EXPECT_TRUE(c->expect(MsgType::hello_ack, a));
+    return c;
+  }
+
+  /// Sends PATH_BEGIN and expects its ACK.
+  static void begin(TestClient& c, std::uint32_t total) {
+    c.send(MsgType::path_begin, PathBegin{total, kDt});
+    Ack a;
+    ASSERT_TRUE(c.expect(MsgType::ack, a)) << "PATH_BEGIN not acknowledged";
+  }
+
+  /// `count` pipe-bride samples from index `first`, as one PATH_SAMPLES; with `held`, the
+  /// path's start pose held instead (a path as long as wanted that stays within the limits).
+  static PathSamples samples(std::uint32_t first, std::uint16_t count, bool held = false) {
+    PathSamples m;
+    m.first = first;
+    m.count = count;
+    for (std::uint16_t k = 0; k < count; ++k) {
+      const PathSample s = pipe_bride_sample(PipeBride{}, held ? 0.0 : (first + k) * kDt);
+      for (int i = 0; i < 3; ++i) {
+        m.samples[k].p[static_cast<std::size_t>(i)] = s.pose.p(i);
+        m.samples[k].q[static_cast<std::size_t>(i)] = s.pose.R(i, 2);
+      }
+    }
+    return m;
+  }
+
+  /// Loads a whole two-sample path: PATH_BEGIN, PATH_SAMPLES, PATH_END, each acknowledged.
+  static void load(TestClient& c) {
+    begin(c, 2);
+    c.send(MsgType::path_samples, samples(0, 2));
+    Ack a;
+    ASSERT_TRUE(c.expect(MsgType::ack, a)) << "PATH_SAMPLES not acknowledged";
+    c.send_u32(MsgType::path_end, 2);
+    ASSERT_TRUE(c.expect(MsgType::ack, a)) << "PATH_END not acknowledged";
+  }
+
+  /// Sends held samples in full batches, each acknowledged, until the credit the ACKs grant is
+  /// spent (the ring is full): the samples sent.
+  static std::uint32_t fill_the_credit(TestClient& c, std::uint32_t credit) {
+    std::uint32_t sent = 0;
+    for (int batch = 0; batch < 100 && credit > 0; ++batch) {
+      const auto n =
+          static_cast<std::uint16_t>(std::min<std::uint32_t>(credit, kMaxSamplesPerBatch));
+      c.send(MsgType::path_samples, samples(sent, n, true));
+      Ack a;
+      EXPECT_TRUE(c.expect(MsgType::ack, a)) << "batch at " << sent << " not acknowledged";
+      sent += n;
+      credit = a.credit;
+    }
+    return sent;
+  }
+
+  /// The next command the intake posts, within `ms` (false when none comes).
+  bool next_command(CommandRequest& r, int ms = 5000) {
+    for (int waited = 0; waited < ms; waited += 5) {
+      if (mailbox.take(r)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
+  /// The next frame must be an ERROR with `code` answering the last request sent: its text.
+  static std::string refusal(TestClient& c, ErrorCode code) {
+    const std::uint32_t seq = c.next_sequence() - 1;
+    Error e;
+    const bool got = c.expect(MsgType::error, e);
+    EXPECT_TRUE(got) << "no ERROR within the timeout (got frame type "
+                     << static_cast<int>(c.last().type) << ")";
+    if (!got) return "(no ERROR)";
+    EXPECT_EQ(e.code, code) << e.text.data();
+    EXPECT_EQ(e.sequence, seq) << e.text.data();
+    return e.text.data();
+  }
+
+  WeldctlConfig config;
+  WeldPathRing ring;
+  CommandMailbox mailbox;
+  StatusBoard board;
+  std::unique_ptr<IntakeServer> server;
+  std::atomic<bool> quit{false};
+  std::thread thread;
+};
+
+}  // namespace arcsym::firmware::testing
