@@ -95,14 +95,15 @@ class StatusBoard {
     publish_end(s);
   }
 
-  /// publish() in its two halves, for a test to stop between them: after publish_begin()
-  /// every read() fails, as it does while the cycle's thread is stalled inside a publish (a
-  /// preempted vCPU), until publish_end(s) writes s and completes it.
+  /// publish()'s first half, for a test to stop after: from here every read() fails, as it
+  /// does while the cycle's thread is stalled inside a publish (a preempted vCPU), until
+  /// publish_end().
   void publish_begin() {
     const std::uint32_t v = seq_.load(std::memory_order_relaxed);
     seq_.store(v + 1, std::memory_order_relaxed);  // odd: writing
     std::atomic_thread_fence(std::memory_order_release);
   }
+  /// publish()'s second half: writes s and completes the publish publish_begin() opened.
   void publish_end(const ControllerStatus& s) {
     data_ = s;
     std::atomic_thread_fence(std::memory_order_release);
