@@ -459,18 +459,8 @@ std::string pdo_text(const hal::canopen::PdoMapping& m) {
 CellResult parse_cell(const std::string& text, const std::string& source_name,
                       const std::string& base_dir, UrdfReader urdf) {
   CellResult out;
-  if (const int line = detail::stray_non_ascii_line(text); line > 0) {
-    out.error = source_name + ":" + std::to_string(line) +
-                ": a non-ASCII character outside a comment or string";
-    return out;
-  }
-  toml::parse_result parsed = toml::parse(text, source_name);
-  if (!parsed) {
-    const toml::parse_error& e = parsed.error();
-    out.error = source_name + ":" + std::to_string(e.source().begin.line) + ": " +
-                std::string(e.description());
-    return out;
-  }
+  toml::parse_result parsed;
+  if (!detail::parse_toml_text(text, source_name, parsed, out.error)) return out;
   Reader r(parsed.table(), source_name);
   out.cell.file = source_name;
   read(r, base_dir, urdf, out.cell);

@@ -192,18 +192,8 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
 ConfigResult parse_config(const std::string& text, const std::string& source_name,
                           UrdfReader urdf) {
   ConfigResult out;
-  if (const int line = detail::stray_non_ascii_line(text); line > 0) {
-    out.error = source_name + ":" + std::to_string(line) +
-                ": a non-ASCII character outside a comment or string";
-    return out;
-  }
-  toml::parse_result parsed = toml::parse(text, source_name);
-  if (!parsed) {
-    const toml::parse_error& e = parsed.error();
-    out.error = source_name + ":" + std::to_string(e.source().begin.line) + ": " +
-                std::string(e.description());
-    return out;
-  }
+  toml::parse_result parsed;
+  if (!detail::parse_toml_text(text, source_name, parsed, out.error)) return out;
   Reader r(parsed.table(), source_name);
   read(r, source_name, urdf, out.config);
   if (r.failed()) {

@@ -250,6 +250,27 @@ class TomlReader {
   std::string error_;
 };
 
+/// Parses `text` (named `source` in messages) into `out`; false with `error` "SOURCE:LINE:
+/// reason" when the text is not TOML, or holds a non-ASCII byte where toml++ 3.3.0 would read it
+/// as a token (refused before toml++ sees it: stray_non_ascii_line). Every TOML file the project
+/// reads from outside goes through here.
+inline bool parse_toml_text(const std::string& text, const std::string& source,
+                            toml::parse_result& out, std::string& error) {
+  if (const int line = stray_non_ascii_line(text); line > 0) {
+    error =
+        source + ":" + std::to_string(line) + ": a non-ASCII character outside a comment or string";
+    return false;
+  }
+  out = toml::parse(text, source);
+  if (!out) {
+    const toml::parse_error& e = out.error();
+    error =
+        source + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description());
+    return false;
+  }
+  return true;
+}
+
 /// The text of a start-up file; false when it cannot be opened.
 inline bool read_text_file(const std::string& path, std::string& text) {
   std::ifstream f(path);

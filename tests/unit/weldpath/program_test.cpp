@@ -273,6 +273,20 @@ TEST(Program, AProgramThatWouldWeldLongerThanAnHourIsRefusedWithItsLine) {
             std::string::npos);
 }
 
+TEST(Program, MalformedTomlIsALineNotAnAbort) {
+  // toml++ 3.3.0 asserts on a key that starts with '=' and reaches __builtin_unreachable on some
+  // non-ASCII bytes outside strings (found by tests/fuzz/program_file): the program reader goes
+  // through the start-up files' guarded parse, so both are refused with their line.
+  EXPECT_NE(error_of([] {
+              read_program_file(write("key.toml", "[program]\n[=]\n"));
+            }).find("key.toml:2:"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              read_program_file(write("byte.toml", "[program]\nname = 1\n\xc2\xa1\n"));
+            }).find("byte.toml:3: a non-ASCII character outside a comment or string"),
+            std::string::npos);
+}
+
 TEST(Program, ASeamOutOfReachIsNamedWithItsLine) {
   std::string text = kProgram;
   text.replace(text.find("start_mm = [-30, 470, -590]"), 27, "start_mm = [-30, 2470, -590]");

@@ -12,8 +12,6 @@
 #include <utility>
 #include <vector>
 
-#include <toml++/toml.h>
-
 #include "arcsym/kinematics/angles.hpp"
 
 #include "path_interpolation.hpp"
@@ -282,12 +280,10 @@ WeldProgram read_program_file(const std::string& file) {
   std::string text;
   if (!arcsym::firmware::detail::read_text_file(file, text))
     throw std::runtime_error(file + ": cannot open");
-  toml::parse_result parsed = toml::parse(text, file);
-  if (!parsed) {
-    const toml::parse_error& e = parsed.error();
-    throw std::runtime_error(file + ":" + std::to_string(e.source().begin.line) + ": " +
-                             std::string(e.description()));
-  }
+  toml::parse_result parsed;
+  std::string error;
+  if (!arcsym::firmware::detail::parse_toml_text(text, file, parsed, error))
+    throw std::runtime_error(error);
   const toml::table& root = parsed.table();
   TomlReader r(root, file);
   r.only_sections({"program", "seam"});
