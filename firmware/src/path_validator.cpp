@@ -70,6 +70,13 @@ PathValidator::PathValidator(const WeldctlConfig& config, const ValidatorToleran
       tol_(tol),
       dt_(config.controller.dt) {}
 
+Vec3 first_frame_x_axis(const RobotModel& model, const Pose& placement, const Vec7& current) {
+  // The first frame's rotation about q is free; start from the tool's present x axis (in the
+  // part frame) so a six-joint strategy, which tracks the whole frame, turns the least.
+  const Pose tool = forward_kinematics(model.chain, current);
+  return placement.R.transpose() * tool.R.col(0);
+}
+
 void PathValidator::begin(const Vec7& current) {
   current_ = current;
   seed_ = current;
@@ -82,10 +89,7 @@ void PathValidator::begin(const Vec7& current) {
   fault_ = PathFault::none;
   fault_index_ = 0;
   reason_[0] = '\0';
-  // The first frame's rotation about q is free; start from the tool's present x axis (in the
-  // part frame) so a six-joint strategy, which tracks the whole frame, turns the least.
-  const Pose tool = forward_kinematics(core_.config.model.chain, current);
-  x_hint_ = placement_.R.transpose() * tool.R.col(0);
+  x_hint_ = first_frame_x_axis(core_.config.model, placement_, current);
 }
 
 void PathValidator::reject(PathFault f, std::uint32_t index, const char* fmt, ...) {
@@ -231,29 +235,37 @@ bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool la
   return true;
 }
 
-void PathValidator::choose_first_frame(const Vec3& q_part, const Vec3& p_part) {
+FirstFrame PathValidator::first_frame(const Vec7& current, const PartSample& first) const {
+  FirstFrame f;
+  f.x_axis = first_frame_x_axis(core_.config.model, placement_, current);
+  f.seed = current;
   // A five-DOF sample leaves the roll about q free, but the six-joint strategy tracks the whole
   // frame, so the roll decides whether the start is reachable at all. Let the augmented chain
   // choose it (its virtual joint is the roll): solve there, then read the frame the six robot
   // joints give with the virtual joint where the six-joint run holds it. Same tip and axis,
   // the roll a six-joint posture reaches, and that posture seeds the start solve.
-  if (core_.config.strategy != Strategy::none) return;
+  if (core_.config.strategy != Strategy::none) return f;
   Pose target;
-  target.p = placement_.R * p_part + placement_.p;
-  target.R = frame_about_axis(placement_.R * q_part, placement_.R * x_hint_);
-  const IkResult ik = solve_initial_configuration(free_roll_, target, current_);
+  target.p = placement_.R * first.p + placement_.p;
+  target.R = frame_about_axis(placement_.R * first.q, placement_.R * f.x_axis);
+  const IkResult ik = solve_initial_configuration(free_roll_, target, current);
   if (!ik.converged && (ik.position_error > tol_.ik_tolerance || ik.axis_error > tol_.ik_tolerance))
-    return;  // the start solve will report it
-  seed_.head<6>() = ik.theta.head<6>();
-  seed_(6) = current_(6);
-  x_hint_ = placement_.R.transpose() * forward_kinematics(core_.config.model.chain, seed_).R.col(0);
+    return f;  // the start solve will report it
+  f.seed.head<6>() = ik.theta.head<6>();
+  f.seed(6) = current(6);
+  f.x_axis = first_frame_x_axis(core_.config.model, placement_, f.seed);
+  return f;
 }
 
 bool PathValidator::push(const PartSample& s, RingSample& out) {
   if (rejected()) return false;
   const std::uint32_t index = inputs_++;
   if (!check_input(s.p, s.q, index)) return false;
-  if (index == 0) choose_first_frame(s.q, s.p);
+  if (index == 0) {
+    const FirstFrame f = first_frame(current_, s);
+    x_hint_ = f.x_axis;
+    seed_ = f.seed;
+  }
   Pose pose;
   pose.R = frame_about_axis(s.q, x_hint_);
   pose.p = s.p;

@@ -141,7 +141,7 @@ case $case in
     [ "$case" = program ] && file="$root/docs/examples/welds/two-seams.toml"
     "$wp" check "$file" --config "$out/files/weldctl.toml" >"$out/check.log" 2>&1
     check_rc=$?
-    "$wp" simulate --path "$file" --strategy mid --seed "$home" --no-plots --quiet --out "$out/offline"
+    "$wp" simulate --path "$file" --strategy mid --seed "$home" --seed-from-drives --no-plots --quiet --out "$out/offline"
     "$wp" send --key "$key" --to "127.0.0.1:$port" "$file" --quiet >"$out/send.log" 2>&1
     send_rc=$?
     wait $target
@@ -152,11 +152,13 @@ case $case in
       --out "$out/compare" --no-plots >"$out/compare.log" 2>&1
     cat "$out/compare.log"
     check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
-    # Not yet to the bit as for the pipe-bride: simulate completes a sampled path's frames on the
-    # host (parallel transport from x) and weldctl in its validator, and their start solves end
-    # ~4e-6 rad apart (measured 4.11e-6 on the quarter-saddle); 1e-5 rad bounds that gap.
-    check "executed commands equal the offline prediction (< 1e-5 rad)" \
-      "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-5) }' '$out/compare/compare.json'"
+    # simulate starts the samples as weldctl's validator does (the first frame's roll from the
+    # joints the run starts from) and is seeded as weldctl reads its drives: measured 4.4e-15
+    # rad on the quarter-saddle, 8.9e-15 on the program (the host-side SameBitsFiveDof test
+    # shows 0; here the guest's own libm and the record's digits remain). From x = (1,0,0) and
+    # the exact home it was 4.1e-6 and 7.0e-6.
+    check "executed commands equal the offline prediction (< 1e-12 rad)" \
+      "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-12) }' '$out/compare/compare.json'"
     check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   kill)

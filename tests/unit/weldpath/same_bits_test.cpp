@@ -3,17 +3,24 @@
 // WeldController commands on drives that start at the cell's home, when it is fed the samples
 // the intake generates for PATH_PIPE_BRIDE and the start its validator solves from the enabled
 // command. Seeded with the exact home instead, the two part by a few 1e-15 rad: the start solve
-// converges to other last bits from a seed half an encoder count away.
+// converges to other last bits from a seed half an encoder count away. And the same for a
+// five-DOF path as a file or a program gives it (tip and electrode axis only), with and without
+// avoidance: simulate starts it as the validator does (the first frame's roll; with strategy
+// none, the start solve's seed), so the prediction is the executed run bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "../firmware/firmware_run.hpp"
 #include "arcsym/firmware/path_validator.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
 #include "cell_option.hpp"
+#include "path_interpolation.hpp"
+#include "sampled_prediction.hpp"
 #include "simulation.hpp"
 #include "weld_path.hpp"
 
@@ -78,6 +85,86 @@ TEST(SameBits, ThePredictionSeededFromTheDrivesIsTheExecutedRunBitForBit) {
   EXPECT_GT(home, 0.0);
   EXPECT_LT(home, 1e-12);
 }
+
+/// A quarter of the pipe-bride as an APT-CL export would give it: 21 points (tip and electrode
+/// axis, part frame) travelled at 10 mm/s with 0.5 s ramps, through weldpath's spline and time
+/// law as load_path_file samples a file, one sample per cycle.
+std::vector<PathPoint> five_dof_samples(double dt) {
+  arcsym::PipeBride pb;
+  std::vector<PathPoint> points;
+  for (int i = 0; i <= 20; ++i) {
+    const arcsym::PathSample s = arcsym::pipe_bride_sample(pb, 0.25 * pb.period_s * i / 20.0);
+    points.push_back({s.pose.p, s.pose.R.col(2)});
+  }
+  const Timing timing;
+  const std::vector<Knot> knots = knots_from_polyline(points, timing);
+  return sample_retimed(SmoothPath(knots), TimeLaw::make(knots.back().tau, timing.ramp_s), dt);
+}
+
+class SameBitsFiveDof : public ::testing::TestWithParam<arcsym::Strategy> {};
+
+/// The demo's configuration with the strategy under test; without avoidance at weldctl's default
+/// placement, where the whole turn stays inside the limits (at the demo's, joint 5 leaves them).
+fw::WeldctlConfig config_for(arcsym::Strategy s) {
+  if (s != arcsym::Strategy::none) {
+    fw::WeldctlConfig cfg = fw::testing::demo_config();
+    cfg.controller.strategy = s;
+    return cfg;
+  }
+  const fw::ConfigResult r = fw::parse_config(
+      "[controller]\nstrategy = \"none\"\n[bus]\ninterface = \"sim\"\n", "none.toml");
+  EXPECT_TRUE(r.ok) << r.error;
+  return r.config;
+}
+
+TEST_P(SameBitsFiveDof, APathFileIsPredictedBitForBit) {
+  const fw::WeldctlConfig cfg = config_for(GetParam());
+  const double dt = cfg.controller.dt;
+  const std::vector<PathPoint> samples = five_dof_samples(dt);
+  // weldctl: PATH_SAMPLES through the validator from the enabled command, then the cycle.
+  fw::PathValidator v(cfg);
+  v.begin(fw::testing::enabled_command(cfg));
+  fw::testing::ValidatedPath p;
+  fw::RingSample rs;
+  for (const PathPoint& s : samples)
+    if (v.push({s.p, s.q}, rs)) p.samples.push_back(rs);
+  if (v.finish(rs)) p.samples.push_back(rs);
+  ASSERT_FALSE(v.rejected()) << v.reason();
+  p.start = v.start_theta();
+  const std::vector<arcsym::Vec7> executed = fw::testing::firmware_run(cfg, p);
+  // weldpath simulate on the same samples, seeded as weldctl reads the drives.
+  SimulationOptions o;
+  o.controller = cfg.controller;
+  o.theta_bar = cfg.controller.theta_bar;
+  o.mean_max_iterations = 0;
+  o.placement = cfg.placement;
+  o.seed = as_read_from_drives(cfg.cell, home_seed(cfg.cell));
+  const SimulationResult pred = simulate(*sampled_prediction_path(samples, dt, "five-dof", o), o);
+  EXPECT_EQ(worst_difference(pred, executed), 0.0);
+  // Completed from the part frame's x axis instead (as simulate did), the first frame's roll
+  // differs: the prediction is another run (without avoidance, whose six joints track the whole
+  // frame, its first pose is not even reachable from the seed).
+  SimulationOptions from_x = o;
+  from_x.seed = as_read_from_drives(cfg.cell, home_seed(cfg.cell));
+  std::string other;
+  try {
+    const double d =
+        worst_difference(simulate(*make_sampled_path(samples, dt, "five-dof"), from_x), executed);
+    EXPECT_GT(d, 1e-9);
+    other = std::to_string(d) + " rad";
+  } catch (const std::runtime_error& e) {
+    other = e.what();
+  }
+  std::printf("five-DOF prediction vs executed: 0 from the validator's first frame; from x: %s\n",
+              other.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Strategies, SameBitsFiveDof,
+                         ::testing::Values(arcsym::Strategy::none, arcsym::Strategy::mid,
+                                           arcsym::Strategy::mean),
+                         [](const ::testing::TestParamInfo<arcsym::Strategy>& i) {
+                           return std::string(arcsym::strategy_name(i.param));
+                         });
 
 }  // namespace
 }  // namespace weldpath

@@ -55,14 +55,14 @@ namespace {
 
 class SampledPath final : public WeldPath {
  public:
-  SampledPath(const std::vector<PathPoint>& pts, double dt, std::string name)
+  SampledPath(const std::vector<PathPoint>& pts, double dt, std::string name, const Vec3& first_x)
       : dt_(dt), name_(std::move(name)) {
     const bool closed = pts.size() > 2 && (pts.back().p - pts.front().p).norm() < 1e-6 &&
                         (pts.back().q - pts.front().q).norm() < 1e-6;
     const std::size_t n = closed ? pts.size() - 1 : pts.size();
     closed_ = closed;
     frames_.resize(n);
-    Vec3 x = Vec3::UnitX();
+    Vec3 x = first_x;
     for (std::size_t k = 0; k < n; ++k) {
       frames_[k].pose.R = arcsym::frame_about_axis(pts[k].q, x);
       frames_[k].pose.p = pts[k].p;
@@ -93,9 +93,9 @@ class SampledPath final : public WeldPath {
 }  // namespace
 
 std::unique_ptr<WeldPath> make_sampled_path(const std::vector<PathPoint>& samples, double dt,
-                                            const std::string& name) {
+                                            const std::string& name, const Vec3& first_x) {
   if (samples.empty()) throw std::runtime_error(name + ": no samples");
-  return std::make_unique<SampledPath>(samples, dt, name);
+  return std::make_unique<SampledPath>(samples, dt, name, first_x);
 }
 
 }  // namespace weldpath

@@ -20,6 +20,7 @@
 #include "program_file.hpp"
 #include "program_path.hpp"
 #include "robot_pictures.hpp"
+#include "sampled_prediction.hpp"
 #include "simulation.hpp"
 #include "summary_json.hpp"
 #include "trajectory_csv.hpp"
@@ -29,26 +30,24 @@ namespace weldpath {
 
 namespace {
 
+/// The path to simulate: the built-in pipe-bride, or a program or a path file, started as
+/// weldctl starts it (sampled_prediction_path; o.seed may move).
 std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::firmware::Cell& cell,
-                                    std::optional<LoadedProgram>& program) {
+                                    SimulationOptions& o, std::optional<LoadedProgram>& program) {
   const std::string& name = a.path;
+  const double dt = a.cycle_ms * 1e-3;
   if (is_program_file(name)) {
     // Planned as check and send plan it: the cell, this placement, the cycle.
-    const double dt = a.cycle_ms * 1e-3;
-    const arcsym::Pose placement =
-        a.placement.empty() ? arcsym::Pose{} : parse_placement_arg(a.placement).pose;
-    program = load_program(name, plan_context(cell, placement, dt));
-    return make_sampled_path(program->plan.samples, dt, name);
+    program = load_program(name, plan_context(cell, o.placement, dt));
+    return sampled_prediction_path(program->plan.samples, dt, name, o);
   }
   arcsym::PipeBride pb;
   pb.period_s = a.period_s;
   if (name == "pipe-bride" && a.ramp_s > 0.0) return make_pipe_bride_run({pb, a.turns, a.ramp_s});
   if (name == "pipe-bride") return make_pipe_bride(pb);
   // A file, loaded, timed and checked as `weldpath check` and `send` do it.
-  const Timing timing = file_timing(a.speed, a.ramp_s);
-  const double dt = a.cycle_ms * 1e-3;
-  const LoadedPath lp = load_path_file(name, dt, timing);
-  return make_sampled_path(lp.samples, dt, name);
+  const LoadedPath lp = load_path_file(name, dt, file_timing(a.speed, a.ramp_s));
+  return sampled_prediction_path(lp.samples, dt, name, o);
 }
 
 void print_vec_deg(const char* label, const arcsym::Vec6& v) {
@@ -118,15 +117,12 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
 
 int run_simulate(const SimulateArgs& a) {
   const arcsym::firmware::Cell cell = load_cell(a.cell);
-  std::optional<LoadedProgram> program;
-  const std::unique_ptr<WeldPath> path = load_path(a, cell, program);
   SimulationOptions o;
   arcsym::firmware::apply_cell(cell, o.controller);
   o.controller.strategy = parse_strategy(a.strategy);
   o.controller.dt = a.cycle_ms * 1e-3;
   o.controller.k_null = a.k_null;
   o.controller.feedback_gain = a.gain;
-  o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
   o.limit_margin = a.margin;
   o.mean_max_iterations = a.mean_iterations;
   o.seed = home_seed(cell);
@@ -140,6 +136,9 @@ int run_simulate(const SimulateArgs& a) {
     if (o.controller.strategy == arcsym::Strategy::mean) o.theta_bar = pa.theta_lambda;
   }
   if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
+  std::optional<LoadedProgram> program;
+  const std::unique_ptr<WeldPath> path = load_path(a, cell, o, program);
+  o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
   if (!a.quiet)
     o.on_mean_iteration = [tty = isatty(fileno(stderr)) != 0](int i, double change) {
       // One line rewritten in place on a terminal, one line per iteration in a log.

@@ -70,6 +70,16 @@ struct ValidatorTolerances {
   double max_axis_error = 1e-2;      ///< dry run: core axis error [rad]
 };
 
+/// The tool's x axis, in the part frame, at the joints `current` (theta(6): virtual joint).
+Vec3 first_frame_x_axis(const RobotModel& model, const Pose& placement, const Vec7& current);
+
+/// How a five-DOF path starts (PathValidator::first_frame): its first frame's x axis and the
+/// seed of its start solve.
+struct FirstFrame {
+  Vec3 x_axis = Vec3::UnitX();  ///< part frame; later frames follow by parallel transport
+  Vec7 seed = Vec7::Zero();     ///< where the start-configuration solve begins
+};
+
 /// Judges a path before a sample of it reaches the cycle: samples, jumps, the start configuration,
 /// then a dry run of the core with the controller's configuration and the supervisor's checks.
 /// Fixed storage; never allocates or throws (a rejection is a value: fault(), reason()).
@@ -88,6 +98,15 @@ class PathValidator {
   /// A complete sample (frame and twist) in the part frame, e.g. from the parametric pipe-bride:
   /// validated at once; returns true when `out` holds it. Do not mix with push() in one path.
   bool push_complete(const PathSample& in_part, RingSample& out);
+
+  /// How a five-DOF path whose first sample is `first` starts from the commanded joints
+  /// `current`. Its first frame's roll about q is free: it starts from the tool's x axis at
+  /// `current`, so a six-joint strategy, which tracks the whole frame, turns the least; with
+  /// strategy none the augmented chain (whose virtual joint is the roll) solves the first pose
+  /// and the frame and the start solve's seed are the posture it reaches. Reads only the
+  /// configuration. An offline prediction that starts a path the same way (weldpath simulate)
+  /// predicts what the cycle executes to rounding.
+  FirstFrame first_frame(const Vec7& current, const PartSample& first) const;
 
   /// The end of the path: returns true with the pending last sample (marked `last`) in `out`.
   /// A path of no samples is rejected here.
@@ -131,8 +150,6 @@ class PathValidator {
       __attribute__((format(printf, 4, 5)));
   void explain_stop(StopReason why, std::uint32_t index, const Vec6& next, const Vec6& rate,
                     const Vec6& accel, const CycleResult& r);
-
-  void choose_first_frame(const Vec3& q_part, const Vec3& p_part);
 
   Controller core_;
   Controller free_roll_;  ///< the augmented chain: picks the first frame's roll (strategy none)

@@ -1,0 +1,22 @@
+#include "sampled_prediction.hpp"
+
+#include <stdexcept>
+
+#include "arcsym/firmware/path_validator.hpp"
+
+namespace weldpath {
+
+std::unique_ptr<WeldPath> sampled_prediction_path(const std::vector<PathPoint>& samples, double dt,
+                                                  const std::string& name, SimulationOptions& o) {
+  if (samples.empty()) throw std::runtime_error(name + ": no samples");
+  arcsym::firmware::WeldctlConfig wc;
+  wc.controller = o.controller;
+  wc.placement = o.placement;
+  const arcsym::firmware::PathValidator validator(wc);
+  const arcsym::firmware::FirstFrame first =
+      validator.first_frame(o.seed, {samples.front().p, samples.front().q});
+  o.seed = first.seed;
+  return make_sampled_path(samples, dt, name, first.x_axis);
+}
+
+}  // namespace weldpath
