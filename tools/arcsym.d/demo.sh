@@ -28,17 +28,14 @@ cmd_demo() {
   local placement=${ARCSYM_DEMO_PLACEMENT:-0.356592,0.0620453,0.151352,0.282006}
   local theta_bar=${ARCSYM_DEMO_THETA_BAR:-1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912}
   local k_null=${ARCSYM_DEMO_K_NULL:-20}
+  # A placement.json is read by weldpath itself (config and simulate alike), its theta_Lambda
+  # the mean strategy's theta_bar unless ARCSYM_DEMO_THETA_BAR says otherwise.
+  local -a bar=(--theta-bar "$theta_bar")
   if [ -n "${ARCSYM_DEMO_PLACEMENT_JSON:-}" ]; then
-    # weldpath place writes "placement_arg": "x,y,z,yaw" and "theta_lambda_rad": [ ... ].
-    placement=$(sed -n 's/^ *"placement_arg": "\([^"]*\)".*/\1/p' "$ARCSYM_DEMO_PLACEMENT_JSON")
-    theta_bar=$(tr -d '\n ' <"$ARCSYM_DEMO_PLACEMENT_JSON" | sed -n 's/.*"theta_lambda_rad":\[\([^]]*\)\].*/\1/p')
-    [ -n "$placement" ] && [ -n "$theta_bar" ] ||
-      die "demo: $ARCSYM_DEMO_PLACEMENT_JSON has no placement_arg or theta_lambda_rad"
+    [ -f "$ARCSYM_DEMO_PLACEMENT_JSON" ] || die "demo: $ARCSYM_DEMO_PLACEMENT_JSON: no such file"
+    placement=$ARCSYM_DEMO_PLACEMENT_JSON
+    [ -n "${ARCSYM_DEMO_THETA_BAR:-}" ] || bar=()
   fi
-  local commas
-  commas=$(tr -cd , <<<"$placement" | wc -c)
-  [ "$commas" = 3 ] || [ "$commas" = 5 ] ||
-    die "demo: a placement is x,y,z,yaw or x,y,z,yaw,roll,pitch, not '$placement'"
   rm -rf "$out"
   mkdir -p "$out/target" "$out/files"
   # The cell as the target reads it: a URDF cell with its joints written out (the target's
@@ -50,26 +47,20 @@ cmd_demo() {
   else
     cp "$cell" "$out/files/cell.toml"
   fi
-  # The shipped weldctl.toml supervises the Puma's speeds; another cell is supervised at its
-  # drives' ratings.
-  local -a speeds=()
-  [ "$(basename "$cell")" = puma560-torch.toml ] || speeds=(-e '/^max_velocity = /d' -e '/^max_acceleration = /d')
-
   # weldctl's configuration for this run: the shipped defaults with the demo's choices, and
-  # heartbeat / following-error bounds that tolerate the ~100 ms stalls of a TCG guest.
-  local x y z yaw roll=0 pitch=0
-  IFS=, read -r x y z yaw roll pitch <<<"$placement"
-  roll=${roll:-0} pitch=${pitch:-0}
-  sed -e "s|^strategy = .*|strategy = \"$strategy\"|" \
-      -e "s|^# theta_bar = .*|theta_bar = [${theta_bar//,/, }]|" \
-      -e "s|^k_null = .*|k_null = $k_null|" \
-      -e "s|^address = .*|address = \"0.0.0.0\"   # inside the target; the host reaches it only via qemu's 127.0.0.1 forward|" \
-      -e "s|^xyz = .*|xyz = [$x, $y, $z]|" -e "s|^yaw = .*|yaw = $yaw\nroll = $roll\npitch = $pitch|" \
-      -e 's|^# file = .*|file = "/files/cell.toml"|' -e '/^theta = /d' \
-      -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"   # made with the image: build/target/intake.key|' \
-      -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 300|' \
-      -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' "${speeds[@]}" \
-      "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
+  # heartbeat / following-error bounds that tolerate the ~100 ms stalls of a TCG guest. The
+  # shipped weldctl.toml supervises the Puma's speeds; another cell is supervised at its drives'
+  # ratings. The cell is beside it in /files, so "cell.toml" reads on the host and in the guest.
+  local -a speeds=()
+  [ "$(basename "$cell")" = puma560-torch.toml ] || speeds=(--unset supervision.max_velocity --unset supervision.max_acceleration)
+  "$wp" config --from "$ARCSYM_ROOT/firmware/config/weldctl.toml" --out "$out/files/weldctl.toml" \
+    --cell cell.toml --placement "$placement" --strategy "$strategy" "${bar[@]}" \
+    --k-null "$k_null" --unset home.theta "${speeds[@]}" \
+    --set server.address='"0.0.0.0"   # inside the target; the host reaches it only via qemu'"'"'s 127.0.0.1 forward' \
+    --set server.key_file='"/etc/arcsym/intake.key"   # made with the image: build/target/intake.key' \
+    --set bus.heartbeat_ms=50 --set bus.heartbeat_timeout_ms=300 \
+    --set supervision.max_following_error_rad=0.1 2>"$out/config.err" ||
+    die "demo: weldpath config: $(cat "$out/config.err")"
   cp "$ARCSYM_ROOT/tools/demo/guest.sh" "$out/files/guest.sh"
 
   log "demo: offline prediction on $cell (strategy $strategy, $turns turns of ${period} s, 1 s ramps)"
@@ -77,7 +68,7 @@ cmd_demo() {
   # cell's home as weldctl reads it from the drives (--seed-from-drives: rounded to encoder
   # counts), where weldctl solves the start from, so the prediction is the run bit for bit.
   "$wp" simulate --cell "$out/files/cell.toml" --path pipe-bride --strategy "$strategy" \
-    --period "$period" --ramp-s 1 --turns "$turns" --placement "$placement" --theta-bar "$theta_bar" \
+    --period "$period" --ramp-s 1 --turns "$turns" --placement "$placement" "${bar[@]}" \
     --k-null "$k_null" --mean-iterations 0 --seed-from-drives --out "$out/offline" \
     >"$out/offline.txt" || { cat "$out/offline.txt"; die "demo: the offline prediction failed"; }
 

@@ -1,4 +1,5 @@
-add_executable(weldpath_tests simulation_test.cpp same_bits_test.cpp program_test.cpp)
+add_executable(weldpath_tests simulation_test.cpp same_bits_test.cpp program_test.cpp
+                              toml_edit_test.cpp)
 target_link_libraries(weldpath_tests PRIVATE weldpath_lib GTest::gtest_main arcsym_warnings)
 gtest_discover_tests(weldpath_tests PROPERTIES LABELS unit)
 
@@ -27,3 +28,10 @@ add_test(NAME weldpath.program_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/program_cli_test.sh $<TARGET_FILE:weldpath>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/program_cli)
 set_tests_properties(weldpath.program_cli PROPERTIES LABELS unit)
+
+# `weldpath config`: a weldctl.toml from the template for a placement.json, comments kept, and
+# accepted by weldctl --check-config; refusals.
+add_test(NAME weldpath.config_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_cli_test.sh $<TARGET_FILE:weldpath>
+                 $<TARGET_FILE:weldctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/config_cli)
+set_tests_properties(weldpath.config_cli PROPERTIES LABELS unit)

@@ -61,7 +61,12 @@ PlacementArg parse_placement_arg(const std::string& text) {
   PlacementArg a;
   const bool looks_like_file = text.size() > 5 && text.substr(text.size() - 5) == ".json";
   if (!looks_like_file && !std::filesystem::is_regular_file(text)) {
-    a.pose = parse_placement(text);
+    const std::size_t n = static_cast<std::size_t>(std::count(text.begin(), text.end(), ',')) + 1;
+    const std::vector<double> v =
+        parse_numbers(text, n == 6 ? 6 : 4, "--placement x,y,z,yaw[,roll,pitch]");
+    std::copy(v.begin(), v.end(), a.values.begin());
+    a.pose = placement_from_values(a.values[0], a.values[1], a.values[2], a.values[3], a.values[4],
+                                   a.values[5]);
     return a;
   }
   std::ifstream f(text);
@@ -69,9 +74,10 @@ PlacementArg parse_placement_arg(const std::string& text) {
   try {
     const nlohmann::json j = nlohmann::json::parse(f);
     const nlohmann::json& p = j.at("placement");
-    a.pose = placement_from_values(p.at("x").get<double>(), p.at("y").get<double>(),
-                                   p.at("z").get<double>(), p.at("yaw").get<double>(),
-                                   p.value("roll", 0.0), p.value("pitch", 0.0));
+    a.values = {p.at("x").get<double>(),   p.at("y").get<double>(), p.at("z").get<double>(),
+                p.at("yaw").get<double>(), p.value("roll", 0.0),    p.value("pitch", 0.0)};
+    a.pose = placement_from_values(a.values[0], a.values[1], a.values[2], a.values[3], a.values[4],
+                                   a.values[5]);
     if (j.contains("theta_lambda_rad")) {
       const std::vector<double> t = j.at("theta_lambda_rad").get<std::vector<double>>();
       if (t.size() != 6) throw std::runtime_error("theta_lambda_rad needs 6 values");

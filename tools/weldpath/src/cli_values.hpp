@@ -1,6 +1,7 @@
 // Parsing of the comma-separated numeric values the command line takes (theta lists, placement).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@ arcsym::Pose parse_placement(const std::string& text);
 /// puts every joint on the 2 pi branch the search judged).
 struct PlacementArg {
   arcsym::Pose pose;
+  std::array<double, 6> values{};  ///< x, y, z [m], yaw, roll, pitch [rad] as given
   std::optional<arcsym::Vec6> theta_lambda;
 };
 PlacementArg parse_placement_arg(const std::string& text);

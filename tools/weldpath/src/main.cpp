@@ -1,4 +1,4 @@
-// weldpath: the host tool: simulate, place, check, send, status, compare, cell, fk.
+// weldpath: the host tool: simulate, place, check, send, status, compare, cell, fk, config.
 #include <cstdio>
 #include <exception>
 
@@ -7,6 +7,7 @@
 #include "cell_command.hpp"
 #include "check_command.hpp"
 #include "compare_command.hpp"
+#include "config_command.hpp"
 #include "fk_command.hpp"
 #include "place_command.hpp"
 #include "send_command.hpp"
@@ -32,6 +33,8 @@ int main(int argc, char** argv) {
   weldpath::add_cell_command(app, cell);
   weldpath::FkArgs fk;
   weldpath::add_fk_command(app, fk);
+  weldpath::ConfigArgs config;
+  weldpath::add_config_command(app, config);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -51,6 +54,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("compare")) return weldpath::run_compare(compare);
     if (app.got_subcommand("cell")) return weldpath::run_cell(app, cell);
     if (app.got_subcommand("fk")) return weldpath::run_fk(fk);
+    if (app.got_subcommand("config")) return weldpath::run_config(config);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "weldpath: error: %s\n", e.what());
     return 1;
