@@ -118,8 +118,9 @@ cmd_mutate() {
   [ "$keep" -eq 1 ] || rm -rf "$tree"
   mkdir -p "$tree"
   # Tracked and untracked (not ignored) files: the checkout as it is, uncommitted work included.
+  # Extracted with the time of now (-m), so a file a mutant left in a kept copy is rebuilt.
   (cd "$ARCSYM_ROOT" && git ls-files -z -co --exclude-standard) |
-    (cd "$ARCSYM_ROOT" && tar --null -T - -cf -) | tar -xf - -C "$tree"
+    (cd "$ARCSYM_ROOT" && tar --null -T - -cf -) | tar -xmf - -C "$tree"
   if [ "$generated" -gt 0 ]; then
     local g=0
     while IFS= read -r line; do
@@ -149,6 +150,8 @@ cmd_mutate() {
       continue
     fi
     cp "$tree/$file" "$work/pristine"
+    # Whatever ends this run (an error, ^C), the copy gets its file back.
+    trap 'cp "'"$work/pristine"'" "'"$tree/$file"'"' EXIT
     if [[ $k == curated* ]]; then
       mutate_replace "$tree/$file" "${mfrom[$i]}" "${mto[$i]}" || die "mutate: $k did not apply"
     else
@@ -162,11 +165,13 @@ cmd_mutate() {
       result="SURVIVED"
     else
       result="killed"
-      by=$(grep -E '^ *[0-9]+ - .* \((Failed|Timeout|SEGFAULT|Subprocess aborted|Exception|Child aborted)' \
-        "$work/mutant.test.log" | head -1 | sed -E 's/^ *[0-9]+ - //; s/ \(.*//')
+      # ctest's summary lines: "<TAB>  25 - Suite.Name (Failed)".
+      by=$(sed -n -E 's/^[[:space:]]*[0-9]+ - (.*) \((Failed|Timeout|SEGFAULT|Subprocess aborted|Exception|Child aborted|Not Run)\).*/\1/p' \
+        "$work/mutant.test.log" | head -1 || true)
       [ -n "$by" ] || by="(ctest failed: $work/mutant.test.log)"
     fi
     cp "$work/pristine" "$tree/$file"
+    trap - EXIT
     case "$k:$result" in
       curated*:killed) killed_c=$((killed_c + 1)) ;;
       curated*:SURVIVED) survived_c=$((survived_c + 1)) ;;
