@@ -101,7 +101,8 @@ cmd_mutate() {
   while IFS= read -r line; do
     case "$line" in '#'*|'') continue ;; esac
     n=$((n + 1))
-    IFS='|' read -r f a b w <<<"${line// | /|}"
+    # Fields split at " | " only: the code itself may hold "|" and "||".
+    IFS=$'\x1f' read -r f a b w <<<"${line// | /$'\x1f'}"
     if [ -n "$only" ] && [[ ",$only," != *",$n,"* ]]; then continue; fi
     local text rest
     text=$(<"$ARCSYM_ROOT/$f") || die "mutate: curated mutant $n: no file $f"
@@ -124,7 +125,7 @@ cmd_mutate() {
   if [ "$generated" -gt 0 ]; then
     local g=0
     while IFS= read -r line; do
-      IFS='|' read -r f ln a b <<<"${line// | /|}"
+      IFS=$'\x1f' read -r f ln a b <<<"${line// | /$'\x1f'}"
       g=$((g + 1))
       kind+=("generated $g"); mfile+=("$f"); mline+=("$ln"); mfrom+=("$a"); mto+=("$b")
       mwhat+=("line $ln: '${a# }' -> '${b# }'")
@@ -165,9 +166,9 @@ cmd_mutate() {
       result="SURVIVED"
     else
       result="killed"
-      # ctest's summary lines: "<TAB>  25 - Suite.Name (Failed)".
-      by=$(sed -n -E 's/^[[:space:]]*[0-9]+ - (.*) \((Failed|Timeout|SEGFAULT|Subprocess aborted|Exception|Child aborted|Not Run)\).*/\1/p' \
-        "$work/mutant.test.log" | head -1 || true)
+      # ctest's summary lines: "<TAB>  25 - Suite.Name (Failed)", or (SEGFAULT), (Timeout), ...
+      by=$(sed -n -E 's/^[[:space:]]*[0-9]+ - (.*) \([A-Za-z ]+\)$/\1/p' "$work/mutant.test.log" |
+        head -1 || true)
       [ -n "$by" ] || by="(ctest failed: $work/mutant.test.log)"
     fi
     cp "$work/pristine" "$tree/$file"

@@ -404,6 +404,31 @@ TEST(Supervisor, AJointOutsideTheBandMayOnlyMoveBackTowardsIt) {
   EXPECT_EQ(rate(0), 0.0);
 }
 
+TEST(Supervisor, RatesAndAccelerationsAreBoundedInBothDirections) {
+  SupervisionLimits s;
+  s.max_velocity.setConstant(2.0);
+  s.max_acceleration.setConstant(10.0);
+  JointBand band;
+  band.lo.setConstant(-3.0);
+  band.hi.setConstant(3.0);
+  const double dt = 0.004;
+  const Vec6 prev = Vec6::Zero();
+  for (const double sign : {1.0, -1.0}) {
+    // 2.5 rad/s on joint 4, either way, from a joint already moving at it: a velocity limit.
+    Vec6 next = prev, rate = Vec6::Zero();
+    next(3) = sign * 2.5 * dt;
+    rate(3) = sign * 2.5;
+    EXPECT_EQ(check_motion(s, band, prev, rate, next, dt), StopReason::velocity_limit) << sign;
+    // 1.5 rad/s from rest in one cycle: 375 rad/s^2, an acceleration limit, either way.
+    next(3) = sign * 1.5 * dt;
+    EXPECT_EQ(check_motion(s, band, prev, Vec6::Zero(), next, dt), StopReason::acceleration_limit)
+        << sign;
+    // 1.5 rad/s kept: within both bounds.
+    rate(3) = sign * 1.5;
+    EXPECT_EQ(check_motion(s, band, prev, rate, next, dt), StopReason::none) << sign;
+  }
+}
+
 // --- A bus-level failure is a bus error (quick stop), not a drive fault.
 
 TEST(BusError, TheCyclesTransportFailureEventIsABusErrorNamingNoDrive) {

@@ -20,6 +20,11 @@ TEST(Cia402, DecodesStatuswordsWithNoiseBits) {
   // Bit 5 (quick stop) distinguishes Operation Enabled from Quick Stop Active.
   EXPECT_EQ(co::decode_statusword(0x0027), S::OperationEnabled);
   EXPECT_EQ(co::decode_statusword(0x0007), S::QuickStopActive);
+  // Fault and Fault Reaction Active leave bit 5 (quick stop) undefined (CiA 402 table 30:
+  // xxxx xxxx x0xx 1000): a drive that keeps it set is in Fault all the same.
+  EXPECT_EQ(co::decode_statusword(0x0028), S::Fault);
+  EXPECT_EQ(co::decode_statusword(0x0238), S::Fault);
+  EXPECT_EQ(co::decode_statusword(0x002F), S::FaultReactionActive);
   // Switch-on-disabled with ready bit set matches no state.
   EXPECT_EQ(co::decode_statusword(0x0041), S::Unknown);
 }

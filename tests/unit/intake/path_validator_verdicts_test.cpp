@@ -1,6 +1,6 @@
 // The PathValidator's verdicts that had no test: a zero tool axis, a start inside the limit
-// margin, a conditioning floor the path cannot meet, and a core that cannot follow. Each names
-// its fault, the sample and the figure; nothing after the rejected sample is handed out.
+// margin, a conditioning floor the path cannot meet, and a core that cannot follow (tip or axis).
+// Each names its fault, the sample and the figure; nothing after the rejected sample is handed out.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -91,6 +91,19 @@ TEST(PathValidatorVerdicts, ACoreThatCannotFollowIsATrackingError) {
   expect_verdict(v, PathFault::tracking_error, static_cast<std::uint32_t>(handed),
                  "the core cannot follow: tip error");
   EXPECT_EQ(v.validated(), static_cast<std::uint32_t>(handed));
+}
+
+TEST(PathValidatorVerdicts, AnAxisTheCoreCannotFollowIsATrackingErrorToo) {
+  // The tip within its tolerance, the electrode axis not: the axis alone decides.
+  ValidatorTolerances tol;
+  tol.max_axis_error = 1e-15;
+  PathValidator v(slow_config(), tol);
+  v.begin(home());
+  const int handed = push_pipe_bride(v, 50);
+  ASSERT_LT(handed, 50);
+  expect_verdict(v, PathFault::tracking_error, static_cast<std::uint32_t>(handed),
+                 "the core cannot follow: tip error");
+  EXPECT_NE(std::strstr(v.reason(), "(tolerance 0.001), axis error"), nullptr) << v.reason();
 }
 
 }  // namespace

@@ -84,6 +84,22 @@ TEST(LqSolver, ErrorGrowsWithConditionNumberNotItsSquare) {
   }
 }
 
+TEST(LqSolver, APivotBelowTheFloorIsDampedThoughNotZero) {
+  // A nearly singular matrix: its last pivot 1e-9, under the 1e-6 floor but not 0. The solve is
+  // damped there (and says so), which bounds the rate; just above the floor it is exact.
+  Mat6x7 J = Mat6x7::Zero();
+  J.topLeftCorner<6, 6>().setIdentity();
+  J(5, 5) = 1e-9;
+  const Vec6 t = Vec6::Ones();
+  const LqSolution<7> near = lq_solve<7>(J, t, 1e-6);
+  EXPECT_TRUE(near.damped);
+  EXPECT_LT(near.x.cwiseAbs().maxCoeff(), 1e3);  // undamped: 1e9 on that joint
+  J(5, 5) = 2e-6;
+  const LqSolution<7> above = lq_solve<7>(J, t, 1e-6);
+  EXPECT_FALSE(above.damped);
+  EXPECT_LT((J * above.x - t).norm(), 1e-9);
+}
+
 TEST(LqSolver, SingularMatrixIsDampedNeverDividedByZero) {
   Mat6x7 J = Mat6x7::Zero();
   J.topLeftCorner<5, 5>().setIdentity();  // rank 5: row 6 is zero
