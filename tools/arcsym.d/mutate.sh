@@ -31,12 +31,19 @@ MUTATE_FILES=(
   firmware/src/weld_controller.cpp hal/src/canopen/cia402.cpp hal/src/joint_encoder.cpp
 )
 
+# mutate_once FILE TEXT: status 0 when TEXT (literal) occurs exactly once in FILE.
+mutate_once() {
+  local text rest
+  text=$(<"$1") || return 1
+  rest=${text//"$2"/}
+  [ $(((${#text} - ${#rest}) / ${#2})) -eq 1 ]
+}
+
 # mutate_replace FILE FROM TO: FROM (literal, exactly once in FILE) becomes TO; status 1 otherwise.
 mutate_replace() {
-  local file=$1 from=$2 to=$3 text rest
-  text=$(<"$file") || return 1
-  rest=${text//"$from"/}
-  [ $(((${#text} - ${#rest}) / ${#from})) -eq 1 ] || return 1
+  local file=$1 from=$2 to=$3 text
+  mutate_once "$file" "$from" || return 1
+  text=$(<"$file")
   printf '%s\n' "${text/"$from"/"$to"}" >"$file"
 }
 
@@ -104,10 +111,8 @@ cmd_mutate() {
     # Fields split at " | " only: the code itself may hold "|" and "||".
     IFS=$'\x1f' read -r f a b w <<<"${line// | /$'\x1f'}"
     if [ -n "$only" ] && [[ ",$only," != *",$n,"* ]]; then continue; fi
-    local text rest
-    text=$(<"$ARCSYM_ROOT/$f") || die "mutate: curated mutant $n: no file $f"
-    rest=${text//"$a"/}
-    [ $(((${#text} - ${#rest}) / ${#a})) -eq 1 ] ||
+    [ -f "$ARCSYM_ROOT/$f" ] || die "mutate: curated mutant $n: no file $f"
+    mutate_once "$ARCSYM_ROOT/$f" "$a" ||
       die "mutate: curated mutant $n no longer applies: '$a' is not exactly once in $f (update $list)"
     local ln
     ln=$(grep -nF -- "$a" "$ARCSYM_ROOT/$f" | head -1 | cut -d: -f1)

@@ -109,6 +109,24 @@ class IntakeFixture : public ::testing::Test {
     return sent;
   }
 
+  /// A streamed run under way: PATH_BEGIN of a long path, held samples up to the credit (the
+  /// ring full), START taken from the mailbox, and the cycle's status `running` with its token
+  /// published. `sent`: the samples sent; `running`: the status published.
+  void start_a_streamed_run(TestClient& c, std::uint32_t& sent, ControllerStatus& running) {
+    c.send(MsgType::path_begin, PathBegin{10000, kDt});
+    Ack a;
+    ASSERT_TRUE(c.expect(MsgType::ack, a));
+    sent = fill_the_credit(c, a.credit);
+    c.send(MsgType::start, Token{1});
+    ASSERT_TRUE(c.expect(MsgType::ack, a));
+    CommandRequest r;
+    ASSERT_TRUE(next_command(r));
+    ASSERT_EQ(r.command, Command::start);
+    running.state = ControllerState::running;
+    running.last_token = r.token;
+    board.publish(running);
+  }
+
   /// The next command the intake posts, within `ms` (false when none comes).
   bool next_command(CommandRequest& r, int ms = 5000) {
     for (int waited = 0; waited < ms; waited += 5) {

@@ -174,21 +174,12 @@ TEST_F(IntakeRejections, AClientThatLeavesWhileLoadingFreesTheIntake) {
 
 TEST_F(IntakeRejections, AClientThatLeavesWhileStreamingStopsTheRun) {
   auto c = hello();
-  c->send(MsgType::path_begin, PathBegin{10000, kDt});
-  Ack a;
-  ASSERT_TRUE(c->expect(MsgType::ack, a));
-  fill_the_credit(*c, a.credit);  // a long path whose validated part fills the ring
-  c->send(MsgType::start, Token{1});
-  ASSERT_TRUE(c->expect(MsgType::ack, a));
-  CommandRequest r;
-  ASSERT_TRUE(next_command(r));
-  ASSERT_EQ(r.command, Command::start);
-  // The cycle takes START and runs.
-  ControllerStatus st;
-  st.state = ControllerState::running;
-  st.last_token = r.token;
-  board.publish(st);
+  std::uint32_t sent = 0;
+  ControllerStatus running;
+  // A long path whose validated part fills the ring; the cycle takes START and runs.
+  ASSERT_NO_FATAL_FAILURE(start_a_streamed_run(*c, sent, running));
   c.reset();  // the host leaves with most of the path unsent: the ring would run dry
+  CommandRequest r;
   ASSERT_TRUE(next_command(r)) << "no STOP after the streaming client left";
   EXPECT_EQ(r.command, Command::stop);
   EXPECT_EQ(r.reason, StopReason::host_lost);

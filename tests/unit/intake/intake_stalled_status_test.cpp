@@ -33,21 +33,11 @@ bool seen_twice(TestClient& c, ControllerState state) {
 
 TEST_F(IntakeStalledStatus, ABatchDuringAStalledPublishIsHeldThenQueuedWhole) {
   auto c = hello();
-  c->send(MsgType::path_begin, PathBegin{10000, kDt});
-  Ack a;
-  ASSERT_TRUE(c->expect(MsgType::ack, a));
-  const std::uint32_t sent = fill_the_credit(*c, a.credit);
-  c->send(MsgType::start, Token{1});
-  ASSERT_TRUE(c->expect(MsgType::ack, a));
-  CommandRequest r;
-  ASSERT_TRUE(next_command(r));
-  ASSERT_EQ(r.command, Command::start);
+  std::uint32_t sent = 0;
+  ControllerStatus running;
   // The cycle takes START and runs; the intake must have seen it running (before that, a
   // failed read cannot mean "run over").
-  ControllerStatus running;
-  running.state = ControllerState::running;
-  running.last_token = r.token;
-  board.publish(running);
+  ASSERT_NO_FATAL_FAILURE(start_a_streamed_run(*c, sent, running));
   c->send_u32(MsgType::telemetry_subscribe, 10);
   ASSERT_TRUE(seen_twice(*c, ControllerState::running));
   // The cycle drains 200 samples, then stalls inside its next publish.
@@ -58,6 +48,7 @@ TEST_F(IntakeStalledStatus, ABatchDuringAStalledPublishIsHeldThenQueuedWhole) {
   PathSamples batch = samples(sent, kMaxSamplesPerBatch, true);
   c->send(MsgType::path_samples, batch);
   // Held while the status cannot be read: no ACK, nothing queued, nothing dropped.
+  Ack a;
   EXPECT_FALSE(c->expect(MsgType::ack, a, 300)) << "a batch was taken while the status was unread";
   EXPECT_EQ(ring.size(), before);
   board.publish_end(running);
