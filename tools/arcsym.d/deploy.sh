@@ -2,6 +2,8 @@
 # shellcheck shell=bash
 # shellcheck source=tools/target/fwupdate.sh
 source "$ARCSYM_ROOT/tools/target/fwupdate.sh"
+# shellcheck source=tools/target/bootloader.sh
+source "$ARCSYM_ROOT/tools/target/bootloader.sh"
 
 deploy_usage() {
   cat <<'EOF'
@@ -45,6 +47,24 @@ cmd_deploy() {
   [ -z "$disk" ] || [ -z "$to" ] || die "deploy: --disk or --to, not both"
   if [ -n "$disk" ]; then args=(--disk "$disk" "${args[@]}"); else args=(--to "$to" "${args[@]}"); fi
   local rc=0
+  if [ -z "$disk" ] || ! boot_disk_has_loader "$disk"; then
+    "$(fw_tool)" deploy "$bundle" "${args[@]}" || rc=$?
+    return "$rc"
+  fi
+  # GRUB must never boot the slot while it is written: a slot still waiting for its trial is
+  # taken off GRUB's list first (an empty or given-up slot is off it already, and the disk
+  # stays byte for byte as it was when the deploy refuses the bundle).
+  local slot taken=0
+  slot=$(boot_inactive_slot "$disk")
+  if boot_env_list "$disk" | grep -qx "${slot}_OK=1"; then
+    boot_env_set "$disk" "${slot}_OK=0"
+    taken=1
+  fi
   "$(fw_tool)" deploy "$bundle" "${args[@]}" || rc=$?
+  if [ "$rc" = 0 ]; then
+    boot_env_sync "$disk" "${slot}_TRY=0"
+  elif [ "$taken" = 1 ]; then
+    boot_env_sync "$disk"
+  fi
   return "$rc"
 }

@@ -6,6 +6,7 @@ ARCSYM_PACKAGES=(
   gnuplot-nox can-utils qemu-system-x86 qemu-utils busybox-static rt-tests cpio kmod xz-utils
   valgrind libssl-dev libarchive-dev zlib1g-dev liburdfdom-dev libkdl-parser-dev
   tshark clang-16 libfuzzer-16-dev libclang-rt-16-dev doxygen
+  ovmf grub-efi-amd64-bin grub-common mtools dosfstools fdisk
 )
 
 cmd_setup() {

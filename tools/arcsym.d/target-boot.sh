@@ -12,10 +12,31 @@
 # shellcheck source=tools/target/fwupdate.sh
 source "$ARCSYM_ROOT/tools/target/fwupdate.sh"
 
+# The boot chain of the disk itself: one qemu through every reboot GRUB, a panic or the watchdog
+# makes, until CMD ends after a healthy boot or the time for $boots boots is up. Uses the
+# caller's disk, boots, boot_timeout, cpus, pass and cmd.
+target_boot_firmware() {
+  local report rc=0
+  report=$(mktemp)
+  ARCSYM_TARGET_RUN_REPORT="$report" cmd_target_run --firmware --disk "$disk" \
+    --timeout $((boots * boot_timeout)) --cpus "$cpus" "${pass[@]}" -- "${cmd[@]}" || rc=$?
+  if grep -q '^health ok' "$report" || { grep -q '^health failed' "$report" && grep -q '^exit ' "$report"; }; then
+    rm -f "$report"
+    return "$rc"
+  fi
+  rm -f "$report"
+  log "target-boot: no healthy boot within $((boots * boot_timeout)) s"
+  "$(fw_tool)" status --disk "$disk" >&2 || true
+  return 1
+}
+
 target_boot_usage() {
   cat <<'EOF'
 usage: tools/arcsym target-boot --disk DISK [options] [-- CMD [ARGS...]]
   --disk DISK         the target disk (tools/arcsym target-disk, tools/arcsym deploy)
+  --firmware          boot as the machine does: qemu gets OVMF and the disk only, GRUB on the
+                      disk makes the A/B choice and counts the tries, the guest's watchdog
+                      resets a hung boot (without it, this runner plays the boot loader)
   --boots N           boots to attempt before giving up (default 5)
   --boot-timeout S    seconds per boot, health check and CMD included (default 180)
   --cpus N            virtual CPUs (default 2: the drive emulator has its own)
@@ -25,7 +46,7 @@ EOF
 }
 
 cmd_target_boot() {
-  local disk="" boots=5 boot_timeout=180 cpus=2
+  local disk="" boots=5 boot_timeout=180 cpus=2 firmware=0
   local -a pass=()
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -33,6 +54,7 @@ cmd_target_boot() {
       --boots) boots=${2:?--boots needs a number}; shift ;;
       --boot-timeout) boot_timeout=${2:?--boot-timeout needs seconds}; shift ;;
       --cpus) cpus=${2:?--cpus needs a number}; shift ;;
+      --firmware) firmware=1 ;;
       --fwd|--share|--file|--log|--memory|--cwd) pass+=("$1" "${2:?$1 needs an argument}"); shift ;;
       -v|--verbose) pass+=("$1") ;;
       -h|--help) target_boot_usage; return 0 ;;
@@ -46,6 +68,8 @@ cmd_target_boot() {
   [[ $boots =~ ^[1-9][0-9]?$ ]] || die "target-boot: --boots wants 1..99, not '$boots'"
   local -a cmd=("$@")
   [ ${#cmd[@]} -gt 0 ] || cmd=(sh -c 'cat /etc/arcsym/release; arcsym-bootctl status')
+
+  [ "$firmware" = 0 ] || { target_boot_firmware; return; }
 
   local fw out n
   fw=$(fw_tool)

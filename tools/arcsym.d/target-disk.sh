@@ -2,6 +2,8 @@
 # shellcheck shell=bash
 # shellcheck source=tools/target/fwupdate.sh
 source "$ARCSYM_ROOT/tools/target/fwupdate.sh"
+# shellcheck source=tools/target/bootloader.sh
+source "$ARCSYM_ROOT/tools/target/bootloader.sh"
 
 target_disk_usage() {
   cat <<EOF
@@ -11,20 +13,21 @@ usage: tools/arcsym target-disk --out DISK [--bundle BUNDLE] [options]
   --pubkey FILE   the key every bundle must be signed with (default $(fw_key_prefix).pub)
   --slot-mib N    size of each slot (default 64)
   --force         replace an existing DISK
-The disk: two copies of the boot-selection record, the keyring, then slots A and B
-(tools/fwupdate/include/arcsym/fwupdate/disk_layout.hpp).
+The disk (GPT): slots A and B, then the EFI system partition with GRUB and its environment
+block; the boot-selection record and the keyring sit between the GPT and slot A
+(tools/fwupdate/include/arcsym/fwupdate/disk_layout.hpp, tools/target/bootloader.sh).
 EOF
 }
 
 cmd_target_disk() {
   local -a args=()
-  local pubkey="" outdisk=""
+  local pubkey="" outdisk="" slot_mib=64
   while [ $# -gt 0 ]; do
     case "$1" in
       --out) outdisk=${2:?--out needs a file}; shift ;;
       --bundle) args+=(--bundle "${2:?--bundle needs a file}"); shift ;;
       --pubkey) pubkey=${2:?--pubkey needs a file}; shift ;;
-      --slot-mib) args+=(--slot-mib "${2:?--slot-mib needs a number}"); shift ;;
+      --slot-mib) slot_mib=${2:?--slot-mib needs a number}; shift ;;
       --force) args+=(--force) ;;
       -h|--help) target_disk_usage; return 0 ;;
       *) die "target-disk: unknown argument '$1' (see target-disk --help)" ;;
@@ -34,5 +37,10 @@ cmd_target_disk() {
   [ -n "$outdisk" ] || die "target-disk: --out DISK is required (see target-disk --help)"
   [ -n "$pubkey" ] || pubkey="$(fw_key_prefix).pub"
   [ -f "$pubkey" ] || die "target-disk: no public key at $pubkey (make one: tools/arcsym keygen)"
-  "$(fw_tool)" disk-create --out "$outdisk" --pubkey "$pubkey" --compatible "$FW_COMPATIBLE" "${args[@]}"
+  [[ $slot_mib =~ ^[1-9][0-9]{0,4}$ ]] || die "target-disk: --slot-mib wants a whole number of MiB, not '$slot_mib'"
+  boot_need_tools
+  "$(fw_tool)" disk-create --out "$outdisk" --pubkey "$pubkey" --compatible "$FW_COMPATIBLE" \
+    --slot-mib "$slot_mib" "${args[@]}"
+  boot_disk_add_loader "$outdisk" $((slot_mib * 1024 * 1024))
+  log "target-disk: GPT with slots A and B and an EFI system partition (GRUB $(grub-mkstandalone --version | sed 's/.* //'))"
 }

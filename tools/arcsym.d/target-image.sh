@@ -71,7 +71,8 @@ cmd_target_image() {
 
   # Fingerprints of every input, so that a change to any of them rebuilds what depends on it:
   # the base (kernel, busybox, can-utils, this recipe) and, on top, the project's programs.
-  local -a base_inputs=("$kroot/boot/vmlinuz-$krel" "$(command -v busybox)"
+  command -v grub-editenv >/dev/null || die "target-image: grub-editenv is missing: run 'tools/arcsym setup'"
+  local -a base_inputs=("$kroot/boot/vmlinuz-$krel" "$(command -v busybox)" "$(command -v grub-editenv)"
     "$ARCSYM_ROOT/tools/target/image.sh" "$ARCSYM_ROOT/tools/target/kernel.sh")
   local prog
   for tool in "${TARGET_CAN_UTILS[@]}"; do

@@ -9,6 +9,8 @@
 
 # shellcheck source=tools/target/console.sh
 source "$ARCSYM_ROOT/tools/target/console.sh"
+# shellcheck source=tools/target/bootloader.sh
+source "$ARCSYM_ROOT/tools/target/bootloader.sh"
 
 target_run_usage() {
   cat <<'EOF'
@@ -31,6 +33,10 @@ usage: tools/arcsym target-run [options] -- CMD [ARGS...]
   --image FILE         boot this root file system (initramfs) instead of the build's; with
                        --kernel, the build's image is not made (the boot loader gave both)
   --disk FILE          attach FILE as the target's virtio disk /dev/vda (raw)
+  --firmware           boot the disk as a machine would: OVMF, then GRUB from the disk's EFI
+                       system partition, which chooses the slot (needs --disk; no --kernel or
+                       --image). The i6300esb watchdog is attached; a reboot, a panic or a
+                       watchdog reset boots the disk again within the same --timeout.
   -v, --verbose        print the whole console (kernel, init) live on stderr
   --log FILE           also copy the console log to FILE
 
@@ -53,7 +59,7 @@ target_shell_quote() {
 
 cmd_target_run() {
   local timeout=120 share="" cwd="" cpus=1 kargs="" memory=512M verbose=0 copy_log=""
-  local kernel_file="" image_file="" disk_file=""
+  local kernel_file="" image_file="" disk_file="" firmware=0
   local -a fwds=() files=()
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -69,6 +75,7 @@ cmd_target_run() {
       --kernel) kernel_file=${2:?--kernel needs a file}; shift ;;
       --image) image_file=${2:?--image needs a file}; shift ;;
       --disk) disk_file=${2:?--disk needs a file}; shift ;;
+      --firmware) firmware=1 ;;
       -v|--verbose) verbose=1 ;;
       -h|--help) target_run_usage; return 0 ;;
       --) shift; break ;;
@@ -91,7 +98,14 @@ cmd_target_run() {
   for f2 in "$kernel_file" "$image_file" "$disk_file"; do
     [ -z "$f2" ] || [ -f "$f2" ] || die "target-run: $f2: no such file"
   done
-  [ -n "$kernel_file" ] && [ -n "$image_file" ] || cmd_target_image
+  if [ "$firmware" = 1 ]; then
+    [ -n "$disk_file" ] || die "target-run: --firmware boots a disk: give --disk FILE"
+    [ -z "$kernel_file$image_file$kargs" ] ||
+      die "target-run: --firmware takes kernel, rootfs and command line from the disk's boot loader, not --kernel/--image/--kernel-args"
+    boot_need_tools
+  elif [ -z "$kernel_file" ] || [ -z "$image_file" ]; then
+    cmd_target_image
+  fi
   local out
   out=$(target_out_dir)
   mkdir -p "$out"
@@ -133,16 +147,28 @@ cmd_target_run() {
     [ -z "$cwd" ] || echo "WORKDIR=$(target_shell_quote "$cwd")"
     [ -n "$cwd" ] || [ -z "$share" ] || echo "WORKDIR=/share"
   } >"$run/root/etc/arcsym/run.env"
-  # An uncompressed archive must come first: the kernel cannot find one after a gzip stream.
-  (cd "$run/root" && find . | LC_ALL=C sort | cpio --create --format=newc --owner=0:0 --quiet) >"$run/initrd"
-  cat "$image_file" >>"$run/initrd"
+  (cd "$run/root" && find . | LC_ALL=C sort | cpio --create --format=newc --owner=0:0 --quiet) >"$run/run.cpio"
 
   # shellcheck disable=SC2054 # the commas are qemu's option syntax
   local -a qemu=(qemu-system-x86_64 -nodefaults -no-user-config -machine q35 -accel tcg
-    -smp "$cpus" -m "$memory" -display none -monitor none -serial stdio -no-reboot
-    -kernel "$kernel_file" -initrd "$run/initrd"
-    -append "console=ttyS0 quiet loglevel=3 panic=-1 8250.nr_uarts=1${kargs:+ $kargs}"
+    -smp "$cpus" -m "$memory" -display none -monitor none -serial stdio
     -netdev "$netdev" -device e1000,netdev=n0,romfile=)
+  if [ "$firmware" = 1 ]; then
+    # The firmware's variables are per run (the machine's NVRAM); its code is Debian's, read-only.
+    # The run's files reach init by fw_cfg: nothing of this run is written to the disk.
+    cp "$BOOT_OVMF_VARS" "$run/ovmf-vars.fd"
+    local runpath
+    runpath=$(realpath "$run")
+    qemu+=(-drive "if=pflash,format=raw,unit=0,readonly=on,file=${BOOT_OVMF_CODE//,/,,}"
+      -drive "if=pflash,format=raw,unit=1,file=${runpath//,/,,}/ovmf-vars.fd"
+      -fw_cfg "name=opt/arcsym/run.cpio,file=${runpath//,/,,}/run.cpio"
+      -device i6300esb -action watchdog=reset)
+  else
+    # An uncompressed archive must come first: the kernel cannot find one after a gzip stream.
+    cat "$run/run.cpio" "$image_file" >"$run/initrd"
+    qemu+=(-no-reboot -kernel "$kernel_file" -initrd "$run/initrd"
+      -append "console=ttyS0 quiet loglevel=3 panic=-1 8250.nr_uarts=1${kargs:+ $kargs}")
+  fi
   if [ -n "$disk_file" ]; then
     local diskpath
     diskpath=$(realpath "$disk_file")
@@ -192,7 +218,7 @@ cmd_target_run() {
   if [ -n "${ARCSYM_TARGET_RUN_REPORT:-}" ]; then
     local k
     : >"$ARCSYM_TARGET_RUN_REPORT"
-    for k in slot health reboot boot exit init-error; do
+    for k in slot health reboot boot exit init-error grub; do
       [ -f "$run/$k" ] && printf '%s %s\n' "$k" "$(cat "$run/$k")" >>"$ARCSYM_TARGET_RUN_REPORT"
     done
     printf 'log %s\n' "$log" >>"$ARCSYM_TARGET_RUN_REPORT"

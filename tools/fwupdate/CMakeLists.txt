@@ -15,7 +15,8 @@ find_library(ARCSYM_CRYPTO_STATIC NAMES libcrypto.a REQUIRED)
 # The record, the A/B policy, the disk, manifests, hashes and signatures, the slot writer.
 add_library(arcsym_fwcore STATIC src/boot_record.cpp src/boot_policy.cpp src/disk.cpp
                                  src/manifest.cpp src/crypto.cpp src/progress.cpp
-                                 src/slot_writer.cpp src/install_protocol.cpp)
+                                 src/slot_writer.cpp src/install_protocol.cpp
+                                 src/grub_env.cpp)
 target_include_directories(arcsym_fwcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arcsym_fwcore PUBLIC ${ARCSYM_CRYPTO_STATIC} ${ARCSYM_ZLIB_STATIC}
                       Threads::Threads ${CMAKE_DL_LIBS} PRIVATE arcsym_warnings)

@@ -53,6 +53,11 @@ target_console_reader() {
         log "target-run: target reboots: ${line##*reboot=}"
         state=finished
         ;;
+      *"arcsym-grub: "*)
+        # The boot loader's choice (firmware/target/grub.cfg), behind the firmware's escapes.
+        printf '%s\n' "${line##*arcsym-grub: }" >>"$run/grub"
+        log "target-run: GRUB: ${line##*arcsym-grub: }"
+        ;;
       *"ARCSYM:$token:init-error="*)
         printf '%s\n' "${line##*init-error=}" >"$run/init-error"
         state=finished

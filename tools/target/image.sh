@@ -11,6 +11,9 @@
 TARGET_MODULES_BASE=(can can-raw vcan e1000)
 TARGET_MODULES_SHARE=(virtio_pci 9pnet_virtio 9p)
 TARGET_MODULES_DISK=(virtio_pci virtio_blk)
+# Booted by firmware and GRUB: the runner's files arrive by qemu's fw_cfg, the watchdog is
+# i6300esb, GRUB's environment sits on the EFI system partition (FAT).
+TARGET_MODULES_BOOT=(qemu_fw_cfg i6300esb vfat nls_cp437 nls_ascii nls_utf8)
 
 # can-utils programs worth having on a CANopen bench; any that this host lacks are skipped.
 TARGET_CAN_UTILS=(candump cansend cangen canbusload canplayer cansniffer cansequence cangw
@@ -68,6 +71,9 @@ target_populate_base() {
   target_install_modules "$root" "$moddir" "$krel" base "${TARGET_MODULES_BASE[@]}"
   target_install_modules "$root" "$moddir" "$krel" share "${TARGET_MODULES_SHARE[@]}"
   target_install_modules "$root" "$moddir" "$krel" disk "${TARGET_MODULES_DISK[@]}"
+  target_install_modules "$root" "$moddir" "$krel" boot "${TARGET_MODULES_BOOT[@]}"
+  # GRUB's own editor of its environment block, as RAUC's GRUB backend calls it.
+  target_copy_with_libs "$root" "$(command -v grub-editenv)" /usr/bin/grub-editenv
 
   printf 'arcsym-target\n' >"$root/etc/hostname"
   printf 'root:x:0:0:root:/root:/bin/sh\n' >"$root/etc/passwd"

@@ -16,6 +16,12 @@
 #                    next boot falls back to v1
 #   live_update      the target runs v1 and installs v2 sent over qemu's 127.0.0.1 forward
 #                    (unfit bundles refused before sending); its next boot runs v2
+# The boot chain of the disk itself (qemu gets OVMF and the disk; GRUB chooses and counts):
+#   chain_update     v1 -> v2: GRUB boots B on its first try, B passes and becomes good
+#   chain_rollback   v2 failing its health check: GRUB's next choice is A
+#   chain_boot_count v2 whose init dies (panic, reboot) twice: GRUB gives B up, boots A
+#   chain_watchdog   v2 whose health check hangs: the guest's watchdog resets the machine and
+#                    GRUB, its one try spent, boots A
 set -uo pipefail
 root=$1 dir=$2 case=$3
 arcsym="$root/tools/arcsym"
@@ -28,6 +34,8 @@ check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
 finish() { [ $fail -eq 0 ] && echo "deploy.$case: passed" || echo "deploy.$case: FAILED (artifacts: $out)"; exit $fail; }
 status_raw() { "$fw" status --disk "$1" --raw; }
 record_has() { status_raw "$1" | grep -qxF -- "$2"; }
+# env_has NAME=VALUE: GRUB's environment block on the case's disk says so.
+env_has() { (ARCSYM_ROOT=$root; die() { echo "$*" >&2; return 1; }; source "$root/tools/target/bootloader.sh"; boot_env_list "$out/disk.img") | grep -qxF -- "$1"; }
 fresh_disk() { # fresh_disk NAME: a disk with v1 in slot A, good
   "$arcsym" target-disk --out "$out/$1" --bundle "$fix/v1.bundle" --force >/dev/null
 }
@@ -45,19 +53,21 @@ if [ "$case" = bundles ]; then
   # Hand-made bundles, signed with the same key: one whose init dies at once (the kernel
   # panics and reboots), one for another target.
   mkdir -p "$fix/parts" && tar -xf "$fix/v1.bundle" -C "$fix/parts" kernel rootfs || exit 1
-  # broken_rootfs NAME INIT-SCRIPT: the v1 root file system with another /init.
+  # broken_rootfs NAME INIT-SCRIPT [FILE]: the v1 root file system with another /init (or FILE).
   broken_rootfs() {
     mkdir -p "$fix/$1-root"
     (cd "$fix/$1-root" && gzip -dc "$fix/parts/rootfs" | cpio -id --quiet 2>/dev/null)
-    printf '%s' "$2" >"$fix/$1-root/init"
+    printf '%s' "$2" >"$fix/$1-root/${3:-init}"
     (cd "$fix/$1-root" && find . | LC_ALL=C sort | cpio -o -H newc --owner 0:0 --quiet | gzip -n) \
       >"$fix/$1-rootfs.cpio.gz"
     rm -rf "$fix/$1-root"
   }
   broken_rootfs panic $'#!/bin/sh\necho "arcsym-init: broken on purpose"\nexit 1\n'
   broken_rootfs hang $'#!/bin/sh\necho "arcsym-init: hanging on purpose"\nwhile :; do sleep 1; done\n'
+  # The real init, whose health check never returns: a boot stuck after the watchdog is armed.
+  broken_rootfs stuck $'#!/bin/sh\necho "health: stuck on purpose"\nwhile :; do sleep 1; done\n' etc/arcsym/health-check
   common=(--kernel "$fix/parts/kernel" --build-id test --created 0 --key "$fix/key.key")
-  for b in panic hang; do
+  for b in panic hang stuck; do
     "$fw" bundle "${common[@]}" --rootfs "$fix/$b-rootfs.cpio.gz" --version 2.0.0 \
       --compatible arcsym-puma560-qemu-x86_64 --out "$fix/v2-$b.bundle" || exit 1
   done
@@ -263,6 +273,66 @@ case $case in
     grep -E 'target-boot|health check|VERSION' "$out/boot.log"
     check "the next boot runs 2.0.0 from slot B, healthy, and B becomes good" \
       "[ $rc -eq 0 ] && grep -q 'boot 1 of 2: slot B version 2.0.0 trial yes' '$out/boot.log' && grep -qx 'VERSION=2.0.0' '$out/boot.log' && record_has '$out/disk.img' 'good B'"
+    ;;
+
+  chain_update)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none
+    check "the deploy put B first in GRUB's order, bootable, no try spent" \
+      "env_has ORDER='B A' && env_has B_OK=1 && env_has B_TRY=0 && env_has A_OK=1"
+    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 2 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    check "GRUB boots B on its first try and B comes up healthy on 2.0.0" \
+      "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot B, try 1 of 3' '$out/boot.log' && grep -q 'health check: ok' '$out/boot.log' && grep -qx 'VERSION=2.0.0' '$out/boot.log'"
+    check "one boot: GRUB chose once" "[ \$(grep -c 'GRUB: booting' '$out/boot.log') -eq 1 ]"
+    check "the record: B good, booted B; GRUB's counter of B cleared" \
+      "record_has '$out/disk.img' 'good B' && record_has '$out/disk.img' 'booted B' && env_has B_TRY=0 && env_has ORDER='B A'"
+    ;;
+
+  chain_rollback)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2-badcan.bundle" --disk "$out/disk.img" --progress none
+    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    check "GRUB tries B, whose health check fails on can7" \
+      "grep -q 'GRUB: booting slot B, try 1 of 3' '$out/boot.log' && grep -q 'health check: failed .*can7' '$out/boot.log'"
+    check "then GRUB boots A, healthy, on 1.0.0" \
+      "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot A, try 1 of 3 (ORDER=A B)' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record: B bad naming can7, A good; GRUB: B off its list" \
+      "record_has '$out/disk.img' 'slot B state bad' && status_raw '$out/disk.img' | grep -q '^slot B reason health check failed: .*can7' && record_has '$out/disk.img' 'good A' && env_has B_OK=0 && env_has A_TRY=0"
+    ;;
+
+  chain_boot_count)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2-panic.bundle" --disk "$out/disk.img" --tries 2 --progress none
+    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 4 --boot-timeout 90 \
+      --log "$out/console.log" >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    check "GRUB boots B twice (its init dies, the kernel panics and resets the machine)" \
+      "grep -q 'GRUB: booting slot B, try 1 of 2' '$out/boot.log' && grep -q 'GRUB: booting slot B, try 2 of 2' '$out/boot.log' && grep -aq 'Attempted to kill init' '$out/console.log'"
+    check "then GRUB gives B up and boots A, healthy" \
+      "[ $rc -eq 0 ] && grep -q 'GRUB: slot B spent its 2 tries without a health verdict: given up' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record learnt it from GRUB: B bad after 2 boots without a verdict; A good" \
+      "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'slot B reason boot attempts exhausted: 2 boot(s) without a health verdict' && record_has '$out/disk.img' 'good A'"
+    ;;
+
+  chain_watchdog)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2-stuck.bundle" --disk "$out/disk.img" --tries 1 --progress none
+    t0=$SECONDS
+    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 3 --boot-timeout 120 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    echo "took $((SECONDS - t0)) s"
+    check "GRUB boots B once, whose health check never ends" \
+      "grep -q 'GRUB: booting slot B, try 1 of 1' '$out/boot.log' && grep -q 'booted slot B' '$out/boot.log' && [ \$(grep -c 'health check:' '$out/boot.log') -eq 1 ]"
+    check "the watchdog resets it; GRUB gives B up and boots A, healthy" \
+      "[ $rc -eq 0 ] && grep -q 'GRUB: slot B spent its 1 tries without a health verdict: given up' '$out/boot.log' && grep -q 'GRUB: booting slot A' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record: B bad, attempts exhausted; A good" \
+      "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'good A'"
     ;;
 
   *) echo "unknown case $case"; exit 2 ;;

@@ -3,6 +3,8 @@
 //   arcsym-bootctl [--disk DEV] status
 //   arcsym-bootctl [--disk DEV] mark-good SLOT
 //   arcsym-bootctl [--disk DEV] mark-bad SLOT REASON...
+//   arcsym-bootctl [--disk DEV] grubenv
+//   arcsym-bootctl [--disk DEV] grub-booted SLOT < `grub-editenv ENV list`
 //   arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +13,7 @@
 
 #include "arcsym/fwupdate/boot_policy.hpp"
 #include "arcsym/fwupdate/disk.hpp"
+#include "arcsym/fwupdate/grub_env.hpp"
 #include "install_server.hpp"
 
 namespace fw = arcsym::fwupdate;
@@ -21,10 +24,14 @@ int usage() {
   std::fprintf(
       stderr,
       "usage: arcsym-bootctl [--disk DEV] status | mark-good SLOT | mark-bad SLOT REASON...\n"
+      "       arcsym-bootctl [--disk DEV] grubenv | grub-booted SLOT < ENV-LISTING\n"
       "       arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]\n"
       "  DEV defaults to /dev/vda; SLOT is A or B (the kernel's arcsym.slot=)\n"
       "  serve-install: receive one bundle from `arcsym-fw deploy --to` (default 0.0.0.0:5556,\n"
-      "  600 s) into the inactive slot and put it on trial\n");
+      "  600 s) into the inactive slot and put it on trial\n"
+      "  grubenv: what GRUB's environment must say for the record (grub-editenv set ...)\n"
+      "  grub-booted: GRUB booted SLOT and left the environment listed on stdin; the record\n"
+      "  takes it in (slots GRUB gave up become bad) and grubenv's lines are printed\n");
   return 2;
 }
 
@@ -56,7 +63,7 @@ int main(int argc, char** argv) {
     return fw::serve_install(dev, address, port, seconds);
   }
   fw::Disk disk;
-  if (!disk.open(dev, cmd != "status")) {
+  if (!disk.open(dev, cmd != "status" && cmd != "grubenv")) {
     std::fprintf(stderr, "arcsym-bootctl: %s\n", disk.error().c_str());
     return 4;
   }
@@ -69,6 +76,32 @@ int main(int argc, char** argv) {
     fw::RecordBlock b{};
     fw::encode_record(*r, b);
     std::fputs(b.data(), stdout);
+    return 0;
+  }
+  if (cmd == "grubenv") {
+    if (i != argc) return usage();
+    std::fputs(fw::grub_env_lines(*r).c_str(), stdout);
+    return 0;
+  }
+  if (cmd == "grub-booted") {
+    if (i + 1 != argc) return usage();
+    const int slot = fw::slot_from_name(argv[i]);
+    if (slot < 0) return usage();
+    std::string listing, why;
+    char buf[1024];
+    // GRUB's environment block is 1 KiB; a longer listing is not one.
+    for (std::size_t n; listing.size() <= 4096 && (n = std::fread(buf, 1, sizeof buf, stdin)) > 0;)
+      listing.append(buf, n);
+    const auto env = fw::parse_grub_env(listing, &why);
+    if (!env || !fw::take_grub_boot(*r, slot, *env, &why)) {
+      std::fprintf(stderr, "arcsym-bootctl grub-booted: %s\n", why.c_str());
+      return 3;
+    }
+    if (!disk.write_record(*r)) {
+      std::fprintf(stderr, "arcsym-bootctl: %s\n", disk.error().c_str());
+      return 4;
+    }
+    std::fputs(fw::grub_env_lines(*r).c_str(), stdout);
     return 0;
   }
   if ((cmd != "mark-good" && cmd != "mark-bad") || i >= argc) return usage();

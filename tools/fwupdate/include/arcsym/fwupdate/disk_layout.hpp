@@ -3,19 +3,23 @@
 // place and the keyring's are fixed, so that every reader (the boot loader, the deploy tool, the
 // target's health check) finds them without being told.
 //
-//   0       boot-selection record, copy 0 (4 KiB)
-//   4 KiB   boot-selection record, copy 1 (4 KiB): a write goes to the older copy, so a power
+//   0       protective MBR and the primary GPT (up to 17 KiB; tools/target/bootloader.sh)
+//   32 KiB  boot-selection record, copy 0 (4 KiB), in the gap the GPT leaves before its first
+//           partition, where U-Boot boards keep their environment
+//   36 KiB  boot-selection record, copy 1 (4 KiB): a write goes to the older copy, so a power
 //           cut during it leaves the newer one intact
-//   8 KiB   keyring: the public key bundles must be signed with (PEM, provisioned once)
-//   1 MiB   slot A, then slot B: each holds one bundle, byte for byte as it was signed
+//   40 KiB  keyring: the public key bundles must be signed with (PEM, provisioned once)
+//   1 MiB   slot A, then slot B (GPT partitions 1 and 2): each holds one bundle, byte for byte
+//           as it was signed; GRUB reads the kernel and the rootfs out of it (a tar)
+//   then    the EFI system partition (GRUB, its environment block) and the backup GPT
 
 #include <cstdint>
 
 namespace arcsym::fwupdate {
 
 inline constexpr std::uint64_t kRecordBytes = 4096;
-inline constexpr std::uint64_t kRecordOffset[2] = {0, 4096};
-inline constexpr std::uint64_t kKeyringOffset = 8192;
+inline constexpr std::uint64_t kRecordOffset[2] = {32768, 36864};
+inline constexpr std::uint64_t kKeyringOffset = 40960;
 inline constexpr std::uint64_t kKeyringBytes = 4096;
 inline constexpr std::uint64_t kFirstSlotOffset = 1024 * 1024;
 inline constexpr int kSlots = 2;
