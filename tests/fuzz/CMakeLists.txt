@@ -47,8 +47,9 @@ endforeach()
 # The CANopen master against the emulated drives on a bus it cannot trust.
 arcsym_fuzzer(canopen_master puma_drives_core)
 
-# fwupdate: manifest, bundle, boot record, install protocol.
+# fwupdate: manifest, bundle, boot record, install protocol, the booted system's slot check.
 arcsym_fuzzer(fw_manifest arcsym_fwcore)
 arcsym_fuzzer(fw_boot_record arcsym_fwcore)
 arcsym_fuzzer(fw_install_protocol arcsym_fwcore)
 arcsym_fuzzer(fw_bundle arcsym_fwupdate)
+arcsym_fuzzer(fw_slot_check arcsym_fwcore)

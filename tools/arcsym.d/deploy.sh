@@ -13,10 +13,10 @@ usage: tools/arcsym deploy BUNDLE --disk DISK [--force] [--tries N] [--progress 
 Checks everything before writing anything: the signature against the key the disk was made
 with, every part's SHA-256, the target, the version (no downgrade without --force) and the
 size. Then marks the inactive slot as being written, writes it (synced chunk by chunk, with a
-progress bar on a terminal), reads it back past the page cache and verifies it as the boot
-loader will, and only then switches the record to try the new slot for N boots (default 3).
-The new slot becomes the good one when its health check passes on the target
-(tools/arcsym target-boot); otherwise the loader returns to the good slot.
+progress bar on a terminal), reads it back past the page cache and verifies it as the booted
+system will, and only then switches the record, and GRUB's environment block on the disk, to
+try the new slot for N boots (default 3). The new slot becomes the good one when its health
+check passes on the target (tools/arcsym target-boot); otherwise GRUB returns to the good slot.
 With --to, the target is running: `arcsym-bootctl serve-install` in it (reached through a
 qemu forward, e.g. tools/arcsym target-boot --disk DISK --fwd 5556:5556 -- arcsym-bootctl
 serve-install) receives the bundle, after the host checked it against the target's own record

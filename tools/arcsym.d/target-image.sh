@@ -82,7 +82,8 @@ cmd_target_image() {
   # once, never committed; the host's clients (demo, tests) use the same file.
   [ -f "$(target_intake_key)" ] || intake_key_make "$(target_intake_key)"
   local -a project_inputs=("$manifest" "$(target_intake_key)" "$ARCSYM_ROOT/firmware/target/init"
-    "$ARCSYM_ROOT/firmware/target/health-check" "$ARCSYM_ROOT/firmware/target/weldctl.toml"
+    "$ARCSYM_ROOT/firmware/target/health-check" "$ARCSYM_ROOT/firmware/target/boot-env"
+    "$ARCSYM_ROOT/firmware/target/weldctl.toml"
     "$ARCSYM_ROOT/firmware/target/emulated-drives.sh" "$(dirname "$manifest")/tools/weldpath/weldpath"
     "$ARCSYM_ROOT"/firmware/cells/*)
   while IFS= read -r prog; do

@@ -41,7 +41,7 @@ usage: tools/arcsym target-run [options] -- CMD [ARGS...]
   --log FILE           also copy the console log to FILE
 
 Exit status: CMD's; 124 on timeout; 125 when the target failed to bring itself up; 75 when it
-rebooted before CMD (a slot that failed its health check; tools/arcsym target-boot loops on it).
+rebooted before CMD (booted without --firmware, a reboot ends qemu).
 
 CMD runs under busybox sh inside the target with stdin from /dev/null; for shell syntax pass
   -- sh -c 'candump -L vcan0 > /share/bus.log & ...'

@@ -96,6 +96,7 @@ target_add_project() {
   local root=$1 manifest=$2
   install -m 0755 "$ARCSYM_ROOT/firmware/target/init" "$root/init"
   install -m 0755 "$ARCSYM_ROOT/firmware/target/health-check" "$root/etc/arcsym/health-check"
+  install -m 0755 "$ARCSYM_ROOT/firmware/target/boot-env" "$root/etc/arcsym/boot-env"
   install -m 0644 "$ARCSYM_ROOT/firmware/target/emulated-drives.sh" "$root/etc/arcsym/emulated-drives.sh"
   install -m 0644 "$ARCSYM_ROOT/firmware/target/weldctl.toml" "$root/etc/arcsym/weldctl.toml"
   install -m 0600 "$(target_intake_key)" "$root/etc/arcsym/intake.key"

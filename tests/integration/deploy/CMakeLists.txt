@@ -18,11 +18,11 @@ foreach(case reproducible tampered)
                        FIXTURES_REQUIRED arcsym_deploy_bundles)
 endforeach()
 
-# With boots of the target from its disk (each ~12 s idle here under TCG, more under load). One
-# qemu at a time per case's boot loop, and never two of these at once: the health check's
+# With boots of the target from its disk through OVMF and GRUB (~15 s to a healthy system idle
+# here under TCG, more under load). Never two of these at once: the health check's
 # self-test is a real-time run that a doubly loaded TCG host can stall into a fault.
-foreach(case good_update power_cut health_rollback boot_count boot_hang live_update
-             chain_update chain_rollback chain_boot_count chain_watchdog)
+foreach(case good_update power_cut health_rollback corrupted_slot boot_count boot_hang
+             live_update)
   add_test(NAME deploy.${case} COMMAND bash ${deploy_script} ${PROJECT_SOURCE_DIR} ${deploy_dir} ${case})
   set_tests_properties(deploy.${case} PROPERTIES LABELS "deploy;target" TIMEOUT 600
                        FIXTURES_REQUIRED "arcsym_deploy_bundles;arcsym_target_image"

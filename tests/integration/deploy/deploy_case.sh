@@ -5,22 +5,17 @@
 #   reproducible     the same source, released twice, gives byte-identical bundles
 #   tampered         a changed byte (image, manifest), a wrong key, another target, an older
 #                    version, a bundle too big for a slot: each refused, the disk unchanged
-#   good_update      v1 -> v2: the target comes up on v2, reports it, the slot becomes good
 #   power_cut        the writer killed at random offsets, three times: the disk boots v1 each
 #                    time; an uninterrupted deploy afterwards still works
-#   health_rollback  v2 naming a missing CAN interface fails its health check and is rolled
-#                    back to v1 automatically; the record says why
-#   boot_count       v2 that cannot boot (its init dies: kernel panic) uses up its tries and
-#                    the loader falls back to v1
-#   boot_hang        v2 whose boot hangs is killed at the boot timeout (a watchdog reset); the
-#                    next boot falls back to v1
 #   live_update      the target runs v1 and installs v2 sent over qemu's 127.0.0.1 forward
 #                    (unfit bundles refused before sending); its next boot runs v2
-# The boot chain of the disk itself (qemu gets OVMF and the disk; GRUB chooses and counts):
-#   chain_update     v1 -> v2: GRUB boots B on its first try, B passes and becomes good
-#   chain_rollback   v2 failing its health check: GRUB's next choice is A
-#   chain_boot_count v2 whose init dies (panic, reboot) twice: GRUB gives B up, boots A
-#   chain_watchdog   v2 whose health check hangs: the guest's watchdog resets the machine and
+# The boots are the disk's own chain (qemu gets OVMF and the disk; GRUB chooses and counts):
+#   good_update      v1 -> v2: GRUB boots B on its first try, B passes and becomes good
+#   health_rollback  v2 failing its health check: GRUB's next choice is A
+#   boot_count       v2 whose init dies (panic, reboot) twice: GRUB gives B up, boots A
+#   corrupted_slot   v2 whose signature rotted on the disk after the deploy: GRUB boots it,
+#                    its own check refuses it before the health check, GRUB's next choice is A
+#   boot_hang        v2 whose health check hangs: the guest's watchdog resets the machine and
 #                    GRUB, its one try spent, boots A
 set -uo pipefail
 root=$1 dir=$2 case=$3
@@ -138,21 +133,6 @@ case $case in
     check "--force allows the downgrade" "[ $rc -eq 0 ] && record_has '$out/disk.img' 'slot B version 0.9.0'"
     ;;
 
-  good_update)
-    fresh_disk disk.img
-    "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none | tee "$out/deploy.log"
-    check "deploy wrote slot B and put it on trial" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed'"
-    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
-    rc=$?
-    cat "$out/boot.log"
-    "$arcsym" disk-status "$out/disk.img"
-    check "target-boot exits 0" "[ $rc -eq 0 ]"
-    check "one boot, of slot B on trial" "[ \$(grep -c 'target-boot: boot [0-9]* of' '$out/boot.log') -eq 1 ] && grep -q 'boot 1 of 3: slot B version 2.0.0 trial yes' '$out/boot.log'"
-    check "the health check passed on B" "grep -q 'health check: ok self-test passed' '$out/boot.log'"
-    check "the target reports version 2.0.0" "grep -qx 'VERSION=2.0.0' '$out/boot.log'"
-    check "slot B is now the good slot" "record_has '$out/disk.img' 'good B' && record_has '$out/disk.img' 'slot B state good' && record_has '$out/disk.img' 'try none'"
-    check "slot A still holds 1.0.0" "record_has '$out/disk.img' 'slot A version 1.0.0'"
-    ;;
 
   power_cut)
     fresh_disk disk.img
@@ -179,64 +159,17 @@ case $case in
         "record_has '$out/disk.img' 'good A' && record_has '$out/disk.img' 'try none' && record_has '$out/disk.img' 'slot B state writing'"
       "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot-$k.log" 2>&1
       rc=$?
-      grep -E 'target-boot|health check|VERSION' "$out/boot-$k.log"
-      check "cut $k: the disk boots 1.0.0 from slot A, healthy" \
-        "[ $rc -eq 0 ] && grep -q 'boot 1 of 2: slot A version 1.0.0' '$out/boot-$k.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$k.log'"
+      grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot-$k.log"
+      check "cut $k: GRUB never offers B; the disk boots 1.0.0 from slot A, healthy" \
+        "[ $rc -eq 0 ] && env_has B_OK=0 && grep -q 'GRUB: booting slot A, try 1 of 3' '$out/boot-$k.log' && ! grep -q 'GRUB: booting slot B' '$out/boot-$k.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$k.log'"
     done
     "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none
-    check "after the cuts, a whole deploy succeeds and puts B on trial" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed'"
+    check "after the cuts, a whole deploy succeeds and puts B on trial, first in GRUB's order" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed' && env_has ORDER='B A' && env_has B_OK=1 && env_has B_TRY=0"
     "$arcsym" disk-status "$out/disk.img"
     ;;
 
-  health_rollback)
-    fresh_disk disk.img
-    "$arcsym" deploy "$fix/v2-badcan.bundle" --disk "$out/disk.img" --progress none
-    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
-    rc=$?
-    cat "$out/boot.log"
-    "$arcsym" disk-status "$out/disk.img"
-    check "target-boot ends healthy (exit 0)" "[ $rc -eq 0 ]"
-    check "boot 1: slot B on trial fails its health check and reboots" \
-      "grep -q 'boot 1 of 3: slot B version 2.0.0 trial yes' '$out/boot.log' && grep -q 'health check: failed .*can7' '$out/boot.log' && grep -q 'target reboots' '$out/boot.log'"
-    check "boot 2: back on slot A, 1.0.0, healthy" \
-      "grep -q 'boot 2 of 3: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
-    check "the record: B bad, with the reason naming can7; A good" \
-      "record_has '$out/disk.img' 'slot B state bad' && status_raw '$out/disk.img' | grep -q '^slot B reason health check failed: .*can7' && record_has '$out/disk.img' 'good A'"
-    ;;
 
-  boot_count)
-    fresh_disk disk.img
-    "$arcsym" deploy "$fix/v2-panic.bundle" --disk "$out/disk.img" --tries 2 --progress none
-    "$arcsym" target-boot --disk "$out/disk.img" --boots 4 --boot-timeout 120 >"$out/boot.log" 2>&1
-    rc=$?
-    cat "$out/boot.log"
-    "$arcsym" disk-status "$out/disk.img"
-    check "target-boot ends healthy (exit 0)" "[ $rc -eq 0 ]"
-    check "two trial boots of B, each failed" \
-      "grep -q 'boot 1 of 4: slot B version 2.0.0 trial yes tries-left 1' '$out/boot.log' && grep -q 'boot 2 of 4: slot B version 2.0.0 trial yes tries-left 0' '$out/boot.log' && [ \$(grep -c 'did not come up' '$out/boot.log') -eq 2 ]"
-    check "then the loader gives B up and boots A" \
-      "grep -q 'used up its boot attempts' '$out/boot.log' && grep -q 'boot 3 of 4: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
-    check "the record: B bad, attempts exhausted; A good" \
-      "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'slot B reason boot attempts exhausted: never marked good' && record_has '$out/disk.img' 'good A'"
-    ;;
 
-  boot_hang)
-    fresh_disk disk.img
-    "$arcsym" deploy "$fix/v2-hang.bundle" --disk "$out/disk.img" --tries 1 --progress none
-    # The watchdog must outlast a healthy boot on a loaded host (boot, health check, self-test:
-    # over 20 s under stress-ng --cpu 2 here; ~12 s quiet), or the good slot is killed too.
-    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 --boot-timeout 60 >"$out/boot.log" 2>&1
-    rc=$?
-    cat "$out/boot.log"
-    "$arcsym" disk-status "$out/disk.img"
-    check "target-boot ends healthy (exit 0)" "[ $rc -eq 0 ]"
-    check "boot 1: B hangs and is killed at the boot timeout (the watchdog)" \
-      "grep -q 'boot 1 of 3: slot B version 2.0.0 trial yes tries-left 0' '$out/boot.log' && grep -q 'timed out after 60 s' '$out/boot.log'"
-    check "boot 2: the loader gives B up and boots A, healthy" \
-      "grep -q 'boot 2 of 3: slot A version 1.0.0 trial no' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
-    check "the record: B bad, attempts exhausted; A good" \
-      "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'good A'"
-    ;;
 
   live_update)
     # The target is running (booted from its disk, healthy) and installs over the network.
@@ -267,20 +200,21 @@ case $case in
     rc=$?
     cat "$out/serve.log"
     check "the install service ended after the install (exit 0)" "[ $rc -eq 0 ]"
-    check "the record, after the target powered off: B on trial" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed'"
+    check "the record, after the target powered off: B on trial; the target put B first in GRUB's order" \
+      "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed' && env_has ORDER='B A' && env_has B_OK=1 && env_has B_TRY=0"
     "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot.log" 2>&1
     rc=$?
-    grep -E 'target-boot|health check|VERSION' "$out/boot.log"
-    check "the next boot runs 2.0.0 from slot B, healthy, and B becomes good" \
-      "[ $rc -eq 0 ] && grep -q 'boot 1 of 2: slot B version 2.0.0 trial yes' '$out/boot.log' && grep -qx 'VERSION=2.0.0' '$out/boot.log' && record_has '$out/disk.img' 'good B'"
+    grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot.log"
+    check "the next boot: GRUB runs 2.0.0 from slot B, healthy, and B becomes good" \
+      "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot B, try 1 of 3' '$out/boot.log' && grep -qx 'VERSION=2.0.0' '$out/boot.log' && record_has '$out/disk.img' 'good B'"
     ;;
 
-  chain_update)
+  good_update)
     fresh_disk disk.img
     "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none
     check "the deploy put B first in GRUB's order, bootable, no try spent" \
       "env_has ORDER='B A' && env_has B_OK=1 && env_has B_TRY=0 && env_has A_OK=1"
-    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 2 >"$out/boot.log" 2>&1
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot.log" 2>&1
     rc=$?
     cat "$out/boot.log"
     check "GRUB boots B on its first try and B comes up healthy on 2.0.0" \
@@ -290,10 +224,10 @@ case $case in
       "record_has '$out/disk.img' 'good B' && record_has '$out/disk.img' 'booted B' && env_has B_TRY=0 && env_has ORDER='B A'"
     ;;
 
-  chain_rollback)
+  health_rollback)
     fresh_disk disk.img
     "$arcsym" deploy "$fix/v2-badcan.bundle" --disk "$out/disk.img" --progress none
-    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
     rc=$?
     cat "$out/boot.log"
     check "GRUB tries B, whose health check fails on can7" \
@@ -304,10 +238,33 @@ case $case in
       "record_has '$out/disk.img' 'slot B state bad' && status_raw '$out/disk.img' | grep -q '^slot B reason health check failed: .*can7' && record_has '$out/disk.img' 'good A' && env_has B_OK=0 && env_has A_TRY=0"
     ;;
 
-  chain_boot_count)
+  corrupted_slot)
+    fresh_disk disk.img
+    "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none
+    # One bit of the manifest's signature in slot B (the second tar member: after the manifest's
+    # header and padded data, and its own header). GRUB reads only kernel and rootfs.
+    boff=$(status_raw "$out/disk.img" | sed -n 's/^slot B offset //p')
+    msize=$(tar -xOf "$fix/v2.bundle" manifest | wc -c)
+    at=$((boff + 512 + (msize + 511) / 512 * 512 + 512 + 7))
+    byte=$(dd if="$out/disk.img" bs=1 skip="$at" count=1 status=none | od -An -tu1 | tr -d ' ')
+    printf "\\$(printf %03o $((byte ^ 1)))" | dd of="$out/disk.img" bs=1 seek="$at" conv=notrunc status=none
+    check "the bit is flipped on the disk" \
+      "[ \"\$(dd if='$out/disk.img' bs=1 skip=$at count=1 status=none | od -An -tu1 | tr -d ' ')\" = $((byte ^ 1)) ]"
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 >"$out/boot.log" 2>&1
+    rc=$?
+    cat "$out/boot.log"
+    check "GRUB boots B; B refuses itself: its signature does not verify" \
+      "grep -q 'GRUB: booting slot B, try 1 of 3' '$out/boot.log' && grep -q 'health check: failed failed verification at boot: signature check failed' '$out/boot.log'"
+    check "then GRUB boots A, healthy, on 1.0.0" \
+      "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot A' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+    check "the record: B bad for its signature; GRUB: B off its list" \
+      "record_has '$out/disk.img' 'slot B state bad' && status_raw '$out/disk.img' | grep -q '^slot B reason health check failed: failed verification at boot: signature check failed' && env_has B_OK=0"
+    ;;
+
+  boot_count)
     fresh_disk disk.img
     "$arcsym" deploy "$fix/v2-panic.bundle" --disk "$out/disk.img" --tries 2 --progress none
-    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 4 --boot-timeout 90 \
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 4 --boot-timeout 90 \
       --log "$out/console.log" >"$out/boot.log" 2>&1
     rc=$?
     cat "$out/boot.log"
@@ -319,11 +276,11 @@ case $case in
       "record_has '$out/disk.img' 'slot B state bad' && record_has '$out/disk.img' 'slot B reason boot attempts exhausted: 2 boot(s) without a health verdict' && record_has '$out/disk.img' 'good A'"
     ;;
 
-  chain_watchdog)
+  boot_hang)
     fresh_disk disk.img
     "$arcsym" deploy "$fix/v2-stuck.bundle" --disk "$out/disk.img" --tries 1 --progress none
     t0=$SECONDS
-    "$arcsym" target-boot --firmware --disk "$out/disk.img" --boots 3 --boot-timeout 120 >"$out/boot.log" 2>&1
+    "$arcsym" target-boot --disk "$out/disk.img" --boots 3 --boot-timeout 120 >"$out/boot.log" 2>&1
     rc=$?
     cat "$out/boot.log"
     echo "took $((SECONDS - t0)) s"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "arcsym/fwupdate/grub_env.hpp"
+
 namespace fw = arcsym::fwupdate;
 
 namespace {
@@ -18,57 +20,44 @@ fw::BootRecord after_deploy(int tries) {
   return r;
 }
 
-}  // namespace
-
-TEST(BootPolicy, TrialBootsCountDownThenFallBack) {
-  fw::BootRecord r = after_deploy(2);
-  auto c = fw::choose_boot(r);
-  EXPECT_EQ(c.slot, 1);
-  EXPECT_TRUE(c.trial);
-  EXPECT_EQ(c.tries_left, 1);
-  EXPECT_EQ(r.booted_slot, 1);
-  c = fw::choose_boot(r);
-  EXPECT_EQ(c.slot, 1);
-  EXPECT_EQ(c.tries_left, 0);
-  // Never marked good: the third boot gives B up and takes the good slot.
-  c = fw::choose_boot(r);
-  EXPECT_EQ(c.slot, 0);
-  EXPECT_FALSE(c.trial);
-  EXPECT_EQ(r.slot[1].state, fw::SlotState::bad);
-  EXPECT_EQ(r.slot[1].reason, "boot attempts exhausted: never marked good");
-  EXPECT_EQ(r.try_slot, -1);
-  EXPECT_EQ(r.boot_count, 3u);
-  // And it stays there.
-  EXPECT_EQ(fw::choose_boot(r).slot, 0);
+/// GRUB booted `slot` with both slots still on its list (its first try).
+void grub_boots(fw::BootRecord& r, int slot) {
+  fw::GrubEnv e;
+  e.ok = {1, 1};
+  e.tries[static_cast<std::size_t>(slot)] = 1;
+  std::string why;
+  ASSERT_TRUE(fw::take_grub_boot(r, slot, e, &why)) << why;
 }
+
+}  // namespace
 
 TEST(BootPolicy, HealthyTrialBecomesTheGoodSlot) {
   fw::BootRecord r = after_deploy(3);
-  ASSERT_EQ(fw::choose_boot(r).slot, 1);
+  grub_boots(r, 1);
   std::string why;
   ASSERT_TRUE(fw::mark_good(r, 1, &why)) << why;
   EXPECT_EQ(r.good_slot, 1);
   EXPECT_EQ(r.try_slot, -1);
   EXPECT_EQ(r.slot[1].state, fw::SlotState::good);
-  EXPECT_EQ(fw::choose_boot(r).slot, 1);
+  EXPECT_EQ(fw::grub_env_lines(r), "ORDER=B A\nA_OK=1\nB_OK=1\nMAX_TRY=3\n");
   EXPECT_EQ(fw::inactive_slot(r), 0);  // the next deploy overwrites the old release
 }
 
-TEST(BootPolicy, FailedHealthCheckRollsBackAtTheNextBoot) {
+TEST(BootPolicy, FailedHealthCheckTakesTheTrialOffGrubsList) {
   fw::BootRecord r = after_deploy(3);
-  ASSERT_EQ(fw::choose_boot(r).slot, 1);
+  grub_boots(r, 1);
   ASSERT_TRUE(fw::mark_bad(r, 1, "weldctl exit 4: cannot open CAN interface can7"));
   EXPECT_EQ(r.slot[1].state, fw::SlotState::bad);
   EXPECT_EQ(r.slot[1].reason,
             "health check failed: weldctl exit 4: cannot open CAN interface can7");
-  const auto c = fw::choose_boot(r);
-  EXPECT_EQ(c.slot, 0);
+  EXPECT_EQ(r.try_slot, -1);
   EXPECT_EQ(r.good_slot, 0);
+  EXPECT_EQ(fw::grub_env_lines(r), "ORDER=A B\nA_OK=1\nB_OK=0\nMAX_TRY=3\n");
 }
 
 TEST(BootPolicy, OnlyTheBootedSlotCanBeMarked) {
   fw::BootRecord r = after_deploy(3);
-  ASSERT_EQ(fw::choose_boot(r).slot, 1);
+  grub_boots(r, 1);
   std::string why;
   EXPECT_FALSE(fw::mark_good(r, 0, &why));
   EXPECT_NE(why.find("not the booted slot"), std::string::npos);
@@ -78,35 +67,17 @@ TEST(BootPolicy, OnlyTheBootedSlotCanBeMarked) {
 TEST(BootPolicy, AFailingGoodSlotIsAnnotatedNotAbandoned) {
   fw::BootRecord r = after_deploy(0);
   r.try_slot = -1;
-  ASSERT_EQ(fw::choose_boot(r).slot, 0);
+  grub_boots(r, 0);
   ASSERT_TRUE(fw::mark_bad(r, 0, "drive 3 silent"));
   EXPECT_EQ(r.slot[0].state, fw::SlotState::good);
   EXPECT_EQ(r.good_slot, 0);
   EXPECT_NE(r.slot[0].reason.find("drive 3 silent"), std::string::npos);
-}
-
-TEST(BootPolicy, AWrittenOverTrialIsNotBooted) {
-  fw::BootRecord r = after_deploy(3);
-  r.slot[1].state = fw::SlotState::writing;  // a deploy was cut short
-  const auto c = fw::choose_boot(r);
-  EXPECT_EQ(c.slot, 0);
-  EXPECT_EQ(r.try_slot, -1);
-}
-
-TEST(BootPolicy, GivingUpTheGoodSlotFallsBackToAnOlderGoodOne) {
-  fw::BootRecord r = after_deploy(0);
-  r.try_slot = -1;
-  r.slot[1].state = fw::SlotState::good;  // B was good before A
-  fw::give_up_slot(r, 0, "failed verification at boot");
-  EXPECT_EQ(r.good_slot, -1);
-  EXPECT_EQ(fw::choose_boot(r).slot, 1);
-  EXPECT_EQ(r.good_slot, 1);
-  fw::give_up_slot(r, 1, "failed too");
-  EXPECT_EQ(fw::choose_boot(r).slot, -1);
+  EXPECT_EQ(fw::grub_env_lines(r).find("A_OK=1"), 10u) << "A stays on GRUB's list";
 }
 
 TEST(BootPolicy, NoGoodSlotMeansDeployWritesA) {
   fw::BootRecord r;
   EXPECT_EQ(fw::inactive_slot(r), 0);
-  EXPECT_EQ(fw::choose_boot(r).slot, -1);
+  std::string why;
+  EXPECT_FALSE(fw::take_grub_boot(r, 0, fw::GrubEnv{}, &why));
 }

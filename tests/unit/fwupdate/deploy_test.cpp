@@ -1,6 +1,7 @@
 #include "arcsym/fwupdate/deploy.hpp"
 
 #include "arcsym/fwupdate/disk.hpp"
+#include "arcsym/fwupdate/slot_check.hpp"
 #include "fw_test_files.hpp"
 
 namespace fw = arcsym::fwupdate;
@@ -27,6 +28,26 @@ class Deploy : public fwtest::ScratchDir {
     EXPECT_TRUE(r) << d.error();
     return r ? *r : fw::BootRecord{};
   }
+  /// What the booted system's check of slot `i` says (its version, or "refused: why").
+  std::string check_slot(int i) {
+    fw::Disk d;
+    EXPECT_TRUE(d.open(path("disk.img"), false));
+    const fw::BootRecord r = record();
+    const auto key = d.read_keyring();
+    const fw::SlotInfo& s = r.slot[static_cast<std::size_t>(i)];
+    std::string why;
+    const auto m = fw::check_slot_bundle({d.fd(), s.offset, s.bundle_size}, key.value_or(""), &why);
+    return m ? m->version : "refused: " + why;
+  }
+  void flip_byte_of_slot(int i, std::uint64_t at) {
+    const std::uint64_t where = record().slot[static_cast<std::size_t>(i)].offset + at;
+    fw::Disk d;
+    ASSERT_TRUE(d.open(path("disk.img"), true));
+    char c = 0;
+    ASSERT_TRUE(d.read_at(where, {&c, 1}));
+    c = static_cast<char>(c ^ 1);
+    ASSERT_TRUE(d.write_at(where, {&c, 1}));
+  }
   fw::Result deploy(const std::string& bundle, bool force = false) {
     fw::DeployOptions o;
     o.force = force;
@@ -45,16 +66,13 @@ class Deploy : public fwtest::ScratchDir {
 
 }  // namespace
 
-TEST_F(Deploy, AProvisionedDiskBootsSlotA) {
+TEST_F(Deploy, AProvisionedDiskHoldsAGoodSlotAThatChecks) {
   const fw::BootRecord r = record();
   EXPECT_EQ(r.good_slot, 0);
   EXPECT_EQ(r.slot[0].state, fw::SlotState::good);
   EXPECT_EQ(r.slot[0].version, "1.0.0");
-  std::filesystem::create_directory(path("boot"));
-  const fw::Result b = fw::boot_select(path("disk.img"), path("boot"));
-  ASSERT_EQ(b.outcome, fw::Outcome::ok) << b.message;
-  EXPECT_EQ(b.message, "slot A version 1.0.0 trial no tries-left 0");
-  EXPECT_EQ(read_file(path("boot/kernel")), read_file(path("v1.bundle.kernel")));
+  EXPECT_EQ(check_slot(0), "1.0.0");
+  EXPECT_EQ(check_slot(1), "refused: the slot holds no bundle");
 }
 
 TEST_F(Deploy, WritesTheInactiveSlotAndPutsItOnTrial) {
@@ -65,10 +83,7 @@ TEST_F(Deploy, WritesTheInactiveSlotAndPutsItOnTrial) {
   EXPECT_EQ(rec.good_slot, 0);
   EXPECT_EQ(rec.slot[1].state, fw::SlotState::installed);
   EXPECT_EQ(rec.slot[1].tries_left, 3);
-  std::filesystem::create_directory(path("boot"));
-  const fw::Result b = fw::boot_select(path("disk.img"), path("boot"));
-  EXPECT_EQ(b.message, "slot B version 2.0.0 trial yes tries-left 2");
-  EXPECT_EQ(read_file(path("boot/rootfs")), read_file(path("v2.bundle.rootfs")));
+  EXPECT_EQ(check_slot(1), "2.0.0");
 }
 
 TEST_F(Deploy, RefusesBeforeWritingAnything) {
@@ -83,26 +98,38 @@ TEST_F(Deploy, RefusesBeforeWritingAnything) {
   EXPECT_EQ(deploy(path("old.bundle"), true).outcome, fw::Outcome::ok);
 }
 
-TEST_F(Deploy, ACorruptedSlotIsGivenUpAtBoot) {
+TEST_F(Deploy, ASlotAlteredOnTheDiskFailsTheBootedSystemsCheck) {
   ASSERT_EQ(deploy(make_bundle("v2.bundle", "2.0.0")).outcome, fw::Outcome::ok);
-  // Flip one byte of slot B after the deploy verified it (a failing flash cell, say).
-  fw::BootRecord rec = record();
+  const std::uint64_t size = record().slot[1].bundle_size;
+  // The last part's data, near the end (a failing flash cell after the deploy verified it).
+  flip_byte_of_slot(1, size - 2000);
+  EXPECT_EQ(check_slot(1).rfind("refused: part 'rootfs' does not match its SHA-256", 0), 0u)
+      << check_slot(1);
+  flip_byte_of_slot(1, size - 2000);
+  EXPECT_EQ(check_slot(1), "2.0.0");
+  // The manifest's first data byte: its signature no longer holds.
+  flip_byte_of_slot(1, 512);
+  EXPECT_EQ(check_slot(1).rfind("refused: signature check failed", 0), 0u) << check_slot(1);
+  flip_byte_of_slot(1, 512);
+  // The first header's magic: not a bundle at all.
+  flip_byte_of_slot(1, 257);
+  EXPECT_EQ(check_slot(1), "refused: no tar member header at byte 0");
+}
+
+TEST_F(Deploy, ASlotSignedByAnotherKeyFailsTheCheck) {
+  // A deploy refuses such a bundle; it can only get there by being written past the deploy.
+  const std::string other =
+      read_file(make_bundle("other.bundle", "2.0.0", "arcsym-test", "other.key"));
+  fw::BootRecord r = record();
+  r.slot[1].bundle_size = other.size();
+  r.slot[1].version = "2.0.0";
   {
     fw::Disk d;
     ASSERT_TRUE(d.open(path("disk.img"), true));
-    char c = 0;
-    const std::uint64_t at = rec.slot[1].offset + rec.slot[1].bundle_size - 2000;
-    ASSERT_TRUE(d.read_at(at, {&c, 1}));
-    c = static_cast<char>(c ^ 1);
-    ASSERT_TRUE(d.write_at(at, {&c, 1}));
+    ASSERT_TRUE(d.write_at(r.slot[1].offset, {other.data(), other.size()}));
+    ASSERT_TRUE(d.write_record(r));
   }
-  std::filesystem::create_directory(path("boot"));
-  const fw::Result b = fw::boot_select(path("disk.img"), path("boot"));
-  ASSERT_EQ(b.outcome, fw::Outcome::ok) << b.message;
-  EXPECT_EQ(b.message, "slot A version 1.0.0 trial no tries-left 0");
-  rec = record();
-  EXPECT_EQ(rec.slot[1].state, fw::SlotState::bad);
-  EXPECT_NE(rec.slot[1].reason.find("failed verification at boot"), std::string::npos);
+  EXPECT_EQ(check_slot(1).rfind("refused: signature check failed", 0), 0u) << check_slot(1);
 }
 
 TEST_F(Deploy, RecordWritesAlternateCopiesSoATornWriteLosesOnlyItself) {

@@ -3,6 +3,7 @@
 //   arcsym-bootctl [--disk DEV] status
 //   arcsym-bootctl [--disk DEV] mark-good SLOT
 //   arcsym-bootctl [--disk DEV] mark-bad SLOT REASON...
+//   arcsym-bootctl [--disk DEV] verify-slot SLOT
 //   arcsym-bootctl [--disk DEV] grubenv
 //   arcsym-bootctl [--disk DEV] grub-booted SLOT < `grub-editenv ENV list`
 //   arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]
@@ -14,6 +15,7 @@
 #include "arcsym/fwupdate/boot_policy.hpp"
 #include "arcsym/fwupdate/disk.hpp"
 #include "arcsym/fwupdate/grub_env.hpp"
+#include "arcsym/fwupdate/slot_check.hpp"
 #include "install_server.hpp"
 
 namespace fw = arcsym::fwupdate;
@@ -24,11 +26,13 @@ int usage() {
   std::fprintf(
       stderr,
       "usage: arcsym-bootctl [--disk DEV] status | mark-good SLOT | mark-bad SLOT REASON...\n"
-      "       arcsym-bootctl [--disk DEV] grubenv | grub-booted SLOT < ENV-LISTING\n"
+      "       arcsym-bootctl [--disk DEV] verify-slot SLOT | grubenv | grub-booted SLOT < ENV\n"
       "       arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]\n"
       "  DEV defaults to /dev/vda; SLOT is A or B (the kernel's arcsym.slot=)\n"
       "  serve-install: receive one bundle from `arcsym-fw deploy --to` (default 0.0.0.0:5556,\n"
-      "  600 s) into the inactive slot and put it on trial\n"
+      "  600 s) into the inactive slot and put it on trial; with ARCSYM_BOOT_ENV set (init sets\n"
+      "  it when GRUB booted the target), that program keeps GRUB's environment in step\n"
+      "  verify-slot: the slot's bundle against the disk's keyring (signature, every part)\n"
       "  grubenv: what GRUB's environment must say for the record (grub-editenv set ...)\n"
       "  grub-booted: GRUB booted SLOT and left the environment listed on stdin; the record\n"
       "  takes it in (slots GRUB gave up become bad) and grubenv's lines are printed\n");
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
     return fw::serve_install(dev, address, port, seconds);
   }
   fw::Disk disk;
-  if (!disk.open(dev, cmd != "status" && cmd != "grubenv")) {
+  if (!disk.open(dev, cmd != "status" && cmd != "grubenv" && cmd != "verify-slot")) {
     std::fprintf(stderr, "arcsym-bootctl: %s\n", disk.error().c_str());
     return 4;
   }
@@ -76,6 +80,23 @@ int main(int argc, char** argv) {
     fw::RecordBlock b{};
     fw::encode_record(*r, b);
     std::fputs(b.data(), stdout);
+    return 0;
+  }
+  if (cmd == "verify-slot") {
+    const int slot = i + 1 == argc ? fw::slot_from_name(argv[i]) : -1;
+    if (slot < 0) return usage();
+    const fw::SlotInfo& s = r->slot[static_cast<std::size_t>(slot)];
+    const auto key = disk.read_keyring();
+    std::string why = key ? "" : disk.error();
+    const auto m = key ? fw::check_slot_bundle({disk.fd(), s.offset, s.bundle_size}, *key, &why)
+                       : std::nullopt;
+    if (!m || m->version != s.version) {
+      if (m) why = "it holds " + m->version + "; the record says " + s.version;
+      std::printf("slot %s does not verify: %s\n", fw::slot_name(slot), why.c_str());
+      return 3;
+    }
+    std::printf("slot %s verifies: %s, signed, every part intact\n", fw::slot_name(slot),
+                m->version.c_str());
     return 0;
   }
   if (cmd == "grubenv") {

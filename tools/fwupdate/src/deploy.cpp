@@ -165,36 +165,6 @@ Result deploy(const std::string& bundle_path, const std::string& disk_path,
   return activate_slot(disk, target, o.tries);
 }
 
-Result boot_select(const std::string& disk_path, const std::string& extract_dir) {
-  Disk disk;
-  if (!disk.open(disk_path, true)) return io_error(disk.error());
-  auto keyring = disk.read_keyring();
-  if (!keyring) return io_error(disk.error());
-  // Two rounds at most: the chosen slot, then the fallback if the chosen one fails to verify.
-  for (int round = 0; round < kSlots; ++round) {
-    auto record = disk.read_record();
-    if (!record) return io_error(disk.error());
-    const BootChoice c = choose_boot(*record);
-    if (!disk.write_record(*record)) return io_error(disk.error());
-    std::fprintf(stderr, "boot: %s\n", c.note.c_str());
-    if (c.slot < 0) return refused("nothing to boot: " + c.note);
-    const SlotInfo& s = record->slot[static_cast<std::size_t>(c.slot)];
-    std::string why;
-    auto b = read_bundle({disk.fd(), s.offset, s.bundle_size}, *keyring, extract_dir, &why);
-    if (b) {
-      return {Outcome::ok, std::string("slot ") + slot_name(c.slot) + " version " +
-                               b->manifest.version + " trial " + (c.trial ? "yes" : "no") +
-                               " tries-left " + std::to_string(c.tries_left)};
-    }
-    std::fprintf(stderr, "boot: slot %s does not verify: %s\n", slot_name(c.slot), why.c_str());
-    record = disk.read_record();
-    if (!record) return io_error(disk.error());
-    give_up_slot(*record, c.slot, "failed verification at boot: " + why);
-    if (!disk.write_record(*record)) return io_error(disk.error());
-  }
-  return refused("no slot verifies");
-}
-
 Result disk_status(const std::string& disk_path, bool raw) {
   Disk disk;
   if (!disk.open(disk_path, false)) return io_error(disk.error());

@@ -120,7 +120,7 @@ fw::ProgressStyle progress_from(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"arcsym-fw: signed bundles, A/B target disks, deploy and the boot loader's step"};
+  CLI::App app{"arcsym-fw: signed bundles, A/B target disks, deploy"};
   app.require_subcommand(1);
 
   std::string prefix;
@@ -175,13 +175,6 @@ int main(int argc, char** argv) {
   dep->add_option("--progress", progress, "auto|bar|lines|none (default auto: a bar on a terminal)")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
 
-  std::string extract_dir;
-  auto* boot = app.add_subcommand("boot", "the boot loader's step: choose, count, verify, extract");
-  boot->add_option("--disk", disk_path)->required();
-  boot->add_option("--extract", extract_dir, "directory for kernel and rootfs")
-      ->required()
-      ->check(CLI::ExistingDirectory);
-
   bool raw = false;
   auto* status = app.add_subcommand("status", "print the boot-selection record");
   std::string status_to;
@@ -207,7 +200,6 @@ int main(int argc, char** argv) {
     }
     return report(fw::deploy(bundle_path, disk_path, deopt), "deploy");
   }
-  if (*boot) return report(fw::boot_select(disk_path, extract_dir), "boot");
   if (*status) {
     if (!status_to.empty()) return report(fw::remote_status(status_to), "status");
     if (disk_path.empty()) {

@@ -3,16 +3,21 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <spawn.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include "arcsym/fwupdate/boot_policy.hpp"
 #include "arcsym/fwupdate/disk.hpp"
+#include "arcsym/fwupdate/grub_env.hpp"
 #include "arcsym/fwupdate/install_protocol.hpp"
 #include "arcsym/fwupdate/slot_writer.hpp"
 
@@ -50,6 +55,37 @@ void answer_status(int fd, const std::string& device) {
                    text + *key);
 }
 
+/// Booted by GRUB, the boot loader's own block must follow the record: ARCSYM_BOOT_ENV names
+/// the program that writes it (firmware/target/boot-env), run as `PROGRAM set NAME=VALUE...`
+/// (the values are given: this process holds the disk). True when there is none, or it
+/// succeeded.
+bool boot_env_set(std::vector<std::string> values) {
+  const char* program = std::getenv("ARCSYM_BOOT_ENV");
+  if (!program || !*program) return true;
+  values.insert(values.begin(), {program, "set"});
+  std::vector<char*> argv;
+  for (std::string& v : values) argv.push_back(v.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (::posix_spawn(&pid, program, nullptr, nullptr, argv.data(), environ) != 0) return false;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+/// What GRUB's block must say for the disk's record now, plus `extra`.
+std::vector<std::string> env_for(Disk& disk, const std::string& extra) {
+  std::vector<std::string> out;
+  if (const auto r = disk.read_record()) {
+    const std::string lines = grub_env_lines(*r);
+    for (std::size_t at = 0, nl; (nl = lines.find('\n', at)) != std::string::npos; at = nl + 1)
+      out.push_back(lines.substr(at, nl - at));
+  }
+  out.push_back(extra);
+  return out;
+}
+
 /// One INSTALL request; true when the slot was written and put on trial.
 bool answer_install(int fd, const std::string& line, const std::string& device) {
   std::string why;
@@ -66,9 +102,16 @@ bool answer_install(int fd, const std::string& line, const std::string& device) 
     std::printf("serve-install: refused %s: %s\n", req->version.c_str(), refusal.c_str());
     return send_all(fd, "REFUSED " + refusal + "\n") && false;
   }
+  const char* target_slot = slot_name(inactive_slot(*record));
+  // GRUB must not boot the slot while it is written (a slot still waiting for its trial is on
+  // its list).
+  if (!boot_env_set({std::string(target_slot) + "_OK=0"}))
+    return send_all(fd, std::string("ERROR cannot take slot ") + target_slot +
+                            " off GRUB's list; nothing written\n") &&
+           false;
   if (!send_all(fd, "GO\n")) return false;
   std::printf("serve-install: receiving %s (%llu bytes) into slot %s\n", req->version.c_str(),
-              static_cast<unsigned long long>(req->size), slot_name(inactive_slot(*record)));
+              static_cast<unsigned long long>(req->size), target_slot);
   std::fflush(stdout);
   const ChunkSource source = [fd](char* buf, std::size_t max, std::string& err) -> std::size_t {
     const ssize_t n = ::recv(fd, buf, max, 0);
@@ -82,6 +125,12 @@ bool answer_install(int fd, const std::string& line, const std::string& device) 
   int slot = -1;
   Result w = write_inactive_slot(disk, {req->version, req->size, req->sha256}, source, quiet, slot);
   if (w.outcome == Outcome::ok) w = activate_slot(disk, slot, req->tries);
+  // GRUB's block follows the record whatever happened: the new slot first with a fresh count,
+  // or (a failed write) the slot kept off the list.
+  const bool env_ok = boot_env_set(env_for(disk, std::string(target_slot) + "_TRY=0"));
+  if (w.outcome == Outcome::ok && !env_ok)
+    w = {Outcome::io_error, std::string("slot ") + target_slot +
+                                " is written, but GRUB's environment could not be updated"};
   std::printf("serve-install: %s\n", w.message.c_str());
   std::fflush(stdout);
   send_all(fd, (w.outcome == Outcome::ok ? "OK " : "ERROR ") + w.message + "\n");

@@ -1,7 +1,7 @@
 #pragma once
 // The host side of a flash-style update, as RAUC's `install` or SWUpdate do it, with the target
-// disk reached as a file: provision a disk, write a bundle to the inactive slot, and play the
-// boot loader's part before each boot.
+// disk reached as a file: provision a disk, write a bundle to the inactive slot and put it on
+// trial. The boot loader itself is GRUB, on the disk (grub_env.hpp).
 
 #include <cstdint>
 #include <string>
@@ -33,11 +33,6 @@ struct DeployOptions {
 /// version, size) before writing anything; then writes the inactive slot, reads it back, and
 /// only then switches the record to try it.
 Result deploy(const std::string& bundle_path, const std::string& disk_path, const DeployOptions& o);
-
-/// The boot loader's step: chooses the slot (decrementing its tries), verifies its bundle as
-/// the bundle was verified at deploy, and extracts the kernel and rootfs into `extract_dir`.
-/// On success `message` is "slot <X> version <V> trial <yes|no> tries-left <n>".
-Result boot_select(const std::string& disk_path, const std::string& extract_dir);
 
 /// The record in readable form (`raw`: the record's own text).
 Result disk_status(const std::string& disk_path, bool raw);
