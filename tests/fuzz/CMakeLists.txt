@@ -16,6 +16,7 @@ endfunction()
 arcsym_fuzzer(protocol_frame arcsym_firmware_intake)
 arcsym_fuzzer(protocol_messages arcsym_firmware_intake)
 arcsym_fuzzer(intake_session arcsym_firmware_intake)
+arcsym_fuzzer(intake_keyed_session arcsym_firmware_intake)
 arcsym_fuzzer(path_validator arcsym_firmware_intake)
 
 # Path files: weldpath's loader files and the interpolation they use only (not the whole of weldpath_lib).

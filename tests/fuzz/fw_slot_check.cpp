@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 0 && ::pwrite(fd, data, size, 0) != static_cast<ssize_t>(size)) std::abort();
   std::string why;
   const auto m = check_slot_bundle({fd, 0, size}, kSeedKey, &why);
-  if (!m && why.empty()) std::abort();  // every refusal says why
+  if (!m && why.empty()) std::abort();                    // every refusal says why
   if (m && m->compatible != "arcsym-fuzz") std::abort();  // only the seed's manifest is signed
   return 0;
 }

@@ -10,113 +10,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <iterator>
-#include <new>
 #include <vector>
 
-#include "arcsym/firmware/intake_server.hpp"
+#include "intake_fuzz_support.hpp"
 
-using namespace arcsym::firmware;
-using namespace arcsym::firmware::protocol;
-
-namespace {
-
-// The cycle as the intake sees it (the contract in intake_server.hpp): commands from the
-// mailbox, one ring sample per tick while running, statuses on the board.
-struct SteppedCycle {
-  WeldPathRing& ring;
-  CommandMailbox& mailbox;
-  StatusBoard& board;
-  ControllerStatus s{};
-  void tick() {
-    CommandRequest c;
-    if (mailbox.take(c)) {
-      s.last_token = c.token;
-      if (c.command == Command::start && s.state == ControllerState::idle) {
-        s.state = ControllerState::running;
-        s.last_stop = StopReason::none;
-        s.path_index = 0;
-        s.path_length = c.path_length;
-      } else if (c.command == Command::stop && s.state == ControllerState::running) {
-        end(StopReason::operator_stop);
-      }
-    }
-    if (s.state == ControllerState::running) {
-      RingSample r;
-      if (!ring.pop(r)) {
-        end(StopReason::path_underrun);
-      } else {
-        s.path_index = r.index + 1;
-        if (r.last) end(StopReason::path_complete);
-      }
-    }
-    board.publish(s);
-  }
-  void end(StopReason r) {
-    s.last_stop = r;
-    s.state = ControllerState::idle;
-    ring.clear();
-  }
-};
-
-// The script, read front to back (so seeds can be written by hand).
-struct Script {
-  const std::uint8_t* p;
-  std::size_t n;
-  std::uint8_t u8() { return n > 0 ? (--n, *p++) : 0; }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(u8() | (u8() << 8)); }
-  std::uint32_t u32() { return static_cast<std::uint32_t>(u16() | (std::uint32_t{u16()} << 16)); }
-  std::size_t take(std::size_t want) {  // at most `want` of the bytes left, from p
-    const std::size_t k = want < n ? want : n;
-    p += k;
-    n -= k;
-    return k;
-  }
-};
-
-// Fresh objects for every input in storage kept across inputs: the ring and the server are
-// ~1 MB, and mapping that anew each time would cost more than the session itself.
-template <class T>
-struct Reused {
-  alignas(T) unsigned char bytes[sizeof(T)];
-  T* obj = nullptr;
-  template <class... A>
-  T& make(A&... a) {
-    obj = new (bytes) T(a...);
-    return *obj;
-  }
-  void drop() { obj->~T(); }
-};
-
-constexpr MsgType kClientTypes[] = {MsgType::hello,
-                                    MsgType::path_begin,
-                                    MsgType::path_samples,
-                                    MsgType::path_pipe_bride,
-                                    MsgType::path_end,
-                                    MsgType::start,
-                                    MsgType::stop,
-                                    MsgType::status_req,
-                                    MsgType::telemetry_subscribe,
-                                    MsgType::reset_fault};
-
-// Reads what the server sent; every frame must decode.
-void drain_replies(int fd, std::vector<std::uint8_t>& buf) {
-  std::uint8_t tmp[8192];
-  for (;;) {
-    const ssize_t got = ::recv(fd, tmp, sizeof tmp, MSG_DONTWAIT);
-    if (got <= 0) break;
-    buf.insert(buf.end(), tmp, tmp + got);
-  }
-  std::size_t off = 0;
-  for (;;) {
-    const Decoded d = decode_frame(buf.data() + off, buf.size() - off);
-    if (d.status == DecodeStatus::need_more) break;
-    if (d.status != DecodeStatus::ok) std::abort();  // the server sent a malformed frame
-    off += d.consumed;
-  }
-  buf.erase(buf.begin(), buf.begin() + static_cast<long>(off));
-}
-
-}  // namespace
+using namespace arcsym::fuzz;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Script in{data, size};
