@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -94,8 +95,10 @@ inline constexpr MsgType kClientTypes[] = {MsgType::hello,
                                            MsgType::telemetry_subscribe,
                                            MsgType::reset_fault};
 
-// Reads what the server sent; every frame must decode. False when the server closed.
-inline bool drain_replies(int fd, std::vector<std::uint8_t>& buf) {
+// Reads what the server sent; every frame must decode, and each goes to `on_frame`. False when
+// the server closed.
+template <class OnFrame>
+bool drain_replies(int fd, std::vector<std::uint8_t>& buf, OnFrame on_frame) {
   std::uint8_t tmp[8192];
   bool open = true;
   for (;;) {
@@ -109,10 +112,56 @@ inline bool drain_replies(int fd, std::vector<std::uint8_t>& buf) {
     const Decoded d = decode_frame(buf.data() + off, buf.size() - off);
     if (d.status == DecodeStatus::need_more) break;
     if (d.status != DecodeStatus::ok) std::abort();  // the server sent a malformed frame
+    on_frame(d);
     off += d.consumed;
   }
   buf.erase(buf.begin(), buf.begin() + static_cast<long>(off));
   return open;
 }
+
+inline bool drain_replies(int fd, std::vector<std::uint8_t>& buf) {
+  return drain_replies(fd, buf, [](const Decoded&) {});
+}
+
+// One input's intake: ring, mailbox, board and server made fresh in storage kept across inputs,
+// the stepped cycle idle at the configuration's home, and a client socket the server adopted.
+// The end of the input closes the client mid-session (the server must clean up), lets server
+// and cycle run a little, and takes the objects down.
+struct IntakeRig {
+  static inline Reused<WeldPathRing> ring_slot;
+  static inline Reused<CommandMailbox> mailbox_slot;
+  static inline Reused<StatusBoard> board_slot;
+  static inline Reused<IntakeServer> server_slot;
+  WeldPathRing* ring = &ring_slot.make();
+  CommandMailbox* mailbox = &mailbox_slot.make();
+  StatusBoard* board = &board_slot.make();
+  SteppedCycle cycle{*ring, *mailbox, *board};
+  IntakeServer* server = nullptr;
+  int client = -1;
+
+  explicit IntakeRig(const WeldctlConfig& config) {
+    for (int j = 0; j < 6; ++j) cycle.s.theta[static_cast<std::size_t>(j)] = config.home(j);
+    cycle.s.state = ControllerState::idle;
+    board->publish(cycle.s);
+    server = &server_slot.make(config, *ring, *mailbox, *board);
+    int sv[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, sv) != 0) std::abort();
+    if (!server->adopt(sv[0])) std::abort();
+    client = sv[1];
+  }
+  ~IntakeRig() {
+    ::close(client);
+    for (int k = 0; k < 4; ++k) {
+      server->poll_once(0);
+      cycle.tick();
+    }
+    server_slot.drop();
+    board_slot.drop();
+    mailbox_slot.drop();
+    ring_slot.drop();
+  }
+  IntakeRig(const IntakeRig&) = delete;
+  IntakeRig& operator=(const IntakeRig&) = delete;
+};
 
 }  // namespace arcsym::fuzz

@@ -44,24 +44,7 @@ struct ServerFrames {
 
   // Reads what arrived; false when the server closed the connection.
   bool read(int fd) {
-    std::uint8_t tmp[8192];
-    bool open = true;
-    for (;;) {
-      const ssize_t got = ::recv(fd, tmp, sizeof tmp, MSG_DONTWAIT);
-      if (got == 0) open = false;
-      if (got <= 0) break;
-      buf.insert(buf.end(), tmp, tmp + got);
-    }
-    std::size_t off = 0;
-    for (;;) {
-      const Decoded d = decode_frame(buf.data() + off, buf.size() - off);
-      if (d.status == DecodeStatus::need_more) break;
-      if (d.status != DecodeStatus::ok) std::abort();  // the server sent a malformed frame
-      check(d);
-      off += d.consumed;
-    }
-    buf.erase(buf.begin(), buf.begin() + static_cast<long>(off));
-    return open;
+    return drain_replies(fd, buf, [this](const Decoded& d) { check(d); });
   }
 
   void check(const Decoded& d) {
@@ -93,23 +76,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   WeldctlConfig config;
   config.controller.dt = 0.04;  // a coarse cycle, as the unit tests use: short dry runs
   config.intake_key = test_key();
-  static Reused<WeldPathRing> ring_slot;
-  static Reused<CommandMailbox> mailbox_slot;
-  static Reused<StatusBoard> board_slot;
-  static Reused<IntakeServer> server_slot;
-  WeldPathRing* ring = &ring_slot.make();
-  CommandMailbox* mailbox = &mailbox_slot.make();
-  StatusBoard* board = &board_slot.make();
-  SteppedCycle cycle{*ring, *mailbox, *board};
-  for (int j = 0; j < 6; ++j) cycle.s.theta[static_cast<std::size_t>(j)] = config.home(j);
-  cycle.s.state = ControllerState::idle;
-  board->publish(cycle.s);
-  IntakeServer* server = &server_slot.make(config, *ring, *mailbox, *board);
-
-  int sv[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, sv) != 0) std::abort();
-  if (!server->adopt(sv[0])) std::abort();
-  const int client = sv[1];
+  IntakeRig rig(config);
+  WeldPathRing* ring = rig.ring;
+  SteppedCycle& cycle = rig.cycle;
+  IntakeServer* server = rig.server;
+  const int client = rig.client;
   ServerFrames from_server;
   static std::uint8_t frame[kMaxFrame];
   static std::uint8_t last[kMaxFrame];
@@ -196,14 +167,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (ring->size() > WeldPathRing::capacity()) std::abort();
     }
   }
-  ::close(client);
-  for (int t = 0; t < 4; ++t) {
-    server->poll_once(0);
-    cycle.tick();
-  }
-  server_slot.drop();
-  board_slot.drop();
-  mailbox_slot.drop();
-  ring_slot.drop();
   return 0;
 }

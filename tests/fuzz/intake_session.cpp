@@ -20,23 +20,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Script in{data, size};
   WeldctlConfig config;
   config.controller.dt = 0.04;  // a coarse cycle, as the unit tests use: short dry runs
-  static Reused<WeldPathRing> ring_slot;
-  static Reused<CommandMailbox> mailbox_slot;
-  static Reused<StatusBoard> board_slot;
-  static Reused<IntakeServer> server_slot;
-  WeldPathRing* ring = &ring_slot.make();
-  CommandMailbox* mailbox = &mailbox_slot.make();
-  StatusBoard* board = &board_slot.make();
-  SteppedCycle cycle{*ring, *mailbox, *board};
-  for (int j = 0; j < 6; ++j) cycle.s.theta[static_cast<std::size_t>(j)] = config.home(j);
-  cycle.s.state = ControllerState::idle;
-  board->publish(cycle.s);
-  IntakeServer* server = &server_slot.make(config, *ring, *mailbox, *board);
-
-  int sv[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, sv) != 0) std::abort();
-  if (!server->adopt(sv[0])) std::abort();
-  const int client = sv[1];
+  IntakeRig rig(config);
+  WeldPathRing* ring = rig.ring;
+  SteppedCycle& cycle = rig.cycle;
+  IntakeServer* server = rig.server;
+  const int client = rig.client;
   std::vector<std::uint8_t> replies;
   std::uint32_t seq = 1;
   static std::uint8_t frame[kMaxFrame];
@@ -80,14 +68,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     drain_replies(client, replies);
     if (ring->size() > WeldPathRing::capacity()) std::abort();
   }
-  ::close(client);  // the client goes away mid-session: the server must clean up
-  for (int k = 0; k < 4; ++k) {
-    server->poll_once(0);
-    cycle.tick();
-  }
-  server_slot.drop();
-  board_slot.drop();
-  mailbox_slot.drop();
-  ring_slot.drop();
   return 0;
 }

@@ -3,22 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "arcsym/fwupdate/grub_env.hpp"
+#include "fw_test_records.hpp"
 
 namespace fw = arcsym::fwupdate;
+using fwtest::after_deploy;
 
 namespace {
-
-/// A good v1 in A and a freshly deployed v2 in B with `tries` trial boots.
-fw::BootRecord after_deploy(int tries) {
-  fw::BootRecord r;
-  r.good_slot = 0;
-  r.try_slot = 1;
-  // (Whole-struct assignments: member-wise string assignments here trip GCC 12's bogus
-  // -Wrestrict at -O3, GCC bug 105329.)
-  r.slot[0] = fw::SlotInfo{fw::SlotState::good, std::string("1.0.0"), 0, 0, {}, 0, {}};
-  r.slot[1] = fw::SlotInfo{fw::SlotState::installed, std::string("2.0.0"), 0, 0, {}, tries, {}};
-  return r;
-}
 
 /// GRUB booted `slot` with both slots still on its list (its first try).
 void grub_boots(fw::BootRecord& r, int slot) {

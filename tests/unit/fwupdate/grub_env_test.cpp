@@ -3,22 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "arcsym/fwupdate/boot_policy.hpp"
+#include "fw_test_records.hpp"
 
 namespace fw = arcsym::fwupdate;
-
-namespace {
-
-/// A good v1 in A and a freshly deployed v2 in B with `tries` trial boots.
-fw::BootRecord after_deploy(int tries) {
-  fw::BootRecord r;
-  r.good_slot = 0;
-  r.try_slot = 1;
-  r.slot[0] = fw::SlotInfo{fw::SlotState::good, std::string("1.0.0"), 0, 0, {}, 0, {}};
-  r.slot[1] = fw::SlotInfo{fw::SlotState::installed, std::string("2.0.0"), 0, 0, {}, tries, {}};
-  return r;
-}
-
-}  // namespace
+using fwtest::after_deploy;
 
 TEST(GrubEnv, ATrialGoesFirstWithItsTriesAndAnUnwrittenSlotIsNeverBootable) {
   EXPECT_EQ(fw::grub_env_lines(after_deploy(2)), "ORDER=B A\nA_OK=1\nB_OK=1\nMAX_TRY=2\n");
