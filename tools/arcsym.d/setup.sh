@@ -7,6 +7,7 @@ ARCSYM_PACKAGES=(
   valgrind libssl-dev libarchive-dev zlib1g-dev liburdfdom-dev libkdl-parser-dev
   tshark clang-16 libfuzzer-16-dev libclang-rt-16-dev doxygen
   ovmf grub-efi-amd64-bin grub-common mtools dosfstools fdisk
+  rauc rauc-service squashfs-tools dbus-daemon dbus-bin
 )
 
 cmd_setup() {

@@ -20,7 +20,7 @@ usage: tools/arcsym target-boot --disk DISK [options] [-- CMD [ARGS...]]
   --boot-timeout S    seconds per boot, health check and CMD included (default 180); the
                       whole run may take N * S
   --cpus N            virtual CPUs (default 2: the drive emulator has its own)
-  other target-run options (--fwd, --share, --file, -v, --log) pass through
+  other target-run options (--fwd, --share, --file, --disk-write-bps, -v, --log) pass through
 Exit status: CMD's, after a healthy boot; 1 when no boot was healthy in time.
 EOF2
 }
@@ -34,7 +34,7 @@ cmd_target_boot() {
       --boots) boots=${2:?--boots needs a number}; shift ;;
       --boot-timeout) boot_timeout=${2:?--boot-timeout needs seconds}; shift ;;
       --cpus) cpus=${2:?--cpus needs a number}; shift ;;
-      --fwd|--share|--file|--log|--memory|--cwd) pass+=("$1" "${2:?$1 needs an argument}"); shift ;;
+      --fwd|--share|--file|--log|--memory|--cwd|--disk-write-bps) pass+=("$1" "${2:?$1 needs an argument}"); shift ;;
       -v|--verbose) pass+=("$1") ;;
       -h|--help) target_boot_usage; return 0 ;;
       --) shift; break ;;

@@ -33,6 +33,8 @@ usage: tools/arcsym target-run [options] -- CMD [ARGS...]
   --image FILE         boot this root file system (initramfs) instead of the build's; with
                        --kernel, the build's image is not made (the boot loader gave both)
   --disk FILE          attach FILE as the target's virtio disk /dev/vda (raw)
+  --disk-write-bps N   writes to the disk at most N bytes/s (qemu's throttling): a slow
+                       eMMC, so that a test can cut the power in the middle of a write
   --firmware           boot the disk as a machine would: OVMF, then GRUB from the disk's EFI
                        system partition, which chooses the slot (needs --disk; no --kernel or
                        --image). The i6300esb watchdog is attached; a reboot, a panic or a
@@ -59,7 +61,7 @@ target_shell_quote() {
 
 cmd_target_run() {
   local timeout=120 share="" cwd="" cpus=1 kargs="" memory=512M verbose=0 copy_log=""
-  local kernel_file="" image_file="" disk_file="" firmware=0
+  local kernel_file="" image_file="" disk_file="" firmware=0 disk_bps=""
   local -a fwds=() files=()
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -75,6 +77,8 @@ cmd_target_run() {
       --kernel) kernel_file=${2:?--kernel needs a file}; shift ;;
       --image) image_file=${2:?--image needs a file}; shift ;;
       --disk) disk_file=${2:?--disk needs a file}; shift ;;
+      --disk-write-bps) disk_bps=${2:?--disk-write-bps needs bytes per second}; shift
+        [[ $disk_bps =~ ^[1-9][0-9]{3,11}$ ]] || die "target-run: --disk-write-bps wants 1000 or more bytes/s, not '$disk_bps'" ;;
       --firmware) firmware=1 ;;
       -v|--verbose) verbose=1 ;;
       -h|--help) target_run_usage; return 0 ;;
@@ -173,7 +177,7 @@ cmd_target_run() {
     local diskpath
     diskpath=$(realpath "$disk_file")
     # cache=writethrough: what the target syncs is in the file when it says so.
-    qemu+=(-drive "file=${diskpath//,/,,},format=raw,if=virtio,cache=writethrough")
+    qemu+=(-drive "file=${diskpath//,/,,},format=raw,if=virtio,cache=writethrough${disk_bps:+,throttling.bps-write=$disk_bps}")
   fi
   if [ -n "$share" ]; then
     mkdir -p "$share"

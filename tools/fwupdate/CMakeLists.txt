@@ -1,8 +1,8 @@
 # fwupdate: flash-style updates of the Linux target (issue 7). Two programs share the core:
 #   arcsym-fw      host: keys, bundles (libarchive tar), disks, deploy (to a disk file or to a
 #                  running target)
-#   arcsym-bootctl target: marks the booted slot good or bad, and receives an install over TCP
-#                  (static: the image carries no libraries)
+#   arcsym-bootctl target: marks the booted slot good or bad, verifies a slot, receives a RAUC
+#                  bundle over TCP for RAUC, and is RAUC's install handler (static)
 # Host tool code (exceptions allowed, as in weldpath); nothing here runs in the control cycle.
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -16,7 +16,7 @@ find_library(ARCSYM_CRYPTO_STATIC NAMES libcrypto.a REQUIRED)
 add_library(arcsym_fwcore STATIC src/boot_record.cpp src/boot_policy.cpp src/disk.cpp
                                  src/manifest.cpp src/crypto.cpp src/progress.cpp
                                  src/slot_writer.cpp src/install_protocol.cpp
-                                 src/grub_env.cpp src/slot_check.cpp)
+                                 src/grub_env.cpp src/slot_check.cpp src/rauc_install.cpp)
 target_include_directories(arcsym_fwcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arcsym_fwcore PUBLIC ${ARCSYM_CRYPTO_STATIC} ${ARCSYM_ZLIB_STATIC}
                       Threads::Threads ${CMAKE_DL_LIBS} PRIVATE arcsym_warnings)

@@ -29,3 +29,29 @@ fw_tool() {
   fi
   printf '%s\n' "$exe"
 }
+
+# The update CA's directory (tools/arcsym ca): ca.key.pem, ca.cert.pem, and one NAME.key.pem +
+# NAME.cert.pem per signer it issued. Outside the repository, as the signing key is.
+fw_ca_dir() {
+  if [ -n "${ARCSYM_CA_DIR:-}" ]; then
+    printf '%s\n' "$ARCSYM_CA_DIR"
+  elif [ -n "${XDG_CONFIG_HOME:-}" ]; then
+    printf '%s\n' "$XDG_CONFIG_HOME/arcsym/ca"
+  elif [ -n "${HOME:-}" ]; then
+    printf '%s\n' "$HOME/.config/arcsym/ca"
+  else
+    die "no HOME: set ARCSYM_CA_DIR=/path/to/ca"
+  fi
+}
+
+# The signer a release's RAUC bundle is signed by: ARCSYM_RAUC_SIGNER, else "release".
+fw_rauc_signer() {
+  printf '%s\n' "${ARCSYM_RAUC_SIGNER:-release}"
+}
+
+# A system.conf for RAUC on the host (rauc bundle / info): it trusts CA certificate $1 and
+# checks signers for code signing, as the target's does (firmware/target/rauc/system.conf).
+fw_rauc_host_conf() {
+  printf '[system]\ncompatible=%s\nbootloader=noop\n\n[keyring]\npath=%s\ncheck-purpose=codesign\n' \
+    "$FW_COMPATIBLE" "$1"
+}

@@ -14,6 +14,8 @@ TARGET_MODULES_DISK=(virtio_pci virtio_blk)
 # Booted by firmware and GRUB: the runner's files arrive by qemu's fw_cfg, the watchdog is
 # i6300esb, GRUB's environment sits on the EFI system partition (FAT).
 TARGET_MODULES_BOOT=(qemu_fw_cfg i6300esb vfat nls_cp437 nls_ascii nls_utf8)
+# RAUC mounts a bundle (a squashfs) through a loop device before it installs it.
+TARGET_MODULES_UPDATE=(loop squashfs)
 
 # can-utils programs worth having on a CANopen bench; any that this host lacks are skipped.
 TARGET_CAN_UTILS=(candump cansend cangen canbusload canplayer cansniffer cansequence cangw
@@ -79,6 +81,32 @@ target_populate_base() {
   printf 'root:x:0:0:root:/root:/bin/sh\n' >"$root/etc/passwd"
   printf 'root:x:0:\n' >"$root/etc/group"
   printf '%s\n' "$krel" >"$root/etc/arcsym/kernel-release"
+}
+
+# The updater of a release image, on top of root $1 (made by target_populate_base from kernel
+# tree $2, release $3): RAUC and its installer service on D-Bus's system bus, with the
+# libraries they link, the modules a bundle mount needs, RAUC's system.conf and handlers, and
+# the keyring: CA certificate $4, the one root that bundles must chain to. Only release images
+# carry it (it adds ~10 MiB to the compressed rootfs); the images target-run boots without a
+# disk do not need it.
+target_add_updater() {
+  local root=$1 kroot=$2 krel=$3 ca=$4 exe
+  for exe in rauc dbus-daemon dbus-send; do
+    command -v "$exe" >/dev/null || die "target-image: $exe is missing: run 'tools/arcsym setup'"
+    target_copy_with_libs "$root" "$(command -v "$exe")" "/usr/bin/$exe"
+  done
+  install -D -m 0644 /usr/share/dbus-1/system.d/de.pengutronix.rauc.conf \
+    "$root/usr/share/dbus-1/system.d/de.pengutronix.rauc.conf"
+  target_install_modules "$root" "$kroot/lib/modules/$krel" "$krel" update "${TARGET_MODULES_UPDATE[@]}"
+  local src=$ARCSYM_ROOT/firmware/target/rauc
+  install -D -m 0644 "$src/system.conf" "$root/etc/rauc/system.conf"
+  install -m 0644 "$src/dbus-system.conf" "$root/etc/rauc/dbus-system.conf"
+  install -m 0755 "$src/pre-install" "$src/post-install" "$root/etc/rauc/"
+  install -m 0755 "$src/update-service" "$root/etc/arcsym/update-service"
+  install -m 0644 "$ca" "$root/etc/rauc/ca.cert.pem"
+  # D-Bus clients look for the system bus under /var/run, as on any Debian system.
+  mkdir -p "$root/var/lib"
+  [ -e "$root/var/run" ] || ln -s /run "$root/var/run"
 }
 
 # The key of the target's authenticated path intake, made at the first image build of this tree

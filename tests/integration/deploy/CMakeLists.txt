@@ -1,7 +1,9 @@
-# Flash-style deploy to the Linux target (issue 7; label "deploy"). A fixture makes a test key
-# and the bundles once (v1, v2, a v2 whose configuration names a missing CAN interface, a v2
-# that panics at boot, one that hangs, one for another target, an older one); each case then
-# makes its own disk.
+# Flash-style deploy to the Linux target (label "deploy"). A fixture makes a test key, an update
+# CA with two signers and a foreign CA, and the bundles once (v1, v2, a v2 whose configuration
+# names a missing CAN interface, a v2 that panics at boot, one that hangs, one for another
+# target, an older one; RAUC bundles of each release, one signed by the rotated key, one
+# under the foreign CA, one whose slot image is sealed by another key); each case then makes
+# its own disk.
 # The cases that boot also carry the label "target".
 set(deploy_script ${CMAKE_CURRENT_SOURCE_DIR}/deploy_case.sh)
 set(deploy_dir ${CMAKE_BINARY_DIR}/deploy-artifacts)
@@ -22,7 +24,7 @@ endforeach()
 # here under TCG, more under load). Never two of these at once: the health check's
 # self-test is a real-time run that a doubly loaded TCG host can stall into a fault.
 foreach(case good_update power_cut health_rollback corrupted_slot boot_count boot_hang
-             live_update)
+             live_update rauc_power_cut)
   add_test(NAME deploy.${case} COMMAND bash ${deploy_script} ${PROJECT_SOURCE_DIR} ${deploy_dir} ${case})
   set_tests_properties(deploy.${case} PROPERTIES LABELS "deploy;target" TIMEOUT 600
                        FIXTURES_REQUIRED "arcsym_deploy_bundles;arcsym_target_image"

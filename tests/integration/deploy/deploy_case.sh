@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
 # One case of the flash-style deploy tests (see CMakeLists.txt beside this file).
 # usage: deploy_case.sh SOURCE_ROOT ARTIFACT_DIR CASE
-#   bundles          the fixture: a test key and the bundles the cases use
-#   reproducible     the same source, released twice, gives byte-identical bundles
-#   tampered         a changed byte (image, manifest), a wrong key, another target, an older
-#                    version, a bundle too big for a slot: each refused, the disk unchanged
-#   power_cut        the writer killed at random offsets, three times: the disk boots v1 each
-#                    time; an uninterrupted deploy afterwards still works
-#   live_update      the target runs v1 and installs v2 sent over qemu's 127.0.0.1 forward
-#                    (unfit bundles refused before sending); its next boot runs v2
+#   bundles          the fixture: test keys, CAs and the bundles the cases use
+#   reproducible     the same source, released twice, gives byte-identical slot images and
+#                    RAUC bundles whose payloads are byte-identical
+#   tampered         deploy to a disk (host): a changed byte (image, manifest), a wrong key,
+#                    another target, an older version, a bundle too big for a slot: each
+#                    refused, the disk unchanged
+#   power_cut        deploy to a disk: the writer killed at random offsets, three times: the
+#                    disk boots v1 each time; an uninterrupted deploy afterwards still works
+#   live_update      the target runs v1; its RAUC refuses a tampered, a truncated, a foreign
+#                    CA's, another target's, an older bundle and one whose slot image another
+#                    key sealed, then installs v2 signed by a rotated key; the next boot runs v2
+#   rauc_power_cut   the target's RAUC writing B, qemu killed at a random moment of the copy,
+#                    twice: each time the disk boots v1; a whole install afterwards works
 # The boots are the disk's own chain (qemu gets OVMF and the disk; GRUB chooses and counts):
 #   good_update      v1 -> v2: GRUB boots B on its first try, B passes and becomes good
 #   health_rollback  v2 failing its health check: GRUB's next choice is A
@@ -22,7 +27,7 @@ root=$1 dir=$2 case=$3
 arcsym="$root/tools/arcsym"
 fw="$root/build/release/tools/fwupdate/arcsym-fw"
 fix="$dir/fixture"
-export ARCSYM_SIGNING_KEY="$fix/key"
+export ARCSYM_SIGNING_KEY="$fix/key" ARCSYM_CA_DIR="$fix/ca"
 out="$dir/$case"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
@@ -31,6 +36,27 @@ status_raw() { "$fw" status --disk "$1" --raw; }
 record_has() { status_raw "$1" | grep -qxF -- "$2"; }
 # env_has NAME=VALUE: GRUB's environment block on the case's disk says so.
 env_has() { (ARCSYM_ROOT=$root; die() { echo "$*" >&2; return 1; }; source "$root/tools/target/bootloader.sh"; boot_env_list "$out/disk.img") | grep -qxF -- "$1"; }
+# rauc_wrap SLOT-IMAGE COMPATIBLE VERSION OUT: a RAUC bundle around a slot image, signed by the
+# fixture CA's "release" signer (what tools/arcsym release does, for hand-made images).
+rauc_wrap() {
+  local w
+  w=$(mktemp -d) && mkdir "$w/c" && cp "$1" "$w/c/slot.img" &&
+    printf '[update]\ncompatible=%s\nversion=%s\n\n[bundle]\nformat=plain\n\n[image.rootfs]\nfilename=slot.img\n' \
+      "$2" "$3" >"$w/c/manifest.raucm" &&
+    rm -f "$4" && rauc bundle --cert "$fix/ca/release.cert.pem" --key "$fix/ca/release.key.pem" \
+      "$w/c" "$4" >/dev/null 2>&1
+  local rc=$?
+  rm -rf "$w"
+  return $rc
+}
+# raucb_payload_sha FILE: SHA-256 of a RAUC bundle without its signature (the squashfs: the
+# file minus the CMS signature and the signature's 8-byte big-endian size at the end).
+raucb_payload_sha() {
+  local size sig
+  size=$(stat -c %s "$1")
+  sig=$(tail -c 8 "$1" | od -An -tx1 | tr -d ' \n')
+  head -c $((size - 8 - 16#$sig)) "$1" | sha256sum | cut -d' ' -f1
+}
 fresh_disk() { # fresh_disk NAME: a disk with v1 in slot A, good
   "$arcsym" target-disk --out "$out/$1" --bundle "$fix/v1.bundle" --force >/dev/null
 }
@@ -38,6 +64,9 @@ fresh_disk() { # fresh_disk NAME: a disk with v1 in slot A, good
 if [ "$case" = bundles ]; then
   rm -rf "$fix" && mkdir -p "$fix"
   "$arcsym" keygen --out "$fix/key" && "$arcsym" keygen --out "$fix/other-key" || exit 1
+  # The update CA with two signers (the second: a rotated key), and a CA the targets do not know.
+  "$arcsym" ca init && "$arcsym" ca issue release && "$arcsym" ca issue rotated || exit 1
+  ARCSYM_CA_DIR="$fix/other-ca" "$arcsym" ca init && ARCSYM_CA_DIR="$fix/other-ca" "$arcsym" ca issue release || exit 1
   "$arcsym" release --version 1.0.0 --out "$fix/v1.bundle" || exit 1
   "$arcsym" release --version 1.0.0 --out "$fix/v1-again.bundle" || exit 1
   "$arcsym" release --version 2.0.0 --out "$fix/v2.bundle" || exit 1
@@ -68,7 +97,14 @@ if [ "$case" = bundles ]; then
   done
   "$fw" bundle "${common[@]}" --rootfs "$fix/parts/rootfs" --version 3.0.0 \
     --compatible some-other-board --out "$fix/other-target.bundle" || exit 1
-  ls -l "$fix"/*.bundle
+  # RAUC bundles for the installs on the running target: v2 signed by the rotated key, v2
+  # signed under the other CA, and (signed properly) another target's slot image and one
+  # sealed with a key the disk does not trust.
+  "$arcsym" release --version 2.0.0 --signer rotated --out "$fix/v2-rotated.bundle" || exit 1
+  ARCSYM_CA_DIR="$fix/other-ca" "$arcsym" release --version 2.0.0 --out "$fix/v2-foreign.bundle" || exit 1
+  ARCSYM_SIGNING_KEY="$fix/other-key" "$arcsym" release --version 2.0.0 --out "$fix/v2-wrong-seal.bundle" || exit 1
+  rauc_wrap "$fix/other-target.bundle" some-other-board 3.0.0 "$fix/other-target.raucb" || exit 1
+  ls -l "$fix"/*.bundle "$fix"/*.raucb
   exit 0
 fi
 
@@ -83,6 +119,14 @@ case $case in
     check "and a third, made now, too" "[ \"\$(sha256sum <'$out/v1-third.bundle')\" = '$a' ]"
     check "the bundle is a plain tar: manifest, signature, kernel, rootfs" \
       "[ \"\$(tar -tf '$fix/v1.bundle' | tr '\n' ' ')\" = 'manifest manifest.sig kernel rootfs ' ]"
+    a=$(raucb_payload_sha "$fix/v1.raucb") b=$(raucb_payload_sha "$fix/v1-again.raucb")
+    echo "RAUC bundle payload (squashfs):  $a"
+    echo "the same, released again:        $b"
+    check "the RAUC bundles of the same source hold byte-identical squashfs payloads" "[ '$a' = '$b' ]"
+    check "the RAUC bundle holds the slot image and RAUC's manifest" \
+      "[ \"\$(unsquashfs -l '$fix/v1.raucb' 2>/dev/null | sed -n 's|^squashfs-root/||p' | sort | tr '\n' ' ')\" = 'manifest.raucm slot.img ' ]"
+    check "its slot image is the slot image, byte for byte" \
+      "[ \"\$(unsquashfs -cat '$fix/v1.raucb' slot.img 2>/dev/null | sha256sum)\" = \"\$(sha256sum <'$fix/v1.bundle')\" ]"
     ;;
 
   tampered)
@@ -172,13 +216,17 @@ case $case in
 
 
   live_update)
-    # The target is running (booted from its disk, healthy) and installs over the network.
+    # The target runs v1 (booted from its disk, healthy) and RAUC installs over the network:
+    # every unfit bundle refused on the device with nothing written, then v2 signed by a
+    # rotated key under the same CA installs, and the next boot runs it.
     fresh_disk disk.img
+    slot_b_sha() { dd if="$out/disk.img" bs=1M skip=$(( $(status_raw "$out/disk.img" | sed -n 's/^slot B offset //p') / 1048576 )) count=64 status=none | sha256sum; }
+    b_before=$(slot_b_sha)
     # shellcheck source=tools/target/loopback.sh
     source "$root/tools/target/loopback.sh"
     port=$(loopback_free_port) || exit 1
     "$arcsym" target-boot --disk "$out/disk.img" --boots 1 --fwd "$port:5556" -- \
-      arcsym-bootctl serve-install --seconds 240 >"$out/serve.log" 2>&1 &
+      arcsym-bootctl serve-install --seconds 300 >"$out/serve.log" 2>&1 &
     target=$!
     up=1
     for _ in $(seq 1 240); do
@@ -187,26 +235,113 @@ case $case in
       sleep 0.5
     done
     check "the running target answers STATUS through the forward" "[ $up -eq 0 ] && grep -qx 'good A' '$out/remote-status.txt'"
-    rc=0; msg=$("$fw" deploy "$fix/other-target.bundle" --to "127.0.0.1:$port" --progress none 2>&1) || rc=$?
-    echo "  another target's bundle: exit $rc: $msg"
-    check "another target's bundle: refused, nothing sent" "[ $rc -eq 3 ] && grep -q 'nothing sent' <<<\"\$msg\""
-    rc=0; msg=$("$fw" deploy "$fix/v0.9.bundle" --to "127.0.0.1:$port" --progress none 2>&1) || rc=$?
-    echo "  an older bundle: exit $rc: $msg"
-    check "an older bundle: refused, nothing sent" "[ $rc -eq 3 ] && grep -q 'older than' <<<\"\$msg\""
-    rc=0; "$arcsym" deploy "$fix/v2.bundle" --to "127.0.0.1:$port" --progress none >"$out/deploy.log" 2>&1 || rc=$?
-    cat "$out/deploy.log"
-    check "v2 sent, written, read back and put on trial by the target" "[ $rc -eq 0 ] && grep -q 'target: slot B holds 2.0.0, read back and verified' '$out/deploy.log'"
+    # refuse NAME FILE EXPECTED: the target's RAUC (or its handler) refuses, saying why.
+    refuse() {
+      local msg rc=0
+      msg=$("$fw" deploy "$2" --to "127.0.0.1:$port" --progress none 2>&1) || rc=$?
+      echo "  $1: exit $rc: $msg"
+      local said=1
+      [ $rc -eq 3 ] && grep -qF -- "$3" <<<"$msg" && grep -q 'nothing written' <<<"$msg" && said=0
+      check "$1: refused on the target (exit 3) with its reason" "[ $said -eq 0 ]"
+    }
+    # One byte of the payload changed (inside the slot image, past RAUC's manifest).
+    cp "$fix/v2.raucb" "$out/tampered.raucb"
+    printf '\x5a' | dd of="$out/tampered.raucb" bs=1 seek=$(( $(stat -c %s "$out/tampered.raucb") / 2 )) conv=notrunc status=none
+    refuse "one byte changed in the bundle" "$out/tampered.raucb" "signature verification failed"
+    head -c $(( $(stat -c %s "$fix/v2.raucb") - 300 )) "$fix/v2.raucb" >"$out/truncated.raucb"
+    refuse "truncated" "$out/truncated.raucb" "Invalid bundle format"
+    refuse "signed under a CA the target does not trust" "$fix/v2-foreign.raucb" "unable to get local issuer certificate"
+    refuse "another target's" "$fix/other-target.raucb" "is for target 'some-other-board'"
+    refuse "older than the good slot" "$fix/v0.9.raucb" "older than the good slot's 1.0.0"
+    refuse "a slot image sealed with a key the disk does not trust" "$fix/v2-wrong-seal.raucb" \
+      "not sealed for this disk: signature check failed"
+    rc=0; msg=$("$fw" deploy "$fix/v2.bundle" --to "127.0.0.1:$port" --progress none 2>&1) || rc=$?
+    echo "  a slot image instead of a RAUC bundle: exit $rc: $msg"
+    check "a slot image instead of a RAUC bundle: refused before sending" "[ $rc -eq 3 ] && grep -q 'not a RAUC bundle' <<<\"\$msg\""
+    # The disk file is read while the target runs (qemu writes it through, cache=writethrough).
+    check "after the refusals, slot B is byte for byte as before and GRUB's block never offered it" \
+      "[ \"\$(slot_b_sha)\" = \"$b_before\" ] && env_has B_OK=0 && record_has '$out/disk.img' 'slot B state empty'"
+    rc=0; "$arcsym" deploy "$fix/v2-rotated.raucb" --to "127.0.0.1:$port" --progress lines >"$out/deploy.log" 2>&1 || rc=$?
+    grep -v '^progress' "$out/deploy.log"
+    fw_rauc_host_conf() { (ARCSYM_ROOT=$root; source "$root/tools/target/fwupdate.sh"; fw_rauc_host_conf "$@"); }
+    fw_rauc_host_conf "$fix/ca/ca.cert.pem" >"$out/host.conf"
+    check "the rotated v2 is signed by the new signer, under the same CA" \
+      "rauc --conf='$out/host.conf' info '$fix/v2-rotated.raucb' 2>/dev/null | grep -A1 '^ 0 Subject: O = arcsym, CN = rotated' | grep -q 'Issuer: O = arcsym, CN = arcsym update CA'"
+    check "v2 signed by the rotated key: RAUC on the target verifies it and installs it into B" \
+      "[ $rc -eq 0 ] && grep -q 'RAUC installed 2.0.0 into slot B, read back and verified' '$out/deploy.log'"
     wait $target
     rc=$?
     cat "$out/serve.log"
     check "the install service ended after the install (exit 0)" "[ $rc -eq 0 ]"
-    check "the record, after the target powered off: B on trial; the target put B first in GRUB's order" \
+    check "RAUC copied an image once, for the last bundle" \
+      "[ \$(grep -c 'Copying image to rootfs.1\$' '$out/serve.log') -eq 1 ]"
+    check "the record, after the target powered off: B on trial; RAUC put B first in GRUB's order" \
       "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed' && env_has ORDER='B A' && env_has B_OK=1 && env_has B_TRY=0"
+    check "slot B holds the rotated v2's slot image" "[ \"\$(slot_b_sha)\" != \"$b_before\" ] && record_has '$out/disk.img' \"slot B bundle-sha256 \$(sha256sum <'$fix/v2-rotated.bundle' | cut -d' ' -f1)\""
     "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot.log" 2>&1
     rc=$?
     grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot.log"
     check "the next boot: GRUB runs 2.0.0 from slot B, healthy, and B becomes good" \
       "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot B, try 1 of 3' '$out/boot.log' && grep -qx 'VERSION=2.0.0' '$out/boot.log' && record_has '$out/disk.img' 'good B'"
+    ;;
+
+  rauc_power_cut)
+    # The target's RAUC writes slot B; the power goes (qemu killed) at a random moment of the
+    # copy, twice. Each time the next boot runs 1.0.0 from A, B never offered; then a whole
+    # install works. The record still saying B `writing` shows the cut came before RAUC's
+    # post-install handler, i.e. during the copy.
+    fresh_disk disk.img
+    # shellcheck source=tools/target/loopback.sh
+    source "$root/tools/target/loopback.sh"
+    for k in 1 2 3; do
+      port=$(loopback_free_port) || exit 1
+      # A slow medium (8 MB/s of writes): RAUC's copy of the 28 MB slot image takes ~3.5 s.
+      "$arcsym" target-boot --disk "$out/disk.img" --boots 1 --fwd "$port:5556" \
+        --disk-write-bps 8000000 -- arcsym-bootctl serve-install --seconds 240 >"$out/serve-$k.log" 2>&1 &
+      target=$!
+      for _ in $(seq 1 240); do
+        "$fw" status --to "127.0.0.1:$port" >/dev/null 2>&1 && break
+        kill -0 $target 2>/dev/null || break
+        sleep 0.5
+      done
+      mkfifo "$out/rauc-$k"
+      "$fw" deploy "$fix/v2.raucb" --to "127.0.0.1:$port" --progress lines 2>"$out/rauc-$k" >/dev/null &
+      deployer=$!
+      if [ $k -lt 3 ]; then
+        # Cut at a random moment, 0 to 3 s after RAUC begins copying.
+        delay=$(( RANDOM % 3000 ))
+        cut=none
+        while IFS= read -r line; do
+          case "$line" in *"Copying image to rootfs.1"*)
+            sleep "$((delay / 1000)).$(printf %03d $((delay % 1000)))"
+            # The power: this run's qemu is the one forwarding this port.
+            for q in $(pgrep -f "hostfwd=tcp:127.0.0.1:$port-"); do kill -KILL "$q"; done
+            cut="$delay ms into the copy"
+            break ;;
+          esac
+        done <"$out/rauc-$k"
+        cat "$out/rauc-$k" >/dev/null 2>&1 &
+        wait $deployer; wait $target
+        echo "power cut $k: qemu killed $cut"
+        check "cut $k: qemu died during RAUC's copy" "[ '$cut' != none ]"
+        check "cut $k: the record never offers B (writing), A still good" \
+          "record_has '$out/disk.img' 'good A' && record_has '$out/disk.img' 'slot B state writing'"
+        "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot-$k.log" 2>&1
+        rc=$?
+        grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot-$k.log"
+        check "cut $k: GRUB never offers B (RAUC took it off first); the disk boots 1.0.0 from A" \
+          "[ $rc -eq 0 ] && env_has B_OK=0 && ! grep -q 'GRUB: booting slot B' '$out/boot-$k.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$k.log'"
+      else
+        cat "$out/rauc-$k" >"$out/deploy.log"
+        wait $deployer
+        rc=$?
+        wait $target
+        grep -v '^progress' "$out/deploy.log"
+        check "after the cuts, a whole install succeeds and puts B first in GRUB's order" \
+          "[ $rc -eq 0 ] && record_has '$out/disk.img' 'try B' && env_has ORDER='B A' && env_has B_OK=1"
+      fi
+    done
+    "$arcsym" disk-status "$out/disk.img"
     ;;
 
   good_update)
@@ -232,8 +367,9 @@ case $case in
     cat "$out/boot.log"
     check "GRUB tries B, whose health check fails on can7" \
       "grep -q 'GRUB: booting slot B, try 1 of 3' '$out/boot.log' && grep -q 'health check: failed .*can7' '$out/boot.log'"
+    # RAUC's mark-bad takes B off GRUB's list and leaves the order: GRUB passes over B.
     check "then GRUB boots A, healthy, on 1.0.0" \
-      "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot A, try 1 of 3 (ORDER=A B)' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
+      "[ $rc -eq 0 ] && grep -q 'GRUB: booting slot A, try 1 of 3 (ORDER=B A)' '$out/boot.log' && grep -qx 'VERSION=1.0.0' '$out/boot.log'"
     check "the record: B bad naming can7, A good; GRUB: B off its list" \
       "record_has '$out/disk.img' 'slot B state bad' && status_raw '$out/disk.img' | grep -q '^slot B reason health check failed: .*can7' && record_has '$out/disk.img' 'good A' && env_has B_OK=0 && env_has A_TRY=0"
     ;;

@@ -5,7 +5,7 @@
 namespace fw = arcsym::fwupdate;
 
 TEST(InstallProtocol, RequestLineRoundTrips) {
-  const fw::InstallRequest r{123456, std::string(64, 'c'), "2.1.0", "arcsym-test", 2, true};
+  const fw::InstallRequest r{123456, std::string(64, 'c'), 2, true};
   std::string line = fw::format_install_request(r);
   ASSERT_EQ(line.back(), '\n');
   line.pop_back();
@@ -14,22 +14,21 @@ TEST(InstallProtocol, RequestLineRoundTrips) {
   ASSERT_TRUE(p) << why;
   EXPECT_EQ(p->size, 123456u);
   EXPECT_EQ(p->sha256, r.sha256);
-  EXPECT_EQ(p->version, "2.1.0");
-  EXPECT_EQ(p->compatible, "arcsym-test");
   EXPECT_EQ(p->tries, 2);
   EXPECT_TRUE(p->force);
 }
 
 TEST(InstallProtocol, MalformedRequestsAreRefused) {
   const std::string sha(64, 'a');
-  for (const std::string& bad : {std::string("arcsym-install 1 INSTALL"),
-                                 "arcsym-install 1 INSTALL 10 " + sha + " 1.0.0 t 3",
-                                 "arcsym-install 1 INSTALL 0 " + sha + " 1.0.0 t 3 0",
-                                 "arcsym-install 1 INSTALL 10 " + sha.substr(1) + " 1.0.0 t 3 0",
-                                 "arcsym-install 1 INSTALL 10 " + sha + " 1.0 t 3 0",
-                                 "arcsym-install 1 INSTALL 10 " + sha + " 1.0.0 t 11 0",
-                                 "arcsym-install 1 INSTALL 10 " + sha + " 1.0.0 t 3 0 extra",
-                                 "arcsym-install 2 INSTALL 10 " + sha + " 1.0.0 t 3 0"})
+  for (const std::string& bad :
+       {std::string("arcsym-install 2 INSTALL"), "arcsym-install 2 INSTALL 10 " + sha + " 3",
+        "arcsym-install 2 INSTALL 0 " + sha + " 3 0",
+        "arcsym-install 2 INSTALL 10 " + sha.substr(1) + " 3 0",
+        "arcsym-install 2 INSTALL 10 " + sha + " 10 0",
+        "arcsym-install 2 INSTALL 10 " + sha + " 0 0",
+        "arcsym-install 2 INSTALL 10 " + sha + " 3 2",
+        "arcsym-install 2 INSTALL 10 " + sha + " 3 0 extra",
+        "arcsym-install 1 INSTALL 10 " + sha + " 1.0.0 t 3 0"})
     EXPECT_FALSE(fw::parse_install_request(bad, nullptr)) << bad;
 }
 

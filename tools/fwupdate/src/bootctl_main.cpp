@@ -1,5 +1,5 @@
 // arcsym-bootctl: the target's side of the boot-selection record (it runs in the target image,
-// statically linked, no cryptography). The health check calls it to mark the booted slot:
+// statically linked). The health check calls it to mark the booted slot, RAUC as its handler:
 //   arcsym-bootctl [--disk DEV] status
 //   arcsym-bootctl [--disk DEV] mark-good SLOT
 //   arcsym-bootctl [--disk DEV] mark-bad SLOT REASON...
@@ -7,6 +7,7 @@
 //   arcsym-bootctl [--disk DEV] grubenv
 //   arcsym-bootctl [--disk DEV] grub-booted SLOT < `grub-editenv ENV list`
 //   arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]
+//   arcsym-bootctl [--disk DEV] rauc-handler pre-install|post-install   (RAUC's environment)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "arcsym/fwupdate/boot_policy.hpp"
 #include "arcsym/fwupdate/disk.hpp"
 #include "arcsym/fwupdate/grub_env.hpp"
+#include "arcsym/fwupdate/rauc_install.hpp"
 #include "arcsym/fwupdate/slot_check.hpp"
 #include "install_server.hpp"
 
@@ -28,10 +30,11 @@ int usage() {
       "usage: arcsym-bootctl [--disk DEV] status | mark-good SLOT | mark-bad SLOT REASON...\n"
       "       arcsym-bootctl [--disk DEV] verify-slot SLOT | grubenv | grub-booted SLOT < ENV\n"
       "       arcsym-bootctl [--disk DEV] serve-install [--address A] [--port P] [--seconds S]\n"
+      "       arcsym-bootctl [--disk DEV] rauc-handler pre-install|post-install\n"
       "  DEV defaults to /dev/vda; SLOT is A or B (the kernel's arcsym.slot=)\n"
-      "  serve-install: receive one bundle from `arcsym-fw deploy --to` (default 0.0.0.0:5556,\n"
-      "  600 s) into the inactive slot and put it on trial; with ARCSYM_BOOT_ENV set (init sets\n"
-      "  it when GRUB booted the target), that program keeps GRUB's environment in step\n"
+      "  serve-install: receive one RAUC bundle from `arcsym-fw deploy --to` (default\n"
+      "  0.0.0.0:5556, 600 s) and have RAUC install it into the inactive slot\n"
+      "  rauc-handler: RAUC's pre-/post-install handler (firmware/target/rauc/system.conf)\n"
       "  verify-slot: the slot's bundle against the disk's keyring (signature, every part)\n"
       "  grubenv: what GRUB's environment must say for the record (grub-editenv set ...)\n"
       "  grub-booted: GRUB booted SLOT and left the environment listed on stdin; the record\n"
@@ -65,6 +68,10 @@ int main(int argc, char** argv) {
     }
     if (i != argc || port <= 0 || port > 65535 || seconds <= 0) return usage();
     return fw::serve_install(dev, address, port, seconds);
+  }
+  if (cmd == "rauc-handler") {
+    if (i + 1 != argc) return usage();
+    return fw::rauc_handler(dev, argv[i], [](const char* name) { return std::getenv(name); });
   }
   fw::Disk disk;
   if (!disk.open(dev, cmd != "status" && cmd != "grubenv" && cmd != "verify-slot")) {

@@ -167,11 +167,12 @@ int main(int argc, char** argv) {
   auto* disk_opt = dep->add_option("--disk", disk_path, "target disk image (the target is off)");
   auto* to_opt = dep->add_option("--to", to,
                                  "ADDRESS:PORT of a running target's `arcsym-bootctl "
-                                 "serve-install` (through qemu's 127.0.0.1 forward)");
+                                 "serve-install` (through qemu's 127.0.0.1 forward); BUNDLE "
+                                 "is then RAUC's .raucb, installed by RAUC on the target");
   disk_opt->excludes(to_opt);
   dep->add_flag("--force", deopt.force, "allow a downgrade");
   dep->add_option("--tries", deopt.tries, "trial boots before the new slot is given up (default 3)")
-      ->check(CLI::Range(1, 10));
+      ->check(CLI::Range(1, 9));  // GRUB's script counts a slot's boots up to 9
   dep->add_option("--progress", progress, "auto|bar|lines|none (default auto: a bar on a terminal)")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
 

@@ -12,7 +12,6 @@
 #include <cstring>
 #include <vector>
 
-#include "arcsym/fwupdate/bundle.hpp"
 #include "arcsym/fwupdate/crypto.hpp"
 #include "arcsym/fwupdate/install_protocol.hpp"
 #include "arcsym/fwupdate/slot_writer.hpp"
@@ -59,7 +58,7 @@ bool fetch_status(const std::string& host_port, BootRecord& record, std::string&
   Fd c{connect_to(host_port, why)};
   if (c.fd < 0) return false;
   std::string line;
-  if (!send_all(c.fd, "arcsym-install 1 STATUS\n") || !read_line(c.fd, line)) {
+  if (!send_all(c.fd, std::string(kStatusRequest) + "\n") || !read_line(c.fd, line)) {
     why = host_port + ": no answer to STATUS";
     return false;
   }
@@ -101,39 +100,32 @@ Result remote_status(const std::string& host_port) {
 Result deploy_remote(const std::string& bundle_path, const std::string& host_port,
                      const DeployOptions& o) {
   std::string why;
-  // 1. What the target runs and whom it trusts.
-  BootRecord record;
-  std::string keyring;
-  if (!fetch_status(host_port, record, keyring, why)) return {Outcome::io_error, why};
-
-  // 2. The bundle, checked against that before a byte is sent.
   Fd bundle{::open(bundle_path.c_str(), O_RDONLY | O_CLOEXEC)};
   struct stat st {};
   if (bundle.fd < 0 || ::fstat(bundle.fd, &st) != 0)
     return {Outcome::io_error, bundle_path + ": " + std::strerror(errno)};
   const auto size = static_cast<std::uint64_t>(st.st_size);
-  auto contents = read_bundle({bundle.fd, 0, size}, keyring, "", &why);
-  if (!contents)
-    return {Outcome::refused, "refused " + bundle_path + ": " + why + "; nothing sent"};
-  const Manifest& m = contents->manifest;
-  const std::string policy = install_refusal(record, m.compatible, m.version, size, o.force);
-  if (!policy.empty())
-    return {Outcome::refused, "refused " + bundle_path + ": " + policy + "; nothing sent"};
+  // RAUC's bundles are squashfs images: anything else (the slot image, a .bundle) is refused
+  // before it is sent.
+  char magic[4] = {};
+  if (size < 4096 || ::pread(bundle.fd, magic, 4, 0) != 4 || std::memcmp(magic, "hsqs", 4) != 0)
+    return {Outcome::refused, "refused " + bundle_path +
+                                  ": not a RAUC bundle (.raucb, made by tools/arcsym release); "
+                                  "nothing sent"};
   const auto sha = sha256_file(bundle_path, &why);
   if (!sha) return {Outcome::io_error, why};
 
-  // 3. Send it.
   Fd c{connect_to(host_port, why)};
   if (c.fd < 0) return {Outcome::io_error, why};
-  InstallRequest req{size, *sha, m.version, m.compatible, o.tries, o.force};
+  const InstallRequest req{size, *sha, o.tries, o.force};
   std::string line;
   if (!send_all(c.fd, format_install_request(req)) || !read_line(c.fd, line))
     return {Outcome::io_error, host_port + ": no answer to INSTALL"};
   if (line.rfind("REFUSED ", 0) == 0)
     return {Outcome::refused, "the target refused: " + line.substr(8) + "; nothing sent"};
   if (line != "GO") return {Outcome::io_error, host_port + ": " + line};
-  std::fprintf(stderr, "deploy: sending %s (%s) to the target at %s\n", m.version.c_str(),
-               m.build_id.c_str(), host_port.c_str());
+  std::fprintf(stderr, "deploy: sending %s to the target at %s\n", bundle_path.c_str(),
+               host_port.c_str());
   Progress progress(o.progress, "sent", size);
   std::vector<char> buf(kWriteChunk);
   for (std::uint64_t pos = 0; pos < size;) {
@@ -145,13 +137,23 @@ Result deploy_remote(const std::string& bundle_path, const std::string& host_por
     progress.update(pos);
   }
   progress.finish();
-  // The target answers once its slot is written, read back and on trial.
+  // RAUC's messages while it checks and writes; each line within 300 s.
   timeval tv{300, 0};
   ::setsockopt(c.fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  if (!read_line(c.fd, line))
-    return {Outcome::io_error, host_port + ": no verdict from the target after sending"};
-  if (line.rfind("OK ", 0) == 0) return {Outcome::ok, "target: " + line.substr(3)};
-  return {Outcome::io_error, "target: " + line};
+  for (int lines = 0; lines < 100000; ++lines) {
+    if (!read_line(c.fd, line))
+      return {Outcome::io_error, host_port + ": the target went silent during the install"};
+    if (line.rfind("LOG ", 0) == 0) {
+      if (o.progress != ProgressStyle::none) std::fprintf(stderr, "target: %s\n", line.c_str() + 4);
+      continue;
+    }
+    if (line.rfind("OK ", 0) == 0) return {Outcome::ok, "target: " + line.substr(3)};
+    if (line.rfind("REFUSED ", 0) == 0)
+      return {Outcome::refused,
+              "the target refused the bundle: " + line.substr(8) + "; nothing written"};
+    return {Outcome::io_error, "target: " + line};
+  }
+  return {Outcome::io_error, host_port + ": the target's install never ended"};
 }
 
 }  // namespace arcsym::fwupdate

@@ -14,13 +14,13 @@ namespace arcsym::fwupdate {
 
 namespace {
 
-constexpr std::string_view kInstall = "arcsym-install 1 INSTALL ";
+constexpr std::string_view kInstall = "arcsym-install 2 INSTALL ";
 
 }  // namespace
 
 std::string format_install_request(const InstallRequest& r) {
-  return std::string(kInstall) + std::to_string(r.size) + " " + r.sha256 + " " + r.version + " " +
-         r.compatible + " " + std::to_string(r.tries) + " " + (r.force ? "1" : "0") + "\n";
+  return std::string(kInstall) + std::to_string(r.size) + " " + r.sha256 + " " +
+         std::to_string(r.tries) + " " + (r.force ? "1" : "0") + "\n";
 }
 
 std::optional<InstallRequest> parse_install_request(std::string_view line, std::string* why) {
@@ -30,8 +30,8 @@ std::optional<InstallRequest> parse_install_request(std::string_view line, std::
   };
   if (line.substr(0, kInstall.size()) != kInstall) return bad("not an install request");
   std::string_view rest = line.substr(kInstall.size());
-  std::string_view f[6];
-  for (int i = 0; i < 6; ++i) {
+  std::string_view f[4];
+  for (int i = 0; i < 4; ++i) {
     const auto sp = rest.find(' ');
     f[i] = rest.substr(0, sp);
     rest = sp == std::string_view::npos ? std::string_view{} : rest.substr(sp + 1);
@@ -47,12 +47,9 @@ std::optional<InstallRequest> parse_install_request(std::string_view line, std::
   if (f[1].size() != 64 || f[1].find_first_not_of("0123456789abcdef") != std::string_view::npos)
     return bad("bad sha256");
   r.sha256 = f[1];
-  if (!valid_version(f[2])) return bad("bad version");
-  r.version = f[2];
-  r.compatible = f[3];
-  if (!num(f[4], r.tries) || r.tries < 1 || r.tries > 10) return bad("tries must be 1..10");
-  if (f[5] != "0" && f[5] != "1") return bad("bad force flag");
-  r.force = f[5] == "1";
+  if (!num(f[2], r.tries) || r.tries < 1 || r.tries > 9) return bad("tries must be 1..9");
+  if (f[3] != "0" && f[3] != "1") return bad("bad force flag");
+  r.force = f[3] == "1";
   return r;
 }
 

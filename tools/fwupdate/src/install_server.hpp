@@ -1,6 +1,6 @@
 #pragma once
-// arcsym-bootctl serve-install: receives one bundle over TCP and installs it into the inactive
-// slot of the running target's disk (install_protocol.hpp).
+// arcsym-bootctl serve-install: receives one RAUC bundle over TCP and has RAUC install it into
+// the inactive slot of the running target's disk (install_protocol.hpp, rauc_install.hpp).
 #include <string>
 
 namespace arcsym::fwupdate {

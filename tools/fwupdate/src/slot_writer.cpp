@@ -30,20 +30,27 @@ std::optional<std::string> read_back_sha256(Disk& disk, std::uint64_t offset,
   return h.hex();
 }
 
-Result write_inactive_slot(Disk& disk, const SlotImage& image, const ChunkSource& source,
-                           Progress& progress, int& slot) {
+Result mark_slot_writing(Disk& disk, const SlotImage& image, int& slot) {
   auto record = disk.read_record();
   if (!record) return io_error(disk.error());
   slot = inactive_slot(*record);
   SlotInfo& s = record->slot[static_cast<std::size_t>(slot)];
-  const std::uint64_t offset = s.offset;
   if (image.size > record->slot_size) return {Outcome::refused, "the bundle does not fit the slot"};
-  // First say on the disk that this slot is being overwritten: a power cut from here on leaves
-  // a record that never offers the slot to the loader.
-  s = SlotInfo{SlotState::writing,         image.version, offset, image.size, image.sha256, 0,
+  // A power cut from here on leaves a record that never offers the slot to the loader.
+  s = SlotInfo{SlotState::writing,         image.version, s.offset, image.size, image.sha256, 0,
                "interrupted while writing"};
   if (record->try_slot == slot) record->try_slot = -1;
   if (!disk.write_record(*record)) return io_error(disk.error());
+  return {Outcome::ok, ""};
+}
+
+Result write_inactive_slot(Disk& disk, const SlotImage& image, const ChunkSource& source,
+                           Progress& progress, int& slot) {
+  const Result marked = mark_slot_writing(disk, image, slot);
+  if (marked.outcome != Outcome::ok) return marked;
+  auto record = disk.read_record();
+  if (!record) return io_error(disk.error());
+  const std::uint64_t offset = record->slot[static_cast<std::size_t>(slot)].offset;
 
   std::vector<char> buf(kWriteChunk);
   for (std::uint64_t pos = 0; pos < image.size;) {

@@ -6,9 +6,9 @@
 
 namespace arcsym::fwupdate {
 
-/// Asks the target at `host_port` ("127.0.0.1:5556") for its record and keyring, checks the
-/// bundle against them as a deploy to a disk does (nothing is sent when that fails), then
-/// streams it; the target writes its inactive slot, reads it back and puts it on trial.
+/// Sends RAUC bundle `bundle_path` to the target at `host_port` ("127.0.0.1:5556"), where RAUC
+/// installs it into the inactive slot; RAUC's messages are printed as they come. Refused
+/// (nothing written on the target) when RAUC or the project's handler refuse the bundle.
 Result deploy_remote(const std::string& bundle_path, const std::string& host_port,
                      const DeployOptions& o);
 

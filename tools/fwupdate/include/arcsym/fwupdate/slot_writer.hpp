@@ -26,6 +26,12 @@ struct SlotImage {
 /// failed; `why` says how).
 using ChunkSource = std::function<std::size_t(char* buf, std::size_t max, std::string& why)>;
 
+/// Says on the disk that the inactive slot is being overwritten with `image` (state `writing`:
+/// no boot loader is offered it from here on) and names it in `slot`. Refused when the image
+/// does not fit. The first step of write_inactive_slot, and what the target does before RAUC
+/// writes the slot.
+Result mark_slot_writing(Disk& disk, const SlotImage& image, int& slot);
+
 /// Writes the image into the inactive slot and reads it back. On success `slot` is the slot
 /// written, in state `writing` still: nothing boots it until activate_slot().
 Result write_inactive_slot(Disk& disk, const SlotImage& image, const ChunkSource& source,
