@@ -5,16 +5,27 @@
 # The one target these bundles are for: a bundle naming another is refused by deploy.
 FW_COMPATIBLE=arcsym-puma560-qemu-x86_64
 
+# The user's arcsym configuration directory, where keys live by default; $1 names the variable
+# that overrides the default when there is no HOME.
+fw_config_dir() {
+  if [ -n "${XDG_CONFIG_HOME:-}" ]; then
+    printf '%s\n' "$XDG_CONFIG_HOME/arcsym"
+  elif [ -n "${HOME:-}" ]; then
+    printf '%s\n' "$HOME/.config/arcsym"
+  else
+    die "no HOME: set $1"
+    return 1
+  fi
+}
+
 # Default key prefix: PREFIX.key (private) and PREFIX.pub, outside the repository.
 fw_key_prefix() {
   if [ -n "${ARCSYM_SIGNING_KEY:-}" ]; then
     printf '%s\n' "${ARCSYM_SIGNING_KEY%.key}"
-  elif [ -n "${XDG_CONFIG_HOME:-}" ]; then
-    printf '%s\n' "$XDG_CONFIG_HOME/arcsym/signing"
-  elif [ -n "${HOME:-}" ]; then
-    printf '%s\n' "$HOME/.config/arcsym/signing"
   else
-    die "no HOME: set ARCSYM_SIGNING_KEY=/path/to/key.key"
+    local dir
+    dir=$(fw_config_dir ARCSYM_SIGNING_KEY=/path/to/key.key) || return 1
+    printf '%s\n' "$dir/signing"
   fi
 }
 
@@ -35,12 +46,10 @@ fw_tool() {
 fw_ca_dir() {
   if [ -n "${ARCSYM_CA_DIR:-}" ]; then
     printf '%s\n' "$ARCSYM_CA_DIR"
-  elif [ -n "${XDG_CONFIG_HOME:-}" ]; then
-    printf '%s\n' "$XDG_CONFIG_HOME/arcsym/ca"
-  elif [ -n "${HOME:-}" ]; then
-    printf '%s\n' "$HOME/.config/arcsym/ca"
   else
-    die "no HOME: set ARCSYM_CA_DIR=/path/to/ca"
+    local dir
+    dir=$(fw_config_dir ARCSYM_CA_DIR=/path/to/ca) || return 1
+    printf '%s\n' "$dir/ca"
   fi
 }
 

@@ -57,6 +57,18 @@ raucb_payload_sha() {
   sig=$(tail -c 8 "$1" | od -An -tx1 | tr -d ' \n')
   head -c $((size - 8 - 16#$sig)) "$1" | sha256sum | cut -d' ' -f1
 }
+# after_cut K: what a power cut during the write of B must leave: the record never offers B
+# (still `writing`), A good, nothing on trial; GRUB's block has B off its list, and the next
+# boot runs 1.0.0 from A, healthy.
+after_cut() {
+  check "cut $1: the record still names A good, tries nothing, B writing" \
+    "record_has '$out/disk.img' 'good A' && record_has '$out/disk.img' 'try none' && record_has '$out/disk.img' 'slot B state writing'"
+  "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot-$1.log" 2>&1
+  local rc=$?
+  grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot-$1.log"
+  check "cut $1: GRUB never offers B; the disk boots 1.0.0 from slot A, healthy" \
+    "[ $rc -eq 0 ] && env_has B_OK=0 && grep -q 'GRUB: booting slot A, try 1 of 3' '$out/boot-$1.log' && ! grep -q 'GRUB: booting slot B' '$out/boot-$1.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$1.log'"
+}
 fresh_disk() { # fresh_disk NAME: a disk with v1 in slot A, good
   "$arcsym" target-disk --out "$out/$1" --bundle "$fix/v1.bundle" --force >/dev/null
 }
@@ -199,13 +211,7 @@ case $case in
       rc=$?
       echo "power cut $k: writer killed (exit $rc) after $stopped of $total bytes (aimed at $at)"
       check "cut $k: the writer died mid-write" "[ $rc -eq 137 ] && [ '$stopped' != none ]"
-      check "cut $k: the record still names A good and tries nothing" \
-        "record_has '$out/disk.img' 'good A' && record_has '$out/disk.img' 'try none' && record_has '$out/disk.img' 'slot B state writing'"
-      "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot-$k.log" 2>&1
-      rc=$?
-      grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot-$k.log"
-      check "cut $k: GRUB never offers B; the disk boots 1.0.0 from slot A, healthy" \
-        "[ $rc -eq 0 ] && env_has B_OK=0 && grep -q 'GRUB: booting slot A, try 1 of 3' '$out/boot-$k.log' && ! grep -q 'GRUB: booting slot B' '$out/boot-$k.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$k.log'"
+      after_cut "$k"
     done
     "$arcsym" deploy "$fix/v2.bundle" --disk "$out/disk.img" --progress none
     check "after the cuts, a whole deploy succeeds and puts B on trial, first in GRUB's order" "record_has '$out/disk.img' 'try B' && record_has '$out/disk.img' 'slot B state installed' && env_has ORDER='B A' && env_has B_OK=1 && env_has B_TRY=0"
@@ -324,13 +330,7 @@ case $case in
         wait $deployer; wait $target
         echo "power cut $k: qemu killed $cut"
         check "cut $k: qemu died during RAUC's copy" "[ '$cut' != none ]"
-        check "cut $k: the record never offers B (writing), A still good" \
-          "record_has '$out/disk.img' 'good A' && record_has '$out/disk.img' 'slot B state writing'"
-        "$arcsym" target-boot --disk "$out/disk.img" --boots 2 >"$out/boot-$k.log" 2>&1
-        rc=$?
-        grep -E 'GRUB|target-boot|health check|VERSION' "$out/boot-$k.log"
-        check "cut $k: GRUB never offers B (RAUC took it off first); the disk boots 1.0.0 from A" \
-          "[ $rc -eq 0 ] && env_has B_OK=0 && ! grep -q 'GRUB: booting slot B' '$out/boot-$k.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$k.log'"
+        after_cut "$k"
       else
         cat "$out/rauc-$k" >"$out/deploy.log"
         wait $deployer

@@ -12,21 +12,7 @@ class Deploy : public fwtest::ScratchDir {
  protected:
   void SetUp() override {
     ScratchDir::SetUp();
-    fw::DiskOptions o;
-    o.out_path = path("disk.img");
-    o.pubkey_path = path("key.pub");
-    o.compatible = "arcsym-test";
-    o.slot_size = 1 << 20;
-    o.initial_bundle = make_bundle("v1.bundle", "1.0.0");
-    const fw::Result r = fw::create_disk(o);
-    ASSERT_EQ(r.outcome, fw::Outcome::ok) << r.message;
-  }
-  fw::BootRecord record() {
-    fw::Disk d;
-    EXPECT_TRUE(d.open(path("disk.img"), false));
-    auto r = d.read_record();
-    EXPECT_TRUE(r) << d.error();
-    return r ? *r : fw::BootRecord{};
+    make_disk();
   }
   /// What the booted system's check of slot `i` says (its version, or "refused: why").
   std::string check_slot(int i) {

@@ -10,6 +10,8 @@
 
 #include "arcsym/fwupdate/bundle.hpp"
 #include "arcsym/fwupdate/crypto.hpp"
+#include "arcsym/fwupdate/deploy.hpp"
+#include "arcsym/fwupdate/disk.hpp"
 
 namespace fwtest {
 
@@ -61,6 +63,28 @@ class ScratchDir : public ::testing::Test {
         {{"kernel", path(name + ".kernel")}, {"rootfs", path(name + ".rootfs")}}, 1, &why))
         << why;
     return path(name);
+  }
+
+  /// disk.img: target "arcsym-test", slots of 1 MiB, trusting key.pub, v1.0.0 good in slot A.
+  void make_disk() {
+    namespace fw = arcsym::fwupdate;
+    fw::DiskOptions o;
+    o.out_path = path("disk.img");
+    o.pubkey_path = path("key.pub");
+    o.compatible = "arcsym-test";
+    o.slot_size = 1 << 20;
+    o.initial_bundle = make_bundle("v1.bundle", "1.0.0");
+    const fw::Result r = fw::create_disk(o);
+    ASSERT_EQ(r.outcome, fw::Outcome::ok) << r.message;
+  }
+
+  /// disk.img's boot record as a reader finds it.
+  arcsym::fwupdate::BootRecord record() {
+    arcsym::fwupdate::Disk d;
+    EXPECT_TRUE(d.open(path("disk.img"), false));
+    auto r = d.read_record();
+    EXPECT_TRUE(r) << d.error();
+    return r ? *r : arcsym::fwupdate::BootRecord{};
   }
 
   std::filesystem::path dir;

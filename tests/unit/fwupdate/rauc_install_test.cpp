@@ -17,14 +17,7 @@ class RaucHandler : public fwtest::ScratchDir {
  protected:
   void SetUp() override {
     ScratchDir::SetUp();
-    fw::DiskOptions o;
-    o.out_path = path("disk.img");
-    o.pubkey_path = path("key.pub");
-    o.compatible = "arcsym-test";
-    o.slot_size = 1 << 20;
-    o.initial_bundle = make_bundle("v1.bundle", "1.0.0");
-    const fw::Result r = fw::create_disk(o);
-    ASSERT_EQ(r.outcome, fw::Outcome::ok) << r.message;
+    make_disk();
     std::filesystem::create_directory(path("mnt"));
     env = {{"RAUC_BUNDLE_MOUNT_POINT", path("mnt")},
            {"RAUC_TARGET_SLOTS", "2"},
@@ -47,13 +40,6 @@ class RaucHandler : public fwtest::ScratchDir {
       const auto it = env.find(name);
       return it == env.end() ? nullptr : it->second.c_str();
     });
-  }
-  fw::BootRecord record() {
-    fw::Disk d;
-    EXPECT_TRUE(d.open(path("disk.img"), false));
-    auto r = d.read_record();
-    EXPECT_TRUE(r) << d.error();
-    return r ? *r : fw::BootRecord{};
   }
   /// What RAUC does between the handlers: the image, byte for byte, into slot B.
   void rauc_writes_slot_b(const std::string& bytes) {

@@ -15,17 +15,11 @@
 #include "arcsym/fwupdate/crypto.hpp"
 #include "arcsym/fwupdate/install_protocol.hpp"
 #include "arcsym/fwupdate/slot_writer.hpp"
+#include "arcsym/fwupdate/unique_fd.hpp"
 
 namespace arcsym::fwupdate {
 
 namespace {
-
-struct Fd {
-  int fd = -1;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
 
 /// A connected socket to "ADDRESS:PORT" (numeric IPv4), or -1 and `why`.
 int connect_to(const std::string& host_port, std::string& why) {
@@ -55,7 +49,7 @@ int connect_to(const std::string& host_port, std::string& why) {
 /// Asks the target for its record and keyring (the STATUS request).
 bool fetch_status(const std::string& host_port, BootRecord& record, std::string& keyring,
                   std::string& why) {
-  Fd c{connect_to(host_port, why)};
+  UniqueFd c{connect_to(host_port, why)};
   if (c.fd < 0) return false;
   std::string line;
   if (!send_all(c.fd, std::string(kStatusRequest) + "\n") || !read_line(c.fd, line)) {
@@ -100,7 +94,7 @@ Result remote_status(const std::string& host_port) {
 Result deploy_remote(const std::string& bundle_path, const std::string& host_port,
                      const DeployOptions& o) {
   std::string why;
-  Fd bundle{::open(bundle_path.c_str(), O_RDONLY | O_CLOEXEC)};
+  UniqueFd bundle{::open(bundle_path.c_str(), O_RDONLY | O_CLOEXEC)};
   struct stat st {};
   if (bundle.fd < 0 || ::fstat(bundle.fd, &st) != 0)
     return {Outcome::io_error, bundle_path + ": " + std::strerror(errno)};
@@ -115,7 +109,7 @@ Result deploy_remote(const std::string& bundle_path, const std::string& host_por
   const auto sha = sha256_file(bundle_path, &why);
   if (!sha) return {Outcome::io_error, why};
 
-  Fd c{connect_to(host_port, why)};
+  UniqueFd c{connect_to(host_port, why)};
   if (c.fd < 0) return {Outcome::io_error, why};
   const InstallRequest req{size, *sha, o.tries, o.force};
   std::string line;

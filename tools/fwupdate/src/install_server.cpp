@@ -25,19 +25,13 @@
 #include "arcsym/fwupdate/progress.hpp"
 #include "arcsym/fwupdate/rauc_install.hpp"
 #include "arcsym/fwupdate/slot_writer.hpp"
+#include "arcsym/fwupdate/unique_fd.hpp"
 
 namespace arcsym::fwupdate {
 
 namespace {
 
 constexpr int kSocketTimeoutS = 30;
-
-struct Fd {
-  int fd = -1;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
 
 void set_timeouts(int fd) {
   timeval tv{kSocketTimeoutS, 0};
@@ -81,7 +75,7 @@ std::string first_line_of(const char* path) {
 
 /// Receives `size` bytes into kIncoming; "" or why not.
 std::string receive_bundle(int fd, const InstallRequest& req) {
-  Fd out{::open(kIncoming, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600)};
+  UniqueFd out{::open(kIncoming, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600)};
   if (out.fd < 0) return std::string(kIncoming) + ": " + std::strerror(errno);
   std::vector<char> buf(kWriteChunk);
   Sha256 h;
@@ -214,7 +208,7 @@ bool answer_install(int fd, const std::string& line, const std::string& device) 
 
 int serve_install(const std::string& device, const std::string& address, int port,
                   int max_seconds) {
-  Fd listener{::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0)};
+  UniqueFd listener{::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0)};
   const int one = 1;
   ::setsockopt(listener.fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   sockaddr_in a{};
@@ -237,7 +231,7 @@ int serve_install(const std::string& device, const std::string& address, int por
   while (std::chrono::steady_clock::now() < deadline) {
     pollfd p{listener.fd, POLLIN, 0};
     if (::poll(&p, 1, 1000) <= 0) continue;
-    Fd conn{::accept4(listener.fd, nullptr, nullptr, SOCK_CLOEXEC)};
+    UniqueFd conn{::accept4(listener.fd, nullptr, nullptr, SOCK_CLOEXEC)};
     if (conn.fd < 0) continue;
     set_timeouts(conn.fd);
     std::string line;

@@ -17,17 +17,11 @@
 #include "arcsym/fwupdate/install_protocol.hpp"
 #include "arcsym/fwupdate/slot_check.hpp"
 #include "arcsym/fwupdate/slot_writer.hpp"
+#include "arcsym/fwupdate/unique_fd.hpp"
 
 namespace arcsym::fwupdate {
 
 namespace {
-
-struct Fd {
-  int fd = -1;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
 
 std::string read_small_file(const char* path) {
   std::ifstream in(path);
@@ -66,7 +60,7 @@ int pre_install(Disk& disk, int slot, const EnvLookup& env, const InstallOptions
                   ", but the record's inactive slot is " + slot_name(inactive_slot(*record)) +
                   " (the running slot has not passed its health check)");
   const std::string image = env_or_empty(env, "RAUC_BUNDLE_MOUNT_POINT") + "/slot.img";
-  Fd fd{::open(image.c_str(), O_RDONLY | O_CLOEXEC)};
+  UniqueFd fd{::open(image.c_str(), O_RDONLY | O_CLOEXEC)};
   struct stat st {};
   if (fd.fd < 0 || ::fstat(fd.fd, &st) != 0)
     return refuse("the bundle holds no slot image (" + image + ": " + std::strerror(errno) + ")");
