@@ -16,8 +16,10 @@ target_link_libraries(weldpath_lib PUBLIC arcsym_kinematics arcsym_hal arcsym_fi
                       PRIVATE NLopt::nlopt Threads::Threads arcsym_warnings)
 
 # The program file reader shares the start-up files' TOML reader (firmware/src/toml_reader.hpp)
-# and its toml++ mode (header-only, no exceptions; toml++ itself is found by firmware/).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/program_file.cpp PROPERTIES
+# and its toml++ mode (header-only, no exceptions; toml++ itself is found by firmware/); the
+# config command reads its template with the same file reader.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/program_file.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/config_command.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${PROJECT_SOURCE_DIR}/firmware/src"
   COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_EXCEPTIONS=0")
 

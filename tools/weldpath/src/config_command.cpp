@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "arcsym/firmware/config_file.hpp"
@@ -10,6 +9,7 @@
 #include "arcsym/urdf/urdf_chain.hpp"
 #include "cli_values.hpp"
 #include "toml_edit.hpp"
+#include "toml_reader.hpp"
 
 namespace weldpath {
 
@@ -33,11 +33,10 @@ void split_key(const std::string& dotted, const std::string& option, std::string
 }
 
 std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+  std::string text;
+  if (!arcsym::firmware::detail::read_text_file(path, text))
+    throw std::runtime_error(path + ": cannot open");
+  return text;
 }
 
 }  // namespace
