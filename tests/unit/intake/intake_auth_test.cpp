@@ -11,9 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "arcsym/firmware/intake_server.hpp"
 #include "fake_cycle.hpp"
-#include "test_client.hpp"
+#include "intake_on_loopback.hpp"
 
 namespace arcsym::firmware {
 namespace {
@@ -40,40 +39,15 @@ bool wait_count(const std::atomic<std::uint32_t>& n, std::uint32_t at_least, int
   return true;
 }
 
-class IntakeAuthTest : public ::testing::Test {
+class IntakeAuthTest : public testing::IntakeOnLoopback {
  protected:
-  virtual void configure(WeldctlConfig&) {}
-
-  void SetUp() override {
-    config.controller.dt = 0.04;
-    config.controller.strategy = Strategy::none;
-    config.listen_address = "127.0.0.1";
-    config.listen_port = 0;
-    config.intake_key = key;
-    configure(config);
+  void configure(WeldctlConfig& c) override { c.intake_key = key; }
+  void before_listen() override {
     cycle = std::make_unique<FakeCycle>(ring, mailbox, board, config.home);
-    server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
-    char err[160];
-    ASSERT_TRUE(server->listen(err, sizeof err)) << err;
-    thread = std::thread([this] { server->run(quit); });
-  }
-  void TearDown() override {
-    quit = true;
-    if (thread.joinable()) thread.join();
   }
 
   /// Connected, authenticated and past HELLO.
-  std::unique_ptr<TestClient> session() {
-    auto c = std::make_unique<TestClient>(server->port());
-    EXPECT_TRUE(c->connected());
-    EXPECT_TRUE(c->authenticate(key));
-    Hello h;
-    std::strcpy(h.client.data(), "auth-test");
-    c->send(MsgType::hello, h);
-    HelloAck a;
-    EXPECT_TRUE(c->expect(MsgType::hello_ack, a));
-    return c;
-  }
+  std::unique_ptr<TestClient> session() { return hello(&key); }
 
   static bool status_answered(TestClient& c) {
     c.send_payload(MsgType::status_req, nullptr, 0);
@@ -84,14 +58,7 @@ class IntakeAuthTest : public ::testing::Test {
   const IntakeRefusals& refused() const { return server->refusals(); }
 
   IntakeKey key = make_key(1);
-  WeldctlConfig config;
-  WeldPathRing ring;
-  CommandMailbox mailbox;
-  StatusBoard board;
   std::unique_ptr<FakeCycle> cycle;
-  std::unique_ptr<IntakeServer> server;
-  std::atomic<bool> quit{false};
-  std::thread thread;
 };
 
 TEST_F(IntakeAuthTest, TheRightKeyGetsInAndIsServed) {
@@ -195,6 +162,7 @@ TEST_F(IntakeAuthTest, ReorderedFramesDropTheConnection) {
 class IntakeLimitsTest : public IntakeAuthTest {
  protected:
   void configure(WeldctlConfig& c) override {
+    IntakeAuthTest::configure(c);
     c.intake_limits.max_clients = 2;
     c.intake_limits.max_frame_bytes = 1024;
     c.intake_limits.handshake_timeout_ms = 300;
@@ -305,7 +273,10 @@ namespace {
 
 class IntakeIdleTest : public IntakeAuthTest {
  protected:
-  void configure(WeldctlConfig& c) override { c.intake_limits.idle_timeout_ms = 300; }
+  void configure(WeldctlConfig& c) override {
+    IntakeAuthTest::configure(c);
+    c.intake_limits.idle_timeout_ms = 300;
+  }
 };
 
 // Check: server.idle_timeout_ms (past the handshake, no frame, no telemetry subscribed).

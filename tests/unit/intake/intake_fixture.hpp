@@ -1,4 +1,4 @@
-// The intake server on 127.0.0.1 (ephemeral port) with no cycle: the test publishes the
+// The intake server on 127.0.0.1 (intake_on_loopback.hpp) with no cycle: the test publishes the
 // controller's status, reads the mailbox and, where it plays the cycle, pops the ring. Helpers
 // for a session: HELLO, PATH_BEGIN, sample batches, filling the credit, the next command posted,
 // an ERROR answering the last request.
@@ -14,52 +14,15 @@
 #include <string>
 #include <thread>
 
-#include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
-#include "test_client.hpp"
+#include "intake_on_loopback.hpp"
 
 namespace arcsym::firmware::testing {
 
 using namespace protocol;
 
-constexpr double kDt = 0.04;
-
-class IntakeFixture : public ::testing::Test {
+class IntakeFixture : public IntakeOnLoopback {
  protected:
-  void SetUp() override {
-    config.controller.dt = kDt;
-    config.controller.strategy = Strategy::none;
-    config.listen_address = "127.0.0.1";
-    config.listen_port = 0;
-    publish(ControllerState::idle);
-    server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
-    char err[160];
-    ASSERT_TRUE(server->listen(err, sizeof err)) << err;
-    thread = std::thread([this] { server->run(quit); });
-  }
-  void TearDown() override {
-    quit = true;
-    if (thread.joinable()) thread.join();
-  }
-
-  void publish(ControllerState s) {
-    ControllerStatus st;
-    for (int j = 0; j < 6; ++j) st.theta[static_cast<std::size_t>(j)] = config.home(j);
-    st.state = s;
-    board.publish(st);
-  }
-
-  std::unique_ptr<TestClient> hello() {
-    auto c = std::make_unique<TestClient>(server->port());
-    EXPECT_TRUE(c->connected());
-    Hello h;
-    std::strcpy(h.client.data(), "test");
-    c->send(MsgType::hello, h);
-    HelloAck a;
-    EXPECT_TRUE(c->expect(MsgType::hello_ack, a));
-    return c;
-  }
-
   /// Sends PATH_BEGIN and expects its ACK.
   static void begin(TestClient& c, std::uint32_t total) {
     c.send(MsgType::path_begin, PathBegin{total, kDt});
@@ -148,14 +111,6 @@ class IntakeFixture : public ::testing::Test {
     EXPECT_EQ(e.sequence, seq) << e.text.data();
     return e.text.data();
   }
-
-  WeldctlConfig config;
-  WeldPathRing ring;
-  CommandMailbox mailbox;
-  StatusBoard board;
-  std::unique_ptr<IntakeServer> server;
-  std::atomic<bool> quit{false};
-  std::thread thread;
 };
 
 }  // namespace arcsym::firmware::testing

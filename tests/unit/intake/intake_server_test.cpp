@@ -10,10 +10,9 @@
 #include <string>
 #include <thread>
 
-#include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
 #include "fake_cycle.hpp"
-#include "test_client.hpp"
+#include "intake_on_loopback.hpp"
 
 namespace arcsym::firmware {
 namespace {
@@ -21,48 +20,25 @@ namespace {
 using namespace protocol;
 using testing::FakeCycle;
 using testing::Frame;
+using testing::kDt;
 using testing::TestClient;
 
-constexpr double kDt = 0.04;  // a coarse cycle keeps the dry runs short
-
-WeldctlConfig test_config(Strategy strategy) {
-  WeldctlConfig c;
-  c.controller.dt = kDt;
-  c.controller.strategy = strategy;
-  c.listen_address = "127.0.0.1";
-  c.listen_port = 0;
-  return c;
-}
-
-class IntakeServerTest : public ::testing::Test {
+class IntakeServerTest : public testing::IntakeOnLoopback {
  protected:
   /// Without avoidance the pipe-bride's whole turn stays inside the limits at the default
   /// placement (mid leaves them late in the turn: docs/reproduction.md). The five-DOF tests
   /// run with mid, weldctl's default, on paths short enough to stay inside.
   virtual Strategy strategy() const { return Strategy::none; }
 
-  void SetUp() override {
-    config = test_config(strategy());
+  void configure(WeldctlConfig& c) override { c.controller.strategy = strategy(); }
+  void before_listen() override {
     cycle = std::make_unique<FakeCycle>(ring, mailbox, board, config.home);
-    server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
-    char err[160];
-    ASSERT_TRUE(server->listen(err, sizeof err)) << err;
-    ASSERT_NE(server->port(), 0);
-    thread = std::thread([this] { server->run(quit); });
-  }
-  void TearDown() override {
-    quit = true;
-    if (thread.joinable()) thread.join();
   }
 
+  /// Past HELLO, whose answer names the cycle and the ring's capacity.
   std::unique_ptr<TestClient> hello() {
-    auto c = std::make_unique<TestClient>(server->port());
-    EXPECT_TRUE(c->connected());
-    Hello h;
-    std::strcpy(h.client.data(), "test");
-    c->send(MsgType::hello, h);
     HelloAck a;
-    EXPECT_TRUE(c->expect(MsgType::hello_ack, a));
+    auto c = IntakeOnLoopback::hello(nullptr, &a);
     EXPECT_EQ(a.cycle_s, kDt);
     EXPECT_EQ(a.ring_capacity, WeldPathRing::capacity());
     return c;
@@ -117,14 +93,7 @@ class IntakeServerTest : public ::testing::Test {
     }
   }
 
-  WeldctlConfig config;
-  WeldPathRing ring;
-  CommandMailbox mailbox;
-  StatusBoard board;
   std::unique_ptr<FakeCycle> cycle;
-  std::unique_ptr<IntakeServer> server;
-  std::atomic<bool> quit{false};
-  std::thread thread;
 };
 
 class FiveDofIntakeTest : public IntakeServerTest {
