@@ -1,4 +1,4 @@
-# fwupdate: flash-style updates of the Linux target (issue 7). Two programs share the core:
+# fwupdate: flash-style updates of the Linux target. Two programs share the core:
 #   arcsym-fw      host: keys, bundles (libarchive tar), disks, deploy (to a disk file or to a
 #                  running target)
 #   arcsym-bootctl target: marks the booted slot good or bad, verifies a slot, receives a RAUC

@@ -2,7 +2,7 @@
 # Ordinary host C++ (exceptions allowed) around the same core library the firmware links.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
-find_package(NLopt REQUIRED)  # weldpath place: the placement search (issue 6)
+find_package(NLopt REQUIRED)  # weldpath place: the placement search
 find_package(Threads REQUIRED)
 
 file(GLOB weldpath_lib_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

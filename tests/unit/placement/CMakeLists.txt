@@ -1,4 +1,4 @@
-# weldpath place (issue 6): the placement optimiser and its command line. Coarse cycles and few
+# weldpath place: the placement optimiser and its command line. Coarse cycles and few
 # evaluations keep these to seconds.
 add_executable(placement_tests placement_test.cpp typed_fixed_point_test.cpp)
 target_link_libraries(placement_tests PRIVATE weldpath_lib GTest::gtest_main arcsym_warnings)
