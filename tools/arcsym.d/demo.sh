@@ -4,16 +4,18 @@
 # the drive emulator and weldctl on vcan0, streams the path with `weldpath send` through a
 # 127.0.0.1 forward, then compares the executed run with the prediction (weldpath compare).
 # Defaults: the mean-joint strategy at the placement `weldpath place` found (docs/reproduction.md,
-# "Assembly placement"), with its theta_Lambda, four turns of 14 s each (the paper's 280 s
+# "Assembly placement"), with its theta_Lambda, both read from the placement.json shipped beside
+# the cell (firmware/cells/<cell>.pipe-bride.placement.json), four turns of 14 s each (the paper's 280 s
 # time-scaled by 20) and the null-space gain scaled by the same 20 so the self-motion keeps pace
 # with the path. Turn 1 carries the robot from its start pose into the weld's repeating motion;
 # the summary shows turns 2 and 3 ending where the turn before ended (the paper's point), and
 # turn 4 ending with the stop ramp.
 # ARCSYM_DEMO_PERIOD, ARCSYM_DEMO_TURNS, ARCSYM_DEMO_STRATEGY (none|mid|mean),
-# ARCSYM_DEMO_PLACEMENT (x,y,z,yaw), ARCSYM_DEMO_THETA_BAR and ARCSYM_DEMO_K_NULL change the run. ARCSYM_DEMO_CELL runs it on another
-# cell (firmware/cells/*.toml or your own): weldctl, the emulated drives and the prediction all
-# read it; give that cell's placement and theta_Lambda too (ARCSYM_DEMO_PLACEMENT_JSON, a
-# placement.json of `weldpath place --cell ...`, sets both).
+# ARCSYM_DEMO_PLACEMENT (x,y,z,yaw, instead of the placement.json), ARCSYM_DEMO_THETA_BAR and
+# ARCSYM_DEMO_K_NULL change the run. ARCSYM_DEMO_CELL runs it on another cell
+# (firmware/cells/*.toml or your own): weldctl, the emulated drives and the prediction all read
+# it; its placement.json beside it is used when there is one, else give
+# ARCSYM_DEMO_PLACEMENT_JSON (a placement.json of `weldpath place --cell ...`) or the numbers.
 cmd_demo() {
   local t0=$SECONDS
   cmd_build release >&2
@@ -25,16 +27,17 @@ cmd_demo() {
   local period=${ARCSYM_DEMO_PERIOD:-14}
   local turns=${ARCSYM_DEMO_TURNS:-4}
   local strategy=${ARCSYM_DEMO_STRATEGY:-mean}
-  local placement=${ARCSYM_DEMO_PLACEMENT:-0.356592,0.0620453,0.151352,0.282006}
-  local theta_bar=${ARCSYM_DEMO_THETA_BAR:-1.074223,-0.697492,2.736508,-0.065876,1.264820,-0.883912}
+  local placement=${ARCSYM_DEMO_PLACEMENT:-}
   local k_null=${ARCSYM_DEMO_K_NULL:-20}
   # A placement.json is read by weldpath itself (config and simulate alike), its theta_Lambda
   # the mean strategy's theta_bar unless ARCSYM_DEMO_THETA_BAR says otherwise.
-  local -a bar=(--theta-bar "$theta_bar")
-  if [ -n "${ARCSYM_DEMO_PLACEMENT_JSON:-}" ]; then
-    [ -f "$ARCSYM_DEMO_PLACEMENT_JSON" ] || die "demo: $ARCSYM_DEMO_PLACEMENT_JSON: no such file"
-    placement=$ARCSYM_DEMO_PLACEMENT_JSON
-    [ -n "${ARCSYM_DEMO_THETA_BAR:-}" ] || bar=()
+  local json=${ARCSYM_DEMO_PLACEMENT_JSON:-}
+  [ -n "$json" ] || [ -n "$placement" ] || json="${cell%.toml}.pipe-bride.placement.json"
+  local -a bar=()
+  [ -z "${ARCSYM_DEMO_THETA_BAR:-}" ] || bar=(--theta-bar "$ARCSYM_DEMO_THETA_BAR")
+  if [ -n "$json" ]; then
+    [ -f "$json" ] || die "demo: $json: no such file (give ARCSYM_DEMO_PLACEMENT_JSON or ARCSYM_DEMO_PLACEMENT for $cell)"
+    placement=$(realpath "$json")
   fi
   rm -rf "$out"
   mkdir -p "$out/target" "$out/files"
