@@ -69,6 +69,22 @@ after_cut() {
   check "cut $1: GRUB never offers B; the disk boots 1.0.0 from slot A, healthy" \
     "[ $rc -eq 0 ] && env_has B_OK=0 && grep -q 'GRUB: booting slot A, try 1 of 3' '$out/boot-$1.log' && ! grep -q 'GRUB: booting slot B' '$out/boot-$1.log' && grep -qx 'VERSION=1.0.0' '$out/boot-$1.log'"
 }
+# serve_install LOG [TARGET-BOOT OPTION...]: boots the case's disk with the install service on
+# guest port 5556, forwarded from 127.0.0.1:$port, in the background ($target); returns once
+# the service answers STATUS (saved in remote-status.txt), 1 if it never does.
+serve_install() {
+  local log=$1
+  shift
+  "$arcsym" target-boot --disk "$out/disk.img" --boots 1 --fwd "$port:5556" "$@" -- \
+    arcsym-bootctl serve-install --seconds 300 >"$log" 2>&1 &
+  target=$!
+  for _ in $(seq 1 240); do
+    "$fw" status --to "127.0.0.1:$port" >"$out/remote-status.txt" 2>/dev/null && return 0
+    kill -0 $target 2>/dev/null || return 1
+    sleep 0.5
+  done
+  return 1
+}
 fresh_disk() { # fresh_disk NAME: a disk with v1 in slot A, good
   "$arcsym" target-disk --out "$out/$1" --bundle "$fix/v1.bundle" --force >/dev/null
 }
@@ -231,15 +247,7 @@ case $case in
     # shellcheck source=tools/target/loopback.sh
     source "$root/tools/target/loopback.sh"
     port=$(loopback_free_port) || exit 1
-    "$arcsym" target-boot --disk "$out/disk.img" --boots 1 --fwd "$port:5556" -- \
-      arcsym-bootctl serve-install --seconds 300 >"$out/serve.log" 2>&1 &
-    target=$!
-    up=1
-    for _ in $(seq 1 240); do
-      "$fw" status --to "127.0.0.1:$port" >"$out/remote-status.txt" 2>/dev/null && { up=0; break; }
-      kill -0 $target 2>/dev/null || break
-      sleep 0.5
-    done
+    up=0; serve_install "$out/serve.log" || up=1
     check "the running target answers STATUS through the forward" "[ $up -eq 0 ] && grep -qx 'good A' '$out/remote-status.txt'"
     # refuse NAME FILE EXPECTED: the target's RAUC (or its handler) refuses, saying why.
     refuse() {
@@ -302,14 +310,7 @@ case $case in
     for k in 1 2 3; do
       port=$(loopback_free_port) || exit 1
       # A slow medium (8 MB/s of writes): RAUC's copy of the 28 MB slot image takes ~3.5 s.
-      "$arcsym" target-boot --disk "$out/disk.img" --boots 1 --fwd "$port:5556" \
-        --disk-write-bps 8000000 -- arcsym-bootctl serve-install --seconds 240 >"$out/serve-$k.log" 2>&1 &
-      target=$!
-      for _ in $(seq 1 240); do
-        "$fw" status --to "127.0.0.1:$port" >/dev/null 2>&1 && break
-        kill -0 $target 2>/dev/null || break
-        sleep 0.5
-      done
+      serve_install "$out/serve-$k.log" --disk-write-bps 8000000
       mkfifo "$out/rauc-$k"
       "$fw" deploy "$fix/v2.raucb" --to "127.0.0.1:$port" --progress lines 2>"$out/rauc-$k" >/dev/null &
       deployer=$!
