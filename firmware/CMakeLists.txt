@@ -9,6 +9,7 @@ add_library(arcsym_firmware STATIC
   src/supervisor.cpp
   src/timing_histogram.cpp
   src/weld_controller.cpp
+  src/arc_sequence.cpp
 )
 target_include_directories(arcsym_firmware PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(arcsym_firmware PUBLIC arcsym_kinematics arcsym_hal PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)

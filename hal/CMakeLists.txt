@@ -11,6 +11,7 @@ add_library(arcsym_hal STATIC
   src/canopen/nmt.cpp
   src/canopen/emcy.cpp
   src/canopen/pdo.cpp
+  src/canopen/power_source.cpp
   src/canopen/bring_up.cpp
   src/canopen/master_config.cpp
   src/canopen/master.cpp
@@ -18,6 +19,7 @@ add_library(arcsym_hal STATIC
   src/socketcan/socketcan_transport.cpp
   src/socketcan/socketcan_drive_bus.cpp
   src/sim/sim_drive_bus.cpp
+  src/sim/sim_power_source.cpp
 )
 target_include_directories(arcsym_hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(arcsym_hal PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)

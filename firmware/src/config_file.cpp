@@ -57,8 +57,8 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
                     "\"...\"; its [limits] and [[drive]] tables), so that weldctl, weldpath and "
                     "the drive "
                     "emulator read the same robot");
-  r.only_sections({"cell", "controller", "supervision", "bus", "server", "realtime", "placement",
-                   "home", "limits", "encoders"});
+  r.only_sections({"cell", "controller", "supervision", "bus", "power_source", "server", "realtime",
+                   "placement", "home", "limits", "encoders"});
   read_cell(r, source, urdf, c);
   if (r.failed()) return;
   const SupervisionLimits rated = c.supervision;  // the cell's drive ratings
@@ -142,6 +142,21 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
     if (c.bus.heartbeat_timeout_ms <= c.bus.heartbeat_ms)
       r.fail(r.node(t, "heartbeat_timeout_ms"),
              "bus.heartbeat_timeout_ms must exceed bus.heartbeat_ms");
+  }
+  if (const toml::table* t =
+          r.section("power_source", {"node", "preflow_s", "ignition_timeout_s", "burnback_s",
+                                     "postflow_s", "wire_feed_m_min"})) {
+    PowerSourceSettings& p = c.power_source;
+    r.integer(t, "power_source", "node", p.node, 1, 127);
+    for (std::size_t i = 0; i < c.bus.node_ids.size(); ++i)
+      if (p.node == c.bus.node_ids[i])
+        r.fail(r.node(t, "node"), "power_source.node is the node id of drive " +
+                                      std::to_string(i + 1) + " in the cell");
+    r.number(t, "power_source", "preflow_s", p.preflow_s, 0.0, 10.0);
+    r.number(t, "power_source", "ignition_timeout_s", p.ignition_timeout_s, 0.01, 10.0);
+    r.number(t, "power_source", "burnback_s", p.burnback_s, 0.0, 2.0);
+    r.number(t, "power_source", "postflow_s", p.postflow_s, 0.0, 10.0);
+    r.number(t, "power_source", "wire_feed_m_min", p.wire_feed_m_min, 0.1, 30.0);
   }
   if (const toml::table* t =
           r.section("server", {"address", "port", "key_file", "max_clients", "max_frame_bytes",

@@ -52,6 +52,12 @@ const char* to_string(StopReason r) {
       return "shutdown";
     case StopReason::bus_error:
       return "bus error";
+    case StopReason::arc_not_established:
+      return "arc not established";
+    case StopReason::arc_lost:
+      return "arc lost";
+    case StopReason::arc_fault:
+      return "power source fault";
   }
   return "?";
 }

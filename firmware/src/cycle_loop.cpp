@@ -25,6 +25,7 @@ TickOutput CycleExchange::step(std::int64_t now_ns) {
   }
   const TickOutput out = ctl_.tick(fb, have ? &ev : nullptr);
   if (out.quick_stop) bus_.quick_stop();
+  bus_.set_arc(out.arc);
   targets_ = out.targets;
   return out;
 }

@@ -78,6 +78,9 @@ bool IntakeServer::handle(std::size_t i, const FrameHeader& h, const std::uint8_
       return true;
     case MsgType::path_samples:
       return on_path_samples(i, h, p);
+    case MsgType::path_arc:
+      on_path_arc(i, h, p);
+      return true;
     case MsgType::path_pipe_bride:
       on_pipe_bride(i, h, p);
       return true;
@@ -174,6 +177,33 @@ void IntakeServer::on_path_begin(std::size_t i, const FrameHeader& h, const std:
     return;
   }
   if (!begin_path(i, h, PathKind::samples, m.total)) return;
+  send_ack(c, h.sequence);
+}
+
+void IntakeServer::on_path_arc(std::size_t i, const FrameHeader& h, const std::uint8_t* p) {
+  Client& c = clients_[i];
+  if (owner_ != static_cast<int>(i) || kind_ != PathKind::samples || received_ > 0) {
+    send_error(c, h.sequence, ErrorCode::protocol_order, kNoSample,
+               "PATH_ARC belongs between PATH_BEGIN and the first PATH_SAMPLES");
+    return;
+  }
+  PathArc m;
+  if (!decode(p, h.length, m)) {
+    send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "PATH_ARC: bad payload");
+    return;
+  }
+  char why[160];
+  const ArcSegment& last = m.segments[m.count - 1U];
+  if (total_ > 0 && last.end > total_) {
+    send_error(c, h.sequence, ErrorCode::bad_payload, last.first,
+               "PATH_ARC: the last arc segment ends at sample %u, beyond the path's %u", last.end,
+               total_);
+    return;
+  }
+  if (!validator_.set_arc_segments(m.segments.data(), m.count, why, sizeof why)) {
+    send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "PATH_ARC: %s", why);
+    return;
+  }
   send_ack(c, h.sequence);
 }
 

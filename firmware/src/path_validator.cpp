@@ -48,6 +48,8 @@ const char* to_string(PathFault f) {
       return "tracking error";
     case PathFault::empty:
       return "empty path";
+    case PathFault::arc_while_moving:
+      return "arc switched while moving";
   }
   return "?";
 }
@@ -85,6 +87,9 @@ void PathValidator::begin(const Vec7& current) {
   have_pending_ = false;
   have_last_ = false;
   inputs_ = 0;
+  arc_count_ = 0;
+  arc_next_ = 0;
+  arc_on_ = false;
   figures_ = ValidationFigures{};
   fault_ = PathFault::none;
   fault_index_ = 0;
@@ -201,9 +206,54 @@ void PathValidator::explain_stop(StopReason why, std::uint32_t index, const Vec6
   }
 }
 
+bool PathValidator::set_arc_segments(const ArcSegment* segments, std::size_t count, char* why,
+                                     std::size_t cap) {
+  if (inputs_ > 0) return std::snprintf(why, cap, "arc segments after the first sample"), false;
+  if (count > kMaxArcSegments)
+    return std::snprintf(why, cap, "%zu arc segments, at most %zu", count, kMaxArcSegments), false;
+  for (std::size_t k = 0; k < count; ++k) {
+    const ArcSegment& s = segments[k];
+    if (s.end <= s.first)
+      return std::snprintf(why, cap, "arc segment %zu is empty (samples %u to %u)", k + 1, s.first,
+                           s.end),
+             false;
+    if (k > 0 && s.first < segments[k - 1].end)
+      return std::snprintf(why, cap,
+                           "arc segment %zu (from sample %u) overlaps or precedes the "
+                           "one before (to sample %u)",
+                           k + 1, s.first, segments[k - 1].end),
+             false;
+    if (!(s.wire_feed_m_min >= 0.0 && s.wire_feed_m_min <= 30.0))
+      return std::snprintf(why, cap, "arc segment %zu: wire feed %.3g m/min outside [0, 30]", k + 1,
+                           s.wire_feed_m_min),
+             false;
+  }
+  for (std::size_t k = 0; k < count; ++k) arc_[k] = segments[k];
+  arc_count_ = count;
+  arc_next_ = 0;
+  return true;
+}
+
 bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool last,
                             RingSample& out) {
   if (!started_ && !solve_start(base, index)) return false;
+  // The arc this sample wants; segments are in order and samples come in order.
+  while (arc_next_ < arc_count_ && index >= arc_[arc_next_].end) ++arc_next_;
+  const bool arc = arc_next_ < arc_count_ && index >= arc_[arc_next_].first;
+  if (arc != arc_on_) {
+    // The cycle waits here for the power source, at rest: its rate drops to zero in one cycle.
+    for (int j = 0; j < 6; ++j) {
+      if (std::abs(motion_.rate(j)) > limits_.max_acceleration(j) * dt_) {
+        reject(PathFault::arc_while_moving, index,
+               "the arc switches %s while joint %d moves at %.3g rad/s: an arc starts and ends "
+               "with the torch at rest (ramp the motion to rest there)",
+               arc ? "on" : "off", j + 1, motion_.rate(j));
+        return false;
+      }
+    }
+    motion_.rate.setZero();
+    arc_on_ = arc;
+  }
   // The step WeldController::step_path will take with this sample.
   const PathStep step = plan_path_step(core_, limits_, band_, motion_, base, dt_);
   const CycleResult& r = step.core;
@@ -232,6 +282,8 @@ bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool la
   out.sample = base;
   out.index = index;
   out.last = last;
+  out.arc = arc;
+  out.wire_feed_m_min = arc ? static_cast<float>(arc_[arc_next_].wire_feed_m_min) : 0.0F;
   return true;
 }
 

@@ -44,7 +44,7 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) 
 }
 
 bool is_known_type(std::uint8_t t) {
-  return (t >= 0x01 && t <= 0x0C) || (t >= 0x81 && t <= 0x87);
+  return (t >= 0x01 && t <= 0x0D) || (t >= 0x81 && t <= 0x87);
 }
 
 const char* to_string(MsgType t) {
@@ -59,6 +59,8 @@ const char* to_string(MsgType t) {
       return "PATH_PIPE_BRIDE";
     case MsgType::path_end:
       return "PATH_END";
+    case MsgType::path_arc:
+      return "PATH_ARC";
     case MsgType::start:
       return "START";
     case MsgType::stop:

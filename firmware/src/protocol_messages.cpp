@@ -172,6 +172,31 @@ bool decode(const std::uint8_t* p, std::size_t n, PathSamples& m) {
   return r.done();
 }
 
+std::size_t encode(const PathArc& m, std::uint8_t* out, std::size_t cap) {
+  if (m.count == 0 || m.count > kMaxArcSegments) return 0;
+  Writer w(out, cap);
+  w.u16(m.count);
+  for (std::size_t i = 0; i < m.count; ++i) {
+    w.u32(m.segments[i].first);
+    w.u32(m.segments[i].end);
+    w.f64(m.segments[i].wire_feed_m_min);
+  }
+  return finish(w);
+}
+
+bool decode(const std::uint8_t* p, std::size_t n, PathArc& m) {
+  Reader r(p, n);
+  m.count = r.u16();
+  if (!r.ok() || m.count == 0 || m.count > kMaxArcSegments || r.remaining() != m.count * 16u)
+    return false;
+  for (std::size_t i = 0; i < m.count; ++i) {
+    m.segments[i].first = r.u32();
+    m.segments[i].end = r.u32();
+    m.segments[i].wire_feed_m_min = r.f64();
+  }
+  return r.done();
+}
+
 std::size_t encode(const PathPipeBride& m, std::uint8_t* out, std::size_t cap) {
   Writer w(out, cap);
   w.f64(m.period_s);
@@ -320,7 +345,7 @@ bool decode(const std::uint8_t* p, std::size_t n, StatusMessage& m) {
   m.token = r.u32();
   // Enumerations out of range mean a peer of another build: refuse rather than misreport.
   if (state > static_cast<std::uint8_t>(ControllerState::fault) ||
-      stop > static_cast<std::uint8_t>(StopReason::shutdown) ||
+      stop > static_cast<std::uint8_t>(StopReason::arc_fault) ||
       intake > static_cast<std::uint8_t>(IntakeState::rejected))
     return false;
   s.state = static_cast<ControllerState>(state);

@@ -29,7 +29,8 @@ WeldController::WeldController(const WeldctlConfig& cfg, WeldPathRing& ring,
       band_(command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad)),
       ring_(ring),
       mailbox_(mailbox),
-      log_(log) {
+      log_(log),
+      arc_(cfg.power_source, cfg.controller.dt) {
   status_.state = ControllerState::configured;
 }
 
@@ -55,7 +56,14 @@ RunPhase WeldController::run_phase() const {
   return phase_ == Phase::approach ? RunPhase::approach : RunPhase::path;
 }
 
+void WeldController::end_arc() {
+  arc_.stop();
+  arc_wanted_ = false;
+  have_held_ = false;
+}
+
 void WeldController::begin_stop(StopReason r, double value) {
+  end_arc();
   status_.last_stop = r;
   log_.push({cycle_, LogKind::stop, static_cast<std::uint8_t>(r), 0xFF, 0, value, run_phase()});
   if (r == StopReason::path_complete)
@@ -73,6 +81,7 @@ void WeldController::stop_here(StopReason r, double value) {
 }
 
 void WeldController::enter_fault(StopReason r, std::uint8_t node, std::uint16_t code) {
+  end_arc();
   status_.last_stop = r;
   status_.fault_node = node;
   status_.fault_code = code;
@@ -98,6 +107,10 @@ void WeldController::handle_command(const CommandRequest& c) {
     status_.path_length = c.path_length;
     status_.max_position_error_m = 0.0;
     status_.last_stop = StopReason::none;
+    status_.arc_hold_cycles = 0;
+    status_.arcs_established = 0;
+    arc_wanted_ = false;
+    have_held_ = false;
     log_.push({cycle_, LogKind::path_started, 0, 0, c.path_length, 0.0});
     enter(ControllerState::running);
     // A start outside the band can never be reached: the approach (a straight line in joint
@@ -142,15 +155,47 @@ void WeldController::step_approach() {
   motion_.theta = next;
 }
 
+void WeldController::step_arc(const hal::ArcFeedback& fb) {
+  const ArcState before = arc_.state();
+  const bool want = status_.state == ControllerState::running && arc_wanted_;
+  arc_step_ = arc_.step(want, wire_feed_, fb);
+  status_.arc_state = static_cast<std::uint8_t>(arc_.state());
+  status_.arc_current_a = fb.current_a;
+  if (arc_step_.changed) {
+    if (arc_.state() == ArcState::welding) ++status_.arcs_established;
+    log_.push({cycle_, LogKind::arc, static_cast<std::uint8_t>(arc_.state()),
+               static_cast<std::uint8_t>(before), status_.path_index, fb.current_a});
+  }
+  if (arc_step_.failure != StopReason::none && status_.state == ControllerState::running)
+    stop_here(arc_step_.failure, fb.current_a);  // the torch is waiting or at weld speed
+}
+
 void WeldController::step_path() {
   ++status_.path_cycles;
   RingSample rs;
-  if (!ring_.pop(rs)) {
+  if (have_held_) {
+    rs = held_;
+  } else if (!ring_.pop(rs)) {
     const bool complete = status_.path_length != 0 && status_.path_index >= status_.path_length;
     if (!complete) ++status_.ring_underruns;
     stop_here(complete ? StopReason::path_complete : StopReason::path_underrun, 0.0);
     return;
   }
+  // A sample that switches the arc waits for it, at rest (the validator rehearsed the zero
+  // rate): the sequence runs from the next cycle on and lets the torch go when it may.
+  if (rs.arc != arc_wanted_) {
+    arc_wanted_ = rs.arc;
+    wire_feed_ = rs.wire_feed_m_min;
+    motion_.rate.setZero();
+    held_ = rs;
+    have_held_ = true;
+    return;
+  }
+  if (have_held_ && !arc_step_.may_travel) {
+    ++status_.arc_hold_cycles;
+    return;
+  }
+  have_held_ = false;
   const PathStep step =
       plan_path_step(core_, cfg_.supervision, band_, motion_, rs.sample, cfg_.controller.dt);
   const CycleResult& r = step.core;
@@ -171,6 +216,7 @@ TickOutput WeldController::output(bool quick_stop) const {
   TickOutput o;
   for (std::size_t i = 0; i < hal::kAxes; ++i) o.targets[i] = motion_.theta(static_cast<int>(i));
   o.quick_stop = quick_stop;
+  o.arc = arc_step_.command;
   return o;
 }
 
@@ -199,6 +245,7 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
 
   CommandRequest c;
   if (status_.state != ControllerState::fault && mailbox_.take(c)) handle_command(c);
+  step_arc(fb.arc);
 
   switch (status_.state) {
     case ControllerState::running:

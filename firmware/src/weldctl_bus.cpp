@@ -21,6 +21,7 @@ hal::canopen::MasterConfig master_config(const WeldctlConfig& c) {
   m.master_heartbeat_ms = c.bus.heartbeat_ms;
   m.drive_consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
   m.bitrate_bps = c.bus.bitrate;
+  m.power_source_node = c.power_source.node;
   m.bus_kind = c.bus.interface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
   return m;
 }
@@ -33,7 +34,7 @@ bool check_bus_load(const WeldctlConfig& c) {
   // The master's own traffic model: the cell's PDO lengths, SYNC, every heartbeat.
   const hal::canopen::MasterConfig m = master_config(c);
   const hal::BusLoadConfig lc = hal::canopen::bus_load_config(m);
-  hal::FrameClass classes[8];
+  hal::FrameClass classes[hal::canopen::kMaxTrafficClasses];
   const std::size_t n = hal::canopen::master_traffic(m, classes);
   const hal::BusLoad load = hal::compute_bus_load(lc, std::span<const hal::FrameClass>(classes, n));
   char text[512];
@@ -58,6 +59,7 @@ bool open_drive_bus(const WeldctlConfig& cfg, WeldctlBus& out, char* error, std:
     for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
     sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5);
     sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
+    sc.power_source = cfg.power_source.node != 0;
     out.sim = std::make_unique<hal::sim::SimDriveBus>(sc);
     out.bus = out.sim.get();
     return true;

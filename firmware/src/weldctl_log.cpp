@@ -1,5 +1,6 @@
 #include "weldctl_log.hpp"
 
+#include "arcsym/firmware/arc_sequence.hpp"
 #include "weldctl_bus.hpp"
 
 namespace arcsym::firmware::app {
@@ -33,6 +34,11 @@ void print_log(const LogRecord& r, double dt) {
     case LogKind::path_done:
       std::fprintf(stderr, "weldctl: [%9.3f s] path complete: %u samples, max tip error %.3g m\n",
                    t, r.code, r.value);
+      break;
+    case LogKind::arc:
+      std::fprintf(stderr, "weldctl: [%9.3f s] arc: %s -> %s at sample %u, %.0f A\n", t,
+                   to_string(static_cast<ArcState>(r.b)), to_string(static_cast<ArcState>(r.a)),
+                   r.code, r.value);
       break;
     case LogKind::command_refused:
       std::fprintf(stderr, "weldctl: [%9.3f s] command %u refused in state %s\n", t, r.a,

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "arcsym/hal/canopen/pdo.hpp"
+#include "arcsym/hal/canopen/power_source.hpp"
 
 namespace arcsym::hal::canopen {
 
@@ -57,6 +58,43 @@ struct Builder {
 
 }  // namespace
 
+namespace {
+
+// The heartbeats and SYNC every node of the cell gets: its producer time, its consumer of the
+// master's heartbeat, the SYNC consumer and the cycle period.
+void add_heartbeats_and_sync(Builder& b, const MasterConfig& cfg) {
+  b.write(0x1017, 0, 2, cfg.producer_heartbeat_ms);
+  const std::uint32_t consumer =
+      cfg.master_heartbeat_ms == 0
+          ? 0u
+          : (std::uint32_t{cfg.master_node_id} << 16) | cfg.drive_consumer_heartbeat_ms;
+  b.write(0x1016, 1, 4, consumer);
+  b.write(0x1005, 0, 4, kSyncCobId);
+  b.write(0x1006, 0, 4, static_cast<std::uint32_t>(cfg.cycle_ns / 1000));
+}
+
+void add_identity(Builder& b, SdoCheck device_type) {
+  b.read(0x1000, 0, device_type);
+  b.read(0x1018, 1, SdoCheck::Vendor);
+  b.read(0x1018, 2, SdoCheck::Product);
+  b.read(0x1018, 3, SdoCheck::Revision);
+  b.read(0x1018, 4, SdoCheck::Serial);
+  b.add(SdoOp::ReadString, 0x1008, 0, 0, 0, SdoCheck::Name);
+}
+
+}  // namespace
+
+bool build_power_source_script(const MasterConfig& cfg, SdoScript& out) {
+  out = SdoScript{};
+  if (cfg.power_source_node == 0) return false;
+  Builder b{out};
+  add_identity(b, SdoCheck::DeviceType401);
+  b.write(0x1400, 2, 1, kRpdoTransmissionType);
+  b.write(0x1800, 2, 1, kTpdoTransmissionType);
+  add_heartbeats_and_sync(b, cfg);
+  return b.ok;
+}
+
 bool build_bring_up_script(const MasterConfig& cfg, std::size_t axis, SdoScript& out) {
   out = SdoScript{};
   if (axis >= kAxes) return false;
@@ -66,22 +104,10 @@ bool build_bring_up_script(const MasterConfig& cfg, std::size_t axis, SdoScript&
   std::int8_t ie = 0;
   if (!interpolation_period(cfg.cycle_ns, iv, ie)) return false;
   Builder b{out};
-  b.read(0x1000, 0, SdoCheck::DeviceType);
-  b.read(0x1018, 1, SdoCheck::Vendor);
-  b.read(0x1018, 2, SdoCheck::Product);
-  b.read(0x1018, 3, SdoCheck::Revision);
-  b.read(0x1018, 4, SdoCheck::Serial);
-  b.add(SdoOp::ReadString, 0x1008, 0, 0, 0, SdoCheck::Name);
+  add_identity(b, SdoCheck::DeviceType);
   b.pdo(0x1400, 0x1600, rpdo1_cob_id(id), kRpdoTransmissionType, d.rpdo1);
   b.pdo(0x1800, 0x1A00, tpdo1_cob_id(id), kTpdoTransmissionType, d.tpdo1);
-  b.write(0x1017, 0, 2, cfg.producer_heartbeat_ms);
-  const std::uint32_t consumer =
-      cfg.master_heartbeat_ms == 0
-          ? 0u
-          : (std::uint32_t{cfg.master_node_id} << 16) | cfg.drive_consumer_heartbeat_ms;
-  b.write(0x1016, 1, 4, consumer);
-  b.write(0x1005, 0, 4, kSyncCobId);
-  b.write(0x1006, 0, 4, static_cast<std::uint32_t>(cfg.cycle_ns / 1000));
+  add_heartbeats_and_sync(b, cfg);
   b.write(0x6060, 0, 1, kModeCsp);
   b.read(0x6061, 0, SdoCheck::ModeCsp);
   b.write(0x60C2, 1, 1, iv);
@@ -103,6 +129,15 @@ void describe_step(const SdoStep& s, char* out, std::size_t cap) {
                   s.value);
   else
     std::snprintf(out, cap, "upload 0x%04X:%02X", s.index, s.subindex);
+}
+
+void DriveBringUp::begin_power_source(const MasterConfig& cfg) {
+  identity_ = DriveIdentity{};
+  step_ = 0;
+  started_ = false;
+  node_ = cfg.power_source_node;
+  setup_ = DriveSetup{};
+  if (!build_power_source_script(cfg, script_)) script_.count = 0;
 }
 
 void DriveBringUp::begin(const MasterConfig& cfg, std::size_t axis) {
@@ -130,6 +165,14 @@ bool DriveBringUp::accept(const SdoStep& st, const SdoClient& sdo, char* why, st
       if ((v & 0xFFFF) == kProfileCia402) return true;
       std::snprintf(why, cap,
                     "node %u: device type 0x1000:00 is 0x%08X: profile %u, not a CiA 402 drive",
+                    node_, v, v & 0xFFFF);
+      return false;
+    case SdoCheck::DeviceType401:
+      identity_.device_type = v;
+      if ((v & 0xFFFF) == kProfileCia401) return true;
+      std::snprintf(why, cap,
+                    "node %u: device type 0x1000:00 is 0x%08X: profile %u, not a CiA 401 power "
+                    "source",
                     node_, v, v & 0xFFFF);
       return false;
     case SdoCheck::Vendor:

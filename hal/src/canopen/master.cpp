@@ -19,6 +19,11 @@ bool has_limits(const DriveSetup& d) {
   return d.min_position_counts < d.max_position_counts;
 }
 
+// The axis a fault event names: 0xFF for a node that is no axis (the power source).
+std::uint8_t bus_axis(std::size_t axis) {
+  return axis < kAxes ? static_cast<std::uint8_t>(axis) : std::uint8_t{0xFF};
+}
+
 bool outside_limits(const DriveSetup& d, std::int32_t counts) {
   return has_limits(d) && (counts < d.min_position_counts || counts > d.max_position_counts);
 }
@@ -46,7 +51,10 @@ CanopenMaster::CanopenMaster(FrameTransport& transport, Clock& clock, const Mast
     const char* why = "";
     cia402_pdos(cfg_.drives[i], a.pdos, why);  // validate() reports a bad mapping
   }
-  FrameClass traffic[5];
+  source_.id = cfg_.power_source_node;
+  source_.present = valid_node_id(source_.id) && axis_of_node_[source_.id] < 0;
+  if (source_.present) axis_of_node_[source_.id] = kSourceSlot;
+  FrameClass traffic[kMaxTrafficClasses];
   const std::size_t n = master_traffic(cfg_, traffic);
   load_ = compute_bus_load(bus_load_config(), std::span<const FrameClass>(traffic, n));
 }
@@ -152,6 +160,20 @@ BusStatus CanopenMaster::begin_bring_up() {
     a.sdo.init(id, cfg_.sdo_timeout_ns, cfg_.sdo_attempts);
     a.setup.begin(cfg_, i);
   }
+  {
+    const std::uint8_t id = source_.id;
+    const bool present = source_.present;
+    source_ = Axis{};
+    source_.id = id;
+    source_.present = present;
+    arc_command_ = PowerSourceOutputs{};
+    arc_inputs_ = PowerSourceInputs{};
+    arc_emcy_ = 0;
+    if (present) {
+      source_.sdo.init(id, cfg_.sdo_timeout_ns, cfg_.sdo_attempts);
+      source_.setup.begin_power_source(cfg_);
+    }
+  }
   mode_ = Mode::BringUp;
   phase_ = Phase::Boot;
   phase_start_ns_ = now;
@@ -164,6 +186,7 @@ BusStatus CanopenMaster::begin_bring_up() {
   // the drive keeps its position (absolute encoder) and announces itself with boot-up.
   for (const Axis& a : axes_)
     if (a.present) send(encode_nmt(NmtCommand::ResetNode, a.id));
+  if (source_.present) send(encode_nmt(NmtCommand::ResetNode, source_.id));
   // From now on the master is alive on the bus; the drives start watching once bring-up
   // has written their consumer (0x1016) and they have heard the first heartbeat after it.
   heartbeat_.stop();
@@ -186,11 +209,11 @@ bool CanopenMaster::configure(Axis& a, std::size_t axis, std::int64_t now) {
       a.configured = true;
       return true;
     case DriveBringUp::Progress::Aborted:
-      push_fault({FaultKind::SdoAbort, std::uint8_t(axis), a.id, 0, 0, a.sdo.abort_code(), now});
+      push_fault({FaultKind::SdoAbort, bus_axis(axis), a.id, 0, 0, a.sdo.abort_code(), now});
       config_failure_ = BusStatus::ConfigError;
       return false;
     case DriveBringUp::Progress::TimedOut:
-      push_fault({FaultKind::SdoTimeout, std::uint8_t(axis), a.id, 0, 0,
+      push_fault({FaultKind::SdoTimeout, bus_axis(axis), a.id, 0, 0,
                   (std::uint32_t{a.sdo.index()} << 8) | a.sdo.subindex(), now});
       config_failure_ = BusStatus::Timeout;
       return false;
@@ -223,11 +246,13 @@ BusStatus CanopenMaster::step_bring_up() {
   if (phase_ == Phase::Boot) {
     bool all = true;
     for (const Axis& a : axes_) all = all && (!a.present || a.heartbeat.booted());
+    all = all && (!source_.present || source_.heartbeat.booted());
     // A drive that does not announce boot-up may still be there; SDO 0x1000 decides.
     if (!all && now - phase_start_ns_ < cfg_.boot_wait_ns) return BusStatus::NotReady;
     phase_ = Phase::Configure;
     for (std::size_t i = 0; i < kAxes; ++i)
       if (axes_[i].present && !configure(axes_[i], i, now)) return fail(config_failure_);
+    if (source_.present && !configure(source_, kAxes, now)) return fail(config_failure_);
   }
 
   if (phase_ == Phase::Configure) {
@@ -240,9 +265,16 @@ BusStatus CanopenMaster::step_bring_up() {
       if (!configure(a, i, now)) return fail(config_failure_);
       all_done = all_done && a.configured;
     }
+    if (source_.present) {
+      Frame retry{};
+      if (source_.sdo.poll(now, retry)) send(retry);
+      if (!configure(source_, kAxes, now)) return fail(config_failure_);
+      all_done = all_done && source_.configured;
+    }
     if (!all_done) return BusStatus::NotReady;
     for (const Axis& a : axes_)
       if (a.present) send(encode_nmt(NmtCommand::Start, a.id));
+    if (source_.present) send(encode_nmt(NmtCommand::Start, source_.id));
     phase_ = Phase::Enable;
     next_sync_ns_ = now;
   }
@@ -254,6 +286,11 @@ BusStatus CanopenMaster::step_bring_up() {
         std::snprintf(failure_, sizeof failure_, "node %u: heartbeat lost during bring-up", a.id);
         return fail(BusStatus::Fault);
       }
+    }
+    if (source_.present && source_.heartbeat.lost()) {
+      std::snprintf(failure_, sizeof failure_,
+                    "node %u (power source): heartbeat lost during bring-up", source_.id);
+      return fail(BusStatus::Fault);
     }
     if (now < next_sync_ns_) return BusStatus::NotReady;
     next_sync_ns_ += cfg_.cycle_ns;
@@ -283,6 +320,8 @@ BusStatus CanopenMaster::step_bring_up() {
       a.cw = controlword_toward_enabled(a.state, a.cw);
       all_enabled = all_enabled && enabled && a.heartbeat.seen();
     }
+    // The power source is up once it sends its process data and its heartbeat.
+    if (source_.present) all_enabled = all_enabled && source_.tpdo_seen && source_.heartbeat.seen();
     if (all_enabled) {
       phase_ = Phase::Done;
       mode_ = Mode::Running;
@@ -290,6 +329,9 @@ BusStatus CanopenMaster::step_bring_up() {
         a.fault = false;
         a.emcy.reset();
       }
+      source_.fault = false;
+      source_.emcy.reset();
+      arc_emcy_ = 0;
       fill_feedback();
       return BusStatus::Ok;
     }
@@ -300,6 +342,7 @@ BusStatus CanopenMaster::step_bring_up() {
 
 void CanopenMaster::drain(std::int64_t now) {
   for (Axis& a : axes_) a.fresh = false;
+  source_.fresh = false;
   Frame f{};
   std::size_t i = 0;
   for (; i < cfg_.max_rx_per_call; ++i) {
@@ -334,6 +377,10 @@ void CanopenMaster::handle(const Frame& f, std::int64_t now) {
     ++counters_.rx_ignored;
     return;
   }
+  if (axis == kSourceSlot) {
+    handle_source(f, c.function, now);
+    return;
+  }
   Axis& a = axes_[std::size_t(axis)];
   switch (c.function) {
     case CobFunction::Tpdo1:
@@ -351,6 +398,59 @@ void CanopenMaster::handle(const Frame& f, std::int64_t now) {
     default:
       ++counters_.rx_ignored;
       break;
+  }
+}
+
+void CanopenMaster::handle_source(const Frame& f, CobFunction function, std::int64_t now) {
+  Axis& a = source_;
+  switch (function) {
+    case CobFunction::Tpdo1: {
+      PowerSourceInputs in{};
+      if (decode_power_source_tpdo(f, a.id, in) != DecodeStatus::Ok) {
+        ++counters_.rx_ignored;
+        return;
+      }
+      a.tpdo_seen = true;
+      a.fresh = true;
+      arc_inputs_ = in;
+      return;
+    }
+    case CobFunction::Emcy: {
+      Emcy e{};
+      switch (a.emcy.on_frame(f, e)) {
+        case EmcyRx::Malformed:
+          ++counters_.rx_ignored;
+          return;
+        case EmcyRx::Reset:
+          ++counters_.emcy_received;
+          // The source cleared its error: a new run may start once its fault bit is clear too.
+          if (mode_ == Mode::Running || mode_ == Mode::QuickStop) a.fault = a.heartbeat.lost();
+          return;
+        case EmcyRx::Error:
+          ++counters_.emcy_received;
+          a.fault = true;
+          arc_emcy_ = e.error_code;
+          return;
+      }
+      return;
+    }
+    case CobFunction::Heartbeat: {
+      Heartbeat h{};
+      if (decode_heartbeat(f, h) != DecodeStatus::Ok) {
+        ++counters_.rx_ignored;
+        return;
+      }
+      const bool cycling = mode_ == Mode::Running || mode_ == Mode::QuickStop;
+      if (cycling && h.state != NmtState::Operational) a.fault = true;
+      a.heartbeat.on_heartbeat(h.state, now);
+      return;
+    }
+    case CobFunction::SdoTx:
+      handle_sdo(a, kAxes, f, now);
+      return;
+    default:
+      ++counters_.rx_ignored;
+      return;
   }
 }
 
@@ -436,6 +536,11 @@ void CanopenMaster::check_heartbeats(std::int64_t now) {
     push_fault({FaultKind::HeartbeatLost, std::uint8_t(i), a.id, 0, 0,
                 static_cast<std::uint32_t>(silence / 1000), now});
   }
+  std::int64_t silence = 0;
+  if (source_.present && source_.heartbeat.expired(now, limit, silence)) {
+    source_.fault = true;
+    ++counters_.heartbeat_losses;
+  }
 }
 
 void CanopenMaster::check_drive_faults(std::int64_t now) {
@@ -478,6 +583,12 @@ void CanopenMaster::send_process_data(const JointVector* targets, std::int64_t n
     }
     send(encode_cia402_rpdo(a.pdos, a.id, a.cw, a.target));
   }
+  // The power source does what the controller asked, but nothing while disabled or before
+  // bring-up has finished (the outputs must not switch the arc on as a side effect of enabling).
+  if (source_.present) {
+    const bool live = mode_ == Mode::Running || mode_ == Mode::QuickStop;
+    send(encode_power_source_rpdo(source_.id, live ? arc_command_ : PowerSourceOutputs{}));
+  }
   send(encode_sync());
   send_heartbeat(now);
 }
@@ -500,6 +611,18 @@ void CanopenMaster::fill_feedback() {
     f.fault = a.fault || f.lost || is_fault_state(a.state);
     f.fresh = a.fresh;
     feedback_.any_fault = feedback_.any_fault || f.fault;
+  }
+  ArcFeedback& arc = feedback_.arc;
+  arc = ArcFeedback{};
+  if (source_.present) {
+    arc.present = true;
+    arc.lost = source_.heartbeat.lost();
+    arc.fresh = source_.fresh;
+    arc.established = (arc_inputs_.digital & arc_in::kEstablished) != 0 && !arc.lost;
+    arc.ready = (arc_inputs_.digital & arc_in::kReady) != 0 && !arc.lost;
+    arc.fault = source_.fault || arc.lost || (arc_inputs_.digital & arc_in::kFault) != 0;
+    arc.emcy_code = arc_emcy_;
+    arc.current_a = arc_inputs_.current_a;
   }
   feedback_.cycle = counters_.cycles;
 }

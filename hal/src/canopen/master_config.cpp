@@ -5,6 +5,7 @@
 
 #include "arcsym/hal/canopen/bring_up.hpp"
 #include "arcsym/hal/canopen/pdo.hpp"
+#include "arcsym/hal/canopen/power_source.hpp"
 
 namespace arcsym::hal::canopen {
 namespace {
@@ -34,6 +35,8 @@ bool check_master_config(const MasterConfig& cfg, char* why, std::size_t cap) {
         return bad("two axes share a node id");
     if (cfg.master_heartbeat_ms > 0 && cfg.node_ids[i] == cfg.master_node_id)
       return bad("a drive has the master's node id");
+    if (cfg.power_source_node != 0 && cfg.node_ids[i] == cfg.power_source_node)
+      return bad("the power source has a drive's node id");
     Cia402Pdos p;
     const char* reason = "";
     if (!cia402_pdos(cfg.drives[i], p, reason)) {
@@ -42,6 +45,11 @@ bool check_master_config(const MasterConfig& cfg, char* why, std::size_t cap) {
       return false;
     }
   }
+  if (cfg.power_source_node != 0 && !valid_node_id(cfg.power_source_node))
+    return bad("power source node id outside 1..127");
+  if (cfg.power_source_node != 0 && cfg.master_heartbeat_ms > 0 &&
+      cfg.power_source_node == cfg.master_node_id)
+    return bad("the power source has the master's node id");
   if (cfg.producer_heartbeat_ms == 0 || cfg.consumer_heartbeat_ms <= cfg.producer_heartbeat_ms)
     return bad("consumer heartbeat time must exceed a non-zero producer time");
   if (cfg.master_heartbeat_ms > 0) {
@@ -79,6 +87,11 @@ std::size_t master_traffic(const MasterConfig& cfg, std::span<FrameClass> out) {
   // A heartbeat that is off (period 0) is no traffic, not cyclic traffic.
   if (drive_hb > 0) add({"heartbeat", axes, 1, false, drive_hb});
   if (master_hb > 0) add({"master heartbeat", 1, 1, false, master_hb});
+  if (cfg.power_source_node != 0) {
+    add({"power source RPDO1", 1, kPowerSourcePdoBytes, false, 0});
+    add({"power source TPDO1", 1, kPowerSourcePdoBytes, false, 0});
+    if (drive_hb > 0) add({"power source heartbeat", 1, 1, false, drive_hb});
+  }
   return n;
 }
 

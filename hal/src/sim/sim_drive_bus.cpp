@@ -6,7 +6,7 @@ namespace arcsym::hal::sim {
 
 using canopen::Cia402State;
 
-SimDriveBus::SimDriveBus(const SimConfig& cfg) : cfg_(cfg) {
+SimDriveBus::SimDriveBus(const SimConfig& cfg) : cfg_(cfg), source_(cfg.power_source_model) {
   for (std::size_t i = 0; i < kAxes; ++i) {
     const CountResult c = joint_to_counts(cfg_.joints[i], cfg_.initial_rad[i]);
     axes_[i].counts = c.counts;
@@ -169,6 +169,18 @@ BusStatus SimDriveBus::cycle(const JointVector& targets_rad, CycleFeedback& out)
     f.fresh = !a.silent && !lost_now;
     if (!f.fresh) ++counters_.tpdo_missing;
     out.any_fault = out.any_fault || f.fault;
+  }
+  // The power source acts on its outputs at the SYNC, as on the bus; nothing while disabled.
+  out.arc = ArcFeedback{};
+  if (cfg_.power_source) {
+    const canopen::PowerSourceInputs in =
+        source_.step(disabled_ ? canopen::PowerSourceOutputs{} : arc_command_, now_ns_, true);
+    out.arc.present = true;
+    out.arc.fresh = true;
+    out.arc.established = (in.digital & canopen::arc_in::kEstablished) != 0;
+    out.arc.ready = (in.digital & canopen::arc_in::kReady) != 0;
+    out.arc.fault = (in.digital & canopen::arc_in::kFault) != 0;
+    out.arc.current_a = in.current_a;
   }
   out.cycle = counters_.cycles++;
   return out.any_fault ? BusStatus::Fault : BusStatus::Ok;

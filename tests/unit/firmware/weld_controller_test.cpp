@@ -487,6 +487,7 @@ class FailingTransport final : public hal::DriveBus {
     return drives_.quick_stop();
   }
   hal::BusStatus disable() override { return drives_.disable(); }
+  void set_arc(const hal::ArcCommand& c) override { drives_.set_arc(c); }
   bool next_fault(hal::FaultEvent& out) override { return drives_.next_fault(out); }
   hal::BusCounters counters() const override { return drives_.counters(); }
   int quick_stops = 0;

@@ -175,6 +175,13 @@ int run_check(const CheckArgs& a) {
   current.head<6>() = cfg.home;
   current(6) = 0.0;
   v.begin(current);
+  if (program) {
+    // As weldctl judges it: the torch waits at rest where the arc switches.
+    const std::vector<fw::ArcSegment> arcs = arc_segments(program->plan);
+    char why[160];
+    if (!v.set_arc_segments(arcs.data(), arcs.size(), why, sizeof why))
+      throw std::runtime_error(std::string("arc segments: ") + why);
+  }
   fw::RingSample rs;
   if (pipe) {
     const long steps = std::lround(run.path.period_s / dt);

@@ -62,4 +62,16 @@ void print_timeline(const LoadedProgram& p, double dt, const char* indent) {
     std::printf("%s%s\n", indent, line.c_str());
 }
 
+std::vector<arcsym::firmware::ArcSegment> arc_segments(const ProgramPlan& plan) {
+  std::vector<arcsym::firmware::ArcSegment> out;
+  for (const ArcEvent& e : plan.arc_events) {
+    if (e.kind == ArcEventKind::arc_on)
+      out.push_back(
+          {static_cast<std::uint32_t>(e.sample), static_cast<std::uint32_t>(e.sample), 0.0});
+    else if (!out.empty())
+      out.back().end = static_cast<std::uint32_t>(e.sample + 1);
+  }
+  return out;
+}
+
 }  // namespace weldpath

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "arcsym/firmware/arc_segment.hpp"
 #include "arcsym/firmware/cell.hpp"
 #include "program_plan.hpp"
 
@@ -30,6 +31,10 @@ LoadedProgram load_program(const std::string& file, const PlanContext& context);
 /// The program's moves and arc events for summary.json: [{"move", "seam", "from_s", "to_s"}],
 /// [{"event": "arc_on", "seam", "t_s", "sample"}].
 nlohmann::json program_json(const LoadedProgram& p, double dt);
+
+/// The plan's arc segments as weldctl takes them (PATH_ARC): each weld from its arc_on sample
+/// through its arc_off sample (the seam's end point, welded too), at weldctl's wire feed.
+std::vector<arcsym::firmware::ArcSegment> arc_segments(const ProgramPlan& plan);
 
 /// What the plan does at sample k, e.g. "weld, branch saddle" (the last move that holds it).
 std::string describe_sample(const LoadedProgram& p, std::size_t k);

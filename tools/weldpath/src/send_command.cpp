@@ -138,10 +138,22 @@ class Session {
 /// Streams the samples within the server's credit; START once the whole path is validated or
 /// the ring is full. Returns false when the path is rejected before the run.
 bool stream_samples(IntakeClient& c, Session& s, const std::vector<PathPoint>& samples, double dt,
-                    std::uint32_t token) {
+                    std::uint32_t token,
+                    const std::vector<arcsym::firmware::ArcSegment>& arcs = {}) {
   const auto n = static_cast<std::uint32_t>(samples.size());
   c.send(MsgType::path_begin, proto::PathBegin{n, dt});
   if (!s.answer(10000)) return false;
+  if (!arcs.empty()) {
+    if (arcs.size() > arcsym::firmware::kMaxArcSegments)
+      throw std::runtime_error("the program has " + std::to_string(arcs.size()) +
+                               " arc segments; weldctl takes at most " +
+                               std::to_string(arcsym::firmware::kMaxArcSegments));
+    proto::PathArc m;
+    m.count = static_cast<std::uint16_t>(arcs.size());
+    std::copy(arcs.begin(), arcs.end(), m.segments.begin());
+    c.send(MsgType::path_arc, m);
+    if (!s.answer(10000)) return false;
+  }
   std::uint32_t sent = 0;
   bool started = false;
   auto start = [&] {
@@ -256,7 +268,7 @@ int run_send(const SendArgs& a) {
     if (!a.quiet)
       std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),
                    lp.plan.samples.size(), hello.cycle_s * 1e3);
-    running = stream_samples(c, s, lp.plan.samples, hello.cycle_s, token);
+    running = stream_samples(c, s, lp.plan.samples, hello.cycle_s, token, arc_segments(lp.plan));
   } else {
     const Timing timing = file_timing(a.speed, a.ramp_s);
     const LoadedPath lp = load_path_file(a.path, hello.cycle_s, timing);

@@ -27,20 +27,23 @@ const char* to_string(ControllerState s);
 /// Why the last run ended (or none yet).
 enum class StopReason : std::uint8_t {
   none,
-  path_complete,       ///< normal end: holding the last pose
-  operator_stop,       ///< STOP from a client
-  joint_limit,         ///< a target would come within the margin of a joint limit
-  velocity_limit,      ///< a joint rate beyond its limit
-  acceleration_limit,  ///< a joint acceleration beyond its limit
-  following_error,     ///< feedback too far from the command
-  drive_fault,         ///< a drive reported a fault (EMCY or statusword)
-  heartbeat_lost,      ///< a drive stopped answering
-  singularity,         ///< the core's conditioning fell below the floor
-  path_underrun,       ///< the path ring ran dry while the path was not finished
-  bad_sample,          ///< a non-finite sample reached the cycle
-  bus_error,           ///< the transport failed
-  host_lost,           ///< the client streaming the path went before its end (intake's stop)
-  shutdown,            ///< weldctl was told to exit (SIGTERM, SIGINT) during a run
+  path_complete,        ///< normal end: holding the last pose
+  operator_stop,        ///< STOP from a client
+  joint_limit,          ///< a target would come within the margin of a joint limit
+  velocity_limit,       ///< a joint rate beyond its limit
+  acceleration_limit,   ///< a joint acceleration beyond its limit
+  following_error,      ///< feedback too far from the command
+  drive_fault,          ///< a drive reported a fault (EMCY or statusword)
+  heartbeat_lost,       ///< a drive stopped answering
+  singularity,          ///< the core's conditioning fell below the floor
+  path_underrun,        ///< the path ring ran dry while the path was not finished
+  bad_sample,           ///< a non-finite sample reached the cycle
+  bus_error,            ///< the transport failed
+  host_lost,            ///< the client streaming the path went before its end (intake's stop)
+  shutdown,             ///< weldctl was told to exit (SIGTERM, SIGINT) during a run
+  arc_not_established,  ///< the power source reported no arc within the ignition timeout
+  arc_lost,             ///< the arc went out while welding
+  arc_fault,            ///< the power source faulted or stopped answering
 };
 
 /// The reason's name ("joint limit"), a static string.
@@ -84,6 +87,10 @@ struct ControllerStatus {
   std::uint64_t heap_allocations = 0;  ///< since the cycle started (must stay 0)
   std::uint64_t ring_underruns = 0;    ///< cycles that found the path ring empty while a path ran
   std::uint32_t last_token = 0;        ///< token of the last command the cycle took
+  std::uint8_t arc_state = 0;          ///< the arc's sequence (ArcState)
+  double arc_current_a = 0.0;          ///< welding current the power source reported [A]
+  std::uint32_t arc_hold_cycles = 0;   ///< cycles the current / last run waited for the arc
+  std::uint32_t arcs_established = 0;  ///< arcs struck in the current / last run
 };
 
 /// Single writer (the cycle), many readers; a reader retries while a write is in progress.

@@ -164,6 +164,7 @@ class IntakeServer {
   void on_hello(Client& c, const protocol::FrameHeader& h, const std::uint8_t* p);
   void on_path_begin(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);
   bool on_path_samples(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);
+  void on_path_arc(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);
   void on_pipe_bride(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);
   bool on_path_end(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);
   void on_start(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);

@@ -24,6 +24,9 @@ enum class LogKind : std::uint8_t {
   path_started,     ///< code = path length
   path_done,        ///< code = samples executed, value = max tip error [m]
   command_refused,  ///< a = command, b = state it came in
+  /// the arc's sequence changed: a = new ArcState, b = old one, code = path index, value =
+  /// the welding current the source reported [A]
+  arc,
 };
 
 /// Where a run was when a record was made (stop records say whether it was the approach).

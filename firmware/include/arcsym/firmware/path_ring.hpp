@@ -16,9 +16,11 @@ namespace arcsym::firmware {
 /// One cycle's worth of path: the desired frame and twist (robot base frame) and the index of
 /// the sample in its path (for progress and telemetry).
 struct RingSample {
-  PathSample sample;        ///< the desired frame and twist (robot base frame)
-  std::uint32_t index = 0;  ///< index of the sample in its path
-  bool last = false;        ///< the path's final sample: after it the robot holds position
+  PathSample sample;             ///< the desired frame and twist (robot base frame)
+  std::uint32_t index = 0;       ///< index of the sample in its path
+  bool last = false;             ///< the path's final sample: after it the robot holds position
+  bool arc = false;              ///< the sample lies on an arc segment: the arc burns along it
+  float wire_feed_m_min = 0.0F;  ///< the segment's wire-feed set point [m/min] (0: default)
 };
 
 /// The ring of path samples between the intake and the cycle: a full ring is the intake's flow

@@ -7,15 +7,23 @@
 /// handed out as the RingSample the cycle will execute; the first that fails ends the path with
 /// a one-line reason naming the sample.
 ///
+/// Arc segments (set_arc_segments, before the first sample): the samples [first, end) of each
+/// want the arc. Where a sample switches the arc on or off the cycle waits for the power source
+/// with the torch at rest, so the rehearsal zeroes the commanded rate there as the cycle does,
+/// and refuses a switch at a sample the torch reaches at a speed it could not stop from within
+/// one cycle (a joint rate above its acceleration limit times the cycle).
+///
 /// Incremental by design: the state lives in the object, so a streamed path longer than the
 /// ring is validated sample by sample as it arrives. No heap, no exceptions; each call does a
 /// bounded amount of work (the start-configuration solve is the largest: <= 1000 iterations).
 /// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "arcsym/firmware/arc_segment.hpp"
 #include "arcsym/firmware/path_ring.hpp"
 #include "arcsym/firmware/path_step.hpp"
 #include "arcsym/firmware/supervisor.hpp"
@@ -42,9 +50,10 @@ enum class PathFault : std::uint8_t {
   joint_limit,         ///< the dry run comes within the margin of a joint limit
   velocity_limit,
   acceleration_limit,
-  singularity,     ///< conditioning below supervision.min_rcond
-  tracking_error,  ///< the core cannot follow: tip or axis error beyond the tolerance
-  empty,           ///< a path without samples
+  singularity,       ///< conditioning below supervision.min_rcond
+  tracking_error,    ///< the core cannot follow: tip or axis error beyond the tolerance
+  empty,             ///< a path without samples
+  arc_while_moving,  ///< the arc switches at a sample the torch does not reach at rest
 };
 
 /// The fault's name, a static string.
@@ -90,6 +99,12 @@ class PathValidator {
 
   /// A new path, to start from the commanded joints `current` (theta(6): virtual joint).
   void begin(const Vec7& current);
+  /// The path's arc segments, in order, before its first sample. False (nothing set) for more
+  /// than kMaxArcSegments, a segment that is empty, overlaps or precedes the one before, a set
+  /// point outside [0, 30] m/min, or samples already pushed; `why` says which.
+  bool set_arc_segments(const ArcSegment* segments, std::size_t count, char* why, std::size_t cap);
+  /// Arc segments of the current path.
+  std::size_t arc_segments() const { return arc_count_; }
 
   /// A five-DOF sample in the part frame. Its twist needs its successor, so what comes out is
   /// the previous sample, completed and validated: returns true when `out` holds one.
@@ -169,9 +184,13 @@ class PathValidator {
   Vec3 last_p_ = Vec3::Zero();  ///< previous input sample (jump checks)
   Vec3 last_q_ = Vec3::UnitZ();
   bool have_last_ = false;
-  Vec3 x_hint_ = Vec3::UnitX();  ///< previous frame's x axis (parallel transport)
-  std::uint32_t inputs_ = 0;     ///< samples received
-  CommandedMotion motion_;       ///< dry run state, as WeldController keeps it
+  Vec3 x_hint_ = Vec3::UnitX();                    ///< previous frame's x axis (parallel transport)
+  std::uint32_t inputs_ = 0;                       ///< samples received
+  CommandedMotion motion_;                         ///< dry run state, as WeldController keeps it
+  std::array<ArcSegment, kMaxArcSegments> arc_{};  ///< the path's arc segments
+  std::size_t arc_count_ = 0;
+  std::size_t arc_next_ = 0;  ///< first segment not yet behind the dry run
+  bool arc_on_ = false;       ///< the previous sample wanted the arc
   ValidationFigures figures_;
   PathFault fault_ = PathFault::none;
   std::uint32_t fault_index_ = 0;

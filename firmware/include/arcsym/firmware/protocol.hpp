@@ -44,6 +44,7 @@ enum class MsgType : std::uint8_t {
   reset_fault = 0x0A,
   auth_hello = 0x0B,  ///< authentication (protocol_auth.hpp): the client's nonce
   auth_proof = 0x0C,  ///< the client's proof of the key
+  path_arc = 0x0D,    ///< the arc segments of the sampled path begun
   // server -> client
   hello_ack = 0x81,
   ack = 0x82,

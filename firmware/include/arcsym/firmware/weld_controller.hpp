@@ -6,6 +6,13 @@
 ///                                       any state -> fault (quick stop) on a drive fault;
 ///                                       fault is final: weldctl is restarted to leave it
 ///
+/// The arc (ArcSequence, the welding power source): samples on an arc segment want the arc.
+/// Where the path switches the arc on or off the torch waits at that sample (its commanded rate
+/// zero, as the intake's validator rehearsed it) until the sequence lets it go on: the arc
+/// established at a segment's start, the burn-back over at its end. Every stop ends the arc
+/// first (burn-back, post-flow); an arc that does not strike, goes out or whose source faults
+/// stops the run (a controlled stop: the drives are fine).
+///
 /// Every command is supervised before it is published, the approach's as the path's: a joint
 /// band, velocity or acceleration violation stops the run (a controlled stop) with its reason.
 ///
@@ -16,6 +23,7 @@
 /// construction may allocate (it copies the configuration).
 #pragma once
 
+#include "arcsym/firmware/arc_sequence.hpp"
 #include "arcsym/firmware/command_mailbox.hpp"
 #include "arcsym/firmware/controller_status.hpp"
 #include "arcsym/firmware/log_ring.hpp"
@@ -30,6 +38,7 @@ namespace arcsym::firmware {
 struct TickOutput {
   hal::JointVector targets{};  ///< joint targets for the drives [rad]
   bool quick_stop = false;     ///< tell every drive to quick-stop (once, on entering fault)
+  hal::ArcCommand arc{};       ///< for the welding power source
 };
 
 /// Cycles of the joint-space move to a path's start from `from` to `to`: a cosine profile whose
@@ -72,6 +81,8 @@ class WeldController {
   void step_running();
   void step_approach();
   void step_path();
+  void step_arc(const hal::ArcFeedback& fb);
+  void end_arc();
   TickOutput output(bool quick_stop) const;
 
   WeldctlConfig cfg_;
@@ -89,6 +100,13 @@ class WeldController {
   std::uint32_t approach_steps_ = 0;
   std::uint32_t approach_k_ = 0;
   std::uint64_t cycle_ = 0;
+
+  ArcSequence arc_;
+  ArcStep arc_step_{};       ///< this cycle's step of the arc sequence
+  bool arc_wanted_ = false;  ///< the last sample taken or held lies on an arc segment
+  float wire_feed_ = 0.0F;   ///< its set point [m/min]
+  bool have_held_ = false;   ///< a sample waits for the arc (held_)
+  RingSample held_{};
 };
 
 }  // namespace arcsym::firmware

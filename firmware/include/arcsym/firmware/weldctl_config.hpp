@@ -43,6 +43,17 @@ struct BusSettings {
   std::uint16_t heartbeat_timeout_ms = 60;  ///< silence after which a drive is declared lost [ms]
 };
 
+/// The welding power source on the bus ([power_source] in weldctl.toml) and the timing of the
+/// arc around a seam: gas before the arc, the wait for it, the wire's burn-back and the gas after.
+struct PowerSourceSettings {
+  std::uint8_t node = 0;            ///< CANopen node id; 0: no power source (arcs are dry runs)
+  double preflow_s = 0.3;           ///< gas on before the arc is struck [s]
+  double ignition_timeout_s = 1.0;  ///< strike to "arc established", else a stop [s]
+  double burnback_s = 0.08;         ///< wire stopped, arc still on, at every arc end [s]
+  double postflow_s = 0.5;          ///< gas on after the arc [s]
+  double wire_feed_m_min = 8.0;     ///< set point of an arc segment that names none [m/min]
+};
+
 /// Client slots the intake has (server.max_clients may use fewer).
 inline constexpr std::uint32_t kMaxIntakeClients = 16;
 
@@ -64,6 +75,7 @@ struct WeldctlConfig {
   ControllerConfig controller;    ///< model, limits, strategy, gains, dt (= cycle period)
   SupervisionLimits supervision;  ///< the supervisor's bounds
   BusSettings bus;                ///< the drive bus
+  PowerSourceSettings power_source;          ///< the arc's power source and timing
   std::string listen_address = "127.0.0.1";  ///< address the path intake listens on
   std::uint16_t listen_port = 5555;          ///< TCP port of the path intake
   std::string key_file;            ///< [server] key_file, resolved from weldctl.toml's directory

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 
+#include "arcsym/hal/arc_io.hpp"
 #include "arcsym/hal/canopen/cia402.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
 
@@ -53,7 +54,8 @@ struct AxisFeedback {
 struct CycleFeedback {
   std::array<AxisFeedback, kAxes> axes{};  ///< per axis, joint 1 first
   std::uint64_t cycle = 0;                 ///< cycles since bring-up
-  bool any_fault = false;                  ///< an axis is faulted or lost
+  bool any_fault = false;                  ///< an axis is faulted or lost (the power source not)
+  ArcFeedback arc{};                       ///< the welding power source (present: false if none)
 };
 
 /// What kind of fault a FaultEvent records.
@@ -114,6 +116,9 @@ class DriveBus {
   virtual BusStatus quick_stop() = 0;
   /// Shutdown (0x06) to every drive: power stage off, drives back to Ready to Switch On.
   virtual BusStatus disable() = 0;
+  /// What the welding power source is to do, sent with every cycle from the next one on (all
+  /// off until the first call, and while disabled). Ignored by a bus without a power source.
+  virtual void set_arc(const ArcCommand& c) = 0;
   /// Pop the oldest queued fault; false when none is pending.
   virtual bool next_fault(FaultEvent& out) = 0;
   /// Frame and fault counters since the bus was made.

@@ -53,6 +53,7 @@ enum class SdoOp : std::uint8_t { Read, Write, ReadString };
 enum class SdoCheck : std::uint8_t {
   None,
   DeviceType,
+  DeviceType401,
   Vendor,
   Product,
   Revision,
@@ -86,6 +87,11 @@ bool interpolation_period(std::int64_t period_ns, std::uint8_t& value, std::int8
 /// more than eight entries, a cycle 0x60C2 cannot express); validate the config first.
 bool build_bring_up_script(const MasterConfig& cfg, std::size_t axis, SdoScript& out);
 
+/// The script for the welding power source (power_source.hpp): device type (profile 401),
+/// identity and name as a drive's, both PDOs synchronous (transmission type 1; the mapping is
+/// the device's own), its heartbeat, its consumer of the master's heartbeat, SYNC and cycle.
+/// False without a power source in cfg.
+bool build_power_source_script(const MasterConfig& cfg, SdoScript& out);
 /// "upload 0x1018:01" / "download 0x1600:01 = 0x60400010".
 void describe_step(const SdoStep& s, char* out, std::size_t cap);
 
@@ -117,6 +123,8 @@ class DriveBringUp {
 
   /// Starts the script of `axis` under `cfg` (builds it; no frame is sent yet).
   void begin(const MasterConfig& cfg, std::size_t axis);
+  /// Starts the power source's script under `cfg` (build_power_source_script).
+  void begin_power_source(const MasterConfig& cfg);
   /// Moves on after the client finished a transfer and starts the next one.
   Progress advance(SdoClient& sdo, std::int64_t now, Frame& out, char* why, std::size_t cap);
 

@@ -25,6 +25,10 @@
 /// quick_stop_on_fault is set. Targets the master picks itself (quick stop, disable) hold the
 /// drive's reported position clamped to its software limits, so no TPDO, however corrupt, makes
 /// the master command a drive beyond them.
+/// The welding power source, when configured, is one more node of the same bring-up (its own
+/// short script, build_power_source_script) and of every cycle (its RPDO1 before the SYNC, its
+/// TPDO1 after); its EMCY, heartbeat loss or fault bit are reported in CycleFeedback::arc and
+/// quick-stop no drive: the controller decides what a lost arc means.
 /// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
@@ -39,6 +43,7 @@
 #include "arcsym/hal/canopen/master_config.hpp"
 #include "arcsym/hal/canopen/nmt.hpp"
 #include "arcsym/hal/canopen/pdo.hpp"
+#include "arcsym/hal/canopen/power_source.hpp"
 #include "arcsym/hal/canopen/sdo_client.hpp"
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/drive_bus.hpp"
@@ -61,6 +66,7 @@ class CanopenMaster final : public DriveBus {
   BusStatus cycle(const JointVector& targets_rad, CycleFeedback& out) override;
   BusStatus quick_stop() override;
   BusStatus disable() override;
+  void set_arc(const ArcCommand& c) override { arc_command_ = power_source_outputs(c); }
   bool next_fault(FaultEvent& out) override;
   /// Frame and fault counters since construction.
   BusCounters counters() const override;
@@ -114,6 +120,7 @@ class CanopenMaster final : public DriveBus {
   void drain(std::int64_t now);
   void handle(const Frame& f, std::int64_t now);
   void handle_tpdo(Axis& a, const Frame& f);
+  void handle_source(const Frame& f, CobFunction function, std::int64_t now);
   void handle_emcy(Axis& a, std::size_t axis, const Frame& f, std::int64_t now);
   void handle_heartbeat(Axis& a, std::size_t axis, const Frame& f, std::int64_t now);
   void handle_sdo(Axis& a, std::size_t axis, const Frame& f, std::int64_t now);
@@ -135,6 +142,13 @@ class CanopenMaster final : public DriveBus {
   BusLoad load_{};
   std::array<Axis, kAxes> axes_{};
   std::array<std::int8_t, kMaxNodeId + 1> axis_of_node_{};
+  // The power source: brought up like a drive (its own SDO client, heartbeat and EMCY
+  // consumers), its faults kept here rather than queued as a drive's.
+  static constexpr std::int8_t kSourceSlot = static_cast<std::int8_t>(kAxes);
+  Axis source_{};
+  PowerSourceOutputs arc_command_{};
+  PowerSourceInputs arc_inputs_{};
+  std::uint16_t arc_emcy_ = 0;
   HeartbeatProducer heartbeat_;
   Mode mode_ = Mode::Idle;
   Phase phase_ = Phase::Boot;

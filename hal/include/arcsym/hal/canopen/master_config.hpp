@@ -54,6 +54,10 @@ struct MasterConfig {
   std::size_t max_rx_per_call = 64;       ///< frames cycle() drains at most per call
   /// Per axis: what bring-up writes into the drive and what the cycle's PDOs carry.
   std::array<DriveSetup, kAxes> drives{};
+  /// Node id of the welding power source (power_source.hpp), 0: none on this bus. Brought up
+  /// and cycled with the drives (its heartbeat, SYNC and PDOs configured the same way); its
+  /// faults are reported in CycleFeedback::arc, not queued as drive faults.
+  std::uint8_t power_source_node = 0;
 };
 
 /// Checks everything but the bus load: node ids, encoders, heartbeat times, each drive's PDO
@@ -61,8 +65,10 @@ struct MasterConfig {
 bool check_master_config(const MasterConfig& cfg, char* why, std::size_t cap);
 
 /// The bus traffic of this configuration: RPDO1 and TPDO1 per axis at the longest configured
-/// mapping, SYNC, the drives' heartbeats and the master's own. Writes at most out.size()
-/// classes and returns how many.
+/// mapping, SYNC, the drives' heartbeats and the master's own, and the power source's PDOs and
+/// heartbeat when there is one. Writes at most out.size()
+/// classes (kMaxTrafficClasses cover every configuration) and returns how many.
+inline constexpr std::size_t kMaxTrafficClasses = 8;
 std::size_t master_traffic(const MasterConfig& cfg, std::span<FrameClass> out);
 
 /// The bus load configuration of cfg (bit rate, cycle, kind, the 70 % limit).

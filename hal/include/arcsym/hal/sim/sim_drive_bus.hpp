@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "arcsym/hal/drive_bus.hpp"
+#include "arcsym/hal/sim/sim_power_source.hpp"
 
 namespace arcsym::hal::sim {
 
@@ -30,8 +31,10 @@ struct SimConfig {
   JointVector max_velocity_rad_s = {2.0, 2.0, 2.0, 4.0, 4.0, 4.0};
   /// silence after which a heartbeat loss is reported [ms]
   std::uint16_t consumer_heartbeat_ms = 60;
-  bool quick_stop_on_fault = true;    ///< quick-stop every axis on a fault
-  std::uint32_t bring_up_cycles = 5;  ///< simulated cycles bring_up() takes
+  bool quick_stop_on_fault = true;        ///< quick-stop every axis on a fault
+  std::uint32_t bring_up_cycles = 5;      ///< simulated cycles bring_up() takes
+  bool power_source = false;              ///< a welding power source on the bus (SimPowerSource)
+  PowerSourceModel power_source_model{};  ///< how it behaves
 };
 
 /// Six simulated drives behind the DriveBus interface: no CAN, simulated time advancing one period
@@ -48,6 +51,12 @@ class SimDriveBus final : public DriveBus {
   BusStatus disable() override;
   bool next_fault(FaultEvent& out) override;
   BusCounters counters() const override { return counters_; }
+  void set_arc(const ArcCommand& c) override { arc_command_ = canopen::power_source_outputs(c); }
+
+  /// The simulated power source, for fault injection (inject_no_ignition, lose_arc, ...).
+  SimPowerSource& power_source() { return source_; }
+  /// What the power source was last told (its outputs as they would be on the bus).
+  const canopen::PowerSourceOutputs& arc_outputs() const { return arc_command_; }
 
   /// Fault injection.
   void inject_fault(std::size_t axis, std::uint16_t emcy_code, std::uint8_t error_register);
@@ -93,6 +102,8 @@ class SimDriveBus final : public DriveBus {
 
   SimConfig cfg_;
   std::array<Axis, kAxes> axes_{};
+  SimPowerSource source_;
+  canopen::PowerSourceOutputs arc_command_{};
   bool up_ = false;
   bool stopping_ = false;
   bool disabled_ = false;
