@@ -309,6 +309,10 @@ std::size_t encode(const StatusMessage& m, std::uint8_t* out, std::size_t cap) {
   w.u32(m.validated);
   w.u32(m.credit);
   w.u32(m.token);
+  w.u8(s.arc_state);
+  w.f64(s.arc_current_a);
+  w.u32(s.arcs_established);
+  w.u32(s.arc_hold_cycles);
   return finish(w);
 }
 
@@ -343,10 +347,14 @@ bool decode(const std::uint8_t* p, std::size_t n, StatusMessage& m) {
   m.validated = r.u32();
   m.credit = r.u32();
   m.token = r.u32();
+  s.arc_state = r.u8();
+  s.arc_current_a = r.f64();
+  s.arcs_established = r.u32();
+  s.arc_hold_cycles = r.u32();
   // Enumerations out of range mean a peer of another build: refuse rather than misreport.
   if (state > static_cast<std::uint8_t>(ControllerState::fault) ||
       stop > static_cast<std::uint8_t>(StopReason::arc_fault) ||
-      intake > static_cast<std::uint8_t>(IntakeState::rejected))
+      intake > static_cast<std::uint8_t>(IntakeState::rejected) || s.arc_state > 5)
     return false;
   s.state = static_cast<ControllerState>(state);
   s.last_stop = static_cast<StopReason>(stop);

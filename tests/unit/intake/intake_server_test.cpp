@@ -210,6 +210,63 @@ TEST_F(FiveDofIntakeTest, NaNSampleIsRejectedNamingItAndNothingStarts) {
   EXPECT_EQ(ring.size(), 0u);  // the rejected path's samples are gone
 }
 
+TEST_F(FiveDofIntakeTest, ArcSegmentsMarkTheirSamplesForTheCycle) {
+  auto c = hello();
+  c->send(MsgType::path_begin, PathBegin{300, kDt});
+  Ack a;
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  PathArc arc;
+  arc.count = 2;
+  arc.segments[0] = {10, 100, 0.0};
+  arc.segments[1] = {150, 299, 9.5};
+  c->send(MsgType::path_arc, arc);
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  send_samples(*c, 300, [](int, WireSample&) {});
+  for (int b = 0; b < 4; ++b) ASSERT_TRUE(c->expect(MsgType::ack, a));
+  c->send_u32(MsgType::path_end, 300);
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  ASSERT_EQ(ring.size(), 300u);
+  RingSample rs;
+  for (std::uint32_t k = 0; k < 300; ++k) {
+    ASSERT_TRUE(ring.pop(rs));
+    const bool in_arc = (k >= 10 && k < 100) || (k >= 150 && k < 299);
+    EXPECT_EQ(rs.arc, in_arc) << "sample " << k;
+    EXPECT_EQ(rs.wire_feed_m_min, k >= 150 && k < 299 ? 9.5F : 0.0F) << "sample " << k;
+  }
+}
+
+TEST_F(FiveDofIntakeTest, ArcSegmentsOutOfPlaceAreRefused) {
+  auto c = hello();
+  PathArc arc;
+  arc.count = 1;
+  arc.segments[0] = {10, 100, 0.0};
+  c->send(MsgType::path_arc, arc);  // no path begun
+  EXPECT_NE(error_text(*c, ErrorCode::protocol_order).find("between PATH_BEGIN"),
+            std::string::npos);
+  c->send(MsgType::path_begin, PathBegin{300, kDt});
+  Ack a;
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  arc.segments[0] = {10, 301, 0.0};
+  c->send(MsgType::path_arc, arc);
+  std::string why = error_text(*c, ErrorCode::bad_payload);
+  EXPECT_NE(why.find("ends at sample 301, beyond the path's 300"), std::string::npos) << why;
+  arc.count = 2;
+  arc.segments[0] = {10, 100, 0.0};
+  arc.segments[1] = {50, 200, 0.0};
+  c->send(MsgType::path_arc, arc);
+  why = error_text(*c, ErrorCode::bad_payload);
+  EXPECT_NE(why.find("overlaps"), std::string::npos) << why;
+  c->send_payload(MsgType::path_arc, nullptr, 0);
+  why = error_text(*c, ErrorCode::bad_payload);
+  EXPECT_NE(why.find("PATH_ARC: bad payload"), std::string::npos) << why;
+  send_samples(*c, 80, [](int, WireSample&) {});
+  ASSERT_TRUE(c->expect(MsgType::ack, a));
+  arc.count = 1;
+  c->send(MsgType::path_arc, arc);  // after the first samples
+  why = error_text(*c, ErrorCode::protocol_order);
+  EXPECT_NE(why.find("and the first PATH_SAMPLES"), std::string::npos) << why;
+}
+
 TEST_F(FiveDofIntakeTest, JumpIsRejected) {
   auto c = hello();
   c->send(MsgType::path_begin, PathBegin{0, kDt});

@@ -85,9 +85,13 @@ TEST(ProtocolMessages, StatusRoundTripsAndRefusesUnknownStates) {
   m.intake = IntakeState::streaming;
   m.credit = 99;
   m.token = 0xDEADBEEF;
+  m.status.arc_state = 3;  // welding
+  m.status.arc_current_a = 190.0;
+  m.status.arcs_established = 2;
+  m.status.arc_hold_cycles = 150;
   std::uint8_t buf[kMaxPayload];
   const std::size_t n = encode(m, buf, sizeof buf);
-  ASSERT_EQ(n, 266u);  // the layout documented in protocol_messages.hpp
+  ASSERT_EQ(n, 283u);  // the layout documented in protocol_messages.hpp
   StatusMessage back;
   ASSERT_TRUE(decode(buf, n, back));
   EXPECT_EQ(back.status.state, ControllerState::running);
@@ -98,6 +102,13 @@ TEST(ProtocolMessages, StatusRoundTripsAndRefusesUnknownStates) {
   EXPECT_EQ(back.status.stats.latency_max_ns, 77000u);
   EXPECT_EQ(back.intake, IntakeState::streaming);
   EXPECT_EQ(back.token, 0xDEADBEEF);
+  EXPECT_EQ(back.status.arc_state, 3);
+  EXPECT_EQ(back.status.arc_current_a, 190.0);
+  EXPECT_EQ(back.status.arcs_established, 2u);
+  EXPECT_EQ(back.status.arc_hold_cycles, 150u);
+  // An arc state this build does not know is another build's peer: refused.
+  buf[266] = 6;
+  EXPECT_FALSE(decode(buf, n, back));
   buf[0] = 42;  // no such state
   EXPECT_FALSE(decode(buf, n, back));
 }

@@ -64,6 +64,12 @@ void print_run_end(const fw::protocol::StatusMessage& m) {
               fw::to_string(s.last_stop), s.path_index, s.path_length, fw::to_string(s.state));
   fault_line(s);
   std::printf("  max tip error %.3g m\n", s.max_position_error_m);
+  const bool arc_stop = s.last_stop == fw::StopReason::arc_not_established ||
+                        s.last_stop == fw::StopReason::arc_lost ||
+                        s.last_stop == fw::StopReason::arc_fault;
+  if (s.arcs_established > 0 || s.arc_hold_cycles > 0 || arc_stop)
+    std::printf("  arc: %u established; the torch waited %u cycles for the power source\n",
+                s.arcs_established, s.arc_hold_cycles);
   row("limit margins [deg]", s.margin);
   cycle_line(s);
 }

@@ -33,7 +33,9 @@
 ///                    u64 overruns, u32 latency p50/p99/max ns, u32 compute p50/max ns,
 ///                    u64 heap_allocations, u64 ring_underruns, u32 last_token,
 ///                    u8 intake state, u32 validated, u32 credit, u32 token (the client's START
-///                    token of the current or last run); 266 bytes
+///                    token of the current or last run), u8 arc state (ArcState), f64 welding
+///                    current [A], u32 arcs established, u32 cycles waited for the arc;
+///                    283 bytes
 /// Real time: nothing here allocates or throws, and every call is bounded.
 #pragma once
 
