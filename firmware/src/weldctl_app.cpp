@@ -207,8 +207,8 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   }
   std::thread watcher;
   if (opts.exit_after_run) {
-    // Ends weldctl half a second after a run ends (or the controller faults), so the drives'
-    // final positions are read.
+    // Ends weldctl half a second after a run ends and its arc is off (the post-flow over), or
+    // the controller faults, so the drives' final positions are read.
     watcher = std::thread([&] {
       bool ran = false;
       ControllerStatus s;
@@ -218,7 +218,9 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
         if (s.state == ControllerState::running || s.state == ControllerState::stopping) ran = true;
         // A fault ends it too when no run came first: fault is terminal until a restart, so
         // the run it waits for can never come.
-        if ((ran && s.state == ControllerState::idle) || s.state == ControllerState::fault) {
+        const bool arc_off = static_cast<ArcState>(s.arc_state) == ArcState::off;
+        if ((ran && s.state == ControllerState::idle && arc_off) ||
+            s.state == ControllerState::fault) {
           std::this_thread::sleep_for(std::chrono::milliseconds(500));
           quit.store(true);
         }
@@ -320,8 +322,10 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     // (1 s with the defaults); a stalled cycle does not keep weldctl alive for ever.
     for (int i = 0; i < 2000 && !cycle_done.load(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      // At rest, and the arc's post-flow over: weldctl does not cut the gas short.
       if (board->read(now_st) && now_st.state != ControllerState::running &&
-          now_st.state != ControllerState::stopping)
+          now_st.state != ControllerState::stopping &&
+          static_cast<ArcState>(now_st.arc_state) == ArcState::off)
         break;
     }
   }
