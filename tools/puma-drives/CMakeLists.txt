@@ -1,8 +1,10 @@
-# puma-drives: the drive emulator. The node logic is a library of its own so that the unit
-# tests run the CANopen master against it over the in-process bus; main.cpp is the socket loop.
+# puma-drives: the drive emulator (and the welding power source beside the drives). The node
+# logic is a library of its own so that the unit tests run the CANopen master against it over
+# the in-process bus; main.cpp is the socket loop.
 find_package(CLI11 REQUIRED)
 
-add_library(puma_drives_core STATIC src/object_dictionary.cpp src/drive_node.cpp src/drive_set.cpp)
+add_library(puma_drives_core STATIC src/object_dictionary.cpp src/node_services.cpp
+            src/drive_node.cpp src/power_source_node.cpp src/drive_set.cpp)
 target_include_directories(puma_drives_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(puma_drives_core PUBLIC arcsym_hal arcsym_firmware PRIVATE arcsym_warnings)
 

@@ -7,6 +7,7 @@ add_executable(hal_unit_tests
   joint_encoder_test.cpp
   bus_load_test.cpp
   drive_node_test.cpp
+  power_source_node_test.cpp
   drive_dictionary_test.cpp
   eds_test.cpp
   sim_drive_bus_test.cpp
@@ -16,6 +17,7 @@ add_executable(hal_unit_tests
   socketcan_test.cpp
 )
 target_compile_definitions(hal_unit_tests PRIVATE
-  ARCSYM_PUMA_EDS="${PROJECT_SOURCE_DIR}/tools/puma-drives/puma-drive.eds")
+  ARCSYM_PUMA_EDS="${PROJECT_SOURCE_DIR}/tools/puma-drives/puma-drive.eds"
+  ARCSYM_POWER_SOURCE_EDS="${PROJECT_SOURCE_DIR}/tools/puma-drives/power-source.eds")
 target_link_libraries(hal_unit_tests PRIVATE arcsym_hal puma_drives_core GTest::gtest_main arcsym_warnings)
 gtest_discover_tests(hal_unit_tests PROPERTIES LABELS "unit;hal")

@@ -1,8 +1,8 @@
 // tools/puma-drives/puma-drive.eds (CiA 306) against the emulated drive's object dictionary,
-// both ways: every object the EDS lists exists in the dictionary with the same object code,
-// data type, access, PDO mapping, limits, default and name, and every dictionary object and
-// entry is in the EDS. The INI reader here is deliberately small and separate from the
-// emulator's code.
+// and tools/puma-drives/power-source.eds against the emulated power source's, both ways: every
+// object the EDS lists exists in the dictionary with the same object code, data type, access,
+// PDO mapping, limits, default and name, and every dictionary object and entry is in the EDS.
+// The INI reader here is deliberately small and separate from the emulator's code.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -12,7 +12,11 @@
 #include <sstream>
 #include <string>
 
+#include "arcsym/hal/canopen/power_source.hpp"
 #include "puma_drives/drive_node.hpp"
+#include "puma_drives/power_source_node.hpp"
+
+namespace co = arcsym::hal::canopen;
 
 namespace {
 
@@ -99,10 +103,11 @@ std::string section_name(const puma_drives::OdEntry& e, puma_drives::ObjectCode 
 
 constexpr std::uint8_t kNode = 5;
 
-class Eds : public ::testing::Test {
+// The checks, for an EDS and the dictionary it describes.
+class EdsCheck : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ini = read_ini(ARCSYM_PUMA_EDS, error);
+  void load(const char* path) {
+    ini = read_ini(path, error);
     ASSERT_TRUE(error.empty()) << error;
   }
   // The objects the EDS lists in its three object lists.
@@ -129,30 +134,40 @@ class Eds : public ::testing::Test {
     }
     return out;
   }
+  void describes(std::uint32_t vendor, std::uint32_t product, std::uint32_t revision,
+                 const char* name) {
+    Section& d = ini["deviceinfo"];
+    long long v = 0;
+    ASSERT_TRUE(eds_number(d["vendornumber"], kNode, v));
+    EXPECT_EQ(v, vendor);
+    ASSERT_TRUE(eds_number(d["productnumber"], kNode, v));
+    EXPECT_EQ(v, product);
+    ASSERT_TRUE(eds_number(d["revisionnumber"], kNode, v));
+    EXPECT_EQ(v, revision);
+    EXPECT_EQ(d["productname"], name);
+    EXPECT_EQ(d["nrofrxpdo"], "1");
+    EXPECT_EQ(d["nroftxpdo"], "1");
+    EXPECT_EQ(ini["fileinfo"]["edsversion"], "4.0");
+  }
+  void every_eds_object_is_in(const puma_drives::ObjectDictionary& od);
+  void every_dictionary_object_is_in_the_eds(const puma_drives::ObjectDictionary& od);
   Ini ini;
   std::string error;
+};
+
+class Eds : public EdsCheck {
+ protected:
+  void SetUp() override { load(ARCSYM_PUMA_EDS); }
   puma_drives::DriveNode drive{kNode, puma_drives::AxisLimits{}, 0, {}};
 };
 
-}  // namespace
+class PowerSourceEds : public EdsCheck {
+ protected:
+  void SetUp() override { load(ARCSYM_POWER_SOURCE_EDS); }
+  puma_drives::PowerSourceNode source{{kNode, 120}};
+};
 
-TEST_F(Eds, DescribesTheDevice) {
-  Section& d = ini["deviceinfo"];
-  long long v = 0;
-  ASSERT_TRUE(eds_number(d["vendornumber"], kNode, v));
-  EXPECT_EQ(v, puma_drives::kVendorId);
-  ASSERT_TRUE(eds_number(d["productnumber"], kNode, v));
-  EXPECT_EQ(v, puma_drives::kProductCode);
-  ASSERT_TRUE(eds_number(d["revisionnumber"], kNode, v));
-  EXPECT_EQ(v, puma_drives::kRevision);
-  EXPECT_EQ(d["productname"], puma_drives::kDeviceName);
-  EXPECT_EQ(d["nrofrxpdo"], "1");
-  EXPECT_EQ(d["nroftxpdo"], "1");
-  EXPECT_EQ(ini["fileinfo"]["edsversion"], "4.0");
-}
-
-TEST_F(Eds, EveryEdsObjectIsInTheDictionaryAlike) {
-  const puma_drives::ObjectDictionary& od = drive.od();
+void EdsCheck::every_eds_object_is_in(const puma_drives::ObjectDictionary& od) {
   for (unsigned index : listed()) {
     char name[8];
     std::snprintf(name, sizeof name, "%04x", index);
@@ -160,7 +175,7 @@ TEST_F(Eds, EveryEdsObjectIsInTheDictionaryAlike) {
     ASSERT_TRUE(ini.count(name)) << "no section for a listed object";
     Section& s = ini[name];
     const puma_drives::OdObject* o = od.object(static_cast<std::uint16_t>(index));
-    ASSERT_NE(o, nullptr) << "the EDS lists an object the drive does not have";
+    ASSERT_NE(o, nullptr) << "the EDS lists an object the device does not have";
     long long code = 0;
     ASSERT_TRUE(eds_number(s["objecttype"], kNode, code));
     EXPECT_EQ(code, static_cast<long long>(o->code));
@@ -208,17 +223,16 @@ TEST_F(Eds, EveryEdsObjectIsInTheDictionaryAlike) {
   }
 }
 
-TEST_F(Eds, EveryDictionaryObjectIsInTheEds) {
+void EdsCheck::every_dictionary_object_is_in_the_eds(const puma_drives::ObjectDictionary& od) {
   const std::set<unsigned> in_eds = listed();
   std::set<std::string> sections;
-  for (const puma_drives::OdObject& o : drive.od().objects()) {
+  for (const puma_drives::OdObject& o : od.objects()) {
     EXPECT_TRUE(in_eds.count(o.index)) << std::hex << o.index << " missing from the EDS lists";
     char b[8];
     std::snprintf(b, sizeof b, "%04x", o.index);
     sections.insert(b);
   }
-  for (const auto& e : drive.od().entries())
-    sections.insert(section_name(e, drive.od().object(e.index)->code));
+  for (const auto& e : od.entries()) sections.insert(section_name(e, od.object(e.index)->code));
   // And the EDS has no object sections beyond them (the others are the file's own).
   const std::set<std::string> own = {"fileinfo",           "deviceinfo",       "dummyusage",
                                      "comments",           "mandatoryobjects", "optionalobjects",
@@ -227,5 +241,56 @@ TEST_F(Eds, EveryDictionaryObjectIsInTheEds) {
     if (!own.count(name)) {
       EXPECT_TRUE(sections.count(name)) << "[" << name << "] describes nothing";
     }
+  }
+}
+
+}  // namespace
+
+TEST_F(Eds, DescribesTheDevice) {
+  describes(puma_drives::kVendorId, puma_drives::kProductCode, puma_drives::kRevision,
+            puma_drives::kDeviceName);
+}
+
+TEST_F(Eds, EveryEdsObjectIsInTheDictionaryAlike) {
+  every_eds_object_is_in(drive.od());
+}
+
+TEST_F(Eds, EveryDictionaryObjectIsInTheEds) {
+  every_dictionary_object_is_in_the_eds(drive.od());
+}
+
+TEST_F(PowerSourceEds, DescribesTheDevice) {
+  describes(puma_drives::kPowerSourceVendorId, puma_drives::kPowerSourceProductCode,
+            puma_drives::kPowerSourceRevision, puma_drives::kPowerSourceName);
+  EXPECT_EQ(ini["deviceinfo"]["granularity"], "0");  // the mapping cannot be changed
+}
+
+TEST_F(PowerSourceEds, EveryEdsObjectIsInTheDictionaryAlike) {
+  every_eds_object_is_in(source.od());
+}
+
+TEST_F(PowerSourceEds, EveryDictionaryObjectIsInTheEds) {
+  every_dictionary_object_is_in_the_eds(source.od());
+}
+
+// The fixed mappings the EDS shows are the codec's process data: the objects of
+// power_source.hpp, 3 bytes each way.
+TEST_F(PowerSourceEds, MappingsAreTheCodecsProcessData) {
+  struct Pdo {
+    const char* map;
+    std::uint16_t first;
+    std::uint16_t second;
+  };
+  for (const Pdo& p : {Pdo{"1600", co::kDigitalOutputs, co::kAnalogOutputs},
+                       Pdo{"1a00", co::kDigitalInputs, co::kAnalogInputs}}) {
+    SCOPED_TRACE(p.map);
+    long long n = 0, a = 0, b = 0;
+    ASSERT_TRUE(eds_number(ini[std::string(p.map) + "sub0"]["defaultvalue"], kNode, n));
+    ASSERT_TRUE(eds_number(ini[std::string(p.map) + "sub1"]["defaultvalue"], kNode, a));
+    ASSERT_TRUE(eds_number(ini[std::string(p.map) + "sub2"]["defaultvalue"], kNode, b));
+    EXPECT_EQ(n, 2);
+    EXPECT_EQ(a, (static_cast<long long>(p.first) << 16) | 0x0108);   // sub 1, 8 bits
+    EXPECT_EQ(b, (static_cast<long long>(p.second) << 16) | 0x0110);  // sub 1, 16 bits
+    EXPECT_EQ((a & 0xFF) + (b & 0xFF), co::kPowerSourcePdoBytes * 8);
   }
 }

@@ -16,34 +16,6 @@ using co::DecodeStatus;
 namespace {
 
 constexpr std::int8_t kModeCsp = 8;
-constexpr std::uint32_t kPdoInvalid = 0x80000000u;
-constexpr std::uint32_t kCobIdExtended = 0x20000000u;
-constexpr std::uint32_t kSyncGenerate = 0x40000000u;
-
-std::uint8_t error_register_for(std::uint16_t code) {
-  std::uint8_t r = co::error_register::kGeneric;
-  switch (code >> 12) {
-    case 0x2:
-      r |= co::error_register::kCurrent;
-      break;
-    case 0x3:
-      r |= co::error_register::kVoltage;
-      break;
-    case 0x4:
-      r |= co::error_register::kTemperature;
-      break;
-    case 0x8:
-      r |= ((code >> 8) == 0x81) ? co::error_register::kCommunication
-                                 : co::error_register::kDeviceProfile;
-      break;
-    case 0xF:
-      r |= co::error_register::kManufacturer;
-      break;
-    default:
-      break;
-  }
-  return r;
-}
 
 bool is_rpdo_comm(std::uint16_t i) {
   return i == 0x1400;
@@ -207,11 +179,7 @@ void DriveNode::publish() {
 }
 
 std::int64_t DriveNode::next_deadline_ns() const {
-  std::int64_t t = INT64_MAX;
-  if (heartbeat_ms() > 0) t = next_heartbeat_ns_;
-  const std::uint32_t c = od_.get(0x1016, 1);
-  if (hb_watching_ && (c & 0xFFFF) != 0)
-    t = std::min(t, hb_last_ns_ + std::int64_t{c & 0xFFFF} * 1'000'000 + 1);
+  std::int64_t t = hb_.next_deadline_ns(heartbeat_ms(), od_.get(0x1016, 1));
   if (state_ == Cia402State::FaultReactionActive) t = std::min(t, reaction_ns_ + 1'000'000);
   return t;
 }
@@ -250,14 +218,13 @@ void DriveNode::reset_application() {
 void DriveNode::reset_communication(std::int64_t now, std::vector<Frame>& out) {
   od_.reset(0x1000, 0x1FFF);
   rpdo_pending_ = rpdo_fresh_ = false;
-  seg_active_ = false;
-  hb_watching_ = false;
+  sdo_.reset();
+  hb_.reset(now);
   tpdo_syncs_ = 0;
   tpdo_sent_ = false;
   publish();
   out.push_back(co::encode_heartbeat(id_, NmtState::BootUp));
   nmt_ = NmtState::PreOperational;
-  next_heartbeat_ns_ = now;
 }
 
 void DriveNode::raise_fault(std::uint16_t code, std::int64_t now_ns, std::vector<Frame>& out,
@@ -319,22 +286,9 @@ void DriveNode::on_tick(std::int64_t now, std::vector<Frame>& out) {
     }
     publish();
   }
-  const std::uint16_t hb = heartbeat_ms();
-  if (hb > 0 && now >= next_heartbeat_ns_) {
-    out.push_back(co::encode_heartbeat(id_, nmt_));
-    const std::int64_t period = std::int64_t{hb} * 1'000'000;
-    next_heartbeat_ns_ += period;
-    if (next_heartbeat_ns_ <= now) next_heartbeat_ns_ = now + period;  // after a stall
-  }
-  // Heartbeat consumer: the watched producer (the master) fell silent. CiA 301 7.2.8.3.2.2:
-  // the event is signalled once; monitoring restarts with the next heartbeat received.
-  const std::uint32_t c = od_.get(0x1016, 1);
-  const std::int64_t limit = std::int64_t{c & 0xFFFF} * 1'000'000;
-  if (hb_watching_ && limit > 0 && now - hb_last_ns_ > limit) {
-    hb_watching_ = false;
-    ++counters_.heartbeat_events;
+  // Heartbeat producer, and the consumer: the watched producer (the master) fell silent.
+  if (hb_.on_tick(id_, nmt_, heartbeat_ms(), od_.get(0x1016, 1), now, out, counters_))
     raise_fault(co::emcy_code::kHeartbeatError, now, out, true);
-  }
 }
 
 void DriveNode::on_frame(const Frame& f, std::int64_t now, std::vector<Frame>& out) {
@@ -351,7 +305,7 @@ void DriveNode::on_frame(const Frame& f, std::int64_t now, std::vector<Frame>& o
     return;
   }
   if (id == co::sdo_rx_cob_id(id_)) {
-    if (nmt_ != NmtState::Stopped) handle_sdo(f, now, out);
+    if (nmt_ != NmtState::Stopped) sdo_.on_request(f, id_, od_, *this, now, out, counters_);
     return;
   }
   const std::uint32_t rpdo = od_.get(0x1400, 1);
@@ -359,31 +313,13 @@ void DriveNode::on_frame(const Frame& f, std::int64_t now, std::vector<Frame>& o
     if (nmt_ == NmtState::Operational) handle_rpdo(f, now, out);
     return;
   }
-  if ((id & 0x780) == co::kHeartbeatBase) handle_heartbeat(f, now);
-}
-
-void DriveNode::handle_heartbeat(const Frame& f, std::int64_t now) {
-  const std::uint32_t c = od_.get(0x1016, 1);
-  const std::uint32_t node = (c >> 16) & 0xFF;
-  if ((c & 0xFFFF) == 0 || !co::valid_node_id(node) || node == id_) return;
-  if ((f.can_id & CAN_SFF_MASK) != co::heartbeat_cob_id(static_cast<std::uint8_t>(node))) return;
-  co::Heartbeat h{};
-  if (co::decode_heartbeat(f, h) != DecodeStatus::Ok) {
-    ++counters_.malformed;
-    return;
-  }
-  hb_watching_ = true;
-  hb_last_ns_ = now;
+  if ((id & 0x780) == co::kHeartbeatBase) hb_.on_frame(f, id_, od_.get(0x1016, 1), now, counters_);
 }
 
 void DriveNode::handle_nmt(const Frame& f, std::int64_t now, std::vector<Frame>& out) {
-  co::NmtMessage m{};
-  if (co::decode_nmt(f, m) != DecodeStatus::Ok) {
-    ++counters_.malformed;
-    return;
-  }
-  if (m.node != 0 && m.node != id_) return;
-  switch (m.command) {
+  co::NmtCommand c{};
+  if (!nmt_command_for(f, id_, c, counters_)) return;
+  switch (c) {
     case co::NmtCommand::Start:
       nmt_ = NmtState::Operational;
       break;
@@ -561,15 +497,7 @@ void DriveNode::move(std::int64_t now, std::vector<Frame>& out) {
 
 std::uint32_t DriveNode::check_pdo_comm(const OdEntry& e, std::uint32_t v) const {
   if (e.subindex == 2) return transmission_type_ok(v) ? 0 : ab::kValueRange;
-  // COB-ID: an 11-bit identifier in the PDO range; bits 0..29 may change only while the PDO
-  // does not exist (bit 31 set), CiA 301 7.5.2.35.
-  const std::uint32_t cur = e.value;
-  if (v & kCobIdExtended) return ab::kValueRange;
-  const std::uint32_t id = v & CAN_SFF_MASK;
-  if ((v & 0x1FFFF800u) != 0 || id < 0x181 || id > 0x57F) return ab::kValueRange;
-  if ((cur & kPdoInvalid) == 0 && (v & kPdoInvalid) == 0 && id != (cur & CAN_SFF_MASK))
-    return ab::kValueRange;
-  return 0;
+  return check_pdo_cob_id(e.value, v);
 }
 
 std::uint32_t DriveNode::check_pdo_map(const OdEntry& e, std::uint32_t v) const {
@@ -599,15 +527,8 @@ std::uint32_t DriveNode::check_pdo_map(const OdEntry& e, std::uint32_t v) const 
   return bits > 64 ? ab::kPdoLength : 0;
 }
 
-std::uint32_t DriveNode::sdo_write(OdEntry& e, std::uint32_t v, std::uint8_t size, std::int64_t now,
+std::uint32_t DriveNode::sdo_write(OdEntry& e, std::uint32_t v, std::int64_t n, std::int64_t now,
                                    std::vector<Frame>& out) {
-  if (!writable(e.access)) return ab::kReadOnly;
-  if (size != 0 && size != type_size(e.type)) return ab::kLengthMismatch;
-  v = raw(e.type, static_cast<std::int32_t>(v));
-  OdEntry probe = e;
-  probe.value = v;
-  const std::int64_t n = numeric(probe);
-  if (e.limited && (n < e.low || n > e.high)) return ab::kValueRange;
   std::uint32_t a = 0;
   if (is_rpdo_comm(e.index) || is_tpdo_comm(e.index)) {
     if ((a = check_pdo_comm(e, v))) return a;
@@ -620,15 +541,13 @@ std::uint32_t DriveNode::sdo_write(OdEntry& e, std::uint32_t v, std::uint8_t siz
   }
   switch (e.index) {
     case 0x1005:
-      // This drive consumes SYNC (no generator, bit 30) on an 11-bit identifier.
-      if ((v & (kSyncGenerate | kCobIdExtended)) || (v & 0x1FFFF800u) || (v & CAN_SFF_MASK) == 0)
-        return ab::kValueRange;
+      if ((a = check_sync_cob_id(v))) return a;
       break;
     case 0x1016:
-      hb_watching_ = false;  // watching (re)starts with the next heartbeat of that node
+      hb_.consumer_written();
       break;
     case 0x1017:
-      next_heartbeat_ns_ = now + std::int64_t{v & 0xFFFF} * 1'000'000;
+      hb_.producer_written(static_cast<std::uint16_t>(v), now);
       break;
     case 0x6040:
       e.value = v;
@@ -654,102 +573,6 @@ std::uint32_t DriveNode::sdo_write(OdEntry& e, std::uint32_t v, std::uint8_t siz
   }
   e.value = v;
   return 0;
-}
-
-void DriveNode::handle_sdo(const Frame& f, std::int64_t now, std::vector<Frame>& out) {
-  if (f.len != 8) {
-    ++counters_.malformed;  // CiA 301: SDO frames are always 8 bytes; anything else is noise
-    return;
-  }
-  ++counters_.sdo_requests;
-  co::Sdo r{};
-  r.node = id_;
-  auto abort = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
-    seg_active_ = false;
-    r.kind = co::SdoKind::Abort;
-    r.index = index;
-    r.subindex = sub;
-    r.data = code;
-    ++counters_.sdo_aborts;
-    out.push_back(co::encode_sdo_response(r));
-  };
-  const std::uint8_t ccs = f.data[0] >> 5;
-  if (ccs == 3) {  // upload segment
-    std::uint8_t node = 0;
-    bool toggle = false;
-    if (co::decode_sdo_upload_segment_request(f, node, toggle) != DecodeStatus::Ok || !seg_active_)
-      return abort(seg_index_, seg_sub_, ab::kBadCommand);
-    if (toggle != seg_toggle_) return abort(seg_index_, seg_sub_, ab::kToggle);
-    const OdEntry* e = od_.find(seg_index_, seg_sub_);
-    const std::string& s = e ? e->text : std::string();
-    co::SdoSegment seg{};
-    seg.node = id_;
-    seg.toggle = toggle;
-    const std::size_t rest = s.size() > seg_offset_ ? s.size() - seg_offset_ : 0;
-    seg.len = static_cast<std::uint8_t>(std::min<std::size_t>(rest, co::kSdoSegmentBytes));
-    std::memcpy(seg.data, s.data() + seg_offset_, seg.len);
-    seg_offset_ += seg.len;
-    seg.last = seg_offset_ >= s.size();
-    seg_toggle_ = !seg_toggle_;
-    if (seg.last) seg_active_ = false;
-    out.push_back(co::encode_sdo_upload_segment_response(seg));
-    return;
-  }
-  co::Sdo q{};
-  const DecodeStatus d = co::decode_sdo_request(f, q);
-  if (d == DecodeStatus::NotData || d == DecodeStatus::WrongId) {
-    ++counters_.malformed;
-    return;
-  }
-  if (d != DecodeStatus::Ok) return abort(q.index, q.subindex, ab::kBadCommand);  // segmented
-  if (q.kind == co::SdoKind::Abort) {
-    seg_active_ = false;  // the client gave up
-    return;
-  }
-  seg_active_ = false;  // a new request ends any transfer in progress
-  OdEntry* e = od_.find(q.index, q.subindex);
-  if (e == nullptr)
-    return abort(q.index, q.subindex, od_.object(q.index) ? ab::kNoSubindex : ab::kNoObject);
-  r.index = q.index;
-  r.subindex = q.subindex;
-  switch (q.kind) {
-    case co::SdoKind::UploadRequest: {
-      if (!readable(e->access)) return abort(q.index, q.subindex, ab::kWriteOnly);
-      publish();
-      if (e->type == DataType::VisibleString) {
-        if (e->text.size() <= 4) {
-          std::uint8_t b[4] = {0, 0, 0, 0};
-          std::memcpy(b, e->text.data(), e->text.size());
-          r.kind = co::SdoKind::UploadResponse;
-          r.data = co::get_u32(b);
-          r.size = static_cast<std::uint8_t>(e->text.size());
-        } else {
-          r.kind = co::SdoKind::UploadSegmentedResponse;
-          r.data = static_cast<std::uint32_t>(e->text.size());
-          seg_active_ = true;
-          seg_toggle_ = false;
-          seg_index_ = q.index;
-          seg_sub_ = q.subindex;
-          seg_offset_ = 0;
-        }
-      } else {
-        r.kind = co::SdoKind::UploadResponse;
-        r.data = e->value;
-        r.size = type_size(e->type);
-      }
-      out.push_back(co::encode_sdo_response(r));
-      return;
-    }
-    case co::SdoKind::DownloadRequest: {
-      if (const std::uint32_t a = sdo_write(*e, q.data, q.size, now, out))
-        return abort(q.index, q.subindex, a);
-      r.kind = co::SdoKind::DownloadResponse;
-      out.push_back(co::encode_sdo_response(r));
-      return;
-    }
-    default:
-      return abort(q.index, q.subindex, ab::kBadCommand);
-  }
 }
 
 }  // namespace puma_drives

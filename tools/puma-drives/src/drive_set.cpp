@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "arcsym/hal/canopen/cob_id.hpp"
+
 namespace puma_drives {
 
 namespace co = arcsym::hal::canopen;
@@ -41,6 +43,21 @@ AxisLimits axis_limits(const EmulatorConfig& cfg, std::size_t i) {
   return l;
 }
 
+std::string power_source_problem(const EmulatorConfig& cfg) {
+  const PowerSourceConfig& p = cfg.power_source;
+  if (p.node_id == 0) return "";
+  if (!co::valid_node_id(p.node_id))
+    return "node id " + std::to_string(p.node_id) + " is outside 1..127";
+  const auto it = std::find(cfg.node_ids.begin(), cfg.node_ids.end(), p.node_id);
+  if (it != cfg.node_ids.end())
+    return "node " + std::to_string(p.node_id) + " is the drive of joint " +
+           std::to_string(it - cfg.node_ids.begin() + 1);
+  if (p.ignition_ms > kMaxIgnitionMs)
+    return "ignition delay " + std::to_string(p.ignition_ms) + " ms is above " +
+           std::to_string(kMaxIgnitionMs) + " ms";
+  return "";
+}
+
 DriveSet::DriveSet(const EmulatorConfig& cfg) : rng_(cfg.seed ? cfg.seed : 1) {
   for (std::uint8_t id : cfg.nodes) {
     const auto it = std::find(cfg.node_ids.begin(), cfg.node_ids.end(), id);
@@ -50,6 +67,8 @@ DriveSet::DriveSet(const EmulatorConfig& cfg) : rng_(cfg.seed ? cfg.seed : 1) {
         arcsym::hal::joint_to_counts(cfg.encoders[axis], cfg.initial_rad[axis]).counts;
     nodes_.emplace_back(id, axis_limits(cfg, axis), start, cfg.drives[axis]);
   }
+  if (cfg.power_source.node_id != 0 && power_source_problem(cfg).empty())
+    power_.emplace(cfg.power_source);
 }
 
 DriveNode* DriveSet::node(std::uint8_t id) {
@@ -91,6 +110,10 @@ void DriveSet::power_on(std::int64_t now) {
     n.power_on(now, scratch_);
     collect(n.id(), scratch_, now);
   }
+  if (power_) {
+    power_->power_on(now, scratch_);
+    collect(power_->id(), scratch_, now);
+  }
 }
 
 void DriveSet::on_frame(const Frame& f, std::int64_t now) {
@@ -100,6 +123,10 @@ void DriveSet::on_frame(const Frame& f, std::int64_t now) {
     n.on_frame(f, now, scratch_);
     collect(n.id(), scratch_, now);
   }
+  if (power_ && !inj_.silent[power_->id()]) {
+    power_->on_frame(f, now, scratch_);
+    collect(power_->id(), scratch_, now);
+  }
 }
 
 void DriveSet::tick(std::int64_t now) {
@@ -107,6 +134,10 @@ void DriveSet::tick(std::int64_t now) {
     if (inj_.silent[n.id()]) continue;
     n.on_tick(now, scratch_);
     collect(n.id(), scratch_, now);
+  }
+  if (power_ && !inj_.silent[power_->id()]) {
+    power_->on_tick(now, scratch_);
+    collect(power_->id(), scratch_, now);
   }
 }
 
@@ -130,6 +161,7 @@ std::int64_t DriveSet::next_deadline_ns() const {
   // not count, or the socket loop would spin on a deadline that never moves.
   for (const DriveNode& n : nodes_)
     if (!inj_.silent[n.id()]) t = std::min(t, n.next_deadline_ns());
+  if (power_ && !inj_.silent[power_->id()]) t = std::min(t, power_->next_deadline_ns());
   return t;
 }
 
@@ -145,7 +177,73 @@ bool parse_int(std::string_view s, long& v) {
   return r.ec == std::errc{} && r.ptr == s.data() + s.size();
 }
 
+// A hexadecimal number, with or without 0x: EMCY codes are written as CiA 301 lists them.
+bool parse_hex(std::string_view s, long& v) {
+  if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) s.remove_prefix(2);
+  if (s.empty()) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v, 16);
+  return r.ec == std::errc{} && r.ptr == s.data() + s.size();
+}
+
+std::string power_source_status(const PowerSourceNode& p, bool silent) {
+  namespace out = co::arc_out;
+  const std::uint8_t o = p.outputs();
+  std::string outs;
+  if (o & out::kGas) outs += " gas";
+  if (o & out::kArcOn) outs += " arc-on";
+  if (o & out::kWireInch) outs += " wire-inch";
+  const char* arc = p.established() ? "established" : "off";
+  std::string injected;
+  if (p.no_ignite()) injected += " no-ignite";
+  if (p.fault_code() != 0) {
+    char c[16];
+    std::snprintf(c, sizeof c, " fault 0x%04X", p.fault_code());
+    injected += c;
+  }
+  if (p.heartbeat_lost()) injected += " heartbeat-lost";
+  if (silent) injected += " silent";
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "\npower-source %u nmt 0x%02X outputs 0x%02X (%s) wire-feed %d.%02d m/min arc %s "
+                "current %d A inputs 0x%02X emcy 0x%04X injected %s",
+                p.id(), static_cast<unsigned>(p.nmt()), o, outs.empty() ? "off" : outs.c_str() + 1,
+                p.wire_feed() / 100, p.wire_feed() % 100, arc, p.current_a(), p.inputs(),
+                p.last_emcy(), injected.empty() ? "none" : injected.c_str() + 1);
+  return buf;
+}
+
 }  // namespace
+
+std::string DriveSet::arc_command(const std::string& sub, const std::string& arg,
+                                  std::int64_t now) {
+  if (!power_) return "error: arc: no power source is emulated (--power-source NODE)";
+  PowerSourceNode& p = *power_;
+  if (sub == "no-ignite") {
+    p.inject_no_ignite(now);
+    return "ok arc no-ignite: it strikes no more until arc clear";
+  }
+  if (sub == "lose") {
+    if (!p.lose_arc(now)) return "error: arc lose: no arc is burning";
+    return "ok arc lost: it strikes again once the trigger is released and applied";
+  }
+  if (sub == "fault") {
+    long c = 0;
+    if (!parse_hex(arg, c) || c <= 0 || c > 0xFFFF)
+      return "error: arc fault needs an EMCY code 0001..FFFF (hex)";
+    p.inject_fault(static_cast<std::uint16_t>(c), now, scratch_);
+    collect(p.id(), scratch_, now);
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "ok arc fault 0x%04lX", c);
+    return buf;
+  }
+  if (sub == "clear") {
+    p.clear_injection(now, scratch_);
+    collect(p.id(), scratch_, now);
+    return "ok arc cleared";
+  }
+  return "error: unknown arc command '" + sub +
+         "' (arc no-ignite | arc lose | arc fault CODE | arc clear)";
+}
 
 std::string DriveSet::command(std::string_view line, std::int64_t now) {
   std::istringstream in{std::string(line)};
@@ -155,13 +253,18 @@ std::string DriveSet::command(std::string_view line, std::int64_t now) {
   auto node_arg = [&](const std::string& s) -> DriveNode* {
     return parse_int(s, n) && n >= 1 && n <= 127 ? node(static_cast<std::uint8_t>(n)) : nullptr;
   };
+  // The power source can be silenced like a drive.
+  auto is_power_source = [&](const std::string& s) {
+    return power_ && parse_int(s, n) && n == power_->id();
+  };
+  if (verb == "arc") return arc_command(a, b, now);
   if (verb == "silence" || verb == "stop") {
-    if (!node_arg(a)) return "error: silence needs an emulated node id";
+    if (!node_arg(a) && !is_power_source(a)) return "error: silence needs an emulated node id";
     inj_.silent[n] = true;
     return "ok node " + a + " silent";
   }
   if (verb == "resume") {
-    if (!node_arg(a)) return "error: resume needs an emulated node id";
+    if (!node_arg(a) && !is_power_source(a)) return "error: resume needs an emulated node id";
     inj_.silent[n] = false;
     return "ok node " + a + " answering";
   }
@@ -187,6 +290,8 @@ std::string DriveSet::command(std::string_view line, std::int64_t now) {
   }
   if (verb == "fault") {
     DriveNode* d = node_arg(a);
+    if (!d && is_power_source(a))
+      return "error: node " + a + " is the power source: arc fault CODE";
     if (!d) return "error: fault needs an emulated node id";
     if (!parse_int(b, c) || c <= 0 || c > 0xFFFF) return "error: fault needs a code 0x0001..0xFFFF";
     d->raise_fault(static_cast<std::uint16_t>(c), now, scratch_);
@@ -206,10 +311,11 @@ std::string DriveSet::command(std::string_view line, std::int64_t now) {
                     d.target(), d.last_emcy(), inj_.silent[d.id()] ? " silent" : "");
       s += buf;
     }
+    if (power_) s += power_source_status(*power_, inj_.silent[power_->id()]);
     return s;
   }
   return "error: unknown command '" + verb +
-         "' (silence N | resume N | drop P | delay MS | fault N CODE | clear | status)";
+         "' (silence N | resume N | drop P | delay MS | fault N CODE | clear | status | arc ...)";
 }
 
 }  // namespace puma_drives

@@ -1,14 +1,20 @@
-// puma-drives: six emulated CiA 402 joint drives on a SocketCAN interface.
+// puma-drives: six emulated CiA 402 joint drives on a SocketCAN interface, and optionally the
+// welding power source (a CiA 401 style I/O node) beside them.
 //
 //   puma-drives --iface vcan0 [--nodes 1-6] [--initial-rad a,b,c,d,e,f] [--control PATH]
+//               [--power-source NODE [--ignition-ms MS]]
 //               [--silence N] [--drop P] [--delay-ms D] [--fault N:CODE]
 //               [--at SECONDS:COMMAND]... [--duration SECONDS] [--seed S]
 //               [--rt-priority N] [-v]
 //   puma-drives --send PATH "COMMAND"     (talk to a running emulator's control socket)
 //
-// Commands: silence N | resume N | drop P | delay MS | fault N CODE | clear | status.
+// Commands: silence N | resume N | drop P | delay MS | fault N CODE | clear | status, and for
+// the power source arc no-ignite | arc lose | arc fault CODE (hex) | arc clear.
 // --at times count from the first SYNC the emulator sees, so a test can say "1.5 s into the
 // motion" without knowing how long bring-up took.
+//
+// --power-source NODE emulates the power source at that node id (1..127, none of the cell's
+// drives); --ignition-ms is its delay from trigger to established arc (default 120 ms).
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -90,7 +96,9 @@ int open_control(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"puma-drives: six emulated CiA 402 joint drives (CANopen, CSP) on SocketCAN"};
+  CLI::App app{
+      "puma-drives: six emulated CiA 402 joint drives (CANopen, CSP) on SocketCAN, and "
+      "optionally a welding power source (CiA 401 I/O node)"};
   std::string iface, nodes_arg, initial_arg, control_path, send_path, send_cmd, cell_file;
   std::vector<int> silence;
   std::vector<std::string> faults, at_args;
@@ -98,6 +106,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   bool verbose = false;
   int rt_priority = 0;
+  int power_source = 0;
+  unsigned ignition_ms = puma_drives::PowerSourceConfig{}.ignition_ms;
   app.add_option("--iface", iface, "CAN interface (e.g. vcan0)");
   app.add_option("--cell", cell_file,
                  "cell file: emulate the drives it describes (node ids, encoder scaling, speed "
@@ -111,6 +121,13 @@ int main(int argc, char** argv) {
       "--initial-rad", initial_arg,
       "initial joint angles, 6 comma-separated radians (default: the cell's home, or 0)");
   app.add_option("--control", control_path, "UNIX datagram control socket path");
+  CLI::Option* ps = app.add_option(
+      "--power-source", power_source,
+      "also emulate the welding power source (CiA 401 I/O node) at this node id, 1..127");
+  app.add_option("--ignition-ms", ignition_ms,
+                 "the power source's delay from trigger to established arc in ms (default 120)")
+      ->check(CLI::Range(0u, puma_drives::kMaxIgnitionMs))
+      ->needs(ps);
   app.add_option("--silence", silence, "node that never answers (repeatable)");
   app.add_option("--drop", drop, "fraction of outgoing frames to drop")
       ->check(CLI::Range(0.0, 1.0));
@@ -170,6 +187,16 @@ int main(int argc, char** argv) {
         pos += used + 1;
       }
     }
+    if (ps->count() > 0) {
+      if (power_source < 1 || power_source > 127)
+        throw CLI::ValidationError(
+            "--power-source", "node id " + std::to_string(power_source) + " is outside 1..127");
+      cfg.power_source.node_id = static_cast<std::uint8_t>(power_source);
+      cfg.power_source.ignition_ms = ignition_ms;
+      const std::string why = puma_drives::power_source_problem(cfg);
+      if (!why.empty())
+        throw CLI::ValidationError("--power-source", why + " (cell " + cell_name + ")");
+    }
     for (const std::string& a : at_args) {
       const std::size_t colon = a.find(':');
       if (colon == std::string::npos) throw CLI::ValidationError("--at", "expects SECONDS:COMMAND");
@@ -190,7 +217,9 @@ int main(int argc, char** argv) {
   filters.push_back({arcsym::hal::canopen::kNmtCobId, mask});
   filters.push_back({arcsym::hal::canopen::kSyncCobId, mask});
   filters.push_back({arcsym::hal::canopen::kHeartbeatBase, 0x780 | CAN_EFF_FLAG | CAN_RTR_FLAG});
-  for (std::uint8_t id : cfg.nodes) {
+  std::vector<std::uint8_t> served = cfg.nodes;
+  if (cfg.power_source.node_id != 0) served.push_back(cfg.power_source.node_id);
+  for (std::uint8_t id : served) {
     filters.push_back({arcsym::hal::canopen::rpdo1_cob_id(id), mask});
     filters.push_back({arcsym::hal::canopen::sdo_rx_cob_id(id), mask});
   }
@@ -224,10 +253,14 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "puma-drives: cell %s\n", cell_name.c_str());
   std::fprintf(stderr, "puma-drives: %zu node(s) on %s%s%s\n", set.nodes().size(), iface.c_str(),
                ctl >= 0 ? ", control " : "", ctl >= 0 ? control_path.c_str() : "");
+  if (const puma_drives::PowerSourceNode* p = set.power_source())
+    std::fprintf(stderr, "puma-drives: power source at node %u, ignition %u ms\n", p->id(),
+                 p->ignition_ms());
 
   std::int64_t first_sync = -1;
   std::uint64_t unsent = 0;
   std::vector<puma_drives::Cia402State> last_state(set.nodes().size());
+  bool last_arc = false, last_fault = false;
   while (!g_stop) {
     std::int64_t now = arcsym::hal::monotonic_now_ns();
     if (duration > 0.0 && now - start > static_cast<std::int64_t>(duration * 1e9)) break;
@@ -283,6 +316,13 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "puma-drives: node %u -> %s\n", d.id(),
                        arcsym::hal::canopen::to_string(d.state()));
         last_state[i] = d.state();
+      }
+      if (const puma_drives::PowerSourceNode* p = set.power_source()) {
+        if (p->established() != last_arc || p->fault() != last_fault)
+          std::fprintf(stderr, "puma-drives: power source %u: arc %s%s\n", p->id(),
+                       p->established() ? "established" : "off", p->fault() ? ", fault" : "");
+        last_arc = p->established();
+        last_fault = p->fault();
       }
     }
   }

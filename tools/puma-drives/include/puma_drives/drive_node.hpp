@@ -5,7 +5,8 @@
 // reads CLOCK_MONOTONIC; tests pass simulated time). It trusts nothing: every frame is
 // validated and malformed ones are ignored and counted, every SDO write is checked against
 // the entry's type, access and range and the object's own rules, every target is checked
-// before it is used.
+// before it is used. The SDO server, the heartbeat producer and consumer and the NMT addressing
+// are the shared ones of node_services.hpp; the drive's own write rules are its SdoHooks.
 //
 // What the dictionary decides (the objects the master's bring-up writes):
 //   0x1005 which identifier is SYNC; 0x1016:1 whose heartbeat is watched and for how long (a
@@ -24,6 +25,7 @@
 #include "arcsym/hal/canopen/cia402.hpp"
 #include "arcsym/hal/canopen/codec.hpp"
 #include "arcsym/hal/canopen/drive_setup.hpp"
+#include "puma_drives/node_services.hpp"
 #include "puma_drives/object_dictionary.hpp"
 
 namespace puma_drives {
@@ -48,17 +50,6 @@ struct AxisLimits {
   double max_step_periods = 1.5;
 };
 
-struct NodeCounters {
-  std::uint64_t syncs = 0;
-  std::uint64_t rpdos = 0;
-  std::uint64_t tpdos = 0;
-  std::uint64_t sdo_requests = 0;
-  std::uint64_t sdo_aborts = 0;
-  std::uint64_t malformed = 0;  // frames for this node that failed validation
-  std::uint64_t emcys = 0;
-  std::uint64_t heartbeat_events = 0;  // the watched producer fell silent
-};
-
 // The emulated drive's identity (0x1018) and name (0x1008) when the DriveSetup names none.
 inline constexpr std::uint32_t kDeviceType = 0x00020192;   // CiA 402, servo drive
 inline constexpr std::uint32_t kVendorId = 0x00000A5C;     // not a registered vendor: an emulator
@@ -72,7 +63,7 @@ inline constexpr const char* kDeviceName = "arcsym puma-drives CiA 402 joint dri
 ObjectDictionary make_drive_dictionary(std::uint8_t id, const AxisLimits& limits,
                                        const DriveSetup& setup);
 
-class DriveNode {
+class DriveNode final : private SdoHooks {
  public:
   DriveNode(std::uint8_t id, const AxisLimits& limits, std::int32_t initial_position,
             const DriveSetup& setup = {});
@@ -105,17 +96,17 @@ class DriveNode {
 
  private:
   void handle_nmt(const Frame& f, std::int64_t now, std::vector<Frame>& out);
-  void handle_sdo(const Frame& f, std::int64_t now, std::vector<Frame>& out);
   void handle_rpdo(const Frame& f, std::int64_t now, std::vector<Frame>& out);
-  void handle_heartbeat(const Frame& f, std::int64_t now);
   void handle_sync(std::int64_t now, std::vector<Frame>& out);
   bool decode_rpdo(const Frame& f);  // mapped values into the dictionary
   void send_tpdo(std::vector<Frame>& out);
   void apply_command(std::uint16_t cw, std::int64_t now, std::vector<Frame>& out);
   void move(std::int64_t now, std::vector<Frame>& out);
   bool ramp_down(double dt, double deceleration);  // true once stopped
-  std::uint32_t sdo_write(OdEntry& e, std::uint32_t value, std::uint8_t size, std::int64_t now,
-                          std::vector<Frame>& out);
+  // The SDO server's hooks: the drive's own write rules, its live values before an upload.
+  std::uint32_t sdo_write(OdEntry& e, std::uint32_t value, std::int64_t number, std::int64_t now,
+                          std::vector<Frame>& out) override;
+  void sdo_before_upload() override { publish(); }
   std::uint32_t check_pdo_comm(const OdEntry& e, std::uint32_t value) const;
   std::uint32_t check_pdo_map(const OdEntry& e, std::uint32_t value) const;
   void reset_communication(std::int64_t now, std::vector<Frame>& out);
@@ -139,12 +130,8 @@ class DriveNode {
   std::uint16_t tpdo_syncs_ = 0;
   Frame tpdo_last_{};
   bool tpdo_sent_ = false;
-  // segmented upload in progress
-  bool seg_active_ = false;
-  bool seg_toggle_ = false;
-  std::uint16_t seg_index_ = 0;
-  std::uint8_t seg_sub_ = 0;
-  std::size_t seg_offset_ = 0;
+  SdoServer sdo_;
+  Heartbeat hb_;  // producer 0x1017, consumer 0x1016:1
   // motion
   double pos_ = 0.0;  // counts, continuous
   double vel_ = 0.0;  // counts/s
@@ -154,10 +141,6 @@ class DriveNode {
   bool reaction_ramp_ = false;    // the fault reaction brakes on the quick-stop ramp
   std::int64_t reaction_ns_ = 0;  // when the ramping fault reaction was last advanced
   std::uint8_t error_register_ = 0;
-  std::int64_t next_heartbeat_ns_ = 0;
-  // heartbeat consumer (0x1016:1): monitoring starts with the first heartbeat heard
-  bool hb_watching_ = false;
-  std::int64_t hb_last_ns_ = 0;
   NodeCounters counters_{};
 };
 

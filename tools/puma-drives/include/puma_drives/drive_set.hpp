@@ -1,12 +1,14 @@
-// The six (or fewer) drives of the emulated arm plus the fault-injection switches that sit
-// between them and the bus: a node that stops answering, a fraction of outgoing frames
-// dropped, TPDOs delayed, a fault raised on a node. Pure logic like DriveNode: the socket
-// loop and the unit tests drive it with frames and time.
+// The six (or fewer) drives of the emulated arm, optionally the welding power source beside
+// them, plus the fault-injection switches that sit between them and the bus: a node that stops
+// answering, a fraction of outgoing frames dropped, TPDOs delayed, a fault raised on a node, and
+// the arc's own failures (no ignition, a lost arc, a fault of the source). Pure logic like
+// DriveNode: the socket loop and the unit tests drive it with frames and time.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +16,7 @@
 #include "arcsym/firmware/cell.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
 #include "puma_drives/drive_node.hpp"
+#include "puma_drives/power_source_node.hpp"
 
 namespace puma_drives {
 
@@ -31,8 +34,15 @@ struct EmulatorConfig {
   // quick-stop option 0x605A, and when non-zero the position limits (instead of
   // position_limit_rad), the following-error window and the identity the drive reports.
   std::array<arcsym::hal::canopen::DriveSetup, 6> drives{};
+  // The welding power source (node_id 0: none).
+  PowerSourceConfig power_source{};
   std::uint64_t seed = 1;
 };
+
+// Why the configured power source cannot be emulated ("" when it can, or when there is none):
+// a node id outside 1..127, one of the cell's drives' node ids, or an ignition delay above
+// kMaxIgnitionMs.
+std::string power_source_problem(const EmulatorConfig& cfg);
 
 // The drives a cell describes: node ids, encoders, speed limits, drive setup (PDO layout,
 // position limits, quick stop, identity), resting at the cell's home pose.
@@ -56,6 +66,7 @@ struct SetCounters {
 
 class DriveSet {
  public:
+  // A power source with a power_source_problem() is not emulated.
   explicit DriveSet(const EmulatorConfig& cfg);
 
   void power_on(std::int64_t now_ns);
@@ -68,10 +79,15 @@ class DriveSet {
 
   // Control commands (control socket, --at, tests). Returns "ok ..." or "error: ...".
   //   silence N | resume N | drop P | delay MS | fault N CODE | clear | status
+  //   arc no-ignite | arc lose | arc fault CODE | arc clear   (the power source; CODE in hex)
+  // silence / resume take the power source's node id too; clear resets the bus-level switches
+  // (silence, drop, delay), arc clear the arc's.
   std::string command(std::string_view line, std::int64_t now_ns);
 
   DriveNode* node(std::uint8_t id);
   const std::vector<DriveNode>& nodes() const { return nodes_; }
+  PowerSourceNode* power_source() { return power_ ? &*power_ : nullptr; }
+  const PowerSourceNode* power_source() const { return power_ ? &*power_ : nullptr; }
   const InjectionState& injection() const { return inj_; }
   const SetCounters& counters() const { return counters_; }
 
@@ -82,8 +98,10 @@ class DriveSet {
   };
   void collect(std::uint8_t id, std::vector<Frame>& produced, std::int64_t now_ns);
   bool drop_roll();
+  std::string arc_command(const std::string& sub, const std::string& arg, std::int64_t now_ns);
 
   std::vector<DriveNode> nodes_;
+  std::optional<PowerSourceNode> power_;
   InjectionState inj_{};
   std::deque<Pending> queue_;  // due times are non-decreasing except for delayed TPDOs
   std::vector<Frame> scratch_;
