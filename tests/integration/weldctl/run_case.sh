@@ -11,8 +11,13 @@
 #           fault and end with it
 #   csv     an exported path: the 5 mm/s quarter-saddle CSV (docs/examples/welds) passes check
 #           with weldctl's configuration, is streamed and runs to the end; executed = predicted
-#   program the two-seam weld program (docs/examples/welds/two-seams.toml): check passes, the
-#           planned samples are streamed and run to the end; executed = predicted
+#   program the two-seam weld program (docs/examples/welds/two-seams.toml) with the emulated
+#           power source on the bus (node 10): check passes, the planned samples are streamed
+#           and run to the end; the arc is struck, established and burnt back once per seam,
+#           the torch waiting for it; executed = predicted
+#   noarc   the same program, the power source never striking an arc: the run stops at the
+#           first seam's start under "arc not established", reported to weldpath send, the
+#           torch never having left the seam's start, the gas closed after its post-flow
 # usage: run_case.sh SOURCE_ROOT BUILD_DIR CASE
 set -uo pipefail
 root=$1 build=$2 case=$3
@@ -49,17 +54,24 @@ sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar =
 # consumer lost node 1 after 27 s of the program on a host at load 15 (a guest stall, not the
 # fault under test), so 1 s here as in the fault campaign.
 case $case in
-  csv|program)
+  csv|program|noarc)
     sed -e 's|^address = .*|address = "0.0.0.0"|' -e 's|^# key_file = .*|key_file = "/etc/arcsym/intake.key"|' \
         -e 's|^heartbeat_ms = .*|heartbeat_ms = 50|' -e 's|^heartbeat_timeout_ms = .*|heartbeat_timeout_ms = 1000|' \
         -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.1|' \
         "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml" ;;
+esac
+case $case in
+  program|noarc)
+    printf '\n[power_source]\nnode = 10\npreflow_s = 0.3\nignition_timeout_s = 1.0\nburnback_s = 0.08\npostflow_s = 0.5\n' \
+      >>"$out/files/weldctl.toml" ;;
 esac
 echo "$home" >"$out/files/home.txt"
 : >"$out/files/drive-args.txt"
 cp "$root/tests/integration/weldctl/guest.sh" "$out/files/guest.sh"
 case $case in
   kill) echo "--at '12:silence 3'" >"$out/files/drive-args.txt" ;;
+  program) echo "--power-source 10" >"$out/files/drive-args.txt" ;;
+  noarc) echo "--power-source 10 --at '0:arc no-ignite'" >"$out/files/drive-args.txt" ;;
 esac
 
 # shellcheck source=tools/target/loopback.sh
@@ -159,6 +171,33 @@ case $case in
     # the exact home it was 4.1e-6 and 7.0e-6.
     check "executed commands equal the offline prediction (< 1e-12 rad)" \
       "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-12) }' '$out/compare/compare.json'"
+    check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
+    if [ "$case" = program ]; then
+      # The arc's timeline as weldctl logged it, for the summary.
+      grep -o 'arc: .*' "$out/target.log" >"$out/arc-timeline.txt"
+      echo "--- arc timeline ---"; grep 'weldctl: \[.*arc: ' "$out/target.log"
+      check "the arc was struck and established once per seam" \
+        "[ \$(grep -c 'arc: striking -> welding' '$out/arc-timeline.txt') -eq 2 ]"
+      check "each arc ended with its burn-back, then the post-flow, then the gas off" \
+        "[ \$(grep -c 'arc: welding -> burn-back' '$out/arc-timeline.txt') -eq 2 ] && [ \$(grep -c 'arc: burn-back -> post-flow' '$out/arc-timeline.txt') -eq 2 ] && [ \$(grep -c 'arc: post-flow -> off' '$out/arc-timeline.txt') -eq 2 ]"
+      check "weldpath send reports both arcs and the wait for them" \
+        "grep -Eq 'arc: 2 established; the torch waited [1-9][0-9]* cycles' '$out/send.log'"
+    fi
+    ;;
+  noarc)
+    file="$root/docs/examples/welds/two-seams.toml"
+    "$wp" send --key "$key" --to "127.0.0.1:$port" "$file" --quiet >"$out/send.log" 2>&1
+    send_rc=$?
+    wait $target
+    cat "$out/send.log"
+    grep 'weldctl: \[.*arc: ' "$out/target.log"
+    check "weldpath send exits non-zero" "[ $send_rc -ne 0 ]"
+    check "weldpath reports the reason" "grep -q 'run ENDED: arc not established' '$out/send.log'"
+    check "weldctl logged the stop reason" "grep -q 'stop: arc not established' '$out/target.log'"
+    check "the arc was struck, never established, the gas closed after the post-flow" \
+      "grep -q 'arc: pre-flow -> striking' '$out/target.log' && ! grep -q 'arc: striking -> welding' '$out/target.log' && grep -q 'arc: post-flow -> off' '$out/target.log'"
+    check "the torch never travelled along the seam (no arc, no weld)" \
+      "grep -q 'arc: 0 established' '$out/send.log'"
     check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     ;;
   kill)
