@@ -290,7 +290,16 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     for (std::size_t i = 0; i < 6; ++i)
       std::printf("weldctl: node %u: \"%s\"\n", cfg.bus.node_ids[i], can->master().device_name(i));
     std::printf("weldctl: six drives in Operation Enabled (CSP)\n");
+    if (cfg.power_source.node != 0)
+      std::printf("weldctl: node %u (power source): \"%s\", operational\n", cfg.power_source.node,
+                  can->master().power_source_identity().name);
+  } else if (cfg.power_source.node != 0) {
+    std::printf("weldctl: simulated power source (arc established %.0f ms after the strike)\n",
+                hal::sim::PowerSourceModel{}.ignition_ns / 1e6);
   }
+  if (cfg.power_source.node == 0)
+    std::printf(
+        "weldctl: no power source configured: arc segments run as dry runs (motion only)\n");
   if (intake)
     std::printf("weldctl: path intake listening on %s:%u\n", cfg.listen_address.c_str(),
                 intake->port());

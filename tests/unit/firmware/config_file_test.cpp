@@ -53,6 +53,31 @@ yaw = 0.5
   EXPECT_NEAR(c.placement.R(1, 0), std::sin(0.5), 1e-15);
 }
 
+TEST(ConfigFile, ThePowerSourceAndTheArcTimingAreRead) {
+  ConfigResult r = parse_config(
+      "[power_source]\nnode = 10\npreflow_s = 0.2\nignition_timeout_s = 0.5\nburnback_s = 0.1\n"
+      "postflow_s = 1.0\nwire_feed_m_min = 9.5\n",
+      "arc.toml");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.config.power_source.node, 10);
+  EXPECT_EQ(r.config.power_source.preflow_s, 0.2);
+  EXPECT_EQ(r.config.power_source.ignition_timeout_s, 0.5);
+  EXPECT_EQ(r.config.power_source.burnback_s, 0.1);
+  EXPECT_EQ(r.config.power_source.postflow_s, 1.0);
+  EXPECT_EQ(r.config.power_source.wire_feed_m_min, 9.5);
+  EXPECT_EQ(parse_config("", "none.toml").config.power_source.node, 0);  // none by default
+  r = parse_config("[power_source]\nnode = 2\n", "arc.toml");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("arc.toml:2"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("node id of drive 2"), std::string::npos) << r.error;
+  r = parse_config("[power_source]\nnode = 10\nwire_feed_m_min = 40\n", "arc.toml");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("wire_feed_m_min"), std::string::npos) << r.error;
+  r = parse_config("[power_source]\nnode = 10\npostflow = 1\n", "arc.toml");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("postflow"), std::string::npos) << r.error;
+}
+
 TEST(ConfigFile, EmptyFileGivesTheDefaults) {
   const ConfigResult r = parse_config("", "empty.toml");
   ASSERT_TRUE(r.ok) << r.error;

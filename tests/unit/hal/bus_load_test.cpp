@@ -101,3 +101,26 @@ TEST(BusLoad, MasterTrafficFollowsTheMappingAndAddsTheMastersHeartbeat) {
       std::span<const hal::FrameClass>(f, arcsym::hal::canopen::master_traffic(m, f)));
   EXPECT_EQ(l.bits_worst, 1825u + 60u);
 }
+
+TEST(BusLoad, ThePowerSourceAddsItsTwoFramesAndItsHeartbeat) {
+  // Its RPDO1 and TPDO1 every cycle, 3 bytes each (85 bits worst: 71 + 14 stuff bits), and its
+  // 1-byte heartbeat (65 bits), which in the worst cycle falls into the cycle with the rest:
+  // 1890 + 170 + 65 bits.
+  arcsym::hal::canopen::MasterConfig m;
+  m.power_source_node = 10;
+  hal::FrameClass f[arcsym::hal::canopen::kMaxTrafficClasses];
+  const std::size_t n = arcsym::hal::canopen::master_traffic(m, f);
+  EXPECT_EQ(n, 8u);
+  const hal::BusLoad l = hal::compute_bus_load(arcsym::hal::canopen::bus_load_config(m),
+                                               std::span<const hal::FrameClass>(f, n));
+  EXPECT_EQ(l.frames_per_cycle, 15u);
+  EXPECT_EQ(l.bits_worst, 1890u + 170u + 65u);
+  // A power source on a drive's node id, or on the master's, is refused.
+  char why[200];
+  m.power_source_node = 3;
+  EXPECT_FALSE(arcsym::hal::canopen::check_master_config(m, why, sizeof why));
+  EXPECT_NE(std::string(why).find("power source has a drive's node id"), std::string::npos) << why;
+  m.power_source_node = m.master_node_id;
+  EXPECT_FALSE(arcsym::hal::canopen::check_master_config(m, why, sizeof why));
+  EXPECT_NE(std::string(why).find("master's node id"), std::string::npos) << why;
+}

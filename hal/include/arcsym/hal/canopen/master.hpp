@@ -90,6 +90,8 @@ class CanopenMaster final : public DriveBus {
   /// What bring-up read from the drive of an axis (0x1000, 0x1018, 0x1008); the name is ""
   /// before its upload finished and for axes not on this bus.
   const DriveIdentity& identity(std::size_t axis) const;
+  /// What bring-up read from the power source ("" name without one).
+  const DriveIdentity& power_source_identity() const { return source_.setup.identity(); }
   /// The device name 0x1008 the drive of `axis` reported ("" before bring-up read it).
   const char* device_name(std::size_t axis) const { return identity(axis).name; }
 
