@@ -16,6 +16,10 @@
 # (firmware/cells/*.toml or your own): weldctl, the emulated drives and the prediction all read
 # it; its placement.json beside it is used when there is one, else give
 # ARCSYM_DEMO_PLACEMENT_JSON (a placement.json of `weldpath place --cell ...`) or the numbers.
+# ARCSYM_DEMO_PROGRAM=FILE runs a weld program instead (docs/programs.md, e.g.
+# docs/examples/welds/two-seams.toml) with the emulated power source on the bus (node 10),
+# the mid-joint strategy and weldctl's own placement unless told otherwise; the summary adds the
+# arc's timeline as weldctl switched it.
 cmd_demo() {
   local t0=$SECONDS
   cmd_build release >&2
@@ -32,7 +36,14 @@ cmd_demo() {
   # A placement.json is read by weldpath itself (config and simulate alike), its theta_Lambda
   # the mean strategy's theta_bar unless ARCSYM_DEMO_THETA_BAR says otherwise.
   local json=${ARCSYM_DEMO_PLACEMENT_JSON:-}
-  [ -n "$json" ] || [ -n "$placement" ] || json="${cell%.toml}.pipe-bride.placement.json"
+  local program=${ARCSYM_DEMO_PROGRAM:-}
+  if [ -n "$program" ]; then
+    [ -f "$program" ] || die "demo: $program: no such file"
+    program=$(realpath "$program")
+    strategy=${ARCSYM_DEMO_STRATEGY:-mid}
+    k_null=${ARCSYM_DEMO_K_NULL:-1}
+  fi
+  [ -n "$json" ] || [ -n "$placement" ] || [ -n "$program" ] || json="${cell%.toml}.pipe-bride.placement.json"
   local -a bar=()
   [ -z "${ARCSYM_DEMO_THETA_BAR:-}" ] || bar=(--theta-bar "$ARCSYM_DEMO_THETA_BAR")
   if [ -n "$json" ]; then
@@ -56,8 +67,11 @@ cmd_demo() {
   # ratings. The cell is beside it in /files, so "cell.toml" reads on the host and in the guest.
   local -a speeds=()
   [ "$(basename "$cell")" = puma560-torch.toml ] || speeds=(--unset supervision.max_velocity --unset supervision.max_acceleration)
+  local -a where=() arc=()
+  [ -z "$placement" ] || where=(--placement "$placement")
+  [ -z "$program" ] || arc=(--set power_source.node=10)
   "$wp" config --from "$ARCSYM_ROOT/firmware/config/weldctl.toml" --out "$out/files/weldctl.toml" \
-    --cell cell.toml --placement "$placement" --strategy "$strategy" "${bar[@]}" \
+    --cell cell.toml "${where[@]}" --strategy "$strategy" "${bar[@]}" "${arc[@]}" \
     --k-null "$k_null" --unset home.theta "${speeds[@]}" \
     --set server.address='"0.0.0.0"   # inside the target; the host reaches it only via qemu'"'"'s 127.0.0.1 forward' \
     --set server.key_file='"/etc/arcsym/intake.key"   # made with the image: build/target/intake.key' \
@@ -65,13 +79,21 @@ cmd_demo() {
     --set supervision.max_following_error_rad=0.1 2>"$out/config.err" ||
     die "demo: weldpath config: $(cat "$out/config.err")"
   cp "$ARCSYM_ROOT/tools/demo/guest.sh" "$out/files/guest.sh"
+  [ -z "$program" ] || echo 10 >"$out/files/power-source"
+  # What is welded: the pipe-bride's turns, or the program (simulate, send and compare alike).
+  local -a path=(--path pipe-bride --period "$period" --ramp-s 1 --turns "$turns")
+  [ -z "$program" ] || path=(--path "$program")
 
-  log "demo: offline prediction on $cell (strategy $strategy, $turns turns of ${period} s, 1 s ramps)"
+  if [ -n "$program" ]; then
+    log "demo: offline prediction of $program on $cell (strategy $strategy)"
+  else
+    log "demo: offline prediction on $cell (strategy $strategy, $turns turns of ${period} s, 1 s ramps)"
+  fi
   # --mean-iterations 0: theta-bar as given, the computation weldctl runs; the seed is the
   # cell's home as weldctl reads it from the drives (--seed-from-drives: rounded to encoder
   # counts), where weldctl solves the start from, so the prediction is the run bit for bit.
-  "$wp" simulate --cell "$out/files/cell.toml" --path pipe-bride --strategy "$strategy" \
-    --period "$period" --ramp-s 1 --turns "$turns" --placement "$placement" "${bar[@]}" \
+  "$wp" simulate --cell "$out/files/cell.toml" "${path[@]}" --strategy "$strategy" \
+    "${where[@]}" "${bar[@]}" \
     --k-null "$k_null" --mean-iterations 0 --seed-from-drives --out "$out/offline" \
     >"$out/offline.txt" || { cat "$out/offline.txt"; die "demo: the offline prediction failed"; }
 
@@ -82,6 +104,7 @@ cmd_demo() {
   log "demo: booting the target (weldctl + six emulated drives on vcan0), path intake on 127.0.0.1:$port"
   "$ARCSYM_ROOT/tools/arcsym" target-run --timeout 400 --cpus 2 --share "$out/target" \
     --file "$out/files/weldctl.toml" --file "$out/files/cell.toml" --file "$out/files/guest.sh" \
+    $([ -z "$program" ] || echo "--file $out/files/power-source") \
     --fwd "$port:5555" -- sh /files/guest.sh >"$out/target.log" 2>&1 &
   local target_pid=$!
 
@@ -91,14 +114,16 @@ cmd_demo() {
     sleep 0.5
   done
   local send_rc=0
-  "$wp" send --key "$key" --to "127.0.0.1:$port" --path pipe-bride --period "$period" --ramp-s 1 --turns "$turns" || send_rc=$?
+  local -a sent=("${path[@]}")
+  [ -z "$program" ] || sent=("$program")  # send takes a program as its path argument
+  "$wp" send --key "$key" --to "127.0.0.1:$port" "${sent[@]}" || send_rc=$?
   local target_rc=0
   wait "$target_pid" || target_rc=$?
 
   echo
   echo "== target console (weldctl and the drives) =="
   grep -E '^(weldctl|puma-drives)' "$out/target.log" | grep -vE '^weldctl: \[' | tail -12
-  grep -E '^weldctl: \[' "$out/target.log" | tail -8
+  grep -E '^weldctl: \[' "$out/target.log" | grep -v ' arc: ' | tail -8
   echo
   local cmp_rc=0
   if [ -s "$out/target/executed.csv" ]; then
@@ -113,11 +138,22 @@ cmd_demo() {
   echo "== summary =="
   echo "  path sent: $([ $send_rc -eq 0 ] && echo completed || echo "FAILED (weldpath send exit $send_rc)")"
   echo "  target: weldctl exit $target_rc"
-  grep -E 'max tip error|min limit margin|limits respected' "$out/offline.txt" | sed 's/^ */  prediction: /'
+  grep -E 'max tip error|min limit margin|limits respected' "$out/offline.txt" |
+    if [ -n "$program" ]; then sed 's/; no full-speed turn.*//'; else cat; fi | sed 's/^ */  prediction: /'
   # Turn by turn as the robot executed it: the first turn is the start-up, the rest repeat.
-  grep -E '^executed: ' "$out/compare.txt" 2>/dev/null | sed 's/^executed: /  executed: /'
+  if [ -z "$program" ]; then
+    grep -E '^executed: ' "$out/compare.txt" 2>/dev/null | sed 's/^executed: /  executed: /'
+  else
+    # A program is no repeating turn: what counts is executed = predicted, sample by sample.
+    grep -E '^compared ' "$out/compare.txt" 2>/dev/null | sed 's/^/  executed vs predicted: /'
+  fi
+  if [ -n "$program" ]; then
+    echo "  arc timeline (weldctl's power source, node 10):"
+    grep -E '^weldctl: \[.*\] arc: ' "$out/target.log" | sed 's/^weldctl: /    /'
+  fi
   grep -E '^weldctl: [0-9]+ cycles' "$out/target.log" | sed 's/^weldctl:/  cycle statistics (qemu TCG, says nothing about real-time latency):/'
   echo "  pictures: $out/offline/joints.png (prediction), $out/compare/joints.png (executed vs predicted)"
+  [ ! -f "$out/offline/robot.gif" ] || echo "  the robot: $out/offline/robot.png (instants), $out/offline/robot.gif (the whole weld)"
   echo "  demo took $((SECONDS - t0)) s"
   [ $send_rc -eq 0 ] && [ $target_rc -eq 0 ] && [ $cmp_rc -eq 0 ]
 }
