@@ -9,7 +9,9 @@
 //     inside the drive's software position limits (the cell's joint limits in counts);
 //   - a defined end: a bring-up that fails says why and leaves the master refusing to cycle;
 //     after quick_stop() every RPDO carries the quick-stop controlword; the fault queue is
-//     bounded.
+//     bounded;
+//   - the welding power source (node 10, emulated too) is never switched on as a side effect:
+//     until the cycle asks for the arc its RPDO carries every output off.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -19,6 +21,7 @@
 #include "arcsym/firmware/cell.hpp"
 #include "arcsym/hal/bus/inproc_bus.hpp"
 #include "arcsym/hal/canopen/master.hpp"
+#include "arcsym/hal/canopen/power_source.hpp"
 #include "puma_drives/drive_set.hpp"
 
 namespace hal = arcsym::hal;
@@ -77,6 +80,8 @@ class Rig final : public hal::Clock, public hal::FrameTransport {
   hal::InprocBus& bus() { return *bus_; }
   std::array<std::int32_t, hal::kAxes> commanded{};  ///< the cycle's targets in counts
   bool quick_stopped = false;
+  bool arc_asked = false;  ///< the cycle has asked the power source for gas and arc
+  static constexpr std::uint8_t kSource = 10;  ///< the power source's node id
 
  private:
   void pump() {
@@ -103,6 +108,11 @@ class Rig final : public hal::Clock, public hal::FrameTransport {
 
   // Never beyond limits: a target is the cycle's own or a hold inside the software limits.
   void check_rpdo(const co::Frame& f) {
+    if (f.can_id == co::rpdo1_cob_id(kSource)) {
+      if (f.len != co::kPowerSourcePdoBytes) std::abort();
+      if (!arc_asked && (f.data[0] != 0 || f.data[1] != 0 || f.data[2] != 0)) std::abort();
+      return;
+    }
     if (f.can_id < 0x201 || f.can_id > 0x27F || f.len < 6) return;
     const int axis = static_cast<int>(f.can_id - 0x201);
     if (axis >= static_cast<int>(hal::kAxes)) return;
@@ -130,6 +140,7 @@ co::MasterConfig master_config(const arcsym::firmware::Cell& cell) {
     mc.drives[i] = cell.drives[i].setup;
   }
   mc.bring_up_timeout_ns = 2'000'000'000;  // simulated time; keeps a hopeless input short
+  mc.power_source_node = Rig::kSource;
   return mc;
 }
 
@@ -140,6 +151,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const co::MasterConfig mc = master_config(cell);
   puma_drives::EmulatorConfig ec;
   for (std::size_t i = 0; i < hal::kAxes; ++i) ec.initial_rad[i] = cell.home(static_cast<int>(i));
+  ec.power_source.node_id = Rig::kSource;
   Script script{data, size};
   auto rig = std::make_unique<Rig>(script, mc, ec);
   auto master = std::make_unique<co::CanopenMaster>(*rig, *rig, mc);
@@ -154,6 +166,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The cycle: hold the home pose, then a small sweep, all inside the limits.
   hal::JointVector q{};
   for (int k = 0; k < 100; ++k) {
+    if (k == 20) {  // the arc from here on, as a weld's start asks for it
+      rig->arc_asked = true;
+      master->set_arc({true, true, false, 8.0});
+    }
     for (std::size_t i = 0; i < hal::kAxes; ++i) {
       q[i] = cell.home(static_cast<int>(i)) + 1e-3 * std::min(k, 50);
       rig->commanded[i] = hal::joint_to_counts(mc.joints[i], q[i]).counts;
