@@ -70,7 +70,10 @@ echo "$home" >"$out/files/home.txt"
 cp "$root/tests/integration/weldctl/guest.sh" "$out/files/guest.sh"
 case $case in
   kill) echo "--at '12:silence 3'" >"$out/files/drive-args.txt" ;;
-  program) echo "--power-source 10" >"$out/files/drive-args.txt" ;;
+  program)
+    echo "--power-source 10" >"$out/files/drive-args.txt"
+    # The power source's frames (NMT, EMCY, TPDO1, RPDO1, SDO, heartbeat of node 10) for tshark.
+    echo "000:7FF,08A:7FF,18A:7FF,20A:7FF,58A:7FF,60A:7FF,70A:7FF" >"$out/files/candump-filter" ;;
   noarc) echo "--power-source 10 --at '0:arc no-ignite'" >"$out/files/drive-args.txt" ;;
 esac
 
@@ -79,7 +82,7 @@ source "$root/tools/target/loopback.sh"
 port=$(loopback_free_port) || exit 1
 "$root/tools/arcsym" target-run --timeout 300 --cpus 2 --share "$out/share" \
   --file "$out/files/weldctl.toml" --file "$out/files/home.txt" --file "$out/files/guest.sh" \
-  --file "$out/files/drive-args.txt" \
+  --file "$out/files/drive-args.txt" $([ -f "$out/files/candump-filter" ] && echo "--file $out/files/candump-filter") \
   --fwd "$port:5555" -- sh /files/guest.sh >"$out/target.log" 2>&1 &
 target=$!
 for _ in $(seq 1 240); do
@@ -182,6 +185,24 @@ case $case in
         "[ \$(grep -c 'arc: welding -> burn-back' '$out/arc-timeline.txt') -eq 2 ] && [ \$(grep -c 'arc: burn-back -> post-flow' '$out/arc-timeline.txt') -eq 2 ] && [ \$(grep -c 'arc: post-flow -> off' '$out/arc-timeline.txt') -eq 2 ]"
       check "weldpath send reports both arcs and the wait for them" \
         "grep -Eq 'arc: 2 established; the torch waited [1-9][0-9]* cycles' '$out/send.log'"
+      # The same arcs on the wire, as Wireshark's CANopen dissector reads the power source's
+      # frames, independent of arcsym's codec: every frame CANopen and well formed; its device
+      # type read at bring-up (profile 401); the outputs weldctl sent (RPDO1: bits, wire feed
+      # LE in 0.01 m/min), changes only, must run off, gas, gas+arc+8.00 m/min, gas+arc with the
+      # wire stopped (burn-back), gas, off, once per seam; and the source reported the arc
+      # established with 190 A (TPDO1 03 BE00). (No grep -q after tshark: under pipefail its
+      # early exit would fail tshark with SIGPIPE.)
+      ts() { tshark -r "$out/share/candump.log" -d can.subdissector,canopen "$@" 2>/dev/null; }
+      check "tshark reads every logged frame of the power source as well-formed CANopen" \
+        "[ -s '$out/share/candump.log' ] && ! grep -q DROPCOUNT '$out/share/candump.log' && [ \$(ts -Y canopen -T fields -e frame.number | wc -l) -eq \$(wc -l <'$out/share/candump.log') ] && [ -z \"\$(ts -Y '_ws.malformed || _ws.expert' | head -1)\" ]"
+      check "bring-up read its device type 0x000F0191 (CiA 401)" \
+        "ts -Y 'canopen.function_code == 11 && canopen.sdo.main_idx == 0x1000' -T fields -e canopen.sdo.data.bytes | grep -i '^91010f00' >/dev/null"
+      ts -Y 'canopen.function_code == 4 && canopen.node_id == 10' -T fields -e canopen.pdo.data.bytes |
+        awk '("" $0) != ("" last) { print; last = $0 }' >"$out/power-source-outputs.txt"
+      check "the outputs on the wire: off, gas, arc + 8 m/min, burn-back, gas, off, twice" \
+        "[ \"\$(tr '\n' ' ' <'$out/power-source-outputs.txt')\" = '000000 010000 032003 030000 010000 000000 010000 032003 030000 010000 000000 ' ]"
+      check "the power source reported the arc established at 190 A" \
+        "ts -Y 'canopen.function_code == 3 && canopen.node_id == 10' -T fields -e canopen.pdo.data.bytes | grep -i '^03be00$' >/dev/null"
     fi
     ;;
   noarc)
