@@ -188,10 +188,11 @@ case $case in
       # The same arcs on the wire, as Wireshark's CANopen dissector reads the power source's
       # frames, independent of arcsym's codec: every frame CANopen and well formed; its device
       # type read at bring-up (profile 401); the outputs weldctl sent (RPDO1: bits, wire feed
-      # LE in 0.01 m/min), changes only, must run off, gas, gas+arc+8.00 m/min, gas+arc with the
-      # wire stopped (burn-back), gas, off, once per seam; and the source reported the arc
-      # established with 190 A (TPDO1 03 BE00). (No grep -q after tshark: under pipefail its
-      # early exit would fail tshark with SIGPIPE.)
+      # LE in 0.01 m/min), changes only, must run off, gas, gas+arc+wire feed (8.00 m/min,
+      # weldctl's default, on the first seam; 6.50, its own, on the second), gas+arc with the wire
+      # stopped (burn-back), gas, off, once per seam; and the source reported the arc established:
+      # 190 A and 160 A (TPDO1 03 BE00, 03 A000: 30 A + 20 A per m/min). (No grep -q after
+      # tshark: under pipefail its early exit would fail tshark with SIGPIPE.)
       ts() { tshark -r "$out/share/candump.log" -d can.subdissector,canopen "$@" 2>/dev/null; }
       check "tshark reads every logged frame of the power source as well-formed CANopen" \
         "[ -s '$out/share/candump.log' ] && ! grep -q DROPCOUNT '$out/share/candump.log' && [ \$(ts -Y canopen -T fields -e frame.number | wc -l) -eq \$(wc -l <'$out/share/candump.log') ] && [ -z \"\$(ts -Y '_ws.malformed || _ws.expert' | head -1)\" ]"
@@ -199,10 +200,12 @@ case $case in
         "ts -Y 'canopen.function_code == 11 && canopen.sdo.main_idx == 0x1000' -T fields -e canopen.sdo.data.bytes | grep -i '^91010f00' >/dev/null"
       ts -Y 'canopen.function_code == 4 && canopen.node_id == 10' -T fields -e canopen.pdo.data.bytes |
         awk '("" $0) != ("" last) { print; last = $0 }' >"$out/power-source-outputs.txt"
-      check "the outputs on the wire: off, gas, arc + 8 m/min, burn-back, gas, off, twice" \
-        "[ \"\$(tr '\n' ' ' <'$out/power-source-outputs.txt')\" = '000000 010000 032003 030000 010000 000000 010000 032003 030000 010000 000000 ' ]"
-      check "the power source reported the arc established at 190 A" \
-        "ts -Y 'canopen.function_code == 3 && canopen.node_id == 10' -T fields -e canopen.pdo.data.bytes | grep -i '^03be00$' >/dev/null"
+      check "the outputs on the wire: off, gas, arc + wire feed, burn-back, gas, off, per seam" \
+        "[ \"\$(tr '\n' ' ' <'$out/power-source-outputs.txt')\" = '000000 010000 032003 030000 010000 000000 010000 038a02 030000 010000 000000 ' ]"
+      ts -Y 'canopen.function_code == 3 && canopen.node_id == 10' -T fields -e canopen.pdo.data.bytes |
+        awk '("" $0) != ("" last) { print; last = $0 }' >"$out/power-source-inputs.txt"
+      check "the power source reported the arc established, at 190 A on the first seam and 160 A on the second" \
+        "grep -x '03be00' '$out/power-source-inputs.txt' >/dev/null && grep -x '03a000' '$out/power-source-inputs.txt' >/dev/null"
     fi
     ;;
   noarc)

@@ -13,6 +13,7 @@
 #include "arcsym/kinematics/kinematics.hpp"
 #include "path_interpolation.hpp"
 #include "program_file.hpp"
+#include "program_path.hpp"
 #include "program_plan.hpp"
 #include "robot_pictures.hpp"
 #include "seam_geometry.hpp"
@@ -158,6 +159,7 @@ end_mm = [30, 470, -590]
 wall_normal = [0, -1, 0]
 speed_mm_s = 10
 arc_start_mm = 10
+wire_feed_m_min = 7.5
 )";
 
 TEST(Program, PlansMovesInOrderWithArcEventsAndNoJumps) {
@@ -180,6 +182,16 @@ TEST(Program, PlansMovesInOrderWithArcEventsAndNoJumps) {
   EXPECT_EQ(plan.arc_events[0].sample, plan.moves[1].first);
   EXPECT_EQ(plan.arc_events[1].sample, plan.moves[1].last);
   EXPECT_EQ(plan.arc_events[3].kind, ArcEventKind::arc_off);
+  // As weldctl takes them: each weld's samples, its end point included, at its seam's set point
+  // (the first seam names none: weldctl's default).
+  const auto arcs = arc_segments(plan);
+  ASSERT_EQ(arcs.size(), 2u);
+  EXPECT_EQ(arcs[0].first, plan.moves[1].first);
+  EXPECT_EQ(arcs[0].end, plan.moves[1].last + 1);
+  EXPECT_EQ(arcs[0].wire_feed_m_min, 0.0);
+  EXPECT_EQ(arcs[1].first, plan.moves[5].first);
+  EXPECT_EQ(arcs[1].end, plan.moves[5].last + 1);
+  EXPECT_EQ(arcs[1].wire_feed_m_min, 7.5);
   // The fillet's arc starts 10 mm in, with the torch 45 degrees into the corner.
   const PathPoint& on = plan.samples[plan.arc_events[2].sample];
   EXPECT_NEAR((on.p - Vec3(-0.02, 0.47, -0.59)).norm(), 0.0, 1e-9);

@@ -98,10 +98,19 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
   r.text(&t, sec, "name", s.name);
   r.text(&t, sec, "type", s.type);
   if (r.failed()) return;
-  static const std::initializer_list<const char*> common = {
-      "name",         "type",          "speed_mm_s",  "work_angle_deg", "travel_angle_deg",
-      "stick_out_mm", "bead_width_mm", "approach_mm", "retract_mm",     "arc_start_mm",
-      "arc_end_mm",   "weave"};
+  static const std::initializer_list<const char*> common = {"name",
+                                                            "type",
+                                                            "speed_mm_s",
+                                                            "work_angle_deg",
+                                                            "travel_angle_deg",
+                                                            "stick_out_mm",
+                                                            "bead_width_mm",
+                                                            "approach_mm",
+                                                            "retract_mm",
+                                                            "arc_start_mm",
+                                                            "arc_end_mm",
+                                                            "wire_feed_m_min",
+                                                            "weave"};
   auto keys = [&](std::initializer_list<const char*> own) {
     std::vector<const char*> all(common);
     all.insert(all.end(), own.begin(), own.end());
@@ -180,6 +189,7 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
   rd.mm("retract_mm", s.retract, 0.0, 500.0);
   rd.mm("arc_start_mm", s.arc_start, 0.0, 1e6);
   rd.mm("arc_end_mm", s.arc_end, 0.0, 1e6);
+  r.number(&t, sec, "wire_feed_m_min", s.wire_feed, 0.5, 30.0);
   if (const toml::node* w = t.get("weave")) {
     if (!w->as_table()) return r.fail(w, sec + ".weave must be a table");
     read_weave(r, *w->as_table(), sec + ".weave", s);

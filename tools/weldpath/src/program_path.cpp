@@ -66,8 +66,8 @@ std::vector<arcsym::firmware::ArcSegment> arc_segments(const ProgramPlan& plan) 
   std::vector<arcsym::firmware::ArcSegment> out;
   for (const ArcEvent& e : plan.arc_events) {
     if (e.kind == ArcEventKind::arc_on)
-      out.push_back(
-          {static_cast<std::uint32_t>(e.sample), static_cast<std::uint32_t>(e.sample), 0.0});
+      out.push_back({static_cast<std::uint32_t>(e.sample), static_cast<std::uint32_t>(e.sample),
+                     e.wire_feed_m_min});
     else if (!out.empty())
       out.back().end = static_cast<std::uint32_t>(e.sample + 1);
   }

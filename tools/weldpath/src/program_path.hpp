@@ -33,7 +33,7 @@ LoadedProgram load_program(const std::string& file, const PlanContext& context);
 nlohmann::json program_json(const LoadedProgram& p, double dt);
 
 /// The plan's arc segments as weldctl takes them (PATH_ARC): each weld from its arc_on sample
-/// through its arc_off sample (the seam's end point, welded too), at weldctl's wire feed.
+/// through its arc_off sample (the seam's end point, welded too), at the seam's wire feed.
 std::vector<arcsym::firmware::ArcSegment> arc_segments(const ProgramPlan& plan);
 
 /// What the plan does at sample k, e.g. "weld, branch saddle" (the last move that holds it).

@@ -254,7 +254,8 @@ class Planner {
     }
     const bool join = !plan_.samples.empty();
     append(weld, MoveKind::weld, index);
-    plan_.arc_events.push_back({ArcEventKind::arc_on, join ? plan_.moves.back().first : 0, index});
+    plan_.arc_events.push_back(
+        {ArcEventKind::arc_on, join ? plan_.moves.back().first : 0, index, s.wire_feed});
     plan_.arc_events.push_back({ArcEventKind::arc_off, plan_.samples.size() - 1, index});
     append(line(end.p, above_end.p, end.q, prog_.approach_speed), MoveKind::retract, index);
     if (index == 0) seed_ = at_approach;  // the run starts here (weldctl approaches it first)
@@ -323,9 +324,15 @@ std::vector<std::string> describe_plan(const WeldProgram& program, const Program
     out.push_back(text);
     for (const ArcEvent& e : plan.arc_events)
       if (e.seam == m.seam && m.kind == MoveKind::weld) {
-        std::snprintf(text, sizeof text, "%7.2f s            arc %s (sample %zu)",
+        char feed[48] = "";
+        if (e.kind == ArcEventKind::arc_on)
+          std::snprintf(feed, sizeof feed, ", wire feed %s",
+                        e.wire_feed_m_min > 0.0 ? "" : "weldctl's default");
+        if (e.kind == ArcEventKind::arc_on && e.wire_feed_m_min > 0.0)
+          std::snprintf(feed, sizeof feed, ", wire feed %.3g m/min", e.wire_feed_m_min);
+        std::snprintf(text, sizeof text, "%7.2f s            arc %s (sample %zu)%s",
                       static_cast<double>(e.sample) * dt,
-                      e.kind == ArcEventKind::arc_on ? "on " : "off", e.sample);
+                      e.kind == ArcEventKind::arc_on ? "on " : "off", e.sample, feed);
         out.push_back(text);
       }
   }

@@ -44,6 +44,7 @@ struct ArcEvent {
   ArcEventKind kind = ArcEventKind::arc_on;
   std::size_t sample = 0;
   int seam = 0;
+  double wire_feed_m_min = 0.0;  ///< the seam's set point (0: weldctl's default)
 };
 
 struct ProgramPlan {

@@ -34,6 +34,7 @@ struct Seam {
   double retract = 0.03;      ///< along the electrode from the arc end [m]
   double arc_start = 0.0;     ///< along the seam [m]
   double arc_end = -1.0;      ///< along the seam [m]; < 0: the seam's end
+  double wire_feed = 0.0;     ///< the power source's set point [m/min]; 0: weldctl's default
   Weave weave;
 };
 
