@@ -64,11 +64,13 @@ struct MasterConfig {
 /// mappings, the SDO client's parameters. False with the reason ("configuration: ...") in why.
 bool check_master_config(const MasterConfig& cfg, char* why, std::size_t cap);
 
+/// Frame classes master_traffic() gives at most, whatever the configuration.
+inline constexpr std::size_t kMaxTrafficClasses = 8;
+
 /// The bus traffic of this configuration: RPDO1 and TPDO1 per axis at the longest configured
 /// mapping, SYNC, the drives' heartbeats and the master's own, and the power source's PDOs and
-/// heartbeat when there is one. Writes at most out.size()
-/// classes (kMaxTrafficClasses cover every configuration) and returns how many.
-inline constexpr std::size_t kMaxTrafficClasses = 8;
+/// heartbeat when there is one. Writes at most out.size() classes (kMaxTrafficClasses cover
+/// every configuration) and returns how many.
 std::size_t master_traffic(const MasterConfig& cfg, std::span<FrameClass> out);
 
 /// The bus load configuration of cfg (bit rate, cycle, kind, the 70 % limit).

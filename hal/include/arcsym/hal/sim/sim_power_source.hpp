@@ -24,6 +24,7 @@ struct PowerSourceModel {
 /// One welding power source's behaviour over time. Fixed storage; never allocates or throws.
 class SimPowerSource {
  public:
+  /// A source with the given behaviour, off, no fault injected.
   explicit SimPowerSource(const PowerSourceModel& model = {}) : model_(model) {}
 
   /// Applies the outputs at time now (a SYNC) and returns the inputs the source reports then.
