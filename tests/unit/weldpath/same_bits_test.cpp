@@ -159,6 +159,59 @@ TEST_P(SameBitsFiveDof, APathFileIsPredictedBitForBit) {
               other.c_str());
 }
 
+/// A whole turn as a file gives it: 41 points, the last the first again, at 10 mm/s with 0.5 s
+/// ramps. weldctl runs every sample once, the last at rest; simulate with one turn must too (as
+/// a closed path it would drop the repeat and give the last sample the wrap's twist). With the
+/// avoiding strategies: without avoidance joint 4 leaves its limits on the whole turn (the
+/// paper's point), which the validator refuses at sample 8174.
+void expect_closed_file_predicted(arcsym::Strategy strategy) {
+  const fw::WeldctlConfig cfg = config_for(strategy);
+  const double dt = cfg.controller.dt;
+  arcsym::PipeBride pb;
+  std::vector<PathPoint> points;
+  for (int i = 0; i <= 40; ++i) {
+    const arcsym::PathSample s = arcsym::pipe_bride_sample(pb, pb.period_s * (i % 40) / 40.0);
+    points.push_back({s.pose.p, s.pose.R.col(2)});
+  }
+  const Timing timing;
+  const std::vector<Knot> knots = knots_from_polyline(points, timing);
+  const std::vector<PathPoint> samples =
+      sample_retimed(SmoothPath(knots), TimeLaw::make(knots.back().tau, timing.ramp_s), dt);
+  ASSERT_LT((samples.back().p - samples.front().p).norm(), 1e-9);  // closed
+  fw::PathValidator v(cfg);
+  v.begin(fw::testing::enabled_command(cfg));
+  fw::testing::ValidatedPath p;
+  fw::RingSample rs;
+  for (const PathPoint& s : samples)
+    if (v.push({s.p, s.q}, rs)) p.samples.push_back(rs);
+  if (v.finish(rs)) p.samples.push_back(rs);
+  ASSERT_FALSE(v.rejected()) << v.reason();
+  p.start = v.start_theta();
+  const std::vector<arcsym::Vec7> executed = fw::testing::firmware_run(cfg, p);
+  ASSERT_EQ(executed.size(), samples.size());
+  SimulationOptions o;
+  o.controller = cfg.controller;
+  o.theta_bar = cfg.controller.theta_bar;
+  o.mean_max_iterations = 0;
+  o.placement = cfg.placement;
+  o.seed = as_read_from_drives(cfg.cell, home_seed(cfg.cell));
+  o.turns = 1;
+  const auto path = sampled_prediction_path(samples, dt, "closed", o);
+  EXPECT_FALSE(path->closed());
+  EXPECT_EQ(worst_difference(simulate(*path, o), executed), 0.0);
+  // Two turns: the same file chains, one sample shorter a turn.
+  o.turns = 2;
+  EXPECT_TRUE(sampled_prediction_path(samples, dt, "closed", o)->closed());
+}
+
+TEST(SameBitsClosedFile, AClosedPathFileRunOnceIsPredictedBitForBitWithMidJoints) {
+  expect_closed_file_predicted(arcsym::Strategy::mid);
+}
+
+TEST(SameBitsClosedFile, AClosedPathFileRunOnceIsPredictedBitForBitWithMeanJoints) {
+  expect_closed_file_predicted(arcsym::Strategy::mean);
+}
+
 INSTANTIATE_TEST_SUITE_P(Strategies, SameBitsFiveDof,
                          ::testing::Values(arcsym::Strategy::none, arcsym::Strategy::mid,
                                            arcsym::Strategy::mean),

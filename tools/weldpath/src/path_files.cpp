@@ -55,9 +55,11 @@ namespace {
 
 class SampledPath final : public WeldPath {
  public:
-  SampledPath(const std::vector<PathPoint>& pts, double dt, std::string name, const Vec3& first_x)
+  SampledPath(const std::vector<PathPoint>& pts, double dt, std::string name, const Vec3& first_x,
+              bool may_close)
       : dt_(dt), name_(std::move(name)) {
-    const bool closed = pts.size() > 2 && (pts.back().p - pts.front().p).norm() < 1e-6 &&
+    const bool closed = may_close && pts.size() > 2 &&
+                        (pts.back().p - pts.front().p).norm() < 1e-6 &&
                         (pts.back().q - pts.front().q).norm() < 1e-6;
     const std::size_t n = closed ? pts.size() - 1 : pts.size();
     closed_ = closed;
@@ -93,9 +95,10 @@ class SampledPath final : public WeldPath {
 }  // namespace
 
 std::unique_ptr<WeldPath> make_sampled_path(const std::vector<PathPoint>& samples, double dt,
-                                            const std::string& name, const Vec3& first_x) {
+                                            const std::string& name, const Vec3& first_x,
+                                            bool may_close) {
   if (samples.empty()) throw std::runtime_error(name + ": no samples");
-  return std::make_unique<SampledPath>(samples, dt, name, first_x);
+  return std::make_unique<SampledPath>(samples, dt, name, first_x, may_close);
 }
 
 }  // namespace weldpath

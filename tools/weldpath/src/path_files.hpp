@@ -50,10 +50,12 @@ LoadedPath load_path_file(const std::string& file, double dt, const Timing& timi
 /// The samples as a WeldPath for the offline simulation: frames completed by parallel
 /// transport from `first_x` (the first frame's x axis, part frame; weldctl's validator starts
 /// from arcsym::firmware::first_frame_x_axis), twists by forward difference. Closed when the
-/// last sample repeats the first; its period then excludes that repeat, so turns chain sample
-/// for sample.
+/// last sample repeats the first and `may_close`; its period then excludes that repeat, so turns
+/// chain sample for sample. Otherwise one pass of every sample, the last one's twist zero: what
+/// weldctl runs of the file.
 std::unique_ptr<WeldPath> make_sampled_path(const std::vector<PathPoint>& samples, double dt,
                                             const std::string& name,
-                                            const arcsym::Vec3& first_x = arcsym::Vec3::UnitX());
+                                            const arcsym::Vec3& first_x = arcsym::Vec3::UnitX(),
+                                            bool may_close = true);
 
 }  // namespace weldpath

@@ -16,7 +16,8 @@ std::unique_ptr<WeldPath> sampled_prediction_path(const std::vector<PathPoint>& 
   const arcsym::firmware::FirstFrame first =
       validator.first_frame(o.seed, {samples.front().p, samples.front().q});
   o.seed = first.seed;
-  return make_sampled_path(samples, dt, name, first.x_axis);
+  // One turn is what weldctl runs of a file, closed or not: every sample once, the last at rest.
+  return make_sampled_path(samples, dt, name, first.x_axis, o.turns > 1);
 }
 
 }  // namespace weldpath

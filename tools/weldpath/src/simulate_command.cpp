@@ -137,6 +137,7 @@ int run_simulate(const SimulateArgs& a) {
   }
   if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
   std::optional<LoadedProgram> program;
+  o.turns = a.turns;  // a closed file chains its turns only when there are several
   const std::unique_ptr<WeldPath> path = load_path(a, cell, o, program);
   o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
   if (!a.quiet)
