@@ -24,6 +24,11 @@ cmd_demo() {
   local t0=$SECONDS
   cmd_build release >&2
   cmd_target_image >&2
+  # From here the host computes with the libm variants the target gets, so the prediction (and
+  # a program's planned samples) are the target's run bit for bit; local to the demo.
+  local GLIBC_TUNABLES=${GLIBC_TUNABLES:-}
+  # shellcheck source=tools/target/target-libm.sh
+  source "$ARCSYM_ROOT/tools/target/target-libm.sh"
   local wp="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath"
   local key="$ARCSYM_ROOT/build/target/intake.key"  # the image's intake key (target-image makes it)
   local out="$ARCSYM_ROOT/build/demo"

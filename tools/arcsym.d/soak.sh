@@ -42,19 +42,18 @@ cmd_soak() {
   [ "$cpu" -lt "$ncpu" ] || die "soak: --cpu $cpu but this machine has $ncpu CPUs"
   ct_cpu=$(( (cpu + 1) % ncpu ))
   cmake --preset release >/dev/null
-  cmake --build --preset release --target weldctl arcsym_bench_timing_report -j"$ncpu" >&2
+  cmake --build --preset release --target weldctl weldpath arcsym_bench_timing_report -j"$ncpu" >&2
   local weldctl="$ARCSYM_ROOT/build/release/firmware/weldctl"
   local report="$ARCSYM_ROOT/build/release/tests/bench/arcsym_bench_timing_report"
   mkdir -p "$out"
   # The weld that repeats inside the limits: the mean-joint strategy at the assembly placement
-  # weldpath place found (the demo's, tools/arcsym.d/demo.sh), at the paper's 280 s per turn
-  # (k = 1: the demo's k = 5 at 56 s, time-scaled). The mid-joint default drifts into a joint
-  # limit within the first turn.
-  local tb="1.074223, -0.697492, 2.736508, -0.065876, 1.264820, -0.883912"
-  sed -e 's|^strategy = .*|strategy = "mean"|' -e "s|^# theta_bar = .*|theta_bar = [$tb]|" \
-      -e 's|^k_null = .*|k_null = 1|' \
-      -e 's|^xyz = .*|xyz = [0.356592, 0.0620453, 0.151352]|' -e 's|^yaw = .*|yaw = 0.282006|' \
-      "$ARCSYM_ROOT/firmware/config/weldctl.toml" >"$out/soak.toml"
+  # weldpath place found, shipped beside the cell (the demo's), its theta_Lambda the theta_bar,
+  # at the paper's 280 s per turn (k = 1: the demo's k = 20 at 14 s, time-scaled). The
+  # mid-joint default drifts into a joint limit within the first turn.
+  "$ARCSYM_ROOT/build/release/tools/weldpath/weldpath" config \
+    --from "$ARCSYM_ROOT/firmware/config/weldctl.toml" --out "$out/soak.toml" \
+    --placement "$ARCSYM_ROOT/firmware/cells/puma560-torch.pipe-bride.placement.json" \
+    --strategy mean --k-null 1 || die "soak: weldpath config failed"
   rm -f "$out"/weldctl.json "$out"/rss.csv "$out"/cyclictest.hist "$out"/cyclictest.json
 
   local policy="SCHED_FIFO" ct_prio=(-p "$prio")
@@ -111,11 +110,12 @@ cmd_soak() {
       printf "%d samples after 10 s: first %d kB, min %d kB, max %d kB, last %d kB, growth %d kB", n, first, min, max, last, max - first }' \
     "$out/rss.csv")
   local heap wcycles overruns state stop
-  heap=$(sed -n 's/.*"heap_allocations": \([0-9]*\).*/\1/p' "$out/weldctl.json")
-  wcycles=$(sed -n 's/^  "cycles": \([0-9]*\).*/\1/p' "$out/weldctl.json")
-  overruns=$(sed -n 's/.*"overruns": \([0-9]*\).*/\1/p' "$out/weldctl.json" | head -1)
-  state=$(sed -n 's/.*"state": "\([a-z]*\)".*/\1/p' "$out/weldctl.json")
-  stop=$(sed -n 's/.*"last_stop": "\([a-z_]*\)".*/\1/p' "$out/weldctl.json")
+  # weldctl's report read as JSON (a missing key fails here, not as an empty field later).
+  IFS='|' read -r heap wcycles overruns state stop < <(python3 -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+print("|".join(str(j[k]) for k in ("heap_allocations", "cycles", "overruns", "state", "last_stop")))
+' "$out/weldctl.json") || die "soak: cannot read $out/weldctl.json"
   {
     printf 'soak: %s cycles at %s us, %s, %s (%d CPUs)\n' "$wcycles" "$period" "$policy" "$(uname -r)" "$ncpu"
     printf 'soak: weldctl: state at the end %s (last stop %s), heap allocations during the cycle %s, overruns %s\n' \

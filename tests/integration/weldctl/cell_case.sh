@@ -6,6 +6,9 @@
 # cell, and the drives end within one encoder count.
 # usage: cell_case.sh SOURCE_ROOT BUILD_DIR
 set -uo pipefail
+# The host computes with the libm variants the target gets (bit-for-bit predictions).
+# shellcheck source=tools/target/target-libm.sh
+source "$(dirname "$0")/../../../tools/target/target-libm.sh"
 root=$1 build=$2
 wp="$build/tools/weldpath/weldpath"
 # The image's intake key (made by target-image): the guest's weldctl listens on 0.0.0.0 with it.
@@ -29,7 +32,7 @@ sed -e 's|^# file = .*|file = "/files/cell.toml"|' -e '/^max_velocity = /d' -e '
     "$root/firmware/config/weldctl.toml" >"$out/files/weldctl.toml"
 cp "$root/tests/integration/weldctl/cell_guest.sh" "$out/files/cell_guest.sh"
 "$wp" simulate --cell "$out/files/cell.toml" --path pipe-bride --strategy mid --period 20 --ramp-s 1 \
-  --placement "$placement" --no-plots --quiet --out "$out/offline" || { echo "FAIL: the offline prediction"; exit 1; }
+  --placement "$placement" --seed-from-drives --no-plots --quiet --out "$out/offline" || { echo "FAIL: the offline prediction"; exit 1; }
 
 # shellcheck source=tools/target/loopback.sh
 source "$root/tools/target/loopback.sh"
@@ -59,8 +62,10 @@ check "weldpath send reports the path complete" "[ $send_rc -eq 0 ] && grep -q '
   --executed "$out/share/executed.csv" --out "$out/compare" --no-plots >"$out/compare.log" 2>&1
 cat "$out/compare.log"
 check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
-check "executed commands equal the offline prediction on the same cell (< 1e-9 rad)" \
-  "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-9) }' '$out/compare/compare.json'"
+# Bit for bit: seeded as weldctl reads the drives, the libm variants the target's (1.6e-14 rad
+# before the seed, 0 with both).
+check "executed commands equal the offline prediction on the same cell bit for bit" \
+  "python3 -c 'import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))[\"max_command_difference_rad\"] == 0.0 else 1)' '$out/compare/compare.json'"
 check "drives end within one encoder count" \
   "awk -F': ' '/final_max_counts/ { exit !(\$2 + 0 <= 1.0) }' '$out/compare/compare.json'"
 check "weldctl ended idle (exit 0)" "grep -q '^weldctl-exit=0' '$out/target.log'"

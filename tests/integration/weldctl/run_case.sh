@@ -20,6 +20,9 @@
 #           torch never having left the seam's start, the gas closed after its post-flow
 # usage: run_case.sh SOURCE_ROOT BUILD_DIR CASE
 set -uo pipefail
+# The host computes with the libm variants the target gets (bit-for-bit predictions).
+# shellcheck source=tools/target/target-libm.sh
+source "$(dirname "$0")/../../../tools/target/target-libm.sh"
 root=$1 build=$2 case=$3
 wp="$build/tools/weldpath/weldpath"
 # The image's intake key (made by target-image): the guest's weldctl listens on 0.0.0.0 with it.
@@ -111,8 +114,10 @@ case $case in
     want=$(($(wc -l <"$out/offline/trajectory.csv") - 2))
     check "every sample executed" "json_true '$cj' 'j[\"path_complete\"] is True'"
     check "every sample compared ($want)" "json_true '$cj' 'j[\"samples_compared\"] == $want'"
-    check "executed commands equal the offline prediction (< 1e-9 rad)" \
-      "json_true '$cj' 'j[\"max_command_difference_rad\"] < 1e-9'"
+    # Bit for bit: the same code, the same seed (the drives' counts), the same libm variants on
+    # host and target (tools/target/target-libm.sh; 7.1e-15 rad without).
+    check "executed commands equal the offline prediction bit for bit" \
+      "json_true '$cj' 'j[\"max_command_difference_rad\"] == 0.0'"
     # The paper's point, as the demo's summary says it: from turn 2 on each full-speed turn of the
     # executed weld ends where the one before ended (per_turn from the prediction's turn
     # boundaries; the last turn ends with the stop ramp and is not judged).
@@ -168,12 +173,12 @@ case $case in
     cat "$out/compare.log"
     check "every sample executed" "grep -q '\"path_complete\": true' '$out/compare/compare.json'"
     # simulate starts the samples as weldctl's validator does (the first frame's roll from the
-    # joints the run starts from) and is seeded as weldctl reads its drives: measured 4.4e-15
-    # rad on the quarter-saddle, 8.9e-15 on the program (the host-side SameBitsFiveDof test
-    # shows 0; here the guest's own libm and the record's digits remain). From x = (1,0,0) and
+    # joints the run starts from), is seeded as weldctl reads its drives, and plans and predicts
+    # with the libm variants the target computes with (tools/target/target-libm.sh; without
+    # that 4.4e-15 rad on the quarter-saddle, 8.9e-15 on the program). From x = (1,0,0) and
     # the exact home it was 4.1e-6 and 7.0e-6.
-    check "executed commands equal the offline prediction (< 1e-12 rad)" \
-      "awk -F': ' '/max_command_difference_rad/ { exit !(\$2 + 0 < 1e-12) }' '$out/compare/compare.json'"
+    check "executed commands equal the offline prediction bit for bit" \
+      "json_true '$out/compare/compare.json' 'j[\"max_command_difference_rad\"] == 0.0'"
     check "weldctl ended idle (exit 0)" "grep -q 'weldctl-exit=0' '$out/target.log'"
     if [ "$case" = program ]; then
       # The arc's timeline as weldctl logged it, for the summary.
