@@ -43,28 +43,10 @@ ObjectDictionary make_drive_dictionary(std::uint8_t id, const AxisLimits& limits
   using DT = DataType;
   using AC = Access;
   ObjectDictionary od;
-  auto entry = [&](std::uint16_t index, std::uint8_t sub, const char* name, DT type, AC access,
-                   std::uint32_t def, bool mappable = false) -> OdEntry& {
-    OdEntry e;
-    e.index = index;
-    e.subindex = sub;
-    e.type = type;
-    e.access = access;
-    e.pdo_mappable = mappable;
-    e.default_value = def;
-    e.name = name;
-    return od.add(std::move(e));
-  };
-  auto var = [&](std::uint16_t index, const char* name, DT type, AC access, std::uint32_t def,
-                 bool mappable = false) -> OdEntry& {
-    od.add_object(index, ObjectCode::Var, name);
-    return entry(index, 0, name, type, access, def, mappable);
-  };
-  auto limit = [](OdEntry& e, std::int64_t low, std::int64_t high) {
-    e.limited = true;
-    e.low = low;
-    e.high = high;
-  };
+  OdBuilder b{od};
+  auto entry = [&b](auto&&... a) -> OdEntry& { return b.entry(a...); };
+  auto var = [&b](auto&&... a) -> OdEntry& { return b.var(a...); };
+  auto limit = &OdBuilder::limit;
   auto highest = [&](std::uint16_t index, ObjectCode code, const char* name, std::uint8_t n) {
     od.add_object(index, code, name);
     entry(index, 0, "Highest sub-index supported", DT::Unsigned8, AC::ReadOnly, n);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace puma_drives {
@@ -88,6 +89,34 @@ class ObjectDictionary {
  private:
   std::vector<OdEntry> entries_;  // sorted by (index, sub-index)
   std::vector<OdObject> objects_;
+};
+
+// The few moves every node's dictionary is written with: an entry, a VAR object with its one
+// entry, a value range.
+struct OdBuilder {
+  ObjectDictionary& od;
+  OdEntry& entry(std::uint16_t index, std::uint8_t sub, const char* name, DataType type,
+                 Access access, std::uint32_t def, bool mappable = false) {
+    OdEntry e;
+    e.index = index;
+    e.subindex = sub;
+    e.type = type;
+    e.access = access;
+    e.pdo_mappable = mappable;
+    e.default_value = def;
+    e.name = name;
+    return od.add(std::move(e));
+  }
+  OdEntry& var(std::uint16_t index, const char* name, DataType type, Access access,
+               std::uint32_t def, bool mappable = false) {
+    od.add_object(index, ObjectCode::Var, name);
+    return entry(index, 0, name, type, access, def, mappable);
+  }
+  static void limit(OdEntry& e, std::int64_t low, std::int64_t high) {
+    e.limited = true;
+    e.low = low;
+    e.high = high;
+  }
 };
 
 }  // namespace puma_drives
