@@ -6,6 +6,17 @@
 
 namespace arcsym::firmware {
 
+namespace {
+
+/// The drives' positions in axis order, copied whole: no index to slip past the end.
+void copy_positions(const hal::CycleFeedback& fb, std::array<double, 6>& out) {
+  static_assert(std::tuple_size_v<decltype(fb.axes)> == std::tuple_size_v<std::array<double, 6>>);
+  std::transform(fb.axes.begin(), fb.axes.end(), out.begin(),
+                 [](const hal::AxisFeedback& a) { return a.position_rad; });
+}
+
+}  // namespace
+
 std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to) {
   // Cosine profile over T: peak speed pi/2 times the mean, pi D / (2 T), sized so the peak is
   // the approach speed on the joint that moves furthest; peak acceleration pi^2 D_i / (2 T^2),
@@ -44,10 +55,9 @@ void WeldController::enter(ControllerState s) {
 void WeldController::enable(const hal::CycleFeedback& fb) {
   for (int i = 0; i < 6; ++i) motion_.theta(i) = fb.axes[static_cast<std::size_t>(i)].position_rad;
   motion_.rate.setZero();
-  for (std::size_t i = 0; i < hal::kAxes; ++i) {
+  for (std::size_t i = 0; i < hal::kAxes; ++i)
     status_.theta[i] = motion_.theta(static_cast<int>(i));  // the first targets the loop publishes
-    status_.actual[i] = fb.axes[i].position_rad;
-  }
+  copy_positions(fb, status_.actual);
   enter(ControllerState::idle);
 }
 
@@ -223,7 +233,7 @@ TickOutput WeldController::output(bool quick_stop) const {
 TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEvent* fault) {
   ++cycle_;
   const ControllerState before = status_.state;
-  for (std::size_t i = 0; i < hal::kAxes; ++i) status_.actual[i] = fb.axes[i].position_rad;
+  copy_positions(fb, status_.actual);
 
   if (before != ControllerState::fault && before != ControllerState::configured) {
     if (fault != nullptr) {
