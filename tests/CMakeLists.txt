@@ -1,4 +1,5 @@
-# tests/unit/<area>, tests/integration/<area>, tests/bench: each area owns its CMakeLists.txt.
+# tests/unit/<module> (kinematics, hal, firmware, tools/<tool>, faults), tests/integration/<area>,
+# tests/bench: each folder owns its CMakeLists.txt and adds the folders below it.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -10,6 +11,10 @@ function(arcsym_add_subdirs base)
     endif()
   endforeach()
 endfunction()
+
+# Test rigs more than one area runs (a fake cycle behind the intake, the firmware on sim drives):
+# an include directory of headers, in each test target that uses them.
+set(ARCSYM_TEST_RIGS ${CMAKE_CURRENT_SOURCE_DIR}/unit/rigs)
 
 if(ARCSYM_BUILD_TESTS)
   # arcsym_add_target_test() for every area's target tests, whatever order the areas come in.
@@ -23,7 +28,7 @@ endif()
 
 # arcsym_host_suite: what `ctest --preset debug` runs and nothing else (the sanitizer build is the
 # slowest to compile; tools that only the target or the deploy tests run are left out of it).
-# Every target the test areas define, and the two programs their command-line tests drive.
+# Every target the test areas define, and the programs their command-line tests drive.
 if(ARCSYM_BUILD_TESTS)
   function(arcsym_collect_targets dir out)
     get_property(here DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
@@ -36,5 +41,11 @@ if(ARCSYM_BUILD_TESTS)
   endfunction()
   arcsym_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} arcsym_test_targets)
   list(FILTER arcsym_test_targets EXCLUDE REGEX "^arcsym_bench")
-  add_custom_target(arcsym_host_suite DEPENDS ${arcsym_test_targets} weldctl weldpath)
+  set(arcsym_cli_programs weldctl weldpath)
+  foreach(tool puma-drives drive-master can-rtt)  # tools.bus_tools_cli drives them
+    if(TARGET ${tool})
+      list(APPEND arcsym_cli_programs ${tool})
+    endif()
+  endforeach()
+  add_custom_target(arcsym_host_suite DEPENDS ${arcsym_test_targets} ${arcsym_cli_programs})
 endif()

@@ -1,6 +1,6 @@
 // Fuzz harness: the CANopen master (hal/src/canopen) on a bus it cannot trust. The master runs
 // against the real drive logic of puma-drives on the in-process bus with a simulated clock, as
-// tests/unit/hal/emulated_bus.hpp does, but every frame it receives passes through a transport
+// tests/unit/rigs/emulated_bus.hpp does, but every frame it receives passes through a transport
 // that the input scripts: deliver the drives' next frame, drop it, or put a frame of the
 // input's making in front of it (any COB-ID and flags, DLC 0..15, SDO answers, aborts and
 // toggles out of order, EMCY, heartbeats, TPDOs with any position and statusword), during

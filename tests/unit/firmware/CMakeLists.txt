@@ -1,3 +1,5 @@
+# firmware/: the weld controller, its configuration and cell files, the arc sequence and the
+# cycle loop here; the path intake and its protocol in the folders below.
 file(GLOB firmware_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # cycle_loop.cpp is weldctl's (not in a library, it reads weldctl's heap counter): the tests
 # run the real loop on a failing transport.
@@ -5,6 +7,7 @@ add_executable(firmware_tests ${firmware_test_sources} ${PROJECT_SOURCE_DIR}/fir
 # firmware_equals_core_test feeds the cycle what the intake's validator hands it.
 target_link_libraries(firmware_tests PRIVATE arcsym_firmware_config arcsym_firmware_intake
                       GTest::gtest_main arcsym_warnings)
+target_include_directories(firmware_tests PRIVATE ${ARCSYM_TEST_RIGS})
 # GCC 12 at -O1 with the sanitizers warns maybe-uninitialized inside libstdc++'s std::regex
 # (GCC bug 105562, a false positive); the cell tests edit and match text with it.
 set_source_files_properties(cell_file_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -19,3 +22,5 @@ if(TARGET weldctl)
                    ${CMAKE_CURRENT_BINARY_DIR}/weldctl_cli)
   set_tests_properties(firmware.weldctl_cli PROPERTIES LABELS unit)
 endif()
+
+arcsym_add_subdirs(${CMAKE_CURRENT_SOURCE_DIR})

@@ -38,7 +38,7 @@ TEST(Placement, PoseConventionIsTheCommandLinesOne) {
   const arcsym::Pose c = parse_placement("0,0,0,1.5");
   EXPECT_NEAR(c.R(0, 0), std::cos(1.5), 1e-15);
   EXPECT_NEAR(c.R(1, 0), std::sin(1.5), 1e-15);
-  EXPECT_THROW(parse_placement("1,2,3"), std::runtime_error);
+  EXPECT_THROW(parse_placement("1,2,3"), std::invalid_argument);
 }
 
 TEST(Placement, ParsesBounds) {
@@ -50,7 +50,7 @@ TEST(Placement, ParsesBounds) {
   EXPECT_TRUE(parse_bounds("0:1,0:1,0:1,0:1,-0.1:0.1,-0.2:0.2").tilt);
   EXPECT_THROW(parse_bounds("0:1,0:1,0:1"), std::runtime_error);
   EXPECT_THROW(parse_bounds("1:0,0:1,0:1,0:1"), std::runtime_error);
-  EXPECT_THROW(parse_bounds("a:1,0:1,0:1,0:1"), std::runtime_error);
+  EXPECT_THROW(parse_bounds("a:1,0:1,0:1,0:1"), std::invalid_argument);
 }
 
 TEST(Placement, ObjectiveIsTheWeightedDistanceOfTheSimulatedThetaLambda) {

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "../firmware/firmware_run.hpp"
 #include "arcsym/firmware/path_validator.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
 #include "cell_option.hpp"
+#include "firmware_run.hpp"
 #include "path_interpolation.hpp"
 #include "sampled_prediction.hpp"
 #include "simulation.hpp"

@@ -13,6 +13,7 @@
 #include "arcsym/firmware/config_file.hpp"
 #include "arcsym/firmware/path_ring.hpp"
 #include "arcsym/firmware/weld_controller.hpp"
+#include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/sim/sim_drive_bus.hpp"
 
 namespace arcsym::firmware::testing {
@@ -64,7 +65,7 @@ inline Vec7 enabled_command(const WeldctlConfig& cfg) {
 inline std::vector<Vec7> firmware_run(const WeldctlConfig& cfg, const ValidatedPath& p) {
   hal::sim::SimConfig sc;
   for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
-  sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9);
+  sc.cycle_ns = hal::ns_from_seconds(cfg.controller.dt);
   hal::sim::SimDriveBus bus(sc);
   EXPECT_EQ(bus.bring_up(), hal::BusStatus::Ok);
   auto ring = std::make_unique<WeldPathRing>();
