@@ -13,6 +13,7 @@
 #include "arcsym/firmware/cycle_loop.hpp"
 #include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/firmware/realtime_setup.hpp"
+#include "arcsym/hal/clock.hpp"
 #include "weldctl_bus.hpp"
 #include "weldctl_log.hpp"
 #include "weldctl_report.hpp"
@@ -135,8 +136,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
         record);
     trace = std::make_unique<TraceRing>();
   }
-  CycleLoop loop(*bus, controller, *board, static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5),
-                 trace.get());
+  CycleLoop loop(*bus, controller, *board, hal::ns_from_seconds(cfg.controller.dt), trace.get());
 
   RealtimeReport rt;
   lock_memory(rt, 128 * 1024);

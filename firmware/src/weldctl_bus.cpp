@@ -6,6 +6,7 @@
 #include <linux/can/error.h>
 
 #include "arcsym/hal/bus_load.hpp"
+#include "arcsym/hal/clock.hpp"
 
 namespace arcsym::firmware::app {
 
@@ -14,7 +15,7 @@ hal::canopen::MasterConfig master_config(const WeldctlConfig& c) {
   m.joints = c.bus.encoders;
   m.node_ids = c.bus.node_ids;
   m.drives = c.bus.drives;  // the cell's PDO layout, drive-side limits, quick stop, identity
-  m.cycle_ns = static_cast<std::int64_t>(c.controller.dt * 1e9 + 0.5);
+  m.cycle_ns = hal::ns_from_seconds(c.controller.dt);
   m.producer_heartbeat_ms = c.bus.heartbeat_ms;
   m.consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
   // The drives watch the master's heartbeat with the same period and timeout.
@@ -57,7 +58,7 @@ bool open_drive_bus(const WeldctlConfig& cfg, WeldctlBus& out, char* error, std:
     sc.joints = cfg.bus.encoders;
     sc.node_ids = cfg.bus.node_ids;
     for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
-    sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5);
+    sc.cycle_ns = hal::ns_from_seconds(cfg.controller.dt);
     sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
     sc.power_source = cfg.power_source.node != 0;
     out.sim = std::make_unique<hal::sim::SimDriveBus>(sc);

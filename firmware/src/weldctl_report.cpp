@@ -3,6 +3,8 @@
 #include <cinttypes>
 #include <cstdio>
 
+#include "arcsym/hal/clock.hpp"
+
 namespace arcsym::firmware::app {
 
 namespace {
@@ -30,7 +32,7 @@ bool write_json(const std::string& path, const WeldctlConfig& cfg, const LoopTim
   FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
   std::fprintf(f, "{\n  \"program\": \"weldctl --bench-cycle\",\n  \"period_ns\": %" PRId64 ",\n",
-               static_cast<std::int64_t>(cfg.controller.dt * 1e9 + 0.5));
+               hal::ns_from_seconds(cfg.controller.dt));
   std::fprintf(f,
                "  \"cycles\": %" PRIu64 ",\n  \"overruns\": %" PRIu64
                ",\n  \"missed_releases\": %" PRIu64 ",\n",

@@ -12,7 +12,7 @@ target_include_directories(weldpath_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # arcsym_firmware_intake: the intake protocol codec and the path validator weldctl runs, shared
 # by check/send/status so host and firmware judge a path with the same code.
 target_link_libraries(weldpath_lib PUBLIC arcsym_kinematics arcsym_hal arcsym_firmware_intake
-                      arcsym_firmware_config arcsym_urdf nlohmann_json::nlohmann_json
+                      arcsym_firmware_config arcsym_urdf arcsym_tool_support nlohmann_json::nlohmann_json
                       PRIVATE NLopt::nlopt Threads::Threads arcsym_warnings)
 
 # The program file reader shares the start-up files' TOML reader (firmware/src/toml_reader.hpp)

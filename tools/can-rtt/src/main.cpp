@@ -43,6 +43,7 @@
 #include "arcsym/hal/canopen/master.hpp"
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_transport.hpp"
+#include "arcsym/tools/cli_options.hpp"
 #include "arcsym/tools/node_list.hpp"
 #include "arcsym/tools/tool_realtime.hpp"
 
@@ -121,12 +122,14 @@ int main(int argc, char** argv) {
   CLI::App app{
       "can-rtt: per-cycle SocketCAN round trip of arcsym's CANopen master (first frame sent to "
       "the last drive's TPDO1 received)"};
-  std::string iface, nodes = "1-6", samples_path, json_path;
+  std::string iface, samples_path, json_path;
+  std::vector<std::uint8_t> nodes{1, 2, 3, 4, 5, 6};
   double cycle_ms = 4.0, max_wait_ms = 100.0, swing_rad = 0.05, swing_period_s = 2.0;
   std::size_t cycles = 2500, warmup = 100;
   int priority = 0, cpu = -1;
   app.add_option("--iface", iface, "CAN interface (e.g. vcan0)")->required();
-  app.add_option("--nodes", nodes, "drives on the bus: node ids, list and ranges (1-6)");
+  arcsym::tools::add_nodes_option(
+      app, nodes, 6, "drives on the bus: node ids 1..6, list and ranges (default 1-6)");
   app.add_option("--cycle-ms", cycle_ms, "control cycle [ms]")->check(CLI::Range(0.1, 255.0));
   app.add_option("--cycles", cycles, "measured cycles")->check(CLI::Range(1, 10'000'000));
   app.add_option("--warmup", warmup, "cycles run before measuring");
@@ -144,18 +147,12 @@ int main(int argc, char** argv) {
                  "write one line per measured cycle: rtt_ns send_ns pre_ns (rtt -1: timeout, "
                  "0: excluded after a timeout)");
   app.add_option("--json", json_path, "write the summary as JSON");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit = arcsym::tools::parse_command_line(app, argc, argv, "can-rtt")) return *exit;
 
   co::MasterConfig cfg;
-  cfg.cycle_ns = static_cast<std::int64_t>(std::llround(cycle_ms * 1e6));
+  cfg.cycle_ns = hal::ns_from_ms(cycle_ms);
   cfg.bus_kind = iface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
-  try {
-    cfg.axis_mask = arcsym::tools::axis_mask(arcsym::tools::parse_node_list(nodes, 6));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "can-rtt: --nodes: %s (a list of node ids 1..6, e.g. 1-6 or 1,3)\n",
-                 e.what());
-    return 2;
-  }
+  cfg.axis_mask = arcsym::tools::axis_mask(nodes);
   // A cycle may wait up to --max-wait-ms for its answers, sending nothing meanwhile (the
   // master's heartbeat included): the drives' watch of the master must outlast that wait.
   cfg.drive_consumer_heartbeat_ms =
@@ -236,7 +233,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint8_t> kind(cycles, 0);  // 0 complete, 1 timeout, 2 excluded
   std::uint64_t stale = 0, late_wakeups = 0, skipped_releases = 0, faults = 0;
   std::uint64_t skipped_waiting = 0;  // releases passed while a cycle waited for its answers
-  const auto max_wait_ns = static_cast<std::int64_t>(max_wait_ms * 1e6);
+  const auto max_wait_ns = hal::ns_from_ms(max_wait_ms);
   std::int64_t late_max = 0;
   bool transport_error = false, prev_timeout = false;
   std::int64_t real_first = 0, real_last = 0;

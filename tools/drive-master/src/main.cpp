@@ -22,6 +22,7 @@
 
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_drive_bus.hpp"
+#include "arcsym/tools/cli_options.hpp"
 #include "arcsym/tools/node_list.hpp"
 #include "arcsym/tools/tool_realtime.hpp"
 #include "trajectory.hpp"
@@ -31,7 +32,8 @@ namespace co = arcsym::hal::canopen;
 
 int main(int argc, char** argv) {
   CLI::App app{"drive-master: CANopen CiA 402 master streaming a joint trajectory to six drives"};
-  std::string iface, traj_path, nodes = "1-6", bus = "auto";
+  std::string iface, traj_path, bus = "auto";
+  std::vector<std::uint8_t> nodes{1, 2, 3, 4, 5, 6};
   double demo_s = 0.0, cycle_ms = 4.0, speedup = 1.0, max_seconds = 0.0, hold_ms = 300.0;
   double approach_speed = 1.0, after_fault_ms = 200.0;
   std::uint32_t bitrate = 1'000'000;
@@ -44,7 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--demo", demo_s,
                  "instead of a file: a smooth joint-space motion of this many seconds")
       ->excludes(topt);
-  app.add_option("--nodes", nodes, "axes/node ids on the bus: list and ranges, e.g. 1-6");
+  arcsym::tools::add_nodes_option(app, nodes, 6,
+                                  "axes/node ids on the bus: list and ranges, e.g. 1-6 (default)");
   app.add_option("--cycle-ms", cycle_ms, "control cycle [ms]")->check(CLI::Range(0.05, 255.0));
   app.add_option("--bitrate", bitrate, "CAN bitrate for the bus-load check [bit/s]");
   app.add_option("--bus", bus, "auto | classical | vcan (auto: vcan* is vcan)")
@@ -70,14 +73,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-late-cycles", max_late_cycles,
                  "fail if a cycle wakes later than this many periods (0: report only)");
   app.add_flag("--no-rt", no_rt, "do not try mlockall / SCHED_FIFO");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit = arcsym::tools::parse_command_line(app, argc, argv, "drive-master"))
+    return *exit;
   if (traj_path.empty() && demo_s <= 0.0) {
     std::fprintf(stderr, "drive-master: give --trajectory FILE or --demo SECONDS\n");
     return 2;
   }
 
   co::MasterConfig cfg;
-  cfg.cycle_ns = static_cast<std::int64_t>(std::llround(cycle_ms * 1e6));
+  cfg.cycle_ns = hal::ns_from_ms(cycle_ms);
   cfg.bitrate_bps = bitrate;
   cfg.bus_kind = (bus == "vcan" || (bus == "auto" && iface.rfind("vcan", 0) == 0))
                      ? hal::BusKind::Vcan
@@ -86,12 +90,7 @@ int main(int argc, char** argv) {
   cfg.consumer_heartbeat_ms = consumer_ms;
   cfg.master_heartbeat_ms = master_hb_ms != 0 ? master_hb_ms : heartbeat_ms;
   cfg.drive_consumer_heartbeat_ms = drive_consumer_ms != 0 ? drive_consumer_ms : consumer_ms;
-  try {
-    cfg.axis_mask = arcsym::tools::axis_mask(arcsym::tools::parse_node_list(nodes, 6));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "drive-master: --nodes: %s\n", e.what());
-    return 2;
-  }
+  cfg.axis_mask = arcsym::tools::axis_mask(nodes);
   const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
 
   // Everything that allocates happens here, before the cycle starts.
@@ -201,7 +200,7 @@ int main(int argc, char** argv) {
     }
     if (s == hal::BusStatus::Fault && !faulted) {
       faulted = true;
-      fault_deadline = hal::monotonic_now_ns() + static_cast<std::int64_t>(after_fault_ms * 1e6);
+      fault_deadline = hal::monotonic_now_ns() + hal::ns_from_ms(after_fault_ms);
       std::printf("drive-master: fault at cycle %llu (%.3f s); quick stop\n",
                   static_cast<unsigned long long>(cycles), cycles * dt);
     }

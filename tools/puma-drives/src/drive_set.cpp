@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "arcsym/hal/canopen/cob_id.hpp"
+#include "arcsym/hal/clock.hpp"
 
 namespace puma_drives {
 
@@ -285,7 +286,7 @@ std::string DriveSet::command(std::string_view line, std::int64_t now) {
     } catch (...) {
     }
     if (!(ms >= 0.0 && ms <= 10'000.0)) return "error: delay needs milliseconds in [0, 10000]";
-    inj_.tpdo_delay_ns = static_cast<std::int64_t>(ms * 1e6);
+    inj_.tpdo_delay_ns = arcsym::hal::ns_from_ms(ms);
     return "ok tpdo delay " + a + " ms";
   }
   if (verb == "fault") {

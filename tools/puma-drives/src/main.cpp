@@ -36,7 +36,8 @@
 #include "arcsym/hal/canopen/cob_id.hpp"
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_transport.hpp"
-#include "arcsym/tools/node_list.hpp"
+#include "arcsym/tools/cli_options.hpp"
+#include "arcsym/tools/number_list.hpp"
 #include "arcsym/tools/tool_realtime.hpp"
 #include "puma_drives/drive_set.hpp"
 
@@ -99,7 +100,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "puma-drives: six emulated CiA 402 joint drives (CANopen, CSP) on SocketCAN, and "
       "optionally a welding power source (CiA 401 I/O node)"};
-  std::string iface, nodes_arg, initial_arg, control_path, send_path, send_cmd, cell_file;
+  std::string iface, control_path, send_path, send_cmd, cell_file;
+  std::vector<std::uint8_t> nodes;
+  std::vector<double> initial;
   std::vector<int> silence;
   std::vector<std::string> faults, at_args;
   double drop = 0.0, delay_ms = 0.0, duration = 0.0;
@@ -114,11 +117,11 @@ int main(int argc, char** argv) {
                  "and position limits, PDO layout, identity) resting at its home pose; default "
                  "the Puma's drives at zero (a URDF cell must be resolved first: weldpath cell "
                  "resolve)");
-  app.add_option("--nodes", nodes_arg,
-                 "node ids to emulate, of the cell's: list and ranges, e.g. 1-6 or 1,3,5 "
-                 "(default: all six)");
-  app.add_option(
-      "--initial-rad", initial_arg,
+  arcsym::tools::add_nodes_option(app, nodes, 127,
+                                  "node ids to emulate, of the cell's: list and ranges, e.g. 1-6 "
+                                  "or 1,3,5 (default: all six)");
+  arcsym::tools::add_numbers_option(
+      app, "--initial-rad", initial, 6,
       "initial joint angles, 6 comma-separated radians (default: the cell's home, or 0)");
   app.add_option("--control", control_path, "UNIX datagram control socket path");
   CLI::Option* ps = app.add_option(
@@ -145,12 +148,13 @@ int main(int argc, char** argv) {
   app.add_option("--send", send_path,
                  "send a command to the control socket at PATH and print the reply");
   app.add_option("command", send_cmd, "the command for --send");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit = arcsym::tools::parse_command_line(app, argc, argv, "puma-drives"))
+    return *exit;
 
   if (!send_path.empty()) return send_command(send_path, send_cmd);
   if (iface.empty()) {
-    std::fprintf(stderr, "puma-drives: --iface is required\n");
-    return 2;
+    std::fprintf(stderr, "puma-drives: error: --iface is required (see puma-drives --help)\n");
+    return arcsym::tools::kUsageExit;
   }
 
   puma_drives::EmulatorConfig cfg;
@@ -168,25 +172,12 @@ int main(int argc, char** argv) {
   }
   std::vector<Scheduled> schedule;
   try {
-    if (!nodes_arg.empty()) {
-      try {
-        cfg.nodes = arcsym::tools::parse_node_list(nodes_arg, 127);
-      } catch (const std::invalid_argument& e) {
-        throw CLI::ValidationError("--nodes", e.what());
-      }
-    }
+    if (!nodes.empty()) cfg.nodes = nodes;
     for (std::uint8_t id : cfg.nodes)
       if (std::find(cfg.node_ids.begin(), cfg.node_ids.end(), id) == cfg.node_ids.end())
         throw CLI::ValidationError("--nodes", "node " + std::to_string(id) + " is none of cell " +
                                                   cell_name + "'s drives");
-    if (!initial_arg.empty()) {
-      std::size_t pos = 0;
-      for (std::size_t i = 0; i < 6; ++i) {
-        std::size_t used = 0;
-        cfg.initial_rad[i] = std::stod(initial_arg.substr(pos), &used);
-        pos += used + 1;
-      }
-    }
+    if (!initial.empty()) std::copy(initial.begin(), initial.end(), cfg.initial_rad.begin());
     if (ps->count() > 0) {
       if (power_source < 1 || power_source > 127)
         throw CLI::ValidationError(
@@ -200,11 +191,12 @@ int main(int argc, char** argv) {
     for (const std::string& a : at_args) {
       const std::size_t colon = a.find(':');
       if (colon == std::string::npos) throw CLI::ValidationError("--at", "expects SECONDS:COMMAND");
-      schedule.push_back({std::stod(a.substr(0, colon)), a.substr(colon + 1)});
+      schedule.push_back({arcsym::tools::parse_numbers(a.substr(0, colon), 1, "--at SECONDS")[0],
+                          a.substr(colon + 1)});
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "puma-drives: bad argument: %s\n", e.what());
-    return 2;
+    std::fprintf(stderr, "puma-drives: error: %s (see puma-drives --help)\n", e.what());
+    return arcsym::tools::kUsageExit;
   }
   cfg.seed = seed;
   puma_drives::DriveSet set(cfg);

@@ -1,4 +1,5 @@
-// Parsing of the comma-separated numeric values the command line takes (theta lists, placement).
+// The numeric values weldpath's command line takes: theta lists, a placement as numbers or as
+// the placement.json `weldpath place` wrote.
 #pragma once
 
 #include <array>
@@ -7,13 +8,12 @@
 #include <vector>
 
 #include "arcsym/kinematics/types.hpp"
+#include "arcsym/tools/number_list.hpp"
 
 namespace weldpath {
 
-/// "a,b,c" -> {a, b, c}; throws std::runtime_error naming `what` on a bad or non-finite number
-/// or a wrong count.
-std::vector<double> parse_numbers(const std::string& text, std::size_t count,
-                                  const std::string& what);
+/// "a,b,c" -> {a, b, c}: the tools' one reader of number lists (arcsym/tools/number_list.hpp).
+using arcsym::tools::parse_numbers;
 
 arcsym::Vec6 parse_vec6(const std::string& text, const std::string& what);
 

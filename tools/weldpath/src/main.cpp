@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "arcsym/tools/cli_options.hpp"
 #include "cell_command.hpp"
 #include "check_command.hpp"
 #include "compare_command.hpp"
@@ -35,16 +36,8 @@ int main(int argc, char** argv) {
   weldpath::add_fk_command(app, fk);
   weldpath::ConfigArgs config;
   weldpath::add_config_command(app, config);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "weldpath: error: %s (see weldpath --help)\n", e.what());
-    return 2;
-  }
+  if (const auto exit = arcsym::tools::parse_command_line(app, argc, argv, "weldpath"))
+    return *exit;
   try {
     if (app.got_subcommand("simulate")) return weldpath::run_simulate(simulate);
     if (app.got_subcommand("place")) return weldpath::run_place(place);

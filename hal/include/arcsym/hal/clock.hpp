@@ -17,6 +17,18 @@ std::int64_t monotonic_now_ns();
 /// retried on EINTR a bounded number of times; returns at once when it has passed.
 void sleep_until_monotonic_ns(std::int64_t t_ns);
 
+/// A duration of s seconds (>= 0) in nanoseconds, rounded to the nearest: a configuration's cycle
+/// period dt, so that every part of weldctl sleeps, reports and simulates the same period.
+constexpr std::int64_t ns_from_seconds(double s) {
+  return static_cast<std::int64_t>(s * 1e9 + 0.5);
+}
+
+/// A duration of ms milliseconds (>= 0) in nanoseconds, rounded to the nearest: the tools'
+/// --cycle-ms and other millisecond options.
+constexpr std::int64_t ns_from_ms(double ms) {
+  return static_cast<std::int64_t>(ms * 1e6 + 0.5);
+}
+
 /// Time for the HAL: a monotonic clock in nanoseconds and an absolute sleep. An interface so that
 /// tests can give simulated time; implementations never allocate or throw.
 class Clock {
