@@ -17,7 +17,6 @@ usage: tools/arcsym bench [options]
   --quick          5 s per period and fewer compute rounds (a check, not a report)
   --periods "P.."  periods in us (default "1000 250": 1 kHz and 4 kHz)
   --cpu C          CPU of the measured thread (default 1; the drive side gets the other)
-  --drive-cpu D    CPU for weldctl's drive side, if weldctl accepts --drive-cpu (default 0)
   --priority N     SCHED_FIFO priority (default 80; falls back to SCHED_OTHER if refused)
   --config FILE    weldctl.toml for weldctl --bench-cycle: its [cell] (the robot whose cycle is
                    timed), placement and strategy (default: the built-in Puma cell and defaults)
@@ -33,8 +32,8 @@ usage: tools/arcsym bench [options]
 EOF
 }
 
-# Instruction count of a callgrind dump file (its "summary:" line).
-bench_callgrind_ir() { sed -n 's/^summary: *//p' "$1" | head -1; }
+# The JSON reports no C++ reporter writes (callgrind, weldpath, machine, "not measured").
+bench_report() { python3 "$ARCSYM_ROOT/tests/bench/bench_report.py" "$@"; }
 
 bench_compute() {
   local out=$1 exe=$2 rounds=$3
@@ -50,40 +49,30 @@ bench_callgrind() {
   local out=$1 exe=$2
   if ! command -v valgrind >/dev/null; then
     log "bench: valgrind not installed: no instruction counts (apt-get install valgrind)"
-    printf '{"status": "valgrind not installed"}\n' >"$out/callgrind.json"
+    bench_report status --status "valgrind not installed" --out "$out/callgrind.json"
     return 0
   fi
-  local dir="$out/callgrind" cycles=2560 v ir first=1
+  local dir="$out/callgrind" cycles=2560 v
+  local variants=(arcsym before.arcsym kdl_pinv_nso eigen_cod eigen_svd arcsym_six arcsym_joints)
   rm -rf "$dir" && mkdir -p "$dir"
   log "bench: callgrind instruction counts ($cycles calls per variant)"
-  {
-    printf '{\n  "tool": "valgrind --tool=callgrind --instr-atstart=no",\n  "calls": %d,\n  "variants": {' "$cycles"
-    for v in arcsym before.arcsym kdl_pinv_nso eigen_cod eigen_svd arcsym_six arcsym_joints; do
-      valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v.%p" \
-        "$exe" --callgrind "$v" --cycles "$cycles" >"$dir/$v.log" 2>&1 ||
-        die "bench: callgrind run of $v failed (see $dir/$v.log)"
-      ir=$(bench_callgrind_ir "$(find "$dir" -maxdepth 1 -name "$v.*.1" | head -1)")
-      [ $first -eq 1 ] || printf ','
-      first=0
-      printf '\n    "%s": {"instructions_per_call": %s' "$v" "$(awk -v a="$ir" -v n="$cycles" 'BEGIN{printf "%.1f", a/n}')"
-      if [ "$v" = arcsym ] || [ "$v" = arcsym_six ] || [ "$v" = kdl_pinv_nso ]; then
+  for v in "${variants[@]}"; do
+    valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v.%p" \
+      "$exe" --callgrind "$v" --cycles "$cycles" >"$dir/$v.log" 2>&1 ||
+      die "bench: callgrind run of $v failed (see $dir/$v.log)"
+    case "$v" in
+      arcsym | arcsym_six | kdl_pinv_nso)
         # One dump per state: how much the work depends on the input.
         mkdir -p "$dir/$v-per-state"
         valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$dir/$v-per-state/cg.%p" \
           "$exe" --callgrind-per-state "$v" >"$dir/$v-per-state.log" 2>&1 ||
           die "bench: callgrind per-state run of $v failed"
-        local f vals
-        vals=$(for f in "$dir/$v-per-state"/cg.*.*; do bench_callgrind_ir "$f"; done | sort -n)
-        printf ', "per_state_min": %s, "per_state_max": %s, "states": %s' \
-          "$(head -1 <<<"$vals")" "$(tail -1 <<<"$vals")" "$(wc -l <<<"$vals")"
-        rm -rf "$dir/$v-per-state"
-      fi
-      printf '}'
-    done
-    printf '\n  }\n}\n'
-  } >"$out/callgrind.json"
-  rm -f "$dir"/*.[0-9]*.[0-9]* 2>/dev/null || true
-  sed -n 's/^ *"\([a-z_.]*\)": {"instructions_per_call": \([0-9.]*\).*/  \1: \2 instructions per call/p' "$out/callgrind.json" >&2
+        ;;
+    esac
+  done
+  bench_report callgrind --dir "$dir" --calls "$cycles" --variants "${variants[@]}" \
+    --out "$out/callgrind.json" || die "bench: the callgrind report failed"
+  rm -rf "$dir"/*-per-state "$dir"/*.[0-9]*.[0-9]* 2>/dev/null || true
 }
 
 # The offline tools where a user waits: `weldpath simulate` of one 280 s pipe-bride turn (its own
@@ -95,57 +84,37 @@ bench_weldpath() {
   local w="$ARCSYM_ROOT/build/release/tools/weldpath/weldpath" dir="$out/weldpath" i
   rm -rf "$dir" && mkdir -p "$dir"
   log "bench: weldpath simulate, one 280 s turn at 4 ms, $runs runs"
-  local sim_compute=() sim_wall=() sim_noplot=() place_new=() place_plain=()
+  local times="$dir/times.txt"
+  : >"$times"
   now() { date +%s.%N; }
+  # took NAME T0: one line 'NAME SECONDS' for the report.
+  took() { awk -v n="$1" -v a="$2" -v b="$(now)" 'BEGIN{printf "%s %.4f\n", n, b-a}' >>"$times"; }
   for i in $(seq "$runs"); do
-    local t0 t1
+    local t0
     t0=$(now)
     "$w" simulate --turns 1 --cycle-ms 4 --out "$dir/sim" >"$dir/sim.txt" 2>/dev/null ||
       die "bench: weldpath simulate failed"
-    t1=$(now)
-    sim_wall+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.4f", b-a}')")
-    sim_compute+=("$(sed -n 's/.* simulated in \([0-9.]*\) s$/\1/p' "$dir/sim.txt")")
+    took simulate_whole "$t0"
+    sed -n 's/.* simulated in \([0-9.]*\) s$/simulate_compute \1/p' "$dir/sim.txt" >>"$times"
     t0=$(now)
     "$w" simulate --turns 1 --cycle-ms 4 --no-plots --quiet --out "$dir/sim-np" 2>/dev/null ||
       die "bench: weldpath simulate --no-plots failed"
-    t1=$(now)
-    sim_noplot+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.4f", b-a}')")
+    took simulate_no_plots "$t0"
   done
   if [ "$place" -eq 1 ]; then
     log "bench: weldpath place, defaults, against --search-mixing 0, $runs runs each, in turn"
     for i in $(seq "$runs"); do
-      local t0 t1
+      local t0
       t0=$(now)
       "$w" place --quiet --out "$dir/place" >"$dir/place.txt" 2>&1 || true
-      t1=$(now)
-      place_new+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}')")
+      took place "$t0"
       t0=$(now)
       "$w" place --quiet --search-mixing 0 --out "$dir/place-plain" >"$dir/place-plain.txt" 2>&1 || true
-      t1=$(now)
-      place_plain+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}')")
+      took place_plain "$t0"
     done
   fi
-  median() {
-    [ $# -gt 0 ] || { echo null; return; }
-    printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END{if (NR==0) print "null"; else if (NR%2) print v[(NR+1)/2]; else printf "%.4f\n", (v[NR/2]+v[NR/2+1])/2}'
-  }
-  local c
-  c=$(median "${sim_compute[@]}")
-  cat >"$out/weldpath.json" <<EOF2
-{
-  "runs": $runs,
-  "simulate_command": "weldpath simulate --turns 1 --cycle-ms 4 (70,000 cycles, 280 s of weld)",
-  "simulate_compute_s_median": $c,
-  "simulate_real_time_factor": $(awk -v c="$c" 'BEGIN{printf "%.0f", 280/c}'),
-  "simulate_whole_command_s_median": $(median "${sim_wall[@]}"),
-  "simulate_no_plots_s_median": $(median "${sim_noplot[@]}"),
-  "place_command": "weldpath place (defaults) against weldpath place --search-mixing 0",
-  "place_s_median": $(median "${place_new[@]}"),
-  "place_plain_iteration_s_median": $(median "${place_plain[@]}"),
-  "loadavg": "$(cat /proc/loadavg)"
-}
-EOF2
-  cat "$out/weldpath.json" >&2
+  bench_report weldpath --times "$times" --runs "$runs" --out "$out/weldpath.json" ||
+    die "bench: the weldpath report failed"
 }
 
 # How weldctl can be run for timing: prints the reason when it cannot.
@@ -159,7 +128,7 @@ bench_weldctl_missing() {
 }
 
 bench_timing() {
-  local out=$1 report=$2 seconds=$3 periods=$4 cpu=$5 drive_cpu=$6 prio=$7 config=${8:-}
+  local out=$1 report=$2 seconds=$3 periods=$4 cpu=$5 prio=$6 config=${7:-}
   local weldctl="$ARCSYM_ROOT/build/release/firmware/weldctl"
   command -v cyclictest >/dev/null || die "bench: cyclictest not found (apt-get install rt-tests)"
   local policy="SCHED_FIFO" ct_prio=(-p "$prio")
@@ -185,7 +154,6 @@ bench_timing() {
     local wargs=(--weldctl-missing "$missing")
     if [ -z "$missing" ]; then
       local extra=()
-      "$weldctl" --help 2>&1 | grep -q -- '--drive-cpu' && extra=(--drive-cpu "$drive_cpu")
       [ -z "$config" ] || extra+=(--config "$config")
       log "bench: weldctl --bench-cycle at ${p} us for ${seconds} s on CPU $cpu"
       local rc=0
@@ -275,7 +243,7 @@ EOF
 # side (arcsym_bench_can_report) turns the samples and candump logs into target-can.json.
 bench_target_skip() {
   log "bench: target SocketCAN round trip NOT measured: $2"
-  printf '{"status": "not measured", "reason": "%s"}\n' "$2" >"$1/target-can.json"
+  bench_report status --status "not measured" --reason "$2" --out "$1/target-can.json"
 }
 
 bench_target() {
@@ -302,28 +270,12 @@ bench_target() {
 }
 
 bench_machine() {
-  local out=$1 seconds=$2
-  local virt="none"
-  grep -qw hypervisor /proc/cpuinfo && virt="hypervisor flag set ($(command -v systemd-detect-virt >/dev/null && systemd-detect-virt 2>/dev/null || echo guest))"
-  cat >"$out/machine.json" <<EOF
-{
-  "nproc": $(nproc),
-  "model_name": "$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)",
-  "kernel": "$(uname -r)",
-  "kernel_version": "$(uname -v)",
-  "virtualization": "$virt",
-  "clocksource": "$(cat /sys/devices/system/clocksource/clocksource0/current_clocksource 2>/dev/null)",
-  "git_commit": "$(git -C "$ARCSYM_ROOT" rev-parse --short HEAD 2>/dev/null)",
-  "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)",
-  "loadavg_at_start": "$(cat /proc/loadavg)",
-  "timing_seconds_per_period": $seconds
-}
-EOF
+  bench_report machine --root "$ARCSYM_ROOT" --seconds "$2" --out "$1/machine.json"
 }
 
 cmd_bench() {
   local seconds=${ARCSYM_BENCH_SECONDS:-60} rounds=${ARCSYM_BENCH_ROUNDS:-600}
-  local periods="1000 250" cpu=1 drive_cpu=0 prio=80 config=""
+  local periods="1000 250" cpu=1 prio=80 config=""
   local do_compute=1 do_callgrind=1 do_timing=1 do_target=1 do_weldpath=1 do_place=0
   local target_cycles=2500 target_cycle_ms=4 target_cpus=1
   while [ $# -gt 0 ]; do
@@ -332,7 +284,6 @@ cmd_bench() {
       --quick) seconds=5; rounds=100; target_cycles=500 ;;
       --periods) periods=${2:?}; shift ;;
       --cpu) cpu=${2:?}; shift ;;
-      --drive-cpu) drive_cpu=${2:?}; shift ;;
       --priority) prio=${2:?}; shift ;;
       --config) config=$(realpath "${2:?}") || die "bench: --config $2: no such file"; shift ;;
       --no-compute) do_compute=0 ;;
@@ -350,7 +301,6 @@ cmd_bench() {
     shift
   done
   [ "$(nproc)" -ge 2 ] || log "bench: one CPU only: controller and drive side share it"
-  [ "$(nproc)" -gt "$drive_cpu" ] || drive_cpu=0
 
   cmd_setup
   log "bench: building release (benchmarks, and weldctl if the tree has it)"
@@ -369,9 +319,9 @@ cmd_bench() {
   [ $do_compute -eq 0 ] || bench_compute "$out" "$exe" "$rounds"
   [ $do_compute -eq 0 ] || [ $do_callgrind -eq 0 ] || bench_callgrind "$out" "$exe"
   [ $do_weldpath -eq 0 ] || bench_weldpath "$out" "$do_place" "$([ "$rounds" -ge 600 ] && echo 5 || echo 3)"
-  [ $do_timing -eq 0 ] || bench_timing "$out" "$report" "$seconds" "$periods" "$cpu" "$drive_cpu" "$prio" "$config"
+  [ $do_timing -eq 0 ] || bench_timing "$out" "$report" "$seconds" "$periods" "$cpu" "$prio" "$config"
   [ $do_target -eq 0 ] || bench_target "$out" "$target_cycles" "$target_cycle_ms" "$target_cpus"
   bench_plots "$out" "$periods"
-  sed -i "s|^}\$|  ,\"loadavg_at_end\": \"$(cat /proc/loadavg)\"\n}|" "$out/machine.json"
+  bench_report finish --out "$out/machine.json"
   log "bench: raw figures in $out/*.json (cycle.json, cycle-gbench.json, callgrind.json, timing-*.json, target-can.json, machine.json)"
 }
