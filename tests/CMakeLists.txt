@@ -17,6 +17,16 @@ endfunction()
 set(ARCSYM_TEST_RIGS ${CMAKE_CURRENT_SOURCE_DIR}/unit/rigs)
 
 if(ARCSYM_BUILD_TESTS)
+  # The heap counter of the no-heap tests: an object library, so that its replacements of the
+  # allocation functions are always linked, never left out of an archive.
+  add_library(arcsym_test_heap_counter OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/unit/rigs/heap_counter.cpp)
+  # The replacements pair operator new with free on purpose.
+  target_compile_options(arcsym_test_heap_counter PRIVATE -Wno-mismatched-new-delete)
+  target_include_directories(arcsym_test_heap_counter INTERFACE ${ARCSYM_TEST_RIGS})
+  target_link_libraries(arcsym_test_heap_counter PRIVATE arcsym_warnings)
+endif()
+
+if(ARCSYM_BUILD_TESTS)
   # arcsym_add_target_test() for every area's target tests, whatever order the areas come in.
   include(${CMAKE_CURRENT_SOURCE_DIR}/integration/target/target_test.cmake)
   arcsym_add_subdirs(${CMAKE_CURRENT_SOURCE_DIR}/unit)

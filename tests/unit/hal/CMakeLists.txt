@@ -13,6 +13,7 @@ add_executable(hal_unit_tests
   no_heap_test.cpp
   socketcan_test.cpp
 )
-target_link_libraries(hal_unit_tests PRIVATE arcsym_hal puma_drives_core GTest::gtest_main arcsym_warnings)
+target_link_libraries(hal_unit_tests PRIVATE arcsym_hal puma_drives_core arcsym_test_heap_counter
+                      GTest::gtest_main arcsym_warnings)
 target_include_directories(hal_unit_tests PRIVATE ${ARCSYM_TEST_RIGS})
 gtest_discover_tests(hal_unit_tests PROPERTIES LABELS "unit;hal")

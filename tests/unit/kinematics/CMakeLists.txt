@@ -11,9 +11,8 @@ gtest_discover_tests(kinematics_tests PROPERTIES LABELS unit)
 # Heap use of the per-cycle function, counted by replacing the allocation functions in a
 # process of its own (so gtest's own allocations elsewhere do not matter).
 add_executable(kinematics_no_heap_test no_heap_main.cpp)
-# The replacement operators pair new with free on purpose.
-target_compile_options(kinematics_no_heap_test PRIVATE -Wno-mismatched-new-delete)
-target_link_libraries(kinematics_no_heap_test PRIVATE arcsym_kinematics arcsym_warnings)
+target_link_libraries(kinematics_no_heap_test PRIVATE arcsym_kinematics arcsym_test_heap_counter
+                      arcsym_warnings)
 add_test(NAME kinematics.no_heap_in_10000_cycles COMMAND kinematics_no_heap_test)
 set_tests_properties(kinematics.no_heap_in_10000_cycles PROPERTIES LABELS unit)
 

@@ -2,74 +2,32 @@
 // A plain main(): gtest allocates, and here nothing but the cycle may.
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <numbers>
 
 #include "arcsym/kinematics/controller.hpp"
 #include "arcsym/kinematics/initial_configuration.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
-
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-// operator new/delete: counted here under every build (sanitizers included).
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  std::abort();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
-#if !defined(__SANITIZE_ADDRESS__)
-// malloc itself, through glibc's internal entry points (ASan owns malloc in sanitizer builds).
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t m) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, m);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-#endif
+#include "heap_counter.hpp"
 
 int main() {
   using namespace arcsym;
+  namespace heap = arcsym::testing;
   // Self-check first: the counter must see an allocation, or a zero below proves nothing.
-  g_counting = true;
-  volatile int* probe = new int(1);
-  void* probe2 = std::malloc(32);
-  g_counting = false;
-  delete probe;
+  heap::count_heap(true);
+  // Calls the compiler may not elide (a new-expression it may): operator new, then malloc.
+  void* probe = ::operator new(64);
+  void* (*volatile m)(std::size_t) = std::malloc;
+  void* probe2 = m(32);
+  heap::count_heap(false);
+  ::operator delete(probe);
   std::free(probe2);
-  // new counts itself and, outside sanitizer builds, the malloc beneath it: 1 or 3.
-  if (g_allocations < 1) {
-    std::printf("allocation counter is not working (%ld)\n", g_allocations);
+  const long want = heap::heap_counts_malloc() ? 2 : 1;
+  if (heap::heap_allocations() != want) {
+    std::printf("allocation counter is not working (%ld, want %ld)\n", heap::heap_allocations(),
+                want);
     return 1;
   }
-  g_allocations = 0;
+  heap::reset_heap_allocations();
 
   ControllerConfig cfg;
   cfg.strategy = Strategy::mid;
@@ -80,13 +38,14 @@ int main() {
       0;
   Vec7 theta = solve_initial_configuration(c, pipe_bride_sample(path, 0).pose, seed).theta;
   double checksum = 0.0;
-  g_counting = true;
+  heap::count_heap(true);
   for (int k = 0; k < 10000; ++k) {
     const CycleResult r = control_cycle(c, theta, pipe_bride_sample(path, k * cfg.dt));
     theta = r.theta_next;
     checksum += r.position_error;
   }
-  g_counting = false;
-  std::printf("10000 cycles: %ld heap allocations (checksum %g)\n", g_allocations, checksum);
-  return g_allocations == 0 ? 0 : 1;
+  heap::count_heap(false);
+  std::printf("10000 cycles: %ld heap allocations (checksum %g)\n", heap::heap_allocations(),
+              checksum);
+  return heap::heap_allocations() == 0 ? 0 : 1;
 }

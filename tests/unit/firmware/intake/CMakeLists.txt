@@ -8,11 +8,10 @@ target_link_libraries(intake_tests PRIVATE arcsym_firmware_intake GTest::gtest_m
 target_include_directories(intake_tests PRIVATE ${ARCSYM_TEST_RIGS})
 gtest_discover_tests(intake_tests PROPERTIES LABELS unit)
 
-# No heap in the intake loop: counted by interposing malloc, which the sanitizers own.
-if(NOT ARCSYM_SANITIZE)
-  add_executable(intake_no_heap_tests intake_no_heap_test.cpp)
-  target_link_libraries(intake_no_heap_tests PRIVATE arcsym_firmware_intake GTest::gtest_main
-                        Threads::Threads arcsym_warnings)
-  target_include_directories(intake_no_heap_tests PRIVATE ${ARCSYM_TEST_RIGS})
-  gtest_discover_tests(intake_no_heap_tests PROPERTIES LABELS unit)
-endif()
+# No heap in the intake loop, by the heap counter (operator new only in sanitizer builds, whose
+# malloc ASan owns).
+add_executable(intake_no_heap_tests intake_no_heap_test.cpp)
+target_link_libraries(intake_no_heap_tests PRIVATE arcsym_firmware_intake arcsym_test_heap_counter
+                      GTest::gtest_main Threads::Threads arcsym_warnings)
+target_include_directories(intake_no_heap_tests PRIVATE ${ARCSYM_TEST_RIGS})
+gtest_discover_tests(intake_no_heap_tests PROPERTIES LABELS unit)

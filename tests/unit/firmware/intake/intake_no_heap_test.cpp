@@ -1,5 +1,5 @@
-// The intake loop allocates nothing after construction: malloc/calloc/realloc are counted on
-// the server's thread only (this executable interposes them), over a whole session of loads,
+// The intake loop allocates nothing after construction: every allocation is counted on the
+// server's thread only (heap_counter.hpp), over a whole session of loads,
 // a streamed run, telemetry, status, a rejection and malformed frames.
 #include <gtest/gtest.h>
 
@@ -14,31 +14,8 @@
 
 #include "arcsym/firmware/intake_server.hpp"
 #include "fake_cycle.hpp"
+#include "heap_counter.hpp"
 #include "test_client.hpp"
-
-namespace {
-thread_local bool t_counting = false;
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-// Interposed for the whole process (operator new comes here too); counted on one thread.
-void* malloc(std::size_t n) {
-  if (t_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  if (t_counting) ++g_allocations;
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  if (t_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-}
 
 namespace arcsym::firmware {
 namespace {
@@ -60,12 +37,12 @@ TEST(IntakeNoHeap, AWholeSessionAllocatesNothingOnTheServerThread) {
   std::atomic<bool> quit{false};
   std::atomic<long> counted_polls{0};
   std::thread t([&] {
-    t_counting = true;
+    arcsym::testing::count_heap(true);
     while (!quit) {
       server->poll_once(1);
       ++counted_polls;
     }
-    t_counting = false;
+    arcsym::testing::count_heap(false);
   });
 
   testing::TestClient c(server->port());
@@ -104,26 +81,27 @@ TEST(IntakeNoHeap, AWholeSessionAllocatesNothingOnTheServerThread) {
   t.join();
   EXPECT_GT(counted_polls.load(), 10);
   EXPECT_EQ(cycle.executed.load(), 7000u);
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(arcsym::testing::heap_allocations(), 0);
 }
 
 // The counter counts: an allocation on a counting thread shows up (so a zero above means
 // something).
 TEST(IntakeNoHeap, TheCounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = arcsym::testing::heap_allocations();
   std::thread t([] {
-    t_counting = true;
+    arcsym::testing::count_heap(true);
     // Calls the compiler may not elide (a new-expression it may): operator new inside
     // libstdc++, then malloc itself.
     void* a = ::operator new(64);
     void* (*volatile m)(std::size_t) = std::malloc;
     void* b = m(64);
-    t_counting = false;
+    arcsym::testing::count_heap(false);
     ::operator delete(a);
     std::free(b);
   });
   t.join();
-  EXPECT_EQ(g_allocations.load(), before + 2);
+  EXPECT_EQ(arcsym::testing::heap_allocations(),
+            before + (arcsym::testing::heap_counts_malloc() ? 2 : 1));
 }
 
 // The same with a key: handshakes (nonces, proofs, the frame key), sealed frames both ways, and
@@ -144,9 +122,9 @@ TEST(IntakeNoHeap, AnAuthenticatedSessionAndItsRefusalsAllocateNothing) {
   ASSERT_TRUE(server->listen(err, sizeof err)) << err;
   std::atomic<bool> quit{false};
   std::thread t([&] {
-    t_counting = true;
+    arcsym::testing::count_heap(true);
     while (!quit) server->poll_once(1);
-    t_counting = false;
+    arcsym::testing::count_heap(false);
   });
   {
     testing::TestClient c(server->port());
@@ -173,7 +151,7 @@ TEST(IntakeNoHeap, AnAuthenticatedSessionAndItsRefusalsAllocateNothing) {
   EXPECT_EQ(server->refusals().unauthenticated.load(), 1u);
   quit = true;
   t.join();
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(arcsym::testing::heap_allocations(), 0);
 }
 
 }  // namespace
