@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "arcsym/kinematics/robot_model.hpp"
+
 namespace arcsym::firmware {
 
 namespace {
@@ -277,11 +279,11 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
       break;
   }
 
+  const Vec6 margin = limit_margins(cfg_.controller.model.limits, motion_.theta);
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
     const int j = static_cast<int>(i);
     status_.theta[i] = motion_.theta(j);
-    status_.margin[i] = std::min(motion_.theta(j) - cfg_.controller.model.limits.min(j),
-                                 cfg_.controller.model.limits.max(j) - motion_.theta(j));
+    status_.margin[i] = margin(j);
   }
   status_.virtual_joint = motion_.virtual_joint;
   return output(status_.state == ControllerState::fault && before != ControllerState::fault);
