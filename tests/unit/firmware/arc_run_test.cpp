@@ -68,77 +68,30 @@ ValidatedPath weld(const WeldctlConfig& cfg, std::uint32_t& turn_samples) {
   return out;
 }
 
-struct ArcRun {
-  std::vector<Vec7> commands;                ///< per path sample executed
-  std::vector<LogRecord> arc_log;            ///< the arc's state changes
-  ControllerStatus end;                      ///< the status at rest
-  hal::canopen::PowerSourceOutputs outputs;  ///< what the source was told last
-  bool quick_stop = false;
-  std::size_t cycles = 0;
+// A run with its arc log: the arc's state changes.
+struct ArcRun : testing::SimRun {
+  std::vector<LogRecord> arc_log;
 };
 
 enum class Inject { none, no_ignition, lose_arc, fault };
 
-// WeldController on simulated drives and source; `inject` happens `at` cycles into welding.
+// WeldController on simulated drives and source; `inject` happens `at` cycles into welding (an
+// ignition that never comes, from the start).
 ArcRun run_arc(const WeldctlConfig& cfg, const ValidatedPath& p, Inject inject = Inject::none,
                int at = 0) {
-  hal::sim::SimConfig sc;
-  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
-  sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9);
-  sc.power_source = cfg.power_source.node != 0;
-  hal::sim::SimDriveBus bus(sc);
-  EXPECT_EQ(bus.bring_up(), hal::BusStatus::Ok);
-  auto ring = std::make_unique<WeldPathRing>();
-  CommandMailbox mailbox;
-  WeldLogRing log;
-  WeldController ctl(cfg, *ring, mailbox, log);
-  hal::JointVector targets{};
-  for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
-  hal::CycleFeedback fb;
-  bus.cycle(targets, fb);
-  ctl.enable(fb);
-  if (inject == Inject::no_ignition) bus.power_source().inject_no_ignition();
-
-  ArcRun out;
-  std::size_t fed = 0;
-  auto feed = [&] {
-    while (fed < p.samples.size() && ring->push(p.samples[fed])) ++fed;
-  };
-  feed();
-  EXPECT_TRUE(
-      mailbox.post({Command::start, static_cast<std::uint32_t>(p.samples.size()), 1, p.start}));
   int welding = 0;
-  for (std::size_t k = 0; k < p.samples.size() + 20000; ++k) {
-    bus.cycle(targets, fb);
-    hal::FaultEvent ev;
-    const bool have = bus.next_fault(ev);
-    const std::uint32_t before = ctl.status().path_index;
-    const TickOutput o = ctl.tick(fb, have ? &ev : nullptr);
-    out.quick_stop = out.quick_stop || o.quick_stop;
-    bus.set_arc(o.arc);
-    targets = o.targets;
-    const ControllerStatus& st = ctl.status();
-    if (st.path_index != before) {
-      Vec7 c;
-      for (int i = 0; i < 6; ++i) c(i) = targets[static_cast<std::size_t>(i)];
-      c(6) = st.virtual_joint;
-      out.commands.push_back(c);
-    }
-    if (static_cast<ArcState>(st.arc_state) == ArcState::welding && ++welding == at) {
-      if (inject == Inject::lose_arc) bus.power_source().lose_arc();
-      if (inject == Inject::fault) bus.power_source().inject_fault();
-    }
-    feed();
-    ++out.cycles;
-    // At rest once idle and the gas is off.
-    if ((st.state == ControllerState::idle || st.state == ControllerState::fault) &&
-        static_cast<ArcState>(st.arc_state) == ArcState::off)
-      break;
-  }
-  out.end = ctl.status();
-  out.outputs = bus.arc_outputs();
-  LogRecord r;
-  while (log.pop(r))
+  bool first = true;
+  ArcRun out;
+  static_cast<testing::SimRun&>(out) = testing::run_on_sim_drives(
+      cfg, p, [&](hal::sim::SimDriveBus& bus, const ControllerStatus& st) {
+        if (first && inject == Inject::no_ignition) bus.power_source().inject_no_ignition();
+        first = false;
+        if (static_cast<ArcState>(st.arc_state) == ArcState::welding && ++welding == at) {
+          if (inject == Inject::lose_arc) bus.power_source().lose_arc();
+          if (inject == Inject::fault) bus.power_source().inject_fault();
+        }
+      });
+  for (const LogRecord& r : out.log)
     if (r.kind == LogKind::arc) out.arc_log.push_back(r);
   return out;
 }

@@ -1,13 +1,15 @@
 // Runs a validated path through WeldController on simulated drives as weldctl's cycle does it:
 // the drives brought up at the configuration's home, the controller enabled from what they
 // report, the ring fed as it drains (as the intake streams), START posted with the validated
-// start. Shared by the tests that compare the firmware's commands with the core's or with
-// weldpath's prediction.
+// start, the arc handed to the simulated power source. Shared by the tests that compare the
+// firmware's commands with the core's or with weldpath's prediction, and by the arc's tests.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "arcsym/firmware/config_file.hpp"
@@ -59,25 +61,42 @@ inline Vec7 enabled_command(const WeldctlConfig& cfg) {
   return q;
 }
 
-/// WeldController on simulated drives: the ring fed as it drains (as the intake streams), START
-/// posted with the validated start; the command of each path sample recorded (joints published,
-/// virtual joint from the status).
-inline std::vector<Vec7> firmware_run(const WeldctlConfig& cfg, const ValidatedPath& p) {
+/// What a run on simulated drives gives back.
+struct SimRun {
+  std::vector<Vec7> commands;                ///< per path sample executed: joints, virtual joint
+  std::vector<LogRecord> log;                ///< weldctl's log records of the run
+  ControllerStatus end;                      ///< the status once at rest
+  hal::canopen::PowerSourceOutputs outputs;  ///< what the power source was told last
+  bool quick_stop = false;                   ///< a cycle asked for a quick stop
+  std::size_t cycles = 0;                    ///< cycles run
+};
+
+/// Called after each cycle's tick with the bus (to inject what a test needs) and the status.
+using CycleHook = std::function<void(hal::sim::SimDriveBus&, const ControllerStatus&)>;
+
+/// WeldController on simulated drives (and the simulated power source when the configuration
+/// names one), as weldctl's cycle runs it: the ring fed as it drains (as the intake streams),
+/// START posted with the validated start, the arc command handed to the bus; until the
+/// controller is idle or in fault with the arc off.
+inline SimRun run_on_sim_drives(const WeldctlConfig& cfg, const ValidatedPath& p,
+                                const CycleHook& after_tick = {}) {
   hal::sim::SimConfig sc;
   for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
   sc.cycle_ns = hal::ns_from_seconds(cfg.controller.dt);
+  sc.power_source = cfg.power_source.node != 0;
   hal::sim::SimDriveBus bus(sc);
   EXPECT_EQ(bus.bring_up(), hal::BusStatus::Ok);
   auto ring = std::make_unique<WeldPathRing>();
   CommandMailbox mailbox;
-  WeldLogRing log;
-  WeldController ctl(cfg, *ring, mailbox, log);
+  auto log = std::make_unique<WeldLogRing>();
+  WeldController ctl(cfg, *ring, mailbox, *log);
   hal::JointVector targets{};
   for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
   hal::CycleFeedback fb;
   bus.cycle(targets, fb);
   ctl.enable(fb);
 
+  SimRun out;
   std::size_t fed = 0;
   auto feed = [&] {
     while (fed < p.samples.size() && ring->push(p.samples[fed])) ++fed;
@@ -85,7 +104,6 @@ inline std::vector<Vec7> firmware_run(const WeldctlConfig& cfg, const ValidatedP
   feed();
   EXPECT_TRUE(
       mailbox.post({Command::start, static_cast<std::uint32_t>(p.samples.size()), 1, p.start}));
-  std::vector<Vec7> out;
   const std::size_t limit = p.samples.size() + 200000;  // the approach and the stop included
   for (std::size_t k = 0; k < limit; ++k) {
     bus.cycle(targets, fb);
@@ -93,21 +111,37 @@ inline std::vector<Vec7> firmware_run(const WeldctlConfig& cfg, const ValidatedP
     const bool have = bus.next_fault(ev);
     const std::uint32_t before = ctl.status().path_index;
     const TickOutput o = ctl.tick(fb, have ? &ev : nullptr);
-    EXPECT_FALSE(o.quick_stop);
+    out.quick_stop = out.quick_stop || o.quick_stop;
+    bus.set_arc(o.arc);
     targets = o.targets;
     const ControllerStatus& st = ctl.status();
     if (st.path_index != before) {  // one path sample executed this cycle
       Vec7 c;
       for (int i = 0; i < 6; ++i) c(i) = targets[static_cast<std::size_t>(i)];
       c(6) = st.virtual_joint;
-      out.push_back(c);
+      out.commands.push_back(c);
     }
+    if (after_tick) after_tick(bus, st);
     feed();
-    if (st.state == ControllerState::idle || st.state == ControllerState::fault) break;
+    ++out.cycles;
+    LogRecord r;
+    while (log->pop(r)) out.log.push_back(r);
+    if ((st.state == ControllerState::idle || st.state == ControllerState::fault) &&
+        static_cast<ArcState>(st.arc_state) == ArcState::off)
+      break;
   }
-  EXPECT_EQ(ctl.status().state, ControllerState::idle);
-  EXPECT_EQ(ctl.status().last_stop, StopReason::path_complete);
+  out.end = ctl.status();
+  out.outputs = bus.arc_outputs();
   return out;
+}
+
+/// The commands of a run that must end complete, without a quick stop (run_on_sim_drives).
+inline std::vector<Vec7> firmware_run(const WeldctlConfig& cfg, const ValidatedPath& p) {
+  SimRun r = run_on_sim_drives(cfg, p);
+  EXPECT_FALSE(r.quick_stop);
+  EXPECT_EQ(r.end.state, ControllerState::idle);
+  EXPECT_EQ(r.end.last_stop, StopReason::path_complete);
+  return std::move(r.commands);
 }
 
 }  // namespace arcsym::firmware::testing
