@@ -238,8 +238,12 @@ bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool la
                             RingSample& out) {
   if (!started_ && !solve_start(base, index)) return false;
   // The arc this sample wants; segments are in order and samples come in order.
-  while (arc_next_ < arc_count_ && index >= arc_[arc_next_].end) ++arc_next_;
-  const bool arc = arc_next_ < arc_count_ && index >= arc_[arc_next_].first;
+  const ArcSegment* const segments = arc_.data();
+  const ArcSegment* const segments_end = segments + arc_count_;
+  const ArcSegment* const seg = std::find_if(
+      segments + arc_next_, segments_end, [index](const ArcSegment& s) { return index < s.end; });
+  arc_next_ = static_cast<std::size_t>(seg - segments);
+  const bool arc = seg != segments_end && index >= seg->first;
   if (arc != arc_on_) {
     // The cycle waits here for the power source, at rest: its rate drops to zero in one cycle.
     for (int j = 0; j < 6; ++j) {

@@ -34,17 +34,18 @@ StopReason check_command(const SupervisionLimits& s, const JointBand& band, cons
 
 StopReason check_feedback(const SupervisionLimits& s, const hal::CycleFeedback& fb,
                           const Vec6& commanded) {
-  for (std::size_t i = 0; i < hal::kAxes; ++i) {
-    if (fb.axes[i].lost) return StopReason::heartbeat_lost;
-  }
-  for (std::size_t i = 0; i < hal::kAxes; ++i) {
-    if (fb.axes[i].fault) return StopReason::drive_fault;
-  }
-  for (std::size_t i = 0; i < hal::kAxes; ++i) {
-    const int j = static_cast<int>(i);
-    if (fb.axes[i].fresh &&
-        std::abs(fb.axes[i].position_rad - commanded(j)) > s.max_following_error_rad)
+  // Over the feedback's axes themselves (no index bound to get wrong); a lost drive outranks a
+  // faulted one, and both outrank a following error.
+  const auto& axes = fb.axes;
+  if (std::any_of(axes.begin(), axes.end(), [](const hal::AxisFeedback& a) { return a.lost; }))
+    return StopReason::heartbeat_lost;
+  if (std::any_of(axes.begin(), axes.end(), [](const hal::AxisFeedback& a) { return a.fault; }))
+    return StopReason::drive_fault;
+  int j = 0;
+  for (const hal::AxisFeedback& a : axes) {
+    if (a.fresh && std::abs(a.position_rad - commanded(j)) > s.max_following_error_rad)
       return StopReason::following_error;
+    ++j;
   }
   return StopReason::none;
 }

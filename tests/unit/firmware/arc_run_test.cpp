@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -190,6 +192,16 @@ TEST(ArcRun, TheValidatorRefusesAnArcSwitchedWhileTheTorchMoves) {
   EXPECT_EQ(v.fault_index(), 1000u);
   EXPECT_NE(std::string(v.reason()).find("the arc switches on while joint"), std::string::npos)
       << v.reason();
+  // The joint named is one of the six, moving faster than it could stop in one cycle.
+  int joint = 0;
+  double rate = 0.0;
+  const char* at = std::strstr(v.reason(), "while joint ");
+  ASSERT_NE(at, nullptr);
+  ASSERT_EQ(std::sscanf(at, "while joint %d moves at %lf", &joint, &rate), 2) << v.reason();
+  ASSERT_GE(joint, 1);
+  ASSERT_LE(joint, 6);
+  EXPECT_GT(std::abs(rate), cfg.supervision.max_acceleration(joint - 1) * cfg.controller.dt)
+      << v.reason();
 }
 
 TEST(ArcRun, ArcSegmentsOutOfOrderOrAfterTheSamplesAreRefused) {
@@ -206,6 +218,17 @@ TEST(ArcRun, ArcSegmentsOutOfOrderOrAfterTheSamplesAreRefused) {
   const ArcSegment feed{0, 10, 31.0};
   EXPECT_FALSE(v.set_arc_segments(&feed, 1, why, sizeof why));
   EXPECT_NE(std::string(why).find("wire feed"), std::string::npos) << why;
+  // The bounds themselves are allowed: segments that touch (one ends where the next begins),
+  // and the wire feed's range [0, 30] m/min at both ends.
+  const ArcSegment touching[2] = {{0, 100, 0.0}, {100, 200, 30.0}};
+  EXPECT_TRUE(v.set_arc_segments(touching, 2, why, sizeof why)) << why;
+  // A refusal names the segment it is about, counted from 1.
+  const ArcSegment second_bad[2] = {{0, 10, 6.5}, {20, 30, -1.0}};
+  EXPECT_FALSE(v.set_arc_segments(second_bad, 2, why, sizeof why));
+  EXPECT_NE(std::string(why).find("arc segment 2: wire feed"), std::string::npos) << why;
+  const ArcSegment second_empty[2] = {{0, 10, 6.5}, {20, 20, 6.5}};
+  EXPECT_FALSE(v.set_arc_segments(second_empty, 2, why, sizeof why));
+  EXPECT_NE(std::string(why).find("arc segment 2 is empty"), std::string::npos) << why;
   std::vector<ArcSegment> many(kMaxArcSegments + 1);
   for (std::size_t k = 0; k < many.size(); ++k)
     many[k] = {static_cast<std::uint32_t>(2 * k), static_cast<std::uint32_t>(2 * k + 1), 0.0};

@@ -3,6 +3,8 @@
 // approach supervised as the path is; a bus failure as a bus error, through the real cycle loop.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <linux/can/error.h>
 
 #include <atomic>
@@ -147,6 +149,26 @@ TEST(WeldController, FollowsAPathToItsEndAndHolds) {
     const double count = 1.0 / hal::counts_per_radian(rig.cfg.bus.encoders[i]);
     EXPECT_NEAR(st.actual[i], st.theta[i], count) << "joint " << i + 1;
   }
+}
+
+TEST(WeldController, PublishesTheMarginsOfWhatItCommands) {
+  // Every cycle of a run: the status's margin of each joint is its distance to the nearer limit
+  // from the commanded position the status publishes beside it.
+  WeldctlConfig cfg;
+  Rig rig(cfg);
+  rig.start_pipe_bride(300, 300);
+  const JointLimits& l = cfg.controller.model.limits;
+  for (int k = 0; k < 3000 && (k == 0 || rig.state() != ControllerState::idle); ++k) {
+    rig.run(1);
+    const ControllerStatus& st = rig.ctl->status();
+    for (int i = 0; i < 6; ++i) {
+      const double theta = st.theta[static_cast<std::size_t>(i)];
+      ASSERT_EQ(st.margin[static_cast<std::size_t>(i)],
+                std::min(theta - l.min(i), l.max(i) - theta))
+          << "joint " << i + 1 << ", cycle " << k;
+    }
+  }
+  EXPECT_EQ(rig.stop(), StopReason::path_complete) << to_string(rig.stop());
 }
 
 TEST(WeldController, StartIsRefusedUnlessIdle) {
@@ -336,6 +358,54 @@ TEST(Approach, ToAStartOutsideTheJointBandStopsAtTheBand) {
     logged = logged || (static_cast<StopReason>(r.a) == StopReason::joint_limit &&
                         r.phase == RunPhase::approach);
   EXPECT_TRUE(logged);
+}
+
+TEST(Approach, TakesNoLongerThanItsLimitsNeed) {
+  // The cosine profile over n cycles peaks at pi D / (2 T) in speed and pi^2 D / (2 T^2) in
+  // acceleration, T = n dt. approach_cycles() gives the shortest n within both: one cycle less
+  // would exceed the approach speed on the joint that moves furthest or some joint's
+  // acceleration limit. A long move on joint 6 is speed-bound; short ones are acceleration-bound.
+  const WeldctlConfig cfg;
+  const double dt = cfg.controller.dt;
+  const auto within = [&](const Vec6& d, double t) {
+    if (std::numbers::pi * d.maxCoeff() / (2.0 * t) > cfg.supervision.approach_speed + 1e-12)
+      return false;
+    for (int i = 0; i < 6; ++i)
+      if (std::numbers::pi * std::numbers::pi * d(i) / (2.0 * t * t) >
+          cfg.supervision.max_acceleration(i) + 1e-12)
+        return false;
+    return true;
+  };
+  for (const Vec6& d :
+       {(Vec6() << 0, 0, 0, 0, 0, 1.0).finished(), (Vec6() << 0.01, 0, 0, 0, 0, 0).finished(),
+        (Vec6() << 0, 0, 0, 0, 0, 0.002).finished(),
+        (Vec6() << 0.05, -0.03, 0.02, 0, 0.01, 0).finished()}) {
+    const std::uint32_t n = approach_cycles(cfg, cfg.home, cfg.home + d);
+    ASSERT_GT(n, 1u);
+    const Vec6 dist = d.cwiseAbs();
+    EXPECT_TRUE(within(dist, n * dt)) << d.transpose() << ": " << n << " cycles";
+    EXPECT_FALSE(within(dist, (n - 1) * dt)) << d.transpose() << ": " << n << " cycles";
+  }
+}
+
+TEST(Approach, AStartOnTheBandsEdgeIsInsideIt) {
+  // The band is closed: a start exactly at its lower edge on joint 1 is approached, not refused.
+  Rig probe;
+  probe.start_pipe_bride(1, 1);
+  const double edge = probe.start(0);
+  WeldctlConfig cfg;
+  const double margin = cfg.supervision.limit_margin_rad;
+  double lo = edge - margin;  // the limit whose band edge (limit + margin) is the start, to the bit
+  for (int k = 0; k < 8 && lo + margin != edge; ++k)
+    lo = std::nextafter(lo, lo + margin < edge ? 1e9 : -1e9);
+  ASSERT_EQ(lo + margin, edge);
+  cfg.controller.model.limits.min(0) = lo;
+  Rig rig(cfg);
+  rig.start_pipe_bride(1, 1);
+  ASSERT_EQ(rig.start(0), edge);
+  const std::uint32_t planned = approach_cycles(cfg, cfg.home, rig.start.head<6>());
+  rig.run_until_rest(20000);
+  EXPECT_EQ(rig.ctl->status().approach_cycles, planned) << to_string(rig.stop());
 }
 
 TEST(Approach, ShortMoveStaysWithinTheAccelerationLimits) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -207,6 +208,48 @@ TEST(PathValidator, TimeScaledPipeBrideNeedsItsRamps) {
   run.ramp_s = 2.0;
   EXPECT_EQ(validate_run(run, v), 7500);
   EXPECT_FALSE(v.rejected()) << v.reason();
+}
+
+// The acceleration verdict of a joint at its limit, as a message reads it: joint, figure, limit.
+struct AccelerationVerdict {
+  int joint = 0;
+  double accel = 0.0, limit = 0.0;
+};
+
+AccelerationVerdict acceleration_verdict(const WeldctlConfig& cfg) {
+  PathValidator v(cfg);
+  PipeBrideRun run;
+  run.path.period_s = 28.0;
+  run.ramp_s = 0.0;
+  validate_run(run, v);
+  AccelerationVerdict a;
+  EXPECT_EQ(v.fault(), PathFault::acceleration_limit) << v.reason();
+  const char* at = std::strstr(v.reason(), "joint ");
+  EXPECT_NE(at, nullptr) << v.reason();
+  if (at == nullptr) return a;
+  EXPECT_EQ(
+      std::sscanf(at, "joint %d acceleration %lf rad/s^2 beyond %lf", &a.joint, &a.accel, &a.limit),
+      3)
+      << v.reason();
+  return a;
+}
+
+TEST(PathValidator, TheJointNamedForAccelerationIsTheOneBeyondItsOwnLimit) {
+  // The time-scaled turn from rest: find the joint it names, then give every other joint a
+  // limit 100 times higher. The verdict must still name that joint (the one beyond its limit),
+  // with its own limit, not the joint whose figure plus limit is largest.
+  WeldctlConfig cfg = config(0.004);
+  cfg.controller.strategy = Strategy::none;
+  const AccelerationVerdict first = acceleration_verdict(cfg);
+  ASSERT_GE(first.joint, 1);
+  ASSERT_LE(first.joint, 6);
+  for (int j = 0; j < 6; ++j)
+    if (j != first.joint - 1) cfg.supervision.max_acceleration(j) *= 100.0;
+  const AccelerationVerdict a = acceleration_verdict(cfg);
+  EXPECT_EQ(a.joint, first.joint);
+  const double own = cfg.supervision.max_acceleration(first.joint - 1);
+  EXPECT_NEAR(a.limit, own, 1e-3 * own);
+  EXPECT_GT(a.accel, a.limit);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // Each names its fault, the sample and the figure; nothing after the rejected sample is handed out.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -65,6 +66,30 @@ TEST(PathValidatorVerdicts, AStartWithinTheLimitMarginIsRejectedBeforeAnythingRu
   expect_verdict(v, PathFault::start_outside_band, 0, "(limits minus margin)");
   EXPECT_NE(std::strstr(v.reason(), "start configuration puts joint"), nullptr) << v.reason();
   EXPECT_FALSE(v.started());
+}
+
+TEST(PathValidatorVerdicts, TheJointNamedOutsideTheBandIsTheOneOutsideIt) {
+  // The message's joint, angle and band agree with the configuration: the band printed is that
+  // joint's limits minus the margin, and the angle lies outside it.
+  WeldctlConfig c = slow_config();
+  c.supervision.limit_margin_rad = 1.5;
+  PathValidator v(c);
+  v.begin(home());
+  EXPECT_EQ(push_pipe_bride(v, 3), 0);
+  ASSERT_EQ(v.fault(), PathFault::start_outside_band) << v.reason();
+  const char* at = std::strstr(v.reason(), "puts joint ");
+  ASSERT_NE(at, nullptr) << v.reason();
+  int joint = 0;
+  double angle = 0.0, lo = 0.0, hi = 0.0;
+  ASSERT_EQ(
+      std::sscanf(at, "puts joint %d at %lf rad, outside [%lf, %lf]", &joint, &angle, &lo, &hi), 4)
+      << v.reason();
+  ASSERT_GE(joint, 1);
+  ASSERT_LE(joint, 6);
+  const JointLimits& limits = c.controller.model.limits;
+  EXPECT_NEAR(lo, limits.min(joint - 1) + 1.5, 5e-5) << v.reason();
+  EXPECT_NEAR(hi, limits.max(joint - 1) - 1.5, 5e-5) << v.reason();
+  EXPECT_TRUE(angle < lo || angle > hi) << v.reason();
 }
 
 TEST(PathValidatorVerdicts, AConditioningFloorThePathCannotMeetIsASingularity) {
