@@ -127,6 +127,10 @@ cmd_mutate() {
   # Extracted with the time of now (-m), so a file a mutant left in a kept copy is rebuilt.
   (cd "$ARCSYM_ROOT" && git ls-files -z -co --exclude-standard) |
     (cd "$ARCSYM_ROOT" && tar --null -T - -cf -) | tar -xmf - -C "$tree"
+  # What the report is about: the commit copied, marked when the copy held uncommitted work.
+  local copied
+  copied=$(git -C "$ARCSYM_ROOT" rev-parse --short HEAD)
+  git -C "$ARCSYM_ROOT" diff --quiet HEAD -- || copied="$copied with uncommitted changes"
   if [ "$generated" -gt 0 ]; then
     local g=0
     while IFS= read -r line; do
@@ -197,7 +201,7 @@ cmd_mutate() {
     [ "$total" -gt 0 ] && printf '%d of %d killed (%d %%)' "$1" "$total" $((100 * $1 / total)) || printf 'none run'
   }
   {
-    echo "# Mutation score ($(date -u +%Y-%m-%d), $(git -C "$ARCSYM_ROOT" rev-parse --short HEAD))"
+    echo "# Mutation score ($(date -u +%Y-%m-%d), $copied)"
     echo
     local args="--budget-min $budget${only:+ --only $only}"
     [ "$generated" -eq 0 ] || args+=" --generated $generated"
