@@ -108,7 +108,7 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
                    Reader::num(rated.max_acceleration(i)) + " rad/s^2)");
     }
     r.number(t, "supervision", "max_following_error_rad", s.max_following_error_rad, 1e-6, 10.0);
-    r.number(t, "supervision", "min_rcond", s.min_rcond, 0.0, 1.0);
+    r.number(t, "supervision", "min_rcond", c.controller.min_rcond, 0.0, 1.0);
     r.number(t, "supervision", "stop_deceleration", s.stop_deceleration, 1e-3, 1e4);
     r.number(t, "supervision", "approach_speed", s.approach_speed, 1e-3, 10.0);
     // The approach's cosine profile peaks at approach_speed on the joint that moves furthest
@@ -199,7 +199,6 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
   if (const toml::table* t = r.section("home", {"theta"})) {
     r.numbers<6>(t, "home", "theta", c.home, -10.0, 10.0);
   }
-  c.controller.min_rcond = c.supervision.min_rcond;
 }
 
 }  // namespace

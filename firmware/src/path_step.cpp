@@ -10,7 +10,8 @@ PathStep plan_path_step(const Controller& core, const SupervisionLimits& limits,
   state(6) = motion.virtual_joint;
   PathStep s{control_cycle(core, state, sample)};  // the result is built in place, not copied
   s.next = s.core.theta_next.head<6>();
-  s.verdict = check_command(limits, band, motion.theta, motion.rate, s.next, s.core, dt);
+  s.verdict = check_command(limits, band, motion.theta, motion.rate, s.next, s.core,
+                            core.config.min_rcond, dt);
   s.rate = (s.next - motion.theta) / dt;
   return s;
 }

@@ -178,7 +178,7 @@ void PathValidator::explain_stop(StopReason why, std::uint32_t index, const Vec6
       return;
     case StopReason::singularity:
       reject(PathFault::singularity, index, "conditioning %.3g below the floor %.3g (singularity)",
-             r.rcond, limits_.min_rcond);
+             r.rcond, core_.config.min_rcond);
       return;
     case StopReason::joint_limit: {
       const int j = worst((band_.lo - next).cwiseMax(next - band_.hi));

@@ -26,9 +26,9 @@ StopReason check_motion(const SupervisionLimits& s, const JointBand& band, const
 
 StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
                          const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
-                         double dt) {
+                         double min_rcond, double dt) {
   if (core.status == CycleStatus::bad_input || !next.allFinite()) return StopReason::bad_sample;
-  if (core.rcond < s.min_rcond) return StopReason::singularity;
+  if (core.rcond < min_rcond) return StopReason::singularity;
   return check_motion(s, band, prev, prev_rate, next, dt);
 }
 

@@ -237,7 +237,7 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
       break;
     }
     case StopReason::singularity:
-      cfg.supervision.min_rcond = 0.99;
+      cfg.controller.min_rcond = 0.99;
       break;
     case StopReason::following_error:
       tau = 0.5;  // sluggish drives

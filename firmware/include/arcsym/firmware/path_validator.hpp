@@ -50,7 +50,7 @@ enum class PathFault : std::uint8_t {
   joint_limit,         ///< the dry run comes within the margin of a joint limit
   velocity_limit,
   acceleration_limit,
-  singularity,       ///< conditioning below supervision.min_rcond
+  singularity,       ///< conditioning below the controller's min_rcond ([supervision] min_rcond)
   tracking_error,    ///< the core cannot follow: tip or axis error beyond the tolerance
   empty,             ///< a path without samples
   arc_while_moving,  ///< the arc switches at a sample the torch does not reach at rest

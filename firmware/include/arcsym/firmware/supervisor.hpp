@@ -27,11 +27,12 @@ JointBand command_band(const JointLimits& limits, double margin);
 StopReason check_motion(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
                         const Vec6& prev_rate, const Vec6& next, double dt);
 
-/// Checks of a new path command: the core's result, then check_motion.
+/// Checks of a new path command: the core's result (its conditioning against min_rcond, the
+/// controller's floor, ControllerConfig::min_rcond), then check_motion.
 /// Order: bad sample, singularity, joint band, velocity, acceleration.
 StopReason check_command(const SupervisionLimits& s, const JointBand& band, const Vec6& prev,
                          const Vec6& prev_rate, const Vec6& next, const CycleResult& core,
-                         double dt);
+                         double min_rcond, double dt);
 
 /// Checks of the drive feedback against the command it answers: faults, lost nodes, following
 /// error (only axes that reported this cycle are compared).

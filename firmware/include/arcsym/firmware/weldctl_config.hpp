@@ -23,7 +23,6 @@ struct SupervisionLimits {
   Vec6 max_velocity = (Vec6() << 2.0, 2.0, 2.0, 4.0, 4.0, 4.0).finished();            ///< [rad/s]
   Vec6 max_acceleration = (Vec6() << 10.0, 10.0, 10.0, 20.0, 20.0, 20.0).finished();  ///< [rad/s^2]
   double max_following_error_rad = 0.02;  ///< |feedback - command| beyond this is a fault
-  double min_rcond = 1e-3;                ///< conditioning floor (singularity guard)
   double stop_deceleration = 2.0;         ///< controlled-stop ramp [rad/s^2]
   double approach_speed = 0.5;            ///< joint speed of the move to a path's start [rad/s]
   double max_position_jump_m = 0.01;      ///< intake: largest tip step between samples

@@ -94,7 +94,7 @@ TEST(PathValidatorVerdicts, TheJointNamedOutsideTheBandIsTheOneOutsideIt) {
 
 TEST(PathValidatorVerdicts, AConditioningFloorThePathCannotMeetIsASingularity) {
   WeldctlConfig c = slow_config();
-  c.supervision.min_rcond = 0.9;  // the Puma's Jacobian is never that well conditioned
+  c.controller.min_rcond = 0.9;  // the Puma's Jacobian is never that well conditioned
   PathValidator v(c);
   v.begin(home());
   EXPECT_EQ(push_pipe_bride(v, 3), 0);
