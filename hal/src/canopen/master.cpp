@@ -377,23 +377,26 @@ void CanopenMaster::handle(const Frame& f, std::int64_t now) {
     ++counters_.rx_ignored;
     return;
   }
-  if (axis == kSourceSlot) {
-    handle_source(f, c.function, now);
-    return;
-  }
-  Axis& a = axes_[std::size_t(axis)];
+  // Slot kAxes is the power source: the same services as a drive's, with its own process data
+  // and its faults kept for the arc instead of queued as a drive's.
+  const std::size_t slot = std::size_t(axis);
+  Axis& a = slot == kAxes ? source_ : axes_[slot];
   switch (c.function) {
     case CobFunction::Tpdo1:
-      handle_tpdo(a, f);
+      if (slot == kAxes) {
+        handle_source_tpdo(a, f);
+      } else {
+        handle_tpdo(a, f);
+      }
       break;
     case CobFunction::Emcy:
-      handle_emcy(a, std::size_t(axis), f, now);
+      handle_emcy(a, slot, f, now);
       break;
     case CobFunction::Heartbeat:
-      handle_heartbeat(a, std::size_t(axis), f, now);
+      handle_heartbeat(a, slot, f, now);
       break;
     case CobFunction::SdoTx:
-      handle_sdo(a, std::size_t(axis), f, now);
+      handle_sdo(a, slot, f, now);
       break;
     default:
       ++counters_.rx_ignored;
@@ -401,57 +404,15 @@ void CanopenMaster::handle(const Frame& f, std::int64_t now) {
   }
 }
 
-void CanopenMaster::handle_source(const Frame& f, CobFunction function, std::int64_t now) {
-  Axis& a = source_;
-  switch (function) {
-    case CobFunction::Tpdo1: {
-      PowerSourceInputs in{};
-      if (decode_power_source_tpdo(f, a.id, in) != DecodeStatus::Ok) {
-        ++counters_.rx_ignored;
-        return;
-      }
-      a.tpdo_seen = true;
-      a.fresh = true;
-      arc_inputs_ = in;
-      return;
-    }
-    case CobFunction::Emcy: {
-      Emcy e{};
-      switch (a.emcy.on_frame(f, e)) {
-        case EmcyRx::Malformed:
-          ++counters_.rx_ignored;
-          return;
-        case EmcyRx::Reset:
-          ++counters_.emcy_received;
-          // The source cleared its error: a new run may start once its fault bit is clear too.
-          if (mode_ == Mode::Running || mode_ == Mode::QuickStop) a.fault = a.heartbeat.lost();
-          return;
-        case EmcyRx::Error:
-          ++counters_.emcy_received;
-          a.fault = true;
-          arc_emcy_ = e.error_code;
-          return;
-      }
-      return;
-    }
-    case CobFunction::Heartbeat: {
-      Heartbeat h{};
-      if (decode_heartbeat(f, h) != DecodeStatus::Ok) {
-        ++counters_.rx_ignored;
-        return;
-      }
-      const bool cycling = mode_ == Mode::Running || mode_ == Mode::QuickStop;
-      if (cycling && h.state != NmtState::Operational) a.fault = true;
-      a.heartbeat.on_heartbeat(h.state, now);
-      return;
-    }
-    case CobFunction::SdoTx:
-      handle_sdo(a, kAxes, f, now);
-      return;
-    default:
-      ++counters_.rx_ignored;
-      return;
+void CanopenMaster::handle_source_tpdo(Axis& a, const Frame& f) {
+  PowerSourceInputs in{};
+  if (decode_power_source_tpdo(f, a.id, in) != DecodeStatus::Ok) {
+    ++counters_.rx_ignored;
+    return;
   }
+  a.tpdo_seen = true;
+  a.fresh = true;
+  arc_inputs_ = in;
 }
 
 void CanopenMaster::handle_tpdo(Axis& a, const Frame& f) {
@@ -468,7 +429,7 @@ void CanopenMaster::handle_tpdo(Axis& a, const Frame& f) {
   a.state = decode_statusword(sw);
 }
 
-void CanopenMaster::handle_emcy(Axis& a, std::size_t axis, const Frame& f, std::int64_t now) {
+void CanopenMaster::handle_emcy(Axis& a, std::size_t slot, const Frame& f, std::int64_t now) {
   Emcy e{};
   switch (a.emcy.on_frame(f, e)) {
     case EmcyRx::Malformed:
@@ -476,28 +437,37 @@ void CanopenMaster::handle_emcy(Axis& a, std::size_t axis, const Frame& f, std::
       return;
     case EmcyRx::Reset:
       ++counters_.emcy_received;
+      // The source cleared its error: a new run may start once its fault bit is clear too. A
+      // drive's fault stays set: a drive fault ends the run.
+      if (slot == kAxes && (mode_ == Mode::Running || mode_ == Mode::QuickStop))
+        a.fault = a.heartbeat.lost();
       return;
     case EmcyRx::Error:
       ++counters_.emcy_received;
       a.fault = true;
-      push_fault(
-          {FaultKind::Emcy, std::uint8_t(axis), a.id, e.error_code, e.error_register, 0, now});
+      if (slot == kAxes) {
+        arc_emcy_ = e.error_code;
+      } else {
+        push_fault(
+            {FaultKind::Emcy, std::uint8_t(slot), a.id, e.error_code, e.error_register, 0, now});
+      }
       return;
   }
 }
 
-void CanopenMaster::handle_heartbeat(Axis& a, std::size_t axis, const Frame& f, std::int64_t now) {
+void CanopenMaster::handle_heartbeat(Axis& a, std::size_t slot, const Frame& f, std::int64_t now) {
   Heartbeat h{};
   if (decode_heartbeat(f, h) != DecodeStatus::Ok) {
     ++counters_.rx_ignored;
     return;
   }
-  // After bring-up a drive that is not Operational ignores its RPDOs: it was reset or stopped.
+  // After bring-up a node that is not Operational ignores its RPDOs: it was reset or stopped.
   const bool cycling = mode_ == Mode::Running || mode_ == Mode::QuickStop;
   if (cycling && h.state != NmtState::Operational && !a.fault) {
     a.fault = true;
-    push_fault({FaultKind::NmtState, std::uint8_t(axis), a.id, 0, 0,
-                static_cast<std::uint32_t>(h.state), now});
+    if (slot < kAxes)
+      push_fault({FaultKind::NmtState, std::uint8_t(slot), a.id, 0, 0,
+                  static_cast<std::uint32_t>(h.state), now});
   }
   a.heartbeat.on_heartbeat(h.state, now);
 }

@@ -583,6 +583,18 @@ TEST(PowerSourceNode, TheMasterBringsItUpAndWeldsWithIt) {
   EXPECT_TRUE(fb.arc.fault);
   EXPECT_FALSE(fb.arc.established);
   EXPECT_EQ(fb.arc.emcy_code, 0x3110);
+  // The source's faults are the arc's: no drive fault is queued for them.
+  hal::FaultEvent ev{};
+  EXPECT_FALSE(master.next_fault(ev))
+      << "a drive fault queued for the source: node " << int(ev.node);
+  // Cleared at the source (its EMCY "error reset"), the fault bit drops and it is ready again.
+  ASSERT_EQ(emu.command("arc clear"), "ok arc cleared");
+  for (int k = 0; k < 3; ++k) {
+    emu.advance(kPeriod);
+    master.cycle(q, fb);
+  }
+  EXPECT_FALSE(fb.arc.fault);
+  EXPECT_TRUE(fb.arc.ready);
   // The master goes silent: after the consumer time the source turns everything off.
   emu.advance(std::int64_t{mc.drive_consumer_heartbeat_ms + 30} * kMs);
   EXPECT_EQ(ps.outputs(), 0u);

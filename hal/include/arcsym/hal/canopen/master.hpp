@@ -121,11 +121,12 @@ class CanopenMaster final : public DriveBus {
 
   void drain(std::int64_t now);
   void handle(const Frame& f, std::int64_t now);
+  // Per service, for slot 0..kAxes-1 (a drive) or kAxes (the power source).
   void handle_tpdo(Axis& a, const Frame& f);
-  void handle_source(const Frame& f, CobFunction function, std::int64_t now);
-  void handle_emcy(Axis& a, std::size_t axis, const Frame& f, std::int64_t now);
-  void handle_heartbeat(Axis& a, std::size_t axis, const Frame& f, std::int64_t now);
-  void handle_sdo(Axis& a, std::size_t axis, const Frame& f, std::int64_t now);
+  void handle_source_tpdo(Axis& a, const Frame& f);
+  void handle_emcy(Axis& a, std::size_t slot, const Frame& f, std::int64_t now);
+  void handle_heartbeat(Axis& a, std::size_t slot, const Frame& f, std::int64_t now);
+  void handle_sdo(Axis& a, std::size_t slot, const Frame& f, std::int64_t now);
   // Runs an axis's bring-up script as far as it can go now; false after a failure.
   bool configure(Axis& a, std::size_t axis, std::int64_t now);
   void check_heartbeats(std::int64_t now);
