@@ -100,6 +100,22 @@ TEST(LqSolver, APivotBelowTheFloorIsDampedThoughNotZero) {
   EXPECT_LT((J * above.x - t).norm(), 1e-9);
 }
 
+TEST(LqSolver, APivotExactlyAtTheFloorIsSolvedExactlyAndNotDamped) {
+  // The floor bounds the pivot from below: one exactly at it leaves the solve unchanged
+  // (l^2 = rho^2), so the solution is exact and not reported damped; one ulp under it is damped.
+  Mat6x7 J = Mat6x7::Zero();
+  J.topLeftCorner<6, 6>().setIdentity();
+  J(5, 5) = 1e-6;
+  const Vec6 t = Vec6::Ones();
+  const LqSolution<7> at = lq_solve<7>(J, t, 1e-6);
+  ASSERT_EQ(at.min_pivot, 1e-6);  // the pivot is the entry, to the bit
+  EXPECT_FALSE(at.damped);
+  EXPECT_LT((J * at.x - t).norm(), 1e-9);
+  J(5, 5) = std::nextafter(1e-6, 0.0);
+  const LqSolution<7> under = lq_solve<7>(J, t, 1e-6);
+  EXPECT_TRUE(under.damped);
+}
+
 TEST(LqSolver, SingularMatrixIsDampedNeverDividedByZero) {
   Mat6x7 J = Mat6x7::Zero();
   J.topLeftCorner<5, 5>().setIdentity();  // rank 5: row 6 is zero
