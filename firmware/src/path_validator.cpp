@@ -246,14 +246,16 @@ bool PathValidator::dry_run(const PathSample& base, std::uint32_t index, bool la
   const bool arc = seg != segments_end && index >= seg->first;
   if (arc != arc_on_) {
     // The cycle waits here for the power source, at rest: its rate drops to zero in one cycle.
-    for (int j = 0; j < 6; ++j) {
-      if (std::abs(motion_.rate(j)) > limits_.max_acceleration(j) * dt_) {
-        reject(PathFault::arc_while_moving, index,
-               "the arc switches %s while joint %d moves at %.3g rad/s: an arc starts and ends "
-               "with the torch at rest (ramp the motion to rest there)",
-               arc ? "on" : "off", j + 1, motion_.rate(j));
-        return false;
-      }
+    // Faster than one cycle at the acceleration limit can stop; the message names the joint
+    // furthest beyond that.
+    const Vec6 excess = motion_.rate.cwiseAbs() - limits_.max_acceleration * dt_;
+    Eigen::Index j = 0;
+    if (excess.maxCoeff(&j) > 0.0) {
+      reject(PathFault::arc_while_moving, index,
+             "the arc switches %s while joint %d moves at %.3g rad/s: an arc starts and ends "
+             "with the torch at rest (ramp the motion to rest there)",
+             arc ? "on" : "off", static_cast<int>(j) + 1, motion_.rate(j));
+      return false;
     }
     motion_.rate.setZero();
     arc_on_ = arc;

@@ -30,7 +30,8 @@ Vec7 home7(const WeldctlConfig& cfg) {
   return h;
 }
 
-ValidatedPath validate_pipe_bride(const WeldctlConfig& cfg, const PipeBrideRun& run) {
+ValidatedPath validate_pipe_bride(const WeldctlConfig& cfg, const PipeBrideRun& run,
+                                  ValidationFigures* figures = nullptr) {
   PathValidator v(cfg);
   v.begin(home7(cfg));
   ValidatedPath out;
@@ -43,6 +44,7 @@ ValidatedPath validate_pipe_bride(const WeldctlConfig& cfg, const PipeBrideRun& 
   }
   EXPECT_FALSE(v.rejected()) << v.reason();
   out.start = v.start_theta();
+  if (figures != nullptr) *figures = v.figures();
   return out;
 }
 
@@ -97,6 +99,38 @@ TEST(FirmwareEqualsCore, TheDemosPipeBrideTurnIsCommandedAsTheCoreComputesIt) {
   const ValidatedPath p = validate_pipe_bride(cfg, run);
   ASSERT_EQ(p.samples.size(), static_cast<std::size_t>(std::floor(57.0 / 0.004)) + 1);
   expect_same(firmware_run(cfg, p), offline(cfg, p));
+}
+
+TEST(FirmwareEqualsCore, TheValidatorsFiguresAreThoseOfTheCommandsTheFirmwareExecutes) {
+  // What `weldpath check` and the intake's accept report (the largest joint rate and
+  // acceleration, the smallest margin) are the differences of the commands executed: rates from
+  // the validated start, accelerations from rest.
+  const WeldctlConfig cfg = demo_config();
+  PipeBrideRun run;
+  run.path.period_s = 56.0;
+  run.ramp_s = 1.0;
+  ValidationFigures f;
+  const ValidatedPath p = validate_pipe_bride(cfg, run, &f);
+  const std::vector<Vec7> cmd = firmware_run(cfg, p);
+  ASSERT_EQ(cmd.size(), p.samples.size());
+  ASSERT_EQ(f.samples, p.samples.size());
+  const double dt = cfg.controller.dt;
+  Vec6 prev = p.start.head<6>(), prev_rate = Vec6::Zero();
+  Vec6 max_rate = Vec6::Zero(), max_accel = Vec6::Zero(), min_margin = Vec6::Constant(1e9);
+  for (const Vec7& c : cmd) {
+    const Vec6 q = c.head<6>();
+    const Vec6 rate = (q - prev) / dt;
+    max_rate = max_rate.cwiseMax(rate.cwiseAbs());
+    max_accel = max_accel.cwiseMax(((rate - prev_rate) / dt).cwiseAbs());
+    min_margin = min_margin.cwiseMin(limit_margins(cfg.controller.model.limits, q));
+    prev = q;
+    prev_rate = rate;
+  }
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(f.max_rate(i), max_rate(i), 1e-9 * max_rate(i)) << "joint " << i + 1;
+    EXPECT_NEAR(f.max_acceleration(i), max_accel(i), 1e-9 * max_accel(i)) << "joint " << i + 1;
+    EXPECT_EQ(f.min_margin(i), min_margin(i)) << "joint " << i + 1;
+  }
 }
 
 TEST(FirmwareEqualsCore, AFiveDofPathFromAFileIsCommandedAsTheCoreComputesIt) {

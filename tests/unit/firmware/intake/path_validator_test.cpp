@@ -234,6 +234,38 @@ AccelerationVerdict acceleration_verdict(const WeldctlConfig& cfg) {
   return a;
 }
 
+TEST(PathValidator, TheJointNamedForVelocityIsTheOneBeyondItsOwnLimit) {
+  // The time-scaled turn with its ramps, under rate limits it exceeds once up to speed: as for
+  // acceleration, the joint named keeps being named when every other joint gets 100 times its
+  // limit, and its figure is beyond its own limit.
+  const auto verdict = [](const WeldctlConfig& cfg, int& joint, double& rate, double& limit) {
+    PathValidator v(cfg);
+    PipeBrideRun run;
+    run.path.period_s = 28.0;
+    run.ramp_s = 2.0;
+    validate_run(run, v);
+    ASSERT_EQ(v.fault(), PathFault::velocity_limit) << v.reason();
+    const char* at = std::strstr(v.reason(), "joint ");
+    ASSERT_NE(at, nullptr) << v.reason();
+    ASSERT_EQ(std::sscanf(at, "joint %d rate %lf rad/s beyond %lf", &joint, &rate, &limit), 3)
+        << v.reason();
+  };
+  WeldctlConfig cfg = config(0.004);
+  cfg.controller.strategy = Strategy::none;
+  cfg.supervision.max_velocity.setConstant(0.2);
+  int first = 0, joint = 0;
+  double rate = 0.0, limit = 0.0;
+  verdict(cfg, first, rate, limit);
+  ASSERT_GE(first, 1);
+  ASSERT_LE(first, 6);
+  for (int j = 0; j < 6; ++j)
+    if (j != first - 1) cfg.supervision.max_velocity(j) *= 100.0;
+  verdict(cfg, joint, rate, limit);
+  EXPECT_EQ(joint, first);
+  EXPECT_NEAR(limit, 0.2, 1e-6);
+  EXPECT_GT(rate, limit);
+}
+
 TEST(PathValidator, TheJointNamedForAccelerationIsTheOneBeyondItsOwnLimit) {
   // The time-scaled turn from rest: find the joint it names, then give every other joint a
   // limit 100 times higher. The verdict must still name that joint (the one beyond its limit),
