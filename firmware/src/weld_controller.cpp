@@ -17,6 +17,13 @@ void copy_positions(const hal::CycleFeedback& fb, std::array<double, 6>& out) {
                  [](const hal::AxisFeedback& a) { return a.position_rad; });
 }
 
+/// A joint vector as the status and the bus hold it, copied whole.
+std::array<double, 6> to_array(const Vec6& v) {
+  std::array<double, 6> out{};
+  std::copy(v.begin(), v.end(), out.begin());
+  return out;
+}
+
 }  // namespace
 
 std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const Vec6& to) {
@@ -55,11 +62,10 @@ void WeldController::enter(ControllerState s) {
 }
 
 void WeldController::enable(const hal::CycleFeedback& fb) {
-  for (int i = 0; i < 6; ++i) motion_.theta(i) = fb.axes[static_cast<std::size_t>(i)].position_rad;
-  motion_.rate.setZero();
-  for (std::size_t i = 0; i < hal::kAxes; ++i)
-    status_.theta[i] = motion_.theta(static_cast<int>(i));  // the first targets the loop publishes
   copy_positions(fb, status_.actual);
+  std::copy(status_.actual.begin(), status_.actual.end(), motion_.theta.begin());
+  motion_.rate.setZero();
+  status_.theta = to_array(motion_.theta);  // the first targets the loop publishes
   enter(ControllerState::idle);
 }
 
@@ -226,7 +232,7 @@ void WeldController::step_path() {
 
 TickOutput WeldController::output(bool quick_stop) const {
   TickOutput o;
-  for (std::size_t i = 0; i < hal::kAxes; ++i) o.targets[i] = motion_.theta(static_cast<int>(i));
+  o.targets = to_array(motion_.theta);
   o.quick_stop = quick_stop;
   o.arc = arc_step_.command;
   return o;
@@ -279,12 +285,8 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
       break;
   }
 
-  const Vec6 margin = limit_margins(cfg_.controller.model.limits, motion_.theta);
-  for (std::size_t i = 0; i < hal::kAxes; ++i) {
-    const int j = static_cast<int>(i);
-    status_.theta[i] = motion_.theta(j);
-    status_.margin[i] = margin(j);
-  }
+  status_.theta = to_array(motion_.theta);
+  status_.margin = to_array(limit_margins(cfg_.controller.model.limits, motion_.theta));
   status_.virtual_joint = motion_.virtual_joint;
   return output(status_.state == ControllerState::fault && before != ControllerState::fault);
 }
