@@ -101,20 +101,11 @@ void CanopenMaster::send_heartbeat(std::int64_t now) {
 }
 
 void CanopenMaster::push_fault(const FaultEvent& e) {
-  if (fault_count_ == kFaultQueue) {
-    ++counters_.faults_dropped;
-    return;
-  }
-  faults_[(fault_head_ + fault_count_) % kFaultQueue] = e;
-  ++fault_count_;
+  if (!faults_.push(e)) ++counters_.faults_dropped;
 }
 
 bool CanopenMaster::next_fault(FaultEvent& out) {
-  if (fault_count_ == 0) return false;
-  out = faults_[fault_head_];
-  fault_head_ = (fault_head_ + 1) % kFaultQueue;
-  --fault_count_;
-  return true;
+  return faults_.pop(out);
 }
 
 BusCounters CanopenMaster::counters() const {

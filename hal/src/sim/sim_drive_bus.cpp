@@ -18,20 +18,11 @@ SimDriveBus::SimDriveBus(const SimConfig& cfg) : cfg_(cfg), source_(cfg.power_so
 }
 
 void SimDriveBus::push(const FaultEvent& e) {
-  if (count_ == kQueue) {
-    ++counters_.faults_dropped;
-    return;
-  }
-  queue_[(head_ + count_) % kQueue] = e;
-  ++count_;
+  if (!faults_.push(e)) ++counters_.faults_dropped;
 }
 
 bool SimDriveBus::next_fault(FaultEvent& out) {
-  if (count_ == 0) return false;
-  out = queue_[head_];
-  head_ = (head_ + 1) % kQueue;
-  --count_;
-  return true;
+  return faults_.pop(out);
 }
 
 BusStatus SimDriveBus::bring_up() {

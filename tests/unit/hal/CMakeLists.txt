@@ -11,6 +11,7 @@ add_executable(hal_unit_tests
   master_emulator_test.cpp
   master_failure_test.cpp
   no_heap_test.cpp
+  fault_queue_test.cpp
   socketcan_test.cpp
 )
 target_link_libraries(hal_unit_tests PRIVATE arcsym_hal puma_drives_core arcsym_test_heap_counter

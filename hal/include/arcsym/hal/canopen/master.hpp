@@ -47,6 +47,7 @@
 #include "arcsym/hal/canopen/sdo_client.hpp"
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/drive_bus.hpp"
+#include "arcsym/hal/fault_queue.hpp"
 #include "arcsym/hal/transport.hpp"
 
 namespace arcsym::hal::canopen {
@@ -164,10 +165,7 @@ class CanopenMaster final : public DriveBus {
   TransportCounters tx_base_{};
   CycleFeedback feedback_{};
 
-  static constexpr std::size_t kFaultQueue = 32;
-  std::array<FaultEvent, kFaultQueue> faults_{};
-  std::size_t fault_head_ = 0;
-  std::size_t fault_count_ = 0;
+  FaultQueue faults_;
 
   mutable char failure_[320] = {};  // written by validate() too
 };

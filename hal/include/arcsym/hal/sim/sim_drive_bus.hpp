@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "arcsym/hal/drive_bus.hpp"
+#include "arcsym/hal/fault_queue.hpp"
 #include "arcsym/hal/sim/sim_power_source.hpp"
 
 namespace arcsym::hal::sim {
@@ -116,10 +117,7 @@ class SimDriveBus final : public DriveBus {
   std::array<std::array<std::int32_t, kAxes>, kMaxDelayCycles + 1> history_{};
   std::size_t history_head_ = 0;
   BusCounters counters_{};
-  static constexpr std::size_t kQueue = 32;
-  std::array<FaultEvent, kQueue> queue_{};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
+  FaultQueue faults_;
 };
 
 }  // namespace arcsym::hal::sim
