@@ -8,6 +8,7 @@
 #include <string>
 
 #include "arcsym/firmware/config_file.hpp"
+#include "scratch_dir.hpp"
 
 namespace arcsym::firmware {
 namespace {
@@ -64,7 +65,7 @@ ConfigResult with_cell_edit(const std::string& from, const std::string& to) {
   const std::size_t at = cell.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) cell.replace(at, from.size(), to);
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = arcsym::testing::scratch_dir().string();
   std::ofstream(dir + "/edited.toml") << cell;
   return parse_config("[cell]\nfile = \"edited.toml\"\n", dir + "/weldctl.toml");
 }

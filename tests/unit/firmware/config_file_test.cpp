@@ -8,6 +8,7 @@
 
 #include "arcsym/firmware/config_file.hpp"
 #include "arcsym/firmware/timing_histogram.hpp"
+#include "scratch_dir.hpp"
 
 namespace arcsym::firmware {
 namespace {
@@ -149,7 +150,7 @@ TEST(ConfigFile, TheCellFileSetsRobotDrivesAndDefaults) {
     cell.replace(cell.find(from), from.size(), "node_id = " + std::to_string(20 + i) + "\n");
   }
   cell.replace(cell.find("max_velocity = 5.0"), 18, "max_velocity = 1.5");  // drive 4
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = arcsym::testing::scratch_dir().string();
   std::ofstream(dir + "/other.toml") << cell;
   const ConfigResult r = parse_config("[cell]\nfile = \"other.toml\"\n", dir + "/weldctl.toml");
   ASSERT_TRUE(r.ok) << r.error;

@@ -13,14 +13,13 @@
 #include "csv_path.hpp"
 #include "path_files.hpp"
 #include "path_interpolation.hpp"
+#include "scratch_dir.hpp"
 
 namespace weldpath {
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "arcsym_path_files_test";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
+  const std::string path = (arcsym::testing::scratch_dir() / name).string();
   std::ofstream(path) << text;
   return path;
 }

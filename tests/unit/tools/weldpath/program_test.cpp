@@ -16,6 +16,7 @@
 #include "program_path.hpp"
 #include "program_plan.hpp"
 #include "robot_pictures.hpp"
+#include "scratch_dir.hpp"
 #include "seam_geometry.hpp"
 
 namespace weldpath {
@@ -25,9 +26,7 @@ using arcsym::kRadPerDeg;
 using arcsym::Vec3;
 
 std::string write(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "arcsym_program_test";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
+  const std::string path = (arcsym::testing::scratch_dir() / name).string();
   std::ofstream(path) << text;
   return path;
 }

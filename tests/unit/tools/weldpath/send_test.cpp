@@ -15,6 +15,7 @@
 #include "arcsym/firmware/intake_server.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
 #include "fake_cycle.hpp"
+#include "scratch_dir.hpp"
 #include "send_command.hpp"
 #include "status_command.hpp"
 
@@ -45,9 +46,7 @@ class SendTest : public ::testing::Test {
   }
   /// A CSV of the pipe-bride's first `seconds`, a row every 0.2 s; `edit` may spoil one.
   static std::string csv(const std::string& name, double seconds, int spoil_row = -1) {
-    const auto dir = std::filesystem::temp_directory_path() / "arcsym_send_test";
-    std::filesystem::create_directories(dir);
-    const std::string path = (dir / name).string();
+    const std::string path = (arcsym::testing::scratch_dir() / name).string();
     std::ofstream f(path);
     f << "t,px,py,pz,qx,qy,qz\n";
     int row = 0;
@@ -109,10 +108,7 @@ TEST_F(SendTest, UnreachableServerIsAOneLineError) {
 
 /// A key file as `tools/arcsym intake-key` writes it (0600), with key bytes `seed`, 7 seed, ...
 std::string key_file(const std::string& name, std::uint8_t seed, fw::protocol::IntakeKey* key) {
-  const auto dir = std::filesystem::temp_directory_path() / "arcsym_send_test";
-  std::filesystem::create_directories(dir);
-  // Per process: ctest runs each test of this file in a process of its own, at once.
-  const std::string path = (dir / (std::to_string(::getpid()) + "-" + name)).string();
+  const std::string path = (arcsym::testing::scratch_dir() / name).string();
   std::filesystem::remove(path);
   std::ofstream f(path);
   char hex[3];
