@@ -16,12 +16,14 @@ target_link_libraries(arcsym_firmware PUBLIC arcsym_kinematics arcsym_hal PRIVAT
 
 # The path intake: protocol codec (shared with weldpath, the client), validator, TCP server.
 file(GLOB intake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/protocol*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/intake*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/path_validator*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/wire*.cpp)
-if(intake_sources)
-  add_library(arcsym_firmware_intake STATIC ${intake_sources})
-  target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
-endif()
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/intake*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/path_validator*.cpp)
+add_library(arcsym_firmware_intake STATIC ${intake_sources})
+target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
+
+# The hard-timed loop, weldctl's and the tests': it reads the process's heap counter
+# (g_heap_calls), which the program linking it defines (weldctl: src/heap_counter.cpp).
+add_library(arcsym_firmware_cycle STATIC src/cycle_loop.cpp)
+target_link_libraries(arcsym_firmware_cycle PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 
 # The start-up file readers, weldctl.toml and the cell file: toml++ used header-only in its
 # no-exceptions mode (Debian's shared libtomlplusplus is built with exceptions, and the target
@@ -37,10 +39,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/weldctl_main.cpp)
   find_package(Threads REQUIRED)
   add_executable(weldctl src/weldctl_main.cpp src/weldctl_app.cpp src/weldctl_bus.cpp
                          src/weldctl_self_test.cpp src/weldctl_log.cpp src/weldctl_report.cpp
-                         src/cycle_loop.cpp
                          src/realtime_setup.cpp src/heap_counter.cpp)
-  target_link_libraries(weldctl PRIVATE arcsym_firmware_config $<TARGET_NAME_IF_EXISTS:arcsym_firmware_intake>
-                        Threads::Threads arcsym_rt_rules)
+  target_link_libraries(weldctl PRIVATE arcsym_firmware_config arcsym_firmware_intake
+                        arcsym_firmware_cycle Threads::Threads arcsym_rt_rules)
   # Count every malloc/calloc/realloc of the process (see src/heap_counter.cpp).
   target_link_options(weldctl PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
   arcsym_target_binary(weldctl)

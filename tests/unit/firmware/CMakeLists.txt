@@ -1,12 +1,12 @@
 # firmware/: the weld controller, its configuration and cell files, the arc sequence and the
 # cycle loop here; the path intake and its protocol in the folders below.
 file(GLOB firmware_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# cycle_loop.cpp is weldctl's (not in a library, it reads weldctl's heap counter): the tests
-# run the real loop on a failing transport.
-add_executable(firmware_tests ${firmware_test_sources} ${PROJECT_SOURCE_DIR}/firmware/src/cycle_loop.cpp)
-# firmware_equals_core_test feeds the cycle what the intake's validator hands it.
+# The tests run the real cycle loop on a failing transport (arcsym_firmware_cycle; the heap
+# counter it reads is defined in weld_controller_test.cpp); firmware_equals_core_test feeds the
+# cycle what the intake's validator hands it.
+add_executable(firmware_tests ${firmware_test_sources})
 target_link_libraries(firmware_tests PRIVATE arcsym_firmware_config arcsym_firmware_intake
-                      GTest::gtest_main arcsym_warnings)
+                      arcsym_firmware_cycle GTest::gtest_main arcsym_warnings)
 target_include_directories(firmware_tests PRIVATE ${ARCSYM_TEST_RIGS})
 # GCC 12 at -O1 with the sanitizers warns maybe-uninitialized inside libstdc++'s std::regex
 # (GCC bug 105562, a false positive); the cell tests edit and match text with it.

@@ -17,7 +17,9 @@
 
 namespace arcsym::firmware {
 
-extern std::atomic<std::uint64_t> g_heap_calls;  ///< heap_counter.cpp (weldctl only)
+/// The process's heap calls, which the loop reports per run: defined by the program that links
+/// the loop (weldctl: heap_counter.cpp, counting every malloc; a test: its own counter).
+extern std::atomic<std::uint64_t> g_heap_calls;
 
 /// Timing of weldctl's hard-timed loop.
 struct LoopTiming {
