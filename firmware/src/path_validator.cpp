@@ -228,7 +228,7 @@ bool PathValidator::set_arc_segments(const ArcSegment* segments, std::size_t cou
                            s.wire_feed_m_min),
              false;
   }
-  for (std::size_t k = 0; k < count; ++k) arc_[k] = segments[k];
+  std::copy_n(segments, count, arc_.begin());
   arc_count_ = count;
   arc_next_ = 0;
   return true;

@@ -72,24 +72,20 @@ hal::FaultEvent transport_failure_event(std::int64_t time_ns) {
 }
 
 bool controlled_stop_step(const JointBand& band, double decel, double dt, Vec6& theta, Vec6& rate) {
+  // Every joint at once (whole-vector operations: no index to slip past the sixth joint).
   const double dv = decel * dt;
-  bool at_rest = true;
-  for (int i = 0; i < 6; ++i) {
-    double v = rate(i);
-    v = v > 0.0 ? std::max(0.0, v - dv) : std::min(0.0, v + dv);
-    double next = theta(i) + v * dt;
-    // The ramp would cross the band: stop at it. A joint already outside (drives parked within
-    // the margin) goes no further out and is never pulled in with a jump.
-    const double lo = std::min(band.lo(i), theta(i)), hi = std::max(band.hi(i), theta(i));
-    if (next < lo || next > hi) {
-      next = std::clamp(next, lo, hi);
-      v = 0.0;
-    }
-    rate(i) = v;
-    theta(i) = next;
-    at_rest = at_rest && v == 0.0;
-  }
-  return at_rest;
+  const auto r = rate.array();
+  Eigen::Array<double, 6, 1> v = (r > 0.0).select((r - dv).max(0.0), (r + dv).min(0.0));
+  const Eigen::Array<double, 6, 1> next = theta.array() + v * dt;
+  // The ramp would cross the band: stop at it. A joint already outside (drives parked within
+  // the margin) goes no further out and is never pulled in with a jump.
+  const Eigen::Array<double, 6, 1> lo = band.lo.array().min(theta.array());
+  const Eigen::Array<double, 6, 1> hi = band.hi.array().max(theta.array());
+  const auto crossed = (next < lo) || (next > hi);
+  v = crossed.select(0.0, v);
+  theta = next.max(lo).min(hi).matrix();
+  rate = v.matrix();
+  return (v == 0.0).all();
 }
 
 }  // namespace arcsym::firmware

@@ -35,10 +35,11 @@ std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const 
   const Vec6 distance = (to - from).cwiseAbs();
   double duration =
       0.5 * std::numbers::pi * distance.maxCoeff() / std::max(cfg.supervision.approach_speed, 1e-3);
-  for (int i = 0; i < 6; ++i)
-    duration =
-        std::max(duration, std::numbers::pi *
-                               std::sqrt(0.5 * distance(i) / cfg.supervision.max_acceleration(i)));
+  const double accel_bound =
+      (std::numbers::pi *
+       (0.5 * distance.array() / cfg.supervision.max_acceleration.array()).sqrt())
+          .maxCoeff();
+  duration = std::max(duration, accel_bound);
   return static_cast<std::uint32_t>(std::ceil(duration / cfg.controller.dt));
 }
 

@@ -202,6 +202,23 @@ TEST(ArcRun, TheValidatorRefusesAnArcSwitchedWhileTheTorchMoves) {
   ASSERT_LE(joint, 6);
   EXPECT_GT(std::abs(rate), cfg.supervision.max_acceleration(joint - 1) * cfg.controller.dt)
       << v.reason();
+  // With every other joint allowed a million times its acceleration (so only the joint named
+  // could still not stop in one cycle), the same sample is refused naming the same joint.
+  WeldctlConfig only = cfg;
+  for (int j = 0; j < 6; ++j)
+    if (j != joint - 1) only.supervision.max_acceleration(j) *= 1e6;
+  PathValidator w(only);
+  w.begin(home7(only));
+  ASSERT_TRUE(w.set_arc_segments(&seg, 1, why, sizeof why)) << why;
+  for (int k = 0; k < 1500 && !w.rejected(); ++k)
+    w.push_complete(pipe_bride_run_sample(run, k * only.controller.dt), rs);
+  ASSERT_EQ(w.fault(), PathFault::arc_while_moving) << w.reason();
+  EXPECT_EQ(w.fault_index(), 1000u);
+  int again = 0;
+  const char* at2 = std::strstr(w.reason(), "while joint ");
+  ASSERT_NE(at2, nullptr);
+  ASSERT_EQ(std::sscanf(at2, "while joint %d", &again), 1) << w.reason();
+  EXPECT_EQ(again, joint) << w.reason();
 }
 
 TEST(ArcRun, ArcSegmentsOutOfOrderOrAfterTheSamplesAreRefused) {
@@ -211,7 +228,8 @@ TEST(ArcRun, ArcSegmentsOutOfOrderOrAfterTheSamplesAreRefused) {
   char why[160] = "";
   const ArcSegment overlap[2] = {{0, 100, 0.0}, {50, 200, 0.0}};
   EXPECT_FALSE(v.set_arc_segments(overlap, 2, why, sizeof why));
-  EXPECT_NE(std::string(why).find("overlaps"), std::string::npos) << why;
+  EXPECT_NE(std::string(why).find("arc segment 2 (from sample 50) overlaps"), std::string::npos)
+      << why;
   const ArcSegment empty{10, 10, 0.0};
   EXPECT_FALSE(v.set_arc_segments(&empty, 1, why, sizeof why));
   EXPECT_NE(std::string(why).find("empty"), std::string::npos) << why;

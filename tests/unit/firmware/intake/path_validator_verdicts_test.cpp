@@ -3,6 +3,7 @@
 // Each names its fault, the sample and the figure; nothing after the rejected sample is handed out.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -99,6 +100,25 @@ TEST(PathValidatorVerdicts, AConditioningFloorThePathCannotMeetIsASingularity) {
   v.begin(home());
   EXPECT_EQ(push_pipe_bride(v, 3), 0);
   expect_verdict(v, PathFault::singularity, 0, "below the floor 0.9 (singularity)");
+}
+
+TEST(PathValidatorVerdicts, AConditioningExactlyAtTheFloorIsNotASingularity) {
+  // The floor is the lowest conditioning allowed: with the floor set to the path's worst
+  // conditioning to the bit it is accepted; one ulp higher, the same sample is a singularity.
+  PathValidator probe(slow_config());
+  probe.begin(home());
+  ASSERT_EQ(push_pipe_bride(probe, 50), 50) << probe.reason();
+  const double worst = probe.figures().min_rcond;
+  WeldctlConfig c = slow_config();
+  c.controller.min_rcond = worst;
+  PathValidator at(c);
+  at.begin(home());
+  EXPECT_EQ(push_pipe_bride(at, 50), 50) << at.reason();
+  c.controller.min_rcond = std::nextafter(worst, 1.0);
+  PathValidator above(c);
+  above.begin(home());
+  EXPECT_LT(push_pipe_bride(above, 50), 50);
+  EXPECT_EQ(above.fault(), PathFault::singularity) << above.reason();
 }
 
 TEST(PathValidatorVerdicts, ACoreThatCannotFollowIsATrackingError) {
