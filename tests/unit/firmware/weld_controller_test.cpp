@@ -474,6 +474,23 @@ TEST(Supervisor, AJointOutsideTheBandMayOnlyMoveBackTowardsIt) {
   EXPECT_EQ(rate(0), 0.0);
 }
 
+TEST(Supervisor, AStopRampThatLandsOnTheBandsEdgeKeepsItsRate) {
+  // The band is closed: a ramp step that ends exactly on its edge has not crossed it, so the
+  // joint keeps the ramp's rate (values exact in binary: 1.0 - 1.0 * 0.5 = 0.5 = the edge).
+  JointBand band{Vec6::Constant(-2.0), Vec6::Constant(2.0)};
+  band.lo(0) = 0.5;
+  Vec6 theta = Vec6::Zero(), rate = Vec6::Zero();
+  theta(0) = 1.0;
+  rate(0) = -1.5;  // decel 1 rad/s^2 over dt 0.5 s: -1.0 rad/s after the step
+  EXPECT_FALSE(controlled_stop_step(band, 1.0, 0.5, theta, rate));
+  EXPECT_EQ(theta(0), 0.5);
+  EXPECT_EQ(rate(0), -1.0);
+  // The next step would cross it: held at the edge, at rest.
+  EXPECT_TRUE(controlled_stop_step(band, 1.0, 0.5, theta, rate));
+  EXPECT_EQ(theta(0), 0.5);
+  EXPECT_EQ(rate(0), 0.0);
+}
+
 TEST(Supervisor, RatesAndAccelerationsAreBoundedInBothDirections) {
   SupervisionLimits s;
   s.max_velocity.setConstant(2.0);
