@@ -9,6 +9,7 @@
 #include <string>
 
 #include "arcsym/firmware/path_validator.hpp"
+#include "arcsym/kinematics/kinematics.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
 
 namespace arcsym::firmware {
@@ -119,6 +120,24 @@ TEST(PathValidatorVerdicts, AConditioningExactlyAtTheFloorIsNotASingularity) {
   above.begin(home());
   EXPECT_LT(push_pipe_bride(above, 50), 50);
   EXPECT_EQ(above.fault(), PathFault::singularity) << above.reason();
+}
+
+TEST(PathValidatorVerdicts, TheSixJointStartSeedReachesTheFirstSamplesTipAndAxis) {
+  // A five-DOF path for the six-joint strategy with the part placed away from the base: the
+  // seed first_frame() picks (a posture of the roll the augmented chain chose) already puts the
+  // tip on the first sample, placed in the base frame, and the electrode along its axis.
+  WeldctlConfig c = slow_config();
+  c.placement.p = Vec3(0.05, -0.03, 0.02);
+  c.placement.R = Eigen::AngleAxisd(0.1, Vec3::UnitZ()).toRotationMatrix();
+  const Pose base = pipe_bride_sample(PipeBride{}, 0.0).pose;  // where the tip must be
+  PartSample first;
+  first.p = c.placement.R.transpose() * (base.p - c.placement.p);
+  first.q = c.placement.R.transpose() * base.R.col(2);
+  const PathValidator v(c);
+  const FirstFrame f = v.first_frame(home(), first);
+  const Pose at = forward_kinematics(c.controller.model.chain, f.seed);
+  EXPECT_LT((at.p - base.p).norm(), 1e-9) << at.p.transpose() << " vs " << base.p.transpose();
+  EXPECT_LT((at.R.col(2) - base.R.col(2)).norm(), 1e-9);
 }
 
 TEST(PathValidatorVerdicts, ACoreThatCannotFollowIsATrackingError) {
