@@ -140,6 +140,41 @@ TEST(PathValidatorVerdicts, TheSixJointStartSeedReachesTheFirstSamplesTipAndAxis
   EXPECT_LT((at.R.col(2) - base.R.col(2)).norm(), 1e-9);
 }
 
+TEST(PathValidatorVerdicts, AJointLimitVerdictNamesAJointOutsideItsBand) {
+  // For each joint in turn, the lower limit raised so the path's closest approach to it falls
+  // inside the margin: a joint-limit verdict mid-path must name a joint whose printed angle lies
+  // outside the band printed beside it, and that band is the joint's own.
+  PathValidator probe(slow_config());
+  probe.begin(home());
+  ASSERT_EQ(push_pipe_bride(probe, 200), 200) << probe.reason();
+  const Vec6 closest = probe.figures().min_margin;
+  int verdicts = 0;
+  for (int j = 0; j < 6; ++j) {
+    WeldctlConfig c = slow_config();
+    const double margin = c.supervision.limit_margin_rad;
+    c.controller.model.limits.min(j) += closest(j) - margin + 1e-3;
+    PathValidator v(c);
+    v.begin(home());
+    push_pipe_bride(v, 200);
+    if (v.fault() != PathFault::joint_limit) continue;  // that approach was to the upper limit
+    ++verdicts;
+    const char* at = std::strstr(v.reason(), "joint ");
+    ASSERT_NE(at, nullptr) << v.reason();
+    int joint = 0;
+    double angle = 0.0, lo = 0.0, hi = 0.0;
+    ASSERT_EQ(std::sscanf(at, "joint %d would reach %lf rad, outside [%lf, %lf]", &joint, &angle,
+                          &lo, &hi),
+              4)
+        << v.reason();
+    ASSERT_GE(joint, 1);
+    ASSERT_LE(joint, 6);
+    EXPECT_TRUE(angle < lo || angle > hi) << v.reason();
+    EXPECT_NEAR(lo, c.controller.model.limits.min(joint - 1) + margin, 5e-5) << v.reason();
+    EXPECT_NEAR(hi, c.controller.model.limits.max(joint - 1) - margin, 5e-5) << v.reason();
+  }
+  EXPECT_GT(verdicts, 0) << "no joint's closest approach was to its lower limit";
+}
+
 TEST(PathValidatorVerdicts, ACoreThatCannotFollowIsATrackingError) {
   // The same path is accepted at the default tolerances; with a tip tolerance of 1e-15 m the
   // core's sub-micrometre tracking error is beyond it.
