@@ -9,6 +9,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
 namespace arcsym::testing {
@@ -32,6 +34,24 @@ inline const std::filesystem::path& scratch_dir() {
   };
   static const Dir dir;
   return dir.path;
+}
+
+/// text written to NAME in the scratch directory; its path.
+inline std::string write_scratch_file(const std::string& name, const std::string& text) {
+  const std::string path = (scratch_dir() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// The message of the std::runtime_error f() throws, or "" when it throws none.
+template <class F>
+std::string runtime_error_of(F f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace arcsym::testing

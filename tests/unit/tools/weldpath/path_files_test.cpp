@@ -19,20 +19,12 @@ namespace weldpath {
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = (arcsym::testing::scratch_dir() / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return arcsym::testing::write_scratch_file(name, text);
 }
 
-/// The exception's message, or "" when none was thrown.
 template <class F>
 std::string error_of(F f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return arcsym::testing::runtime_error_of(f);
 }
 
 TEST(CsvPath, ReadsNormalisesAndRetimesFromRestToRest) {

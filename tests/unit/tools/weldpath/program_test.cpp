@@ -26,19 +26,12 @@ using arcsym::kRadPerDeg;
 using arcsym::Vec3;
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = (arcsym::testing::scratch_dir() / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return arcsym::testing::write_scratch_file(name, text);
 }
 
 template <class F>
 std::string error_of(F f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return arcsym::testing::runtime_error_of(f);
 }
 
 TEST(CubicSpline, IsExactOnLinesAndCloseOnSmoothCurves) {
