@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "arcsym/kinematics/dh_chain.hpp"
+#include "sincos.hpp"
 
 namespace arcsym::detail {
 
@@ -14,7 +15,8 @@ namespace arcsym::detail {
 /// translation Tz(b) * Tx(a) seen from F_{i-1} is [a ct, a st, b].
 inline Pose rz_rx(const DhRow& row, double theta, double ca, double sa) {
   const double q = theta + row.theta_offset;
-  const double ct = std::cos(q), st = std::sin(q);
+  double st, ct;
+  sincos(q, st, ct);
   Pose T;
   T.R << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,     //

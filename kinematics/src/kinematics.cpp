@@ -2,10 +2,45 @@
 
 #include "arcsym/kinematics/kinematics.hpp"
 #include "dh_transform.hpp"
+#include "sincos.hpp"
 
 namespace arcsym {
 
 namespace {
+
+/// cos and sin of the seven joint angles q_i = theta(i) + offset(i), computed in four pairs
+/// before the chain is walked (they do not depend on it).
+struct JointTrig {
+  double c[kChainJoints + 1];
+  double s[kChainJoints + 1];
+};
+
+template <class Offset>
+inline JointTrig joint_trig(const Vec7& theta, Offset offset) {
+  JointTrig t;
+#pragma GCC unroll 4
+  for (int i = 0; i < kChainJoints; i += 2) {
+    const bool last = i + 1 == kChainJoints;
+    const detail::Pair q = {theta(i) + offset(i), last ? 0.0 : theta(i + 1) + offset(i + 1)};
+    detail::Pair s, c;
+    detail::sincos(q, s, c);
+    t.s[i] = s[0];
+    t.c[i] = c[0];
+    t.s[i + 1] = s[1];
+    t.c[i + 1] = c[1];
+  }
+  return t;
+}
+
+inline JointTrig joint_trig(const DhChain& chain, const Vec7& theta) {
+  return joint_trig(theta,
+                    [&](int i) { return chain.rows()[static_cast<std::size_t>(i)].theta_offset; });
+}
+
+inline JointTrig joint_trig(const JointChain& chain, const Vec7& theta) {
+  return joint_trig(theta,
+                    [&](int i) { return chain.joints()[static_cast<std::size_t>(i)].offset; });
+}
 
 /// T <- T * A_i for DH row i at joint value theta, written out so that the products by the
 /// row's exact zeros and ones are left out: A_i's (2,0) entry is always 0; an untwisted row
@@ -17,10 +52,9 @@ namespace {
 /// the order Eigen's fixed-size product uses here ((t0 + t1) + t2 in rows 0 and 1, which it
 /// computes as a packet, t0 + (t1 + t2) in row 2), so a general row gives its bits too; the
 /// benchmark's agreement check and the trajectory checksums in the tests hold it to that.
-inline void dh_step(Pose& T, const DhChain& chain, int i, double theta) {
+/// ct, st: cos and sin of the joint angle theta_i + theta_offset_i.
+inline void dh_step(Pose& T, const DhChain& chain, int i, double ct, double st) {
   const DhRow& row = chain.rows()[static_cast<std::size_t>(i)];
-  const double q = theta + row.theta_offset;
-  const double ct = std::cos(q), st = std::sin(q);  // one sincos call (g++ fuses the pair)
   Mat3& R = T.R;
   Vec3& p = T.p;
   // p += R * [a ct, a st, b]
@@ -61,9 +95,14 @@ inline void dh_step(Pose& T, const DhChain& chain, int i, double theta) {
 
 }  // namespace
 
+void joint_sin_cos(double q, double& s, double& c) {
+  detail::sincos(q, s, c);
+}
+
 Pose forward_kinematics(const DhChain& chain, const Vec7& theta) {
+  const JointTrig t = joint_trig(chain, theta);
   Pose T;
-  for (int i = 0; i < kChainJoints; ++i) dh_step(T, chain, i, theta(i));
+  for (int i = 0; i < kChainJoints; ++i) dh_step(T, chain, i, t.c[i], t.s[i]);
   return T;
 }
 
@@ -71,11 +110,12 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   // Frame F_{i-1} (origin and z axis) is what joint i turns about; collect them on the way out.
   Vec3 origin[kChainJoints];
   Vec3 axis[kChainJoints];
+  const JointTrig t = joint_trig(chain, theta);
   Pose T;
   for (int i = 0; i < kChainJoints; ++i) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
-    dh_step(T, chain, i, theta(i));
+    dh_step(T, chain, i, t.c[i], t.s[i]);
   }
   ChainState s;
   s.tool = T;
@@ -86,8 +126,11 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   return s;
 }
 
-Mat3 axis_rotation(const Vec3& a, double q) {
-  const double c = std::cos(q), s = std::sin(q), v = 1.0 - c;
+namespace {
+
+/// Rotation by the angle whose cos and sin are c and s about the unit axis a (Rodrigues).
+inline Mat3 axis_rotation(const Vec3& a, double c, double s) {
+  const double v = 1.0 - c;
   Mat3 R;
   R << c + v * a.x() * a.x(), v * a.x() * a.y() - s * a.z(), v * a.x() * a.z() + s * a.y(),  //
       v * a.y() * a.x() + s * a.z(), c + v * a.y() * a.y(), v * a.y() * a.z() - s * a.x(),   //
@@ -95,26 +138,32 @@ Mat3 axis_rotation(const Vec3& a, double q) {
   return R;
 }
 
-namespace {
-
 /// T <- T * origin: on to the frame of joint j, whose axis passes through its origin.
 inline void to_joint_frame(Pose& T, const ChainJoint& j) {
   T.p += T.R * j.origin.p;
   T.R = T.R * j.origin.R;
 }
 
-/// T <- T * Rot(axis, q + offset): the joint's rotation (its origin stays where it is).
-inline void turn_joint(Pose& T, const ChainJoint& j, double q) {
-  T.R = T.R * axis_rotation(j.axis, q + j.offset);
+/// T <- T * Rot(axis, q + offset), given c and s of q + offset: the joint's rotation (its origin
+/// stays where it is).
+inline void turn_joint(Pose& T, const ChainJoint& j, double c, double s) {
+  T.R = T.R * axis_rotation(j.axis, c, s);
 }
 
 }  // namespace
 
+Mat3 axis_rotation(const Vec3& a, double q) {
+  double s, c;
+  detail::sincos(q, s, c);
+  return axis_rotation(a, c, s);
+}
+
 Pose forward_kinematics(const JointChain& chain, const Vec7& theta) {
+  const JointTrig t = joint_trig(chain, theta);
   Pose T;
   for (int i = 0; i < kChainJoints; ++i) {
     to_joint_frame(T, chain.joints()[i]);
-    turn_joint(T, chain.joints()[i], theta(i));
+    turn_joint(T, chain.joints()[i], t.c[i], t.s[i]);
   }
   T.p += T.R * chain.tip().p;
   T.R = T.R * chain.tip().R;
@@ -126,13 +175,14 @@ ChainState chain_state(const JointChain& chain, const Vec7& theta) {
   // the rotation leaves that point and that axis where they are.
   Vec3 origin[kChainJoints];
   Vec3 axis[kChainJoints];
+  const JointTrig t = joint_trig(chain, theta);
   Pose T;
   for (int i = 0; i < kChainJoints; ++i) {
     const ChainJoint& j = chain.joints()[i];
     to_joint_frame(T, j);
     origin[i] = T.p;
     axis[i] = T.R * j.axis;
-    turn_joint(T, j, theta(i));
+    turn_joint(T, j, t.c[i], t.s[i]);
   }
   T.p += T.R * chain.tip().p;
   T.R = T.R * chain.tip().R;
@@ -167,8 +217,9 @@ Pose flange_frame(const Chain& chain, const Pose& tool, const Vec6& theta) {
     return T;
   }
   for (int i = 0; i < kRobotJoints; ++i) {
-    to_joint_frame(T, chain.joints().joints()[i]);
-    turn_joint(T, chain.joints().joints()[i], theta(i));
+    const ChainJoint& j = chain.joints().joints()[i];
+    to_joint_frame(T, j);
+    T.R = T.R * axis_rotation(j.axis, theta(i) + j.offset);
   }
   const Pose& o = chain.joints().joints()[kRobotJoints].origin;
   const Mat3 R = T.R * o.R * tool.R.transpose();

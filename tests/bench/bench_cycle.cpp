@@ -387,14 +387,18 @@ std::vector<Variant> variants() {
                  w.cs = chain_state_uncached(w.mid.config.model.chain.dh(), w.states[i].theta);
                  benchmark::DoNotOptimize(w.cs);
                }});
-  // The cycle before the straight-line LQ and the virtual-joint shortcut (cycle_before.cpp), so
-  // every run reports before and after side by side; check_agreement() demands the same bits.
-  v.push_back({"before.arcsym", "control_cycle before the straight-line LQ (bit-identical)", false,
+  // The cycle before the straight-line LQ, the virtual-joint shortcut and the core's own joint
+  // sin/cos (cycle_before.cpp, with libm's sin and cos as it ran), so every run reports before
+  // and after side by side; check_agreement() demands the same bits given the core's sin/cos, and
+  // agreement within the tolerance with libm's.
+  v.push_back({"before.arcsym",
+               "control_cycle before the straight-line LQ and the core's sin/cos (libm's)", false,
                [](World& w, std::size_t i) {
                  w.out = arcsym_before::control_cycle(w.mid, w.states[i].theta, w.states[i].sample);
                  benchmark::DoNotOptimize(w.out);
                }});
-  v.push_back({"before.chain_state_dh", "DH chain_state before the virtual-joint shortcut", false,
+  v.push_back({"before.chain_state_dh",
+               "DH chain_state before the virtual-joint shortcut and the core's sin/cos", false,
                [](World& w, std::size_t i) {
                  w.cs =
                      arcsym_before::chain_state(w.mid.config.model.chain.dh(), w.states[i].theta);
@@ -476,9 +480,28 @@ bool check_agreement(World& w) {
            std::memcmp(&a.position_error, &b.position_error, sizeof(double)) == 0 &&
            a.status == b.status;
   };
-  for (const State& s : w.states)
-    before_mismatch += !same_cycle(control_cycle(w.mid, s.theta, s.sample),
-                                   arcsym_before::control_cycle(w.mid, s.theta, s.sample));
+  // The old code as it ran (libm's sin and cos) against the core: the trig change alone, which
+  // moves the last bits, within the tolerance.
+  // On the path the absolute tolerance applies; the random configurations include near-singular
+  // ones whose rates are large, so there the difference is taken relative to |rate|.
+  double worst_trig_rate = 0.0, worst_trig_step = 0.0, worst_trig_relative = 0.0;
+  int trig_differs = 0, trig_checks = 0;
+  auto compare_trig = [&](const CycleResult& core, const CycleResult& libm, bool on_path) {
+    const double d = (core.rate - libm.rate).cwiseAbs().maxCoeff();
+    if (on_path) worst_trig_rate = std::max(worst_trig_rate, d);
+    worst_trig_relative = std::max(worst_trig_relative, d / std::max(1.0, core.rate.norm()));
+    worst_trig_step =
+        std::max(worst_trig_step, (core.theta_next - libm.theta_next).cwiseAbs().maxCoeff());
+    trig_differs += !same_cycle(core, libm);
+    ++trig_checks;
+  };
+  using arcsym_before::Trig;
+  for (const State& s : w.states) {
+    const CycleResult core = control_cycle(w.mid, s.theta, s.sample);
+    before_mismatch +=
+        !same_cycle(core, arcsym_before::control_cycle(w.mid, s.theta, s.sample, Trig::core));
+    compare_trig(core, arcsym_before::control_cycle(w.mid, s.theta, s.sample, Trig::libm), true);
+  }
   for (int trial = 0; trial < 10000; ++trial) {
     Vec7 q;
     for (int j = 0; j < 7; ++j) {
@@ -486,10 +509,13 @@ bool check_agreement(World& w) {
       q(j) = (static_cast<double>(x >> 11) * 0x1.0p-53 * 2.0 - 1.0) * 3.5;
     }
     const State& s = w.states[static_cast<std::size_t>(trial) % w.states.size()];
-    before_mismatch += !same_cycle(control_cycle(w.mid, q, s.sample),
-                                   arcsym_before::control_cycle(w.mid, q, s.sample));
-    before_mismatch += !bit_identical(chain_state(w.mid.config.model.chain, q),
-                                      arcsym_before::chain_state(w.mid.config.model.chain.dh(), q));
+    const CycleResult core = control_cycle(w.mid, q, s.sample);
+    before_mismatch +=
+        !same_cycle(core, arcsym_before::control_cycle(w.mid, q, s.sample, Trig::core));
+    compare_trig(core, arcsym_before::control_cycle(w.mid, q, s.sample, Trig::libm), false);
+    before_mismatch +=
+        !bit_identical(chain_state(w.mid.config.model.chain, q),
+                       arcsym_before::chain_state(w.mid.config.model.chain.dh(), q, Trig::core));
     const Mat6x7 J = chain_state(w.mid.config.model.chain, q).J;
     const LqSolution<7> a = lq_solve<7>(J, s.sample.twist, 1e-6);
     const LqSolution<7> b = arcsym_before::lq_solve7(J, s.sample.twist, 1e-6);
@@ -505,13 +531,22 @@ bool check_agreement(World& w) {
   std::printf("  arcsym_six vs Eigen FullPivLU on the same six-joint system: %.3g\n", worst_six);
   std::printf("  arcsym_joints (the Puma as a joint list) vs arcsym (DH table): %.3g\n",
               worst_joints);
-  std::printf("  core vs before.* (the code it replaced): %d of %zu checks not bit-identical\n",
-              before_mismatch, w.states.size() + 40000);
-  const bool ok = kdl_errors == 0 && cache_mismatch == 0 && before_mismatch == 0 &&
-                  worst_kdl <= kAgreeTolerance && worst_cod <= kAgreeTolerance &&
-                  worst_svd <= kAgreeTolerance && worst_six <= kAgreeTolerance &&
-                  worst_joints <= kAgreeTolerance &&
-                  std::isfinite(worst_kdl + worst_cod + worst_svd + worst_six + worst_joints);
+  std::printf(
+      "  core vs before.* (the code it replaced, given the core's joint sin/cos): %d of %zu "
+      "checks not bit-identical\n",
+      before_mismatch, w.states.size() + 40000);
+  std::printf(
+      "  core vs before.arcsym with libm's sin/cos (the trig change alone): %d of %d cycles "
+      "differ in bits; on the path max |rate diff| %.3g rad/s; everywhere max |rate diff| / "
+      "max(1, |rate|) %.3g, max |theta_next diff| %.3g rad\n",
+      trig_differs, trig_checks, worst_trig_rate, worst_trig_relative, worst_trig_step);
+  const bool ok =
+      kdl_errors == 0 && cache_mismatch == 0 && before_mismatch == 0 &&
+      worst_kdl <= kAgreeTolerance && worst_cod <= kAgreeTolerance &&
+      worst_svd <= kAgreeTolerance && worst_six <= kAgreeTolerance &&
+      worst_joints <= kAgreeTolerance && worst_trig_rate <= kAgreeTolerance &&
+      worst_trig_relative <= kAgreeTolerance &&
+      std::isfinite(worst_kdl + worst_cod + worst_svd + worst_six + worst_joints + worst_trig_rate);
   std::printf(
       "  core chain_state (cached cos/sin alpha): %d of %zu states not bit-identical to the "
       "uncached before.chain_state\n",

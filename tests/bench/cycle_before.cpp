@@ -11,9 +11,13 @@ using namespace arcsym;
 
 namespace {
 
-Pose rz_rx(const DhRow& row, double theta, double ca, double sa) {
+Pose rz_rx(const DhRow& row, double theta, double ca, double sa, Trig trig) {
   const double q = theta + row.theta_offset;
-  const double ct = std::cos(q), st = std::sin(q);
+  double ct, st;
+  if (trig == Trig::core)
+    joint_sin_cos(q, st, ct);
+  else
+    ct = std::cos(q), st = std::sin(q);
   Pose T;
   T.R << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,     //
@@ -44,7 +48,7 @@ double axis_angle_before(const Mat3& a, const Mat3& b) {
 
 }  // namespace
 
-ChainState chain_state(const DhChain& chain, const Vec7& theta) {
+ChainState chain_state(const DhChain& chain, const Vec7& theta, Trig trig) {
   Vec3 origin[kChainJoints];
   Vec3 axis[kChainJoints];
   Pose T;
@@ -52,7 +56,7 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
     const Pose A = rz_rx(chain.rows()[static_cast<std::size_t>(i)], theta(i), chain.cos_alpha(i),
-                         chain.sin_alpha(i));
+                         chain.sin_alpha(i), trig);
     T.p += T.R * A.p;
     T.R = T.R * A.R;
   }
@@ -125,14 +129,15 @@ RateSolution resolve_augmented(const Mat6x7& Jw, const Twist& t, const Vec7& the
   return r;
 }
 
-CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSample& desired) {
+CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSample& desired,
+                          Trig trig) {
   CycleResult out;
   const bool finite = theta.allFinite() && desired.pose.R.allFinite() &&
                       desired.pose.p.allFinite() && desired.twist.allFinite();
   const Vec7 th = finite ? theta : Vec7::Zero();
   PathSample d = desired;
   if (!finite) d = PathSample{};
-  const ChainState s = arcsym_before::chain_state(c.config.model.chain.dh(), th);
+  const ChainState s = arcsym_before::chain_state(c.config.model.chain.dh(), th, trig);
   const Vec6 e = pose_error(s.tool, d.pose);
   const Twist t = d.twist + c.gain * e;
   const RateSolution r =

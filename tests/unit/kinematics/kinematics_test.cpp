@@ -1,8 +1,11 @@
 // Forward kinematics and the geometric Jacobian against finite differences.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <iterator>
+#include <limits>
+#include <numbers>
 
 #include "arcsym/kinematics/kinematics.hpp"
 #include "arcsym/kinematics/path_sample.hpp"
@@ -11,6 +14,52 @@
 
 namespace arcsym {
 namespace {
+
+/// |v - exact| in units in the last place of exact (x87 long double as the reference).
+double ulps_from(double v, long double exact) {
+  if (exact == 0.0L) return v == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  const long double ulp = std::ldexp(1.0L, std::ilogb(static_cast<double>(exact)) - 52);
+  return static_cast<double>(std::fabs(static_cast<long double>(v) - exact) / ulp);
+}
+
+// The core's own sin and cos: within one unit in the last place over the joint range and far
+// beyond it, in every quadrant and at its edges (a wrong constant of the range reduction, a
+// quadrant's sign, a dropped series term or a dropped correction of r each cost more than that).
+TEST(JointSinCos, WithinOneUnitInTheLastPlace) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> joint(-8.0, 8.0), wide(-1e5, 1e5);
+  double worst_s = 0.0, worst_c = 0.0;
+  auto check = [&](double q) {
+    double s = 0.0, c = 0.0;
+    joint_sin_cos(q, s, c);
+    worst_s = std::max(worst_s, ulps_from(s, std::sin(static_cast<long double>(q))));
+    worst_c = std::max(worst_c, ulps_from(c, std::cos(static_cast<long double>(q))));
+  };
+  for (int i = 0; i < 200000; ++i) check(joint(rng));
+  for (int i = 0; i < 20000; ++i) check(wide(rng));
+  for (int k = -64; k <= 64; ++k)  // the quadrants' edges and the octants' middles
+    for (double f : {-1e-9, 0.0, 1e-9, 0.5}) check((k + f) * (std::numbers::pi / 4));
+  EXPECT_LE(worst_s, 1.0);
+  EXPECT_LE(worst_c, 1.0);
+}
+
+TEST(JointSinCos, ExactPointsFarAnglesAndNonFiniteInput) {
+  double s = 1.0, c = 0.0;
+  joint_sin_cos(0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+  // Beyond 10^5 rad the reduction hands over to libm: the same bits as std::sin/std::cos.
+  for (double q : {1e5 + 0.5, -3e7, 1e300}) {
+    joint_sin_cos(q, s, c);
+    EXPECT_EQ(s, std::sin(q)) << q;
+    EXPECT_EQ(c, std::cos(q)) << q;
+  }
+  for (double q :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    joint_sin_cos(q, s, c);
+    EXPECT_TRUE(std::isnan(s) && std::isnan(c)) << q;
+  }
+}
 
 TEST(Kinematics, JacobianMatchesCentralDifferencesOfFk) {
   const RobotModel m = puma560_welding_torch();

@@ -17,6 +17,12 @@ struct ChainState {
   Mat6x7 J;   ///< geometric Jacobian, 6x7, rows [omega; pdot], columns the joints (7 = virtual)
 };
 
+/// sin and cos of the joint angle q (rad) exactly as forward_kinematics() and chain_state() take
+/// them: within one unit in the last place of the true values and the same bits on every C
+/// library (the core's own range reduction and series, not libm's; libm for |q| > 10^5 rad or a
+/// non-finite q).
+void joint_sin_cos(double q, double& s, double& c);
+
 /// Tool frame F_7 of the augmented chain at joint values theta (theta(6) is the virtual joint).
 Pose forward_kinematics(const DhChain& chain, const Vec7& theta);
 /// Tool frame F_7 of a joint-list chain at theta (theta(6) is the virtual joint).
