@@ -1,5 +1,6 @@
 #include "simulate_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -138,6 +139,7 @@ int run_simulate(const SimulateArgs& a) {
   if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
   std::optional<LoadedProgram> program;
   o.turns = a.turns;  // a closed file chains its turns only when there are several
+  o.threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   const std::unique_ptr<WeldPath> path = load_path(a, cell, o, program);
   o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
   if (!a.quiet)

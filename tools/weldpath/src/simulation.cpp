@@ -6,10 +6,12 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include <Eigen/QR>
 
 #include "arcsym/kinematics/kinematics.hpp"
+#include "pass_feeder.hpp"
 
 namespace weldpath {
 
@@ -55,19 +57,43 @@ arcsym::IkResult start_configuration(const arcsym::Controller& c, const WeldPath
   return ik;
 }
 
+/// The path's desired samples in the base frame, one per cycle of a turn (sample k at k dt):
+/// every turn and every eq. 8 iteration meets the same ones, so they are taken once. With
+/// threads > 1 the range is split between that many threads (each sample stands alone).
+std::vector<arcsym::PathSample> sample_turn(const WeldPath& path, const arcsym::Pose& placement,
+                                            int steps, double dt, int threads) {
+  std::vector<arcsym::PathSample> out(static_cast<std::size_t>(steps));
+  auto fill = [&](int begin, int end) {
+    for (int k = begin; k < end; ++k)
+      out[static_cast<std::size_t>(k)] =
+          arcsym::to_base_frame(placement, path.sample(static_cast<double>(k) * dt));
+  };
+  const int parts = std::clamp(threads, 1, 8);
+  if (parts == 1 || steps < 4096) {
+    fill(0, steps);
+    return out;
+  }
+  std::vector<std::thread> helpers;
+  for (int i = 1; i < parts; ++i)
+    helpers.emplace_back(fill, static_cast<int>(static_cast<long>(steps) * i / parts),
+                         static_cast<int>(static_cast<long>(steps) * (i + 1) / parts));
+  fill(0, static_cast<int>(steps / parts));
+  for (std::thread& t : helpers) t.join();
+  return out;
+}
+
 /// Mean of joints 1-6 over one turn (eq. 8; the rectangle rule is exact for the trapezoid of
 /// a closed path since the last sample equals the first).
 Vec6 mean_over_turn(const arcsym::Controller& c, const WeldPath& path, const SimulationOptions& o,
-                    int steps) {
+                    const std::vector<arcsym::PathSample>& samples) {
   const arcsym::IkResult ik = start_configuration(c, path, o);
   Vec7 theta = ik.theta;
   Vec6 sum = Vec6::Zero();
-  for (int k = 0; k < steps; ++k) {
+  for (const arcsym::PathSample& d : samples) {
     sum += theta.head<6>();
-    const arcsym::PathSample d = arcsym::to_base_frame(o.placement, path.sample(k * c.config.dt));
     theta = arcsym::control_cycle(c, theta, d).theta_next;
   }
-  return sum / steps;
+  return sum / static_cast<double>(samples.size());
 }
 
 JointFigures figures(const std::vector<TrajectoryRow>& rows, std::size_t first, std::size_t last,
@@ -102,6 +128,11 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
     throw std::runtime_error("run too long: " + std::to_string(static_cast<long>(steps) * o.turns) +
                              " cycles");
 
+  // The eq. 8 iteration runs the same turn many times: its samples are taken once.
+  const std::vector<arcsym::PathSample> samples =
+      cfg.strategy == arcsym::Strategy::mean
+          ? sample_turn(path, o.placement, steps, cfg.dt, o.threads)
+          : std::vector<arcsym::PathSample>{};
   SimulationResult r;
   r.strategy = cfg.strategy;
   const arcsym::Vec6 first_bar = o.theta_bar ? *o.theta_bar : cfg.model.theta_R;
@@ -120,7 +151,7 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
     double last_residual = std::numeric_limits<double>::infinity();
     for (int i = 1; i <= o.mean_max_iterations; ++i) {
       cfg.theta_bar = bar;
-      const Vec6 next = mean_over_turn(arcsym::make_controller(cfg), path, o, steps);
+      const Vec6 next = mean_over_turn(arcsym::make_controller(cfg), path, o, samples);
       const double change = (next - bar).cwiseAbs().maxCoeff();
       r.mean_iterations = i;
       if (o.on_mean_iteration) o.on_mean_iteration(i, change);
@@ -166,13 +197,10 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
   r.start = start_configuration(c, path, o);
   r.steps_per_turn = steps;
   const std::size_t cycles = static_cast<std::size_t>(steps) * o.turns;
-  r.rows.resize(cycles + 1);
   Vec7 theta = r.start.theta;
-  for (std::size_t k = 0; k < cycles; ++k) {
-    const double t_path = static_cast<double>(k % steps) * cfg.dt;
-    const arcsym::PathSample d = arcsym::to_base_frame(o.placement, path.sample(t_path));
+  // One cycle of the pass: desired sample d, row k filled with the state at the cycle's start.
+  auto cycle = [&](std::size_t k, const arcsym::PathSample& d, TrajectoryRow& row) {
     const arcsym::CycleResult cr = arcsym::control_cycle(c, theta, d);
-    TrajectoryRow& row = r.rows[k];
     row.t = static_cast<double>(k) * cfg.dt;
     row.theta = theta;
     row.p = cr.tool.p;
@@ -183,6 +211,24 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
     r.near_singular_cycles += cr.status == arcsym::CycleStatus::near_singular;
     r.bad_input_cycles += cr.status == arcsym::CycleStatus::bad_input;
     theta = cr.theta_next;
+  };
+  const std::size_t per_turn = static_cast<std::size_t>(steps);
+  if (o.threads > 1) {
+    PassFeeder feeder(path, o.placement, cfg.dt, per_turn, samples.empty() ? nullptr : &samples,
+                      r.rows, cycles + 1);
+    for (std::size_t k = 0; k < cycles; ++k) cycle(k, feeder.sample(k), feeder.row(k));
+    feeder.row(cycles);
+    feeder.finish();
+  } else {
+    r.rows.resize(cycles + 1);
+    for (std::size_t k = 0; k < cycles; ++k) {
+      const std::size_t i = k % per_turn;
+      cycle(k,
+            samples.empty()
+                ? arcsym::to_base_frame(o.placement, path.sample(static_cast<double>(i) * cfg.dt))
+                : samples[i],
+            r.rows[k]);
+    }
   }
   {
     const arcsym::Pose end = arcsym::forward_kinematics(cfg.model.chain, theta);

@@ -28,6 +28,10 @@ struct SimulationOptions {
   /// tolerance in fewer turns (the placement search uses it; other bits than the plain one).
   int mean_acceleration = 0;
   double limit_margin = 0.0;  ///< margin the limits check demands [rad]
+  /// Threads that take the path's samples before the cycles run (the cycles are one chain and
+  /// run on the calling thread); the placement search, which runs candidates side by side,
+  /// keeps 1.
+  int threads = 1;
   /// Called after each mean-joint iteration (iteration, change) for a progress display.
   std::function<void(int, double)> on_mean_iteration;
 };
