@@ -4,6 +4,7 @@
 
 #include "arcsym/kinematics/controller.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
+#include "small_angle.hpp"
 
 namespace arcsym {
 
@@ -28,7 +29,7 @@ Vec6 pose_error(const Pose& actual, const Pose& desired) {
 
 double axis_angle(const Mat3& a, const Mat3& b) {
   const Vec3 za = a.col(2), zb = b.col(2);
-  return std::atan2(za.cross(zb).norm(), za.dot(zb));
+  return detail::angle_of(za.cross(zb).norm(), za.dot(zb));
 }
 
 CycleResult control_cycle(const Controller& c, const Vec7& theta, const PathSample& desired) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "arcsym/kinematics/path_sample.hpp"
+#include "small_angle.hpp"
 
 namespace arcsym {
 
@@ -48,7 +49,7 @@ Vec3 rotation_vector(const Mat3& R) {
   const Vec3 s(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
   const double sin2 = s.norm();
   const double cos2 = R.trace() - 1.0;
-  const double angle = std::atan2(sin2, cos2);
+  const double angle = detail::angle_of(sin2, cos2);
   if (cos2 > -1.99) {  // angle below ~174 deg: the skew part is well conditioned
     if (sin2 < 1e-300) return Vec3::Zero();
     return s * (angle / sin2);

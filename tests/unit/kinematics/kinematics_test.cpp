@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "arcsym/kinematics/controller.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
 #include "arcsym/kinematics/path_sample.hpp"
 #include "arcsym/kinematics/robot_model.hpp"
@@ -41,6 +42,37 @@ TEST(JointSinCos, WithinOneUnitInTheLastPlace) {
     for (double f : {-1e-9, 0.0, 1e-9, 0.5}) check((k + f) * (std::numbers::pi / 4));
   EXPECT_LE(worst_s, 1.0);
   EXPECT_LE(worst_c, 1.0);
+}
+
+// The small rotations of the cycle (the tracking error, the torch axis's deviation) take the
+// core's atan series instead of libm's atan2: the same angle within a unit or two in the last
+// place over the whole range the series covers (a wrong coefficient shows near 1e-3 rad), and
+// libm's answer beyond it.
+TEST(SmallAngles, AxisAngleAndRotationVectorAgreeWithAtan2) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-9.0, -2.5), unit(-1.0, 1.0);
+  double worst_axis = 0.0, worst_vector = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const double phi = std::pow(10.0, exponent(rng));
+    const Vec3 axis = Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    const Mat3 R = axis_rotation(axis, phi);
+    // axis_angle: the angle between the two z axes, against atan2 of the same two numbers.
+    const Vec3 za = Mat3::Identity().col(2), zb = R.col(2);
+    const double want_axis = std::atan2(za.cross(zb).norm(), za.dot(zb));
+    worst_axis = std::max(
+        worst_axis, std::abs(axis_angle(Mat3::Identity(), R) - want_axis) / (want_axis * 0x1p-52));
+    // rotation_vector: s angle / |s| with the angle from atan2, s the skew part.
+    const Vec3 sk(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+    const Vec3 want = sk * (std::atan2(sk.norm(), R.trace() - 1.0) / sk.norm());
+    worst_vector =
+        std::max(worst_vector, (rotation_vector(R) - want).norm() / (want.norm() * 0x1p-52));
+  }
+  EXPECT_LE(worst_axis, 2.0);
+  EXPECT_LE(worst_vector, 4.0);
+  // Beyond the series' range: libm's bits.
+  const Mat3 big = axis_rotation(Vec3::UnitX(), 0.3);
+  EXPECT_EQ(axis_angle(Mat3::Identity(), big),
+            std::atan2(Vec3::UnitZ().cross(big.col(2)).norm(), Vec3::UnitZ().dot(big.col(2))));
 }
 
 TEST(JointSinCos, ExactPointsFarAnglesAndNonFiniteInput) {
