@@ -1,9 +1,17 @@
 #include "pass_feeder.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 namespace weldpath {
+
+namespace {
+constexpr std::size_t kDone = static_cast<std::size_t>(-1) / 2;  // "every chunk is consumed"
+}
 
 PassFeeder::PassFeeder(const WeldPath& path, const arcsym::Pose& placement, double dt,
                        std::size_t steps, const std::vector<arcsym::PathSample>* turn,
@@ -18,32 +26,65 @@ PassFeeder::PassFeeder(const WeldPath& path, const arcsym::Pose& placement, doub
   rows_.clear();
   rows_.reserve(count_);
   base_ = rows_.data();  // stays: the feeder's resizes never go past the reserved capacity
-  if (!turn_) ring_.resize(kRingChunks * kChunk);
+  if (turn_) samples_ready_.store(kDone);
   thread_ = std::thread([this] { run(); });
 }
 
 PassFeeder::~PassFeeder() {
-  if (thread_.joinable()) {
-    consumed_.store(static_cast<std::size_t>(-1) / 2, std::memory_order_release);  // unblock it
-    thread_.join();
-  }
+  stop();
+}
+
+void PassFeeder::stop() {
+  if (!thread_.joinable()) return;
+  consumed_.store(kDone, std::memory_order_release);  // no ring slot is waited for any more
+  thread_.join();
+}
+
+void PassFeeder::populate(std::size_t chunk) {
+#ifdef MADV_POPULATE_WRITE
+  // Raw storage inside the reserved capacity, page-aligned outwards: the kernel maps it in one
+  // call (here about a tenth of what the first touches cost page by page); it changes no byte,
+  // so it needs no ordering with the cycles' writes. A kernel without it refuses; nothing else
+  // depends on it.
+  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto from = reinterpret_cast<std::uintptr_t>(base_ + std::min(count_, chunk * kChunk));
+  const auto to = reinterpret_cast<std::uintptr_t>(
+      base_ + std::min(count_, (chunk + kPopulateChunks) * kChunk));
+  const std::uintptr_t start = from / page * page, end = (to + page - 1) / page * page;
+  if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_POPULATE_WRITE);
+#else
+  (void)chunk;
+#endif
 }
 
 void PassFeeder::run() {
   try {
+    if (!turn_) {
+      ring_.reserve(kRing);  // constructed chunk by chunk as the first pass reaches it
+      ring_base_ = ring_.data();
+    }
     const std::size_t chunks = (count_ + kChunk - 1) / kChunk;
-    for (std::size_t c = 0; c < chunks; ++c) {
-      rows_.resize(std::min(count_, (c + 1) * kChunk));
-      if (!turn_) {
-        // Its ring slot is free once the cycles are past chunk c - kRingChunks.
-        while (c >= kRingChunks + consumed_.load(std::memory_order_acquire))
-          std::this_thread::yield();
-        const std::size_t end = std::min(count_ - 1, (c + 1) * kChunk);
-        for (std::size_t k = c * kChunk; k < end; ++k)
-          ring_[k % ring_.size()] = arcsym::to_base_frame(
+    const std::size_t sample_chunks = turn_ ? 0 : (count_ - 1 + kChunk - 1) / kChunk;
+    std::size_t rows_done = 0, samples_done = 0;
+    while (rows_done < chunks || samples_done < sample_chunks) {
+      // Samples first while a ring slot is free (the cycles need them in order), rows otherwise:
+      // the rows run as far ahead as they can.
+      // The first rows come first: the cycles cannot start without them.
+      if (rows_done > 0 && samples_done < sample_chunks &&
+          samples_done < kRingChunks + consumed_.load(std::memory_order_acquire)) {
+        if (ring_.size() < kRing) ring_.resize(std::min(kRing, (samples_done + 1) * kChunk));
+        const std::size_t end = std::min(count_ - 1, (samples_done + 1) * kChunk);
+        for (std::size_t k = samples_done * kChunk; k < end; ++k)
+          ring_base_[k % kRing] = arcsym::to_base_frame(
               placement_, path_.sample(static_cast<double>(k % steps_) * dt_));
+        samples_ready_.store(++samples_done, std::memory_order_release);
+      } else if (rows_done < chunks) {
+        if (rows_done % kPopulateChunks == 0) populate(rows_done);
+        rows_.resize(std::min(count_, (rows_done + 1) * kChunk));
+        rows_ready_.store(++rows_done, std::memory_order_release);
+      } else {
+        std::this_thread::yield();
       }
-      ready_.store(c + 1, std::memory_order_release);
     }
   } catch (...) {
     error_ = std::current_exception();
@@ -51,37 +92,37 @@ void PassFeeder::run() {
   }
 }
 
-void PassFeeder::wait_for(std::size_t chunk) {
-  while (known_ready_ <= chunk) {
+void PassFeeder::wait(const std::atomic<std::size_t>& ready, std::size_t& known,
+                      std::size_t chunk) {
+  while (known <= chunk) {
+    known = ready.load(std::memory_order_acquire);
+    if (known > chunk) return;
     if (failed_.load(std::memory_order_acquire)) {
-      finish();  // rethrows
-      throw std::runtime_error("the simulation's feeder stopped");
+      finish();  // rethrows the feeder's error
+      throw std::logic_error("the simulation's feeder failed without an error");
     }
-    known_ready_ = ready_.load(std::memory_order_acquire);
-    if (known_ready_ <= chunk) std::this_thread::yield();
+    std::this_thread::yield();
   }
 }
 
 TrajectoryRow& PassFeeder::row(std::size_t k) {
-  wait_for(k / kChunk);
+  wait(rows_ready_, known_rows_, k / kChunk);
   return base_[k];
 }
 
 const arcsym::PathSample& PassFeeder::sample(std::size_t k) {
   const std::size_t chunk = k / kChunk;
+  if (turn_) return (*turn_)[k % steps_];
   if (chunk > current_) {  // the cycles are done with every chunk before this one
     current_ = chunk;
     consumed_.store(chunk, std::memory_order_release);
   }
-  wait_for(chunk);
-  return turn_ ? (*turn_)[k % steps_] : ring_[k % ring_.size()];
+  wait(samples_ready_, known_samples_, chunk);
+  return ring_base_[k % kRing];
 }
 
 void PassFeeder::finish() {
-  if (thread_.joinable()) {
-    consumed_.store(static_cast<std::size_t>(-1) / 2, std::memory_order_release);
-    thread_.join();
-  }
+  stop();
   if (error_) std::rethrow_exception(error_);
 }
 
