@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "arcsym/kinematics/angles.hpp"
@@ -17,10 +19,10 @@ namespace {
 /// Rows handed to gnuplot per line: two per pixel column of a panel (each is under 700 pixels
 /// wide), so the line looks the same as with every row; gnuplot's pngcairo time grows with the
 /// points it draws (0.3 s of CPU for 3,000 a line here, 0.2 s for 1,500).
-constexpr long kPlotRows = 1400;
+constexpr std::size_t kPlotRows = 1400;
 
 /// Writes about kPlotRows evenly spaced data rows of `csv` (every k-th from the first, and the
-/// last, without the header) to `data` and returns their count. gnuplot then parses a few
+/// last, without the header) to `data`: the rows plot_rows() names. gnuplot then parses a few
 /// thousand rows instead of every cycle's (70,000 for one turn at 4 ms), which was most of the
 /// time a simulation with pictures took; the pictures show the same points as before.
 void write_thinned(const std::string& csv, const std::string& data) {
@@ -33,17 +35,14 @@ void write_thinned(const std::string& csv, const std::string& data) {
   for (std::size_t pos = text.find('\n'); pos != std::string::npos && pos + 1 < text.size();
        pos = text.find('\n', pos + 1))
     starts.push_back(pos + 1);
-  const long rows = static_cast<long>(starts.size());
-  const long every = std::max(1L, rows / kPlotRows);
+  const std::size_t rows = starts.size();
   std::unique_ptr<FILE, int (*)(FILE*)> out(std::fopen(data.c_str(), "wb"), &std::fclose);
   if (!out) throw std::runtime_error("cannot write " + data);
-  auto put = [&](long i) {
-    const std::size_t b = starts[static_cast<std::size_t>(i)];
-    const std::size_t e = i + 1 < rows ? starts[static_cast<std::size_t>(i) + 1] : text.size();
+  for (const std::size_t i : plot_rows(rows)) {
+    const std::size_t b = starts[i];
+    const std::size_t e = i + 1 < rows ? starts[i + 1] : text.size();
     std::fwrite(text.data() + b, 1, e - b, out.get());
-  };
-  for (long i = 0; i < rows; i += every) put(i);
-  if (rows > 0 && (rows - 1) % every != 0) put(rows - 1);
+  }
   if (std::fflush(out.get()) != 0) throw std::runtime_error("cannot write " + data);
 }
 
@@ -59,6 +58,14 @@ struct PlotData {
 };
 
 }  // namespace
+
+std::vector<std::size_t> plot_rows(std::size_t rows) {
+  const std::size_t every = std::max<std::size_t>(1, rows / kPlotRows);
+  std::vector<std::size_t> pick;
+  for (std::size_t i = 0; i < rows; i += every) pick.push_back(i);
+  if (rows > 0 && (rows - 1) % every != 0) pick.push_back(rows - 1);
+  return pick;
+}
 
 std::string gnuplot_quote(const std::string& s) {
   std::string q = "'";
@@ -87,6 +94,23 @@ void run_gnuplot(const std::string& script, const std::string& out_png) {
     std::replace(out.begin(), out.end(), '\n', ' ');  // the error stays on one line
     throw std::runtime_error("gnuplot failed for " + out_png + ": " + out.substr(0, 300));
   }
+}
+
+void run_at_once(const std::vector<std::function<void()>>& jobs) {
+  std::vector<std::exception_ptr> errors(jobs.size());
+  auto run = [&](std::size_t i) {
+    try {
+      jobs[i]();
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t i = 1; i < jobs.size(); ++i) threads.emplace_back(run, i);
+  if (!jobs.empty()) run(0);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 void plot_joints(const std::vector<PlotSeries>& series, const arcsym::JointLimits& limits,

@@ -123,8 +123,6 @@ void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel
         << " index " << i + 1 << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
     }
   g << "unset multiplot\n";
-  run_gnuplot(g.str(), out_dir + "/robot.png");
-  if (o.frames <= 0) return;
   std::ostringstream a;
   a << "set terminal gif animate delay " << o.frame_delay_cs
     << " loop 0 size 720,600 font 'Sans,10'\n"
@@ -144,8 +142,15 @@ void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel
       << " every :::0::0 with linespoints lw 3 pt 7 ps 1 lc rgb '#1f77b4' title 'arm', " << d
       << " index " << block << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
   }
-  run_gnuplot(a.str(), out_dir + "/robot.gif");
-  std::remove(data.c_str());
+  // The animation (the longer job) and the still drawn at once, from the one data file.
+  struct RemoveData {
+    const std::string& file;
+    ~RemoveData() { std::remove(file.c_str()); }
+  } remove_data{data};
+  std::vector<std::function<void()>> jobs;
+  if (o.frames > 0 && o.animate) jobs.push_back([&] { run_gnuplot(a.str(), out_dir + "/robot.gif"); });
+  jobs.push_back([&] { run_gnuplot(g.str(), out_dir + "/robot.png"); });
+  run_at_once(jobs);
 }
 
 }  // namespace weldpath

@@ -6,6 +6,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -113,6 +114,8 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   s->add_flag("--no-plots", a.no_plots, "skip joints.png, task.png and the robot's pictures");
+  s->add_flag("--no-animation", a.no_animation,
+              "skip robot.gif, the robot's animation (about half the pictures' time)");
   s->add_flag("--quiet", a.quiet, "print only errors");
 }
 
@@ -160,43 +163,45 @@ int run_simulate(const SimulateArgs& a) {
   if (o.on_mean_iteration && isatty(fileno(stderr))) std::fprintf(stderr, "\n");
 
   const std::string csv = a.out + "/trajectory.csv";
-  write_trajectory_csv(csv, r.rows);
   RunInfo info{path->name(), o.turns, a.cycle_ms, wall, cell.name};
   arcsym::ControllerConfig cfg = o.controller;
-  {
+  // The files and the pictures do not depend on one another: all written at once. The pictures
+  // draw from the rows a thinned trajectory.csv would hold, written from memory, so they need
+  // not wait for the whole file; the robot's animation (the longest job) goes first.
+  std::vector<std::function<void()>> jobs;
+  if (!a.no_plots) {
+    RobotPictureOptions pictures;
+    pictures.animate = !a.no_animation;
+    if (program) pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+    jobs.push_back([&, pictures] {
+      draw_robot(r.rows, cfg.model,
+                 std::filesystem::path(path->name()).filename().string() + " on " + cell.name,
+                 a.out, pictures);
+    });
+    jobs.push_back([&] {
+      const std::string title = path->name() + " on " + cell.name + ", strategy " + a.strategy +
+                                ", " + std::to_string(o.turns) + " turn(s)";
+      struct Thinned {
+        std::string file;
+        ~Thinned() { std::remove(file.c_str()); }
+      } thinned{a.out + "/trajectory.plot.csv"};
+      write_trajectory_csv(thinned.file, r.rows, plot_rows(r.rows.size()));
+      run_at_once({[&] {
+                     plot_joints({{thinned.file, "strategy " + a.strategy}}, cfg.model.limits,
+                                 r.theta_bar, title, a.out + "/joints.png");
+                   },
+                   [&] { plot_task(thinned.file, title, a.out + "/task.png"); }});
+    });
+  }
+  jobs.push_back([&] { write_trajectory_csv(csv, r.rows); });
+  jobs.push_back([&] {
     std::ofstream f(a.out + "/summary.json");
     if (!f) throw std::runtime_error("cannot write " + a.out + "/summary.json");
     nlohmann::json j = summary_json(r, info, cfg);
     if (program) j["program"] = program_json(*program, cfg.dt);
     f << j.dump(2) << "\n";
-  }
-  if (!a.no_plots) {
-    const std::string title = path->name() + " on " + cell.name + ", strategy " + a.strategy +
-                              ", " + std::to_string(o.turns) + " turn(s)";
-    // The two pictures are independent gnuplot runs: draw them at once.
-    std::exception_ptr task_error;
-    std::thread task([&] {
-      try {
-        plot_task(csv, title, a.out + "/task.png");
-      } catch (...) {
-        task_error = std::current_exception();
-      }
-    });
-    try {
-      plot_joints({{csv, "strategy " + a.strategy}}, cfg.model.limits, r.theta_bar, title,
-                  a.out + "/joints.png");
-    } catch (...) {
-      task.join();
-      throw;
-    }
-    task.join();
-    if (task_error) std::rethrow_exception(task_error);
-    RobotPictureOptions pictures;
-    if (program) pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
-    draw_robot(r.rows, cfg.model,
-               std::filesystem::path(path->name()).filename().string() + " on " + cell.name, a.out,
-               pictures);
-  }
+  });
+  run_at_once(jobs);
   if (!a.quiet) {
     std::printf("%s on %s, strategy %s, %d turn(s), %zu cycles of %.3g ms simulated in %.3f s\n",
                 path->name().c_str(), cell.name.c_str(), a.strategy.c_str(), o.turns,
@@ -223,7 +228,9 @@ int run_simulate(const SimulateArgs& a) {
     std::printf("  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
                 r.max_position_error, r.max_axis_error, r.min_rcond);
     std::printf("  wrote %s/{trajectory.csv,summary.json%s}\n", a.out.c_str(),
-                a.no_plots ? "" : ",joints.png,task.png,robot.png,robot.gif");
+                a.no_plots       ? ""
+                : a.no_animation ? ",joints.png,task.png,robot.png"
+                                 : ",joints.png,task.png,robot.png,robot.gif");
   }
   return 0;
 }

@@ -27,6 +27,7 @@ struct SimulateArgs {
   double margin = 0.0;
   int mean_iterations = 60;
   bool no_plots = false;
+  bool no_animation = false;  ///< the pictures without robot.gif
   bool quiet = false;
 };
 

@@ -15,12 +15,17 @@ char* put(char* out, double v) {
 }
 }  // namespace
 
-void write_trajectory_csv(const std::string& file, const std::vector<TrajectoryRow>& rows) {
+namespace {
+
+/// Writes the header and then row(i) for i in [0, count); row(i) gives the i-th row to write.
+template <class Row>
+void write_csv(const std::string& file, std::size_t count, Row row) {
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(file.c_str(), "w"), &std::fclose);
   if (!f) throw std::runtime_error("cannot write " + file + ": " + std::strerror(errno));
   std::fputs("t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,px,py,pz,qx,qy,qz\n", f.get());
   char line[17 * 33 + 2];
-  for (const TrajectoryRow& r : rows) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const TrajectoryRow& r = row(k);
     char* p = line;
     const double values[] = {r.t,        r.theta(0), r.theta(1), r.theta(2), r.theta(3),
                              r.theta(4), r.theta(5), r.theta(6), r.p(0),     r.p(1),
@@ -36,6 +41,18 @@ void write_trajectory_csv(const std::string& file, const std::vector<TrajectoryR
   }
   if (std::fflush(f.get()) != 0)
     throw std::runtime_error("write failed on " + file + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+void write_trajectory_csv(const std::string& file, const std::vector<TrajectoryRow>& rows) {
+  write_csv(file, rows.size(), [&](std::size_t k) -> const TrajectoryRow& { return rows[k]; });
+}
+
+void write_trajectory_csv(const std::string& file, const std::vector<TrajectoryRow>& rows,
+                          const std::vector<std::size_t>& pick) {
+  write_csv(file, pick.size(),
+            [&](std::size_t k) -> const TrajectoryRow& { return rows.at(pick[k]); });
 }
 
 }  // namespace weldpath

@@ -12,4 +12,8 @@ namespace weldpath {
 /// Writes the rows; throws std::runtime_error naming the file when it cannot.
 void write_trajectory_csv(const std::string& file, const std::vector<TrajectoryRow>& rows);
 
+/// The same file holding only rows[pick[0]], rows[pick[1]], ... (each index < rows.size()).
+void write_trajectory_csv(const std::string& file, const std::vector<TrajectoryRow>& rows,
+                          const std::vector<std::size_t>& pick);
+
 }  // namespace weldpath

@@ -32,4 +32,13 @@ check "summary has the required keys" "for k in strategy turns cycle_ms theta_ba
 check "two runs are bit-identical" "cmp -s '$work/run1/trajectory.csv' '$work/run2/trajectory.csv'"
 check "joints.png is a PNG" "head -c 8 '$work/run1/joints.png' | od -An -tx1 | grep -q '89 50 4e 47'"
 check "task.png is a PNG" "head -c 8 '$work/run1/task.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check "robot.png is a PNG" "head -c 8 '$work/run1/robot.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check "robot.gif is a GIF" "head -c 6 '$work/run1/robot.gif' | grep -q GIF89a"
+# The pictures are drawn at once from temporary files: none may be left behind.
+check "only the run's own files are left" "[ \"\$(ls '$work/run1' | tr '\n' ' ')\" = 'joints.png robot.gif robot.png summary.json task.png trajectory.csv ' ]"
+# Without the animation: the same files but robot.gif.
+"$exe" simulate --strategy mid --cycle-ms 40 --no-animation --out "$work/still" >"$work/out3" 2>&1 || { echo "FAIL: --no-animation"; cat "$work/out3"; fail=1; }
+check "--no-animation leaves robot.gif out" "[ \"\$(ls '$work/still' | tr '\n' ' ')\" = 'joints.png robot.png summary.json task.png trajectory.csv ' ]"
+check "--no-animation says what it wrote" "grep -q 'summary.json,joints.png,task.png,robot.png}' '$work/out3'"
+check "--no-animation changes no picture it draws" "cmp -s '$work/run1/joints.png' '$work/still/joints.png' && cmp -s '$work/run1/robot.png' '$work/still/robot.png'"
 exit $fail

@@ -1,7 +1,9 @@
 // The offline simulator: the paper's observations for the strategies, and repeatability.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <numbers>
+#include <stdexcept>
 
 #include "simulation.hpp"
 #include "turn_report.hpp"
@@ -39,6 +41,65 @@ TEST(Simulation, SameInputsGiveBitIdenticalTrajectories) {
   SimulationResult c = b;
   c.rows[35000].theta(3) = std::nextafter(c.rows[35000].theta(3), 10.0);
   EXPECT_NE(trajectory_checksum(a.rows), trajectory_checksum(c.rows));
+}
+
+// The final pass fed from a second thread (rows built and samples taken ahead of the cycles)
+// gives the bits of the single-threaded pass: several turns through the sample ring, the mean
+// strategy from its precomputed turn, and a ramped run whose one pass holds several turns.
+TEST(Simulation, TheFedPassGivesTheBitsOfTheSingleThreadedOne) {
+  const auto closed = make_pipe_bride();
+  arcsym::PipeBrideRun run;
+  run.turns = 2;
+  const auto ramped = make_pipe_bride_run(run);
+  struct Case {
+    const WeldPath* path;
+    arcsym::Strategy strategy;
+    int turns;
+    double dt;
+  };
+  for (const Case& c : {Case{closed.get(), arcsym::Strategy::mid, 3, 0.04},
+                        Case{closed.get(), arcsym::Strategy::mean, 2, 0.04},
+                        Case{ramped.get(), arcsym::Strategy::mid, 1, 0.02}}) {
+    SimulationOptions o = options(c.strategy, c.turns);
+    o.controller.dt = c.dt;
+    o.threads = 1;
+    const SimulationResult one = simulate(*c.path, o);
+    o.threads = 2;
+    const SimulationResult fed = simulate(*c.path, o);
+    ASSERT_EQ(one.rows.size(), fed.rows.size());
+    EXPECT_EQ(trajectory_checksum(one.rows), trajectory_checksum(fed.rows));
+    EXPECT_EQ(one.max_position_error, fed.max_position_error);
+    EXPECT_EQ(one.min_rcond, fed.min_rcond);
+    ASSERT_EQ(one.per_turn.size(), fed.per_turn.size());
+    for (std::size_t j = 0; j < one.per_turn.size(); ++j)
+      EXPECT_EQ(one.per_turn[j].min_margin, fed.per_turn[j].min_margin) << "turn " << j + 1;
+  }
+}
+
+// A path that fails part-way (a program's sample that throws) fails the fed pass the same way:
+// the feeder's exception reaches the caller, nothing hangs or terminates.
+TEST(Simulation, APathThatThrowsMidPassFailsTheFedPassWithItsMessage) {
+  struct Failing : WeldPath {
+    std::unique_ptr<WeldPath> inner = make_pipe_bride();
+    arcsym::PathSample sample(double t) const override {
+      if (t > 100.0) throw std::runtime_error("sample past 100 s refused");
+      return inner->sample(t);
+    }
+    double duration() const override { return inner->duration(); }
+    bool closed() const override { return true; }
+    std::string name() const override { return "failing"; }
+  } path;
+  for (int threads : {1, 2}) {
+    SimulationOptions o = options(arcsym::Strategy::mid, 1);
+    o.controller.dt = 0.04;
+    o.threads = threads;
+    try {
+      simulate(path, o);
+      ADD_FAILURE() << "no error with " << threads << " thread(s)";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "sample past 100 s refused") << threads << " thread(s)";
+    }
+  }
 }
 
 TEST(Simulation, MeanStrategyIteratesToAFixedPoint) {
