@@ -6,6 +6,7 @@
 namespace arcsym::detail {
 
 using Pair = double __attribute__((vector_size(16)));
-using PairBits = unsigned long long __attribute__((vector_size(16)));  // a Pair's bits, lane by lane
+using PairBits =
+    unsigned long long __attribute__((vector_size(16)));  // a Pair's bits, lane by lane
 
 }  // namespace arcsym::detail

@@ -148,7 +148,8 @@ void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel
     ~RemoveData() { std::remove(file.c_str()); }
   } remove_data{data};
   std::vector<std::function<void()>> jobs;
-  if (o.frames > 0 && o.animate) jobs.push_back([&] { run_gnuplot(a.str(), out_dir + "/robot.gif"); });
+  if (o.frames > 0 && o.animate)
+    jobs.push_back([&] { run_gnuplot(a.str(), out_dir + "/robot.gif"); });
   jobs.push_back([&] { run_gnuplot(g.str(), out_dir + "/robot.png"); });
   run_at_once(jobs);
 }

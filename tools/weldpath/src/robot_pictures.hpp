@@ -18,8 +18,8 @@ namespace weldpath {
 std::vector<arcsym::Vec3> stick_figure(const arcsym::RobotModel& model, const arcsym::Vec7& theta);
 
 struct RobotPictureOptions {
-  int instants = 4;        ///< stick figures in robot.png
-  int frames = 48;         ///< frames of robot.gif (0: no animation)
+  int instants = 4;  ///< stick figures in robot.png
+  int frames = 48;   ///< frames of robot.gif (0: no animation)
   /// false: robot.gif is not drawn, but robot.png is the same picture as with it (its axes still
   /// hold the animation's figures).
   bool animate = true;
@@ -28,8 +28,8 @@ struct RobotPictureOptions {
   std::function<std::string(std::size_t)> describe;
 };
 
-/// Writes out_dir/robot.png and (frames > 0 and animate) out_dir/robot.gif; throws std::runtime_error with
-/// gnuplot's complaint. `title` heads both.
+/// Writes out_dir/robot.png and (frames > 0 and animate) out_dir/robot.gif; throws
+/// std::runtime_error with gnuplot's complaint. `title` heads both.
 void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
                 const std::string& title, const std::string& out_dir,
                 const RobotPictureOptions& options = {});
