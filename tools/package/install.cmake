@@ -8,10 +8,8 @@ include(CMakePackageConfigHelpers)
 
 # The core, the HAL and the firmware pieces that stand alone: the weld controller and supervisor,
 # the weldctl.toml and cell readers, the path intake (protocol codec, validator, TCP server).
-set(arcsym_installed_libraries arcsym_kinematics arcsym_hal arcsym_firmware arcsym_firmware_config)
-if(TARGET arcsym_firmware_intake)
-  list(APPEND arcsym_installed_libraries arcsym_firmware_intake)
-endif()
+set(arcsym_installed_libraries arcsym_kinematics arcsym_hal arcsym_firmware arcsym_firmware_config
+    arcsym_firmware_intake)
 foreach(lib IN LISTS arcsym_installed_libraries)
   string(REGEX REPLACE "^arcsym_" "" export_name ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name})
