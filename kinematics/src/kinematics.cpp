@@ -1,7 +1,10 @@
 #include "eigen_checked.hpp"
 
+#include <cstring>
+
 #include "arcsym/kinematics/kinematics.hpp"
 #include "dh_transform.hpp"
+#include "pair.hpp"
 #include "sincos.hpp"
 
 namespace arcsym {
@@ -42,6 +45,22 @@ inline JointTrig joint_trig(const JointChain& chain, const Vec7& theta) {
                     [&](int i) { return chain.joints()[static_cast<std::size_t>(i)].offset; });
 }
 
+/// J's columns from the joints' axes and origins and the tool's position: column i is
+/// [axis_i; axis_i x (p - origin_i)]. Each column is written as the three pairs of rows (0 1,
+/// 2 3, 4 5) that lq_solve() loads it as: a 16-byte load of two doubles stored one by one cannot
+/// take its value from the store queue and waits for both stores to reach the cache, and the
+/// cycle's next step starts with those loads.
+inline void store_jacobian(Mat6x7& J, const Vec3 (&axis)[kChainJoints],
+                           const Vec3 (&origin)[kChainJoints], const Vec3& p) {
+#pragma GCC unroll 7
+  for (int i = 0; i < kChainJoints; ++i) {
+    const Vec3& a = axis[i];
+    const Vec3 l = a.cross(p - origin[i]);
+    const detail::Pair column[3] = {{a(0), a(1)}, {a(2), l(0)}, {l(1), l(2)}};
+    std::memcpy(J.data() + 6 * i, column, sizeof(column));
+  }
+}
+
 /// T <- T * A_i for DH row i at joint value theta, written out so that the products by the
 /// row's exact zeros and ones are left out: A_i's (2,0) entry is always 0; an untwisted row
 /// (alpha = 0: the virtual joint, a pure rotation about the tool z axis) has cos 1 and sin 0,
@@ -52,8 +71,11 @@ inline JointTrig joint_trig(const JointChain& chain, const Vec7& theta) {
 /// the order Eigen's fixed-size product uses here ((t0 + t1) + t2 in rows 0 and 1, which it
 /// computes as a packet, t0 + (t1 + t2) in row 2), so a general row gives its bits too; the
 /// benchmark's agreement check and the trajectory checksums in the tests hold it to that.
-/// ct, st: cos and sin of the joint angle theta_i + theta_offset_i.
-inline void dh_step(Pose& T, const DhChain& chain, int i, double ct, double st) {
+/// ct, st: cos and sin of the joint angle theta_i + theta_offset_i. Always inlined, and its
+/// callers' loops unrolled, so that T stays in registers from one row to the next instead of
+/// going through memory on the chain's critical path.
+[[gnu::always_inline]] inline void dh_step(Pose& T, const DhChain& chain, int i, double ct,
+                                           double st) {
   const DhRow& row = chain.rows()[static_cast<std::size_t>(i)];
   Mat3& R = T.R;
   Vec3& p = T.p;
@@ -112,6 +134,7 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   Vec3 axis[kChainJoints];
   const JointTrig t = joint_trig(chain, theta);
   Pose T;
+#pragma GCC unroll 7
   for (int i = 0; i < kChainJoints; ++i) {
     origin[i] = T.p;
     axis[i] = T.R.col(2);
@@ -119,10 +142,7 @@ ChainState chain_state(const DhChain& chain, const Vec7& theta) {
   }
   ChainState s;
   s.tool = T;
-  for (int i = 0; i < kChainJoints; ++i) {
-    s.J.block<3, 1>(0, i) = axis[i];
-    s.J.block<3, 1>(3, i) = axis[i].cross(T.p - origin[i]);
-  }
+  store_jacobian(s.J, axis, origin, T.p);
   return s;
 }
 
@@ -188,10 +208,7 @@ ChainState chain_state(const JointChain& chain, const Vec7& theta) {
   T.R = T.R * chain.tip().R;
   ChainState s;
   s.tool = T;
-  for (int i = 0; i < kChainJoints; ++i) {
-    s.J.block<3, 1>(0, i) = axis[i];
-    s.J.block<3, 1>(3, i) = axis[i].cross(T.p - origin[i]);
-  }
+  store_jacobian(s.J, axis, origin, T.p);
   return s;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -91,15 +90,21 @@ inline void apply_q(const Sweep<N>& s, Pair (&u)[N], std::integer_sequence<int, 
 
 template <int N>
 LqSolution<N> lq_solve(const Eigen::Matrix<double, 6, N>& J, const Vec6& t, double pivot_floor) {
+  // J taken a pair of rows at a time (chain_state() stores its columns so), not by memcpy: GCC
+  // makes the 336-byte copy a `rep movsq`, whose start-up and stores sat on the critical path.
   Sweep<N> h;
-  static_assert(sizeof(h.a) == sizeof(double) * 6 * N, "J's column-major layout, unpadded");
-  std::memcpy(h.a, J.data(), sizeof(h.a));
+#pragma GCC unroll 8
+  for (int j = 0; j < N; ++j)
+#pragma GCC unroll 3
+    for (int p = 0; p < 3; ++p) h.a[j][p] = Pair{J(2 * p, j), J(2 * p + 1, j)};
   sweep(h, std::make_integer_sequence<int, 6>{});
 
   const double rho = std::max(pivot_floor, std::numeric_limits<double>::min());
   const double rho2 = rho * rho;
   LqSolution<N> s;
-  Pair u[N] = {};  // lane 0: y, then x; lane 1: e_N, then the null-space direction
+  // lane 0: y, then x; lane 1: e_N, then the null-space direction. Each entry is set whole below
+  // (a zero-initialised array becomes a `rep stosq` on the critical path, as the copy above).
+  Pair u[N];
   double min_pivot = std::numeric_limits<double>::infinity();
   double max_pivot = 0.0;
   // Forward substitution L y = t with L = a(0..5, 0..5), lower-triangular after the reflections.
@@ -110,7 +115,7 @@ LqSolution<N> lq_solve(const Eigen::Matrix<double, 6, N>& J, const Vec6& t, doub
     for (int j = 0; j < i; ++j) r -= h.a[j][i / 2][i % 2] * u[j][0];
     const double l = h.a[i][i / 2][i % 2];
     const double denom = std::max(l * l, rho2);  // = l^2 + max(0, rho^2 - l^2) >= rho^2 > 0
-    u[i][0] = r * l / denom;
+    u[i] = Pair{r * l / denom, 0.0};
     const double a = std::abs(l);
     min_pivot = std::min(min_pivot, a);
     max_pivot = std::max(max_pivot, a);
@@ -119,7 +124,7 @@ LqSolution<N> lq_solve(const Eigen::Matrix<double, 6, N>& J, const Vec6& t, doub
   s.min_pivot = min_pivot;
   s.rcond = max_pivot > 0.0 ? min_pivot / max_pivot : 0.0;
 
-  u[N - 1][1] = N > 6 ? 1.0 : 0.0;
+  if constexpr (N > 6) u[N - 1] = Pair{0.0, 1.0};
   apply_q(h, u, std::make_integer_sequence<int, 6>{});
   for (int j = 0; j < N; ++j) {
     s.x(j) = u[j][0];
