@@ -251,10 +251,14 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
     first = last;
   }
   if (!ends.empty()) r.per_turn.back().ends_at_rest = path.ends_at_rest();
-  for (int j = 0; ends.empty() && j < o.turns; ++j)
-    r.per_turn.push_back(figures(r.rows, static_cast<std::size_t>(j) * steps,
-                                 static_cast<std::size_t>(j + 1) * steps, cfg.model.limits,
-                                 o.limit_margin));
+  for (int j = 0; ends.empty() && j < o.turns; ++j) {
+    const std::size_t from = static_cast<std::size_t>(j) * steps;
+    const std::size_t to = static_cast<std::size_t>(j + 1) * steps;
+    // A turn that is the whole run has the run's figures (a pass over every row spared).
+    r.per_turn.push_back(from == 0 && to == cycles
+                             ? r.whole
+                             : figures(r.rows, from, to, cfg.model.limits, o.limit_margin));
+  }
   // Cyclic error of the whole run is that of its last turn, as summary.json defines it.
   r.whole.cyclic_error = r.per_turn.back().cyclic_error;
   return r;
