@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -11,7 +13,20 @@ namespace weldpath {
 
 namespace {
 constexpr std::size_t kDone = static_cast<std::size_t>(-1) / 2;  // "every chunk is consumed"
+
+/// Keeps `thread` off the CPU the calling thread runs on, when the process may use another.
+/// A new thread here often starts on its creator's CPU and shares it until the scheduler's
+/// balancing moves one of them, a tick or more later (about 3.5 ms measured here): the cycles
+/// waited for their first rows that long, then ran at half speed beside the feeder.
+void away_from_caller(std::thread& thread) {
+  cpu_set_t allowed;
+  const int here = sched_getcpu();
+  if (here < 0 || sched_getaffinity(0, sizeof allowed, &allowed) != 0) return;
+  if (CPU_COUNT(&allowed) < 2) return;
+  CPU_CLR(here, &allowed);
+  pthread_setaffinity_np(thread.native_handle(), sizeof allowed, &allowed);
 }
+}  // namespace
 
 PassFeeder::PassFeeder(const WeldPath& path, const arcsym::Pose& placement, double dt,
                        std::size_t steps, const std::vector<arcsym::PathSample>* turn,
@@ -28,6 +43,7 @@ PassFeeder::PassFeeder(const WeldPath& path, const arcsym::Pose& placement, doub
   base_ = rows_.data();  // stays: the feeder's resizes never go past the reserved capacity
   if (turn_) samples_ready_.store(kDone);
   thread_ = std::thread([this] { run(); });
+  away_from_caller(thread_);
 }
 
 PassFeeder::~PassFeeder() {
@@ -40,7 +56,7 @@ void PassFeeder::stop() {
   thread_.join();
 }
 
-void PassFeeder::populate(std::size_t chunk) {
+void PassFeeder::populate(std::size_t chunk, std::size_t chunks) {
 #ifdef MADV_POPULATE_WRITE
   // Raw storage inside the reserved capacity, page-aligned outwards: the kernel maps it in one
   // call (here about a tenth of what the first touches cost page by page); it changes no byte,
@@ -48,12 +64,12 @@ void PassFeeder::populate(std::size_t chunk) {
   // depends on it.
   const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
   const auto from = reinterpret_cast<std::uintptr_t>(base_ + std::min(count_, chunk * kChunk));
-  const auto to = reinterpret_cast<std::uintptr_t>(
-      base_ + std::min(count_, (chunk + kPopulateChunks) * kChunk));
+  const auto to =
+      reinterpret_cast<std::uintptr_t>(base_ + std::min(count_, (chunk + chunks) * kChunk));
   const std::uintptr_t start = from / page * page, end = (to + page - 1) / page * page;
   if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_POPULATE_WRITE);
 #else
-  (void)chunk;
+  (void)chunk, (void)chunks;
 #endif
 }
 
@@ -79,7 +95,12 @@ void PassFeeder::run() {
               placement_, path_.sample(static_cast<double>(k % steps_) * dt_));
         samples_ready_.store(++samples_done, std::memory_order_release);
       } else if (rows_done < chunks) {
-        if (rows_done % kPopulateChunks == 0) populate(rows_done);
+        // The first chunk's pages alone first (the cycles are waiting for it: mapping a whole
+        // window took 0.4-0.9 ms here), then a window at a time ahead of the rows.
+        if (rows_done == 0)
+          populate(0, 1);
+        else if (rows_done % kPopulateChunks == 1)
+          populate(rows_done, kPopulateChunks);
         rows_.resize(std::min(count_, (rows_done + 1) * kChunk));
         rows_ready_.store(++rows_done, std::memory_order_release);
       } else {

@@ -3,7 +3,9 @@
 // their memory's first touch, and takes the path's samples into a small ring. On this project's
 // virtual machines the first touch of a fresh page costs several microseconds: the 7.8 MB of
 // rows of one 280 s turn at 4 ms took 17 ms to construct and the path's samples 4 ms more,
-// beside 25 ms of cycles, and neither depends on the cycles.
+// beside 25 ms of cycles, and neither depends on the cycles. The feeder keeps off the CPU its
+// creator runs on (when the process has another), so the two do not share one CPU while the
+// scheduler gets round to separating them.
 #pragma once
 
 #include <atomic>
@@ -47,7 +49,8 @@ class PassFeeder {
   static constexpr std::size_t kRing = kRingChunks * kChunk;
   static constexpr std::size_t kPopulateChunks = 16;  // rows' pages mapped this far ahead
   void run();
-  void populate(std::size_t chunk);
+  /// Maps the rows' pages of chunks [chunk, chunk + chunks) (no byte changes).
+  void populate(std::size_t chunk, std::size_t chunks);
   void wait(const std::atomic<std::size_t>& ready, std::size_t& known, std::size_t chunk);
   void stop();
 
