@@ -79,7 +79,8 @@ struct State {
   PathSample sample;
 };
 
-std::vector<State> path_states(const Controller& c, int count) {
+/// The configuration the pipe-bride turn starts from, solved for c's robot.
+Vec7 start_theta(const Controller& c) {
   const PipeBride path;
   Vec7 seed;
   seed << std::numbers::pi / 2, -std::numbers::pi / 3, std::numbers::pi, 0, std::numbers::pi / 3, 0,
@@ -89,11 +90,16 @@ std::vector<State> path_states(const Controller& c, int count) {
     std::fprintf(stderr, "arcsym_bench_cycle: initial configuration did not converge\n");
     std::exit(2);
   }
+  return ik.theta;
+}
+
+std::vector<State> path_states(const Controller& c, int count) {
+  const PipeBride path;
   const int cycles = static_cast<int>(std::lround(path.period_s / c.config.dt));  // one turn
   const int stride = std::max(1, cycles / count);
   std::vector<State> out;
   out.reserve(static_cast<std::size_t>(count));
-  Vec7 theta = ik.theta;
+  Vec7 theta = start_theta(c);
   for (int k = 0; k < cycles && static_cast<int>(out.size()) < count; ++k) {
     const PathSample d = pipe_bride_sample(path, k * c.config.dt);
     if (k % stride == 0) out.push_back({theta, d});
@@ -655,6 +661,59 @@ std::string read_first_line(const char* path, const char* key) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Closed loop: one whole pipe-bride turn at the controller's period (70,000 cycles at 4 ms, the
+// run weldpath simulate times), each cycle's theta_next the next cycle's theta, the samples
+// taken beforehand. The per-call samples time independent calls between timer reads; here every
+// cycle waits for the one before, as in simulate and in the firmware, so what one cycle leaves
+// in the store queue or in memory for the next counts too.
+
+struct ClosedLoop {
+  std::string name;
+  std::string what;
+  int cycles = 0;
+  int repetitions = 0;
+  double min_ns = 0, median_ns = 0;  // per cycle, over the repetitions
+};
+
+using CycleFn = CycleResult (*)(const Controller&, const Vec7&, const PathSample&);
+
+ClosedLoop closed_loop(const std::string& name, const std::string& what, const Controller& c,
+                       CycleFn cycle, int repetitions) {
+  const PipeBride path;
+  const int cycles = static_cast<int>(std::lround(path.period_s / c.config.dt));
+  std::vector<PathSample> samples(static_cast<std::size_t>(cycles));
+  for (int k = 0; k < cycles; ++k)
+    samples[static_cast<std::size_t>(k)] = pipe_bride_sample(path, k * c.config.dt);
+  const Vec7 start = start_theta(c);
+  std::vector<double> ns;
+  double sink = 0.0;
+  for (int r = 0; r <= repetitions; ++r) {  // the first is a warm-up
+    const auto t0 = Clock::now();
+    Vec7 theta = start;
+    for (const PathSample& d : samples) theta = cycle(c, theta, d).theta_next;
+    const auto t1 = Clock::now();
+    sink += theta(0);
+    if (r > 0) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / cycles);
+  }
+  if (!std::isfinite(sink)) std::printf("(closed loop %s: non-finite joints)\n", name.c_str());
+  std::sort(ns.begin(), ns.end());
+  return {name, what, cycles, repetitions, ns.front(), ns[ns.size() / 2]};
+}
+
+CycleResult before_cycle(const Controller& c, const Vec7& theta, const PathSample& d) {
+  return arcsym_before::control_cycle(c, theta, d);
+}
+
+std::vector<ClosedLoop> closed_loops(const World& w, int repetitions) {
+  return {
+      closed_loop("arcsym", "control_cycle(), Strategy::mid", w.mid, &control_cycle, repetitions),
+      closed_loop("before.arcsym", "the replaced cycle (cycle_before.cpp, libm sin/cos)", w.mid,
+                  &before_cycle, repetitions),
+      closed_loop("arcsym_joints", "control_cycle() on the Puma as a joint list", w.mid_joints,
+                  &control_cycle, repetitions)};
+}
+
+// ---------------------------------------------------------------------------------------------
 // Google Benchmark: mean per call, one benchmark per variant, states cycled.
 
 World* g_world = nullptr;
@@ -807,6 +866,16 @@ int main(int argc, char** argv) {
                 (sampled[k].stats.p50 - overhead) / (base.p50 - overhead));
   std::printf("\n");
 
+  const std::vector<ClosedLoop> loops = closed_loops(w, 15);
+  std::printf("\nclosed loop: one pipe-bride turn, each cycle fed the one before's theta_next\n");
+  std::printf("%-30s %9s %9s %9s %9s\n", "variant (ns per cycle)", "cycles", "min", "median",
+              "ratio");
+  for (const ClosedLoop& l : loops)
+    std::printf("%-30s %9d %9.1f %9.1f %9.2f\n", l.name.c_str(), l.cycles, l.min_ns, l.median_ns,
+                l.median_ns / loops[0].median_ns);
+  std::printf("(median and min over %d turns; a turn's 70,000 cycles at 4 ms are 280 s of weld)\n",
+              loops[0].repetitions);
+
   nlohmann::json j;
   j["benchmark"] = "arcsym_bench_cycle";
   j["unit"] = "ns";
@@ -841,6 +910,14 @@ int main(int argc, char** argv) {
         {"histogram", Histogram::of(sampled[k].samples)}};
     j["variants"].push_back(v);
   }
+  for (const ClosedLoop& l : loops)
+    j["closed_loop"].push_back({{"name", l.name},
+                                {"what", l.what},
+                                {"cycles", l.cycles},
+                                {"repetitions", l.repetitions},
+                                {"min_ns_per_cycle", l.min_ns},
+                                {"median_ns_per_cycle", l.median_ns},
+                                {"real_time_factor", w.mid.config.dt * 1e9 / l.median_ns}});
   if (!json_path.empty()) {
     std::ofstream(json_path) << j.dump(2) << "\n";
     std::printf("wrote %s\n", json_path.c_str());
