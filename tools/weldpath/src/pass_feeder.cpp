@@ -14,17 +14,18 @@ namespace weldpath {
 namespace {
 constexpr std::size_t kDone = static_cast<std::size_t>(-1) / 2;  // "every chunk is consumed"
 
-/// Keeps `thread` off the CPU the calling thread runs on, when the process may use another.
-/// A new thread here often starts on its creator's CPU and shares it until the scheduler's
-/// balancing moves one of them, a tick or more later (about 3.5 ms measured here): the cycles
-/// waited for their first rows that long, then ran at half speed beside the feeder.
-void away_from_caller(std::thread& thread) {
-  cpu_set_t allowed;
+/// Keeps `thread` off the CPU the calling thread runs on, when the process may use another, and
+/// returns whether it did. A new thread here often starts on its creator's CPU and shares it
+/// until the scheduler's balancing moves one of them, a tick or more later (about 3.5 ms measured
+/// here): the cycles waited for their first rows that long, then ran at half speed beside the
+/// feeder. `allowed` receives the process's CPUs, for the feeder to take back once it runs.
+bool away_from_caller(std::thread& thread, cpu_set_t& allowed) {
   const int here = sched_getcpu();
-  if (here < 0 || sched_getaffinity(0, sizeof allowed, &allowed) != 0) return;
-  if (CPU_COUNT(&allowed) < 2) return;
-  CPU_CLR(here, &allowed);
-  pthread_setaffinity_np(thread.native_handle(), sizeof allowed, &allowed);
+  if (here < 0 || sched_getaffinity(0, sizeof allowed, &allowed) != 0) return false;
+  if (CPU_COUNT(&allowed) < 2 || !CPU_ISSET(here, &allowed)) return false;
+  cpu_set_t elsewhere = allowed;
+  CPU_CLR(here, &elsewhere);
+  return pthread_setaffinity_np(thread.native_handle(), sizeof elsewhere, &elsewhere) == 0;
 }
 }  // namespace
 
@@ -43,7 +44,7 @@ PassFeeder::PassFeeder(const WeldPath& path, const arcsym::Pose& placement, doub
   base_ = rows_.data();  // stays: the feeder's resizes never go past the reserved capacity
   if (turn_) samples_ready_.store(kDone);
   thread_ = std::thread([this] { run(); });
-  away_from_caller(thread_);
+  moved_.store(away_from_caller(thread_, allowed_), std::memory_order_release);
 }
 
 PassFeeder::~PassFeeder() {
@@ -103,6 +104,9 @@ void PassFeeder::run() {
           populate(rows_done, kPopulateChunks);
         rows_.resize(std::min(count_, (rows_done + 1) * kChunk));
         rows_ready_.store(++rows_done, std::memory_order_release);
+        // Running apart from the cycles now: free to go wherever the scheduler finds room.
+        if (rows_done == 1 && moved_.load(std::memory_order_acquire))
+          pthread_setaffinity_np(pthread_self(), sizeof allowed_, &allowed_);
       } else {
         std::this_thread::yield();
       }

@@ -8,6 +8,8 @@
 // scheduler gets round to separating them.
 #pragma once
 
+#include <sched.h>
+
 #include <atomic>
 #include <cstddef>
 #include <exception>
@@ -68,6 +70,8 @@ class PassFeeder {
   std::atomic<std::size_t> samples_ready_{0};  // chunks of samples in the ring
   std::atomic<std::size_t> consumed_{0};       // sample chunks the cycles are done with
   std::atomic<bool> failed_{false};
+  std::atomic<bool> moved_{false};  // kept off the creator's CPU; allowed_ holds the process's
+  cpu_set_t allowed_{};
   std::exception_ptr error_;
   std::size_t known_rows_ = 0, known_samples_ = 0;
   std::size_t current_ = 0;  // the sample chunk the cycles are in
