@@ -52,6 +52,8 @@ inline JointTrig joint_trig(const JointChain& chain, const Vec7& theta) {
 /// cycle's next step starts with those loads.
 inline void store_jacobian(Mat6x7& J, const Vec3 (&axis)[kChainJoints],
                            const Vec3 (&origin)[kChainJoints], const Vec3& p) {
+  static_assert(!Mat6x7::IsRowMajor && sizeof(Mat6x7) == sizeof(double) * 6 * kChainJoints,
+                "J's columns are six consecutive doubles each");
 #pragma GCC unroll 7
   for (int i = 0; i < kChainJoints; ++i) {
     const Vec3& a = axis[i];

@@ -3,9 +3,9 @@
 // their memory's first touch, and takes the path's samples into a small ring. On this project's
 // virtual machines the first touch of a fresh page costs several microseconds: the 7.8 MB of
 // rows of one 280 s turn at 4 ms took 17 ms to construct and the path's samples 4 ms more,
-// beside 25 ms of cycles, and neither depends on the cycles. The feeder keeps off the CPU its
+// beside 25 ms of cycles, and neither depends on the cycles. The feeder starts off the CPU its
 // creator runs on (when the process has another), so the two do not share one CPU while the
-// scheduler gets round to separating them.
+// scheduler gets round to separating them, and takes back the process's CPUs once it runs.
 #pragma once
 
 #include <sched.h>
