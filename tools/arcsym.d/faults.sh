@@ -6,7 +6,8 @@
 # a stalled axis, a host that disconnects or stops reading, a path that underruns), runs the
 # real WeldController, supervisor and cycle exchange against hal's simulated drives, and checks
 # the invariants after every cycle (tests/unit/faults/fault_campaign.hpp). CI runs 100 seeds
-# (ctest faults.campaign); this runs as many as asked and prints the summary.
+# (ctest faults.campaign); this runs as many as asked, prints the summary and keeps it in
+# build/faults/campaign.txt.
 
 faults_usage() {
   cat <<'EOF2'
@@ -31,5 +32,13 @@ cmd_faults() {
   if ! [[ "$seeds" =~ ^[0-9]+$ ]] || [ "$seeds" -lt 1 ]; then die "faults: --seeds must be a positive number"; fi
   cmake --preset release >/dev/null
   cmake --build --preset release --target arcsym_fault_campaign -j"$(nproc)" >&2
-  "$ARCSYM_ROOT/build/release/tests/unit/faults/arcsym_fault_campaign" --seeds "$seeds" "${args[@]}"
+  # The output is kept in build/faults/campaign.txt (tools/arcsym report renders it), under a
+  # first line that names the run and the commit it ran on.
+  local out="$ARCSYM_ROOT/build/faults"
+  mkdir -p "$out"
+  printf '# tools/arcsym faults --seeds %s%s, commit %s, started %s\n' "$seeds" \
+    "${args[*]:+ ${args[*]}}" "$(git -C "$ARCSYM_ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')" \
+    "$(date -u +%Y-%m-%dT%H:%M:%SZ)" >"$out/campaign.txt"
+  "$ARCSYM_ROOT/build/release/tests/unit/faults/arcsym_fault_campaign" --seeds "$seeds" "${args[@]}" |
+    tee -a "$out/campaign.txt"
 }
