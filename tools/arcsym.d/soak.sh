@@ -8,8 +8,9 @@
 # allocations during the cycle (weldctl counts them; must be 0), the resident-memory samples
 # (first after start-up, min, max, last: flat means max - first stays within a page or two),
 # overruns and latency percentiles of both, from the same report the timing bench uses.
-# Output in build/soak/: weldctl.json, weldctl.log, cyclictest.hist/.json, rss.csv, soak.json,
-# summary.txt.
+# Output in build/soak/: soak.toml (the weld's configuration), weldctl.json/.log,
+# cyclictest.hist/.json/.log, rss.csv, timing.json/.dat/.txt (the report), summary.txt;
+# tools/arcsym report renders them.
 
 soak_usage() {
   cat <<'EOF'
