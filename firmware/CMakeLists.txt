@@ -1,10 +1,12 @@
 # firmware: weldctl, the cycle executive and supervisor, and its path intake.
 # Real-time rules (no exceptions, no RTTI, no heap in the cycle) apply to all of it.
 
+add_subdirectory(cell)
+
 # The cycle: state machine, supervisor, status, configuration types.
 add_library(arcsym_firmware STATIC
-  src/cell.cpp
   src/controller_status.cpp
+  src/weldctl_config.cpp
   src/path_step.cpp
   src/supervisor.cpp
   src/timing_histogram.cpp
@@ -12,7 +14,7 @@ add_library(arcsym_firmware STATIC
   src/arc_sequence.cpp
 )
 target_include_directories(arcsym_firmware PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(arcsym_firmware PUBLIC arcsym_kinematics arcsym_hal PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
+target_link_libraries(arcsym_firmware PUBLIC arcsym_cell arcsym_kinematics arcsym_hal PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 
 # The path intake: protocol codec (shared with weldpath, the client), validator, TCP server.
 file(GLOB intake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/protocol*.cpp
@@ -25,14 +27,10 @@ target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE $<BU
 add_library(arcsym_firmware_cycle STATIC src/cycle_loop.cpp)
 target_link_libraries(arcsym_firmware_cycle PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
 
-# The start-up file readers, weldctl.toml and the cell file: toml++ used header-only in its
-# no-exceptions mode (Debian's shared libtomlplusplus is built with exceptions, and the target
-# binaries are static anyway).
-find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
-add_library(arcsym_firmware_config STATIC src/config_file.cpp src/cell_file.cpp)
-target_include_directories(arcsym_firmware_config SYSTEM PRIVATE ${TOMLPP_INCLUDE_DIR})
-target_compile_definitions(arcsym_firmware_config PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
-target_link_libraries(arcsym_firmware_config PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
+# The weldctl.toml reader (over the cell's file reader and its TOML reader).
+add_library(arcsym_firmware_config STATIC src/config_file.cpp)
+target_link_libraries(arcsym_firmware_config PUBLIC arcsym_firmware arcsym_cell_file
+                      PRIVATE $<BUILD_INTERFACE:arcsym_toml> $<BUILD_INTERFACE:arcsym_rt_rules>)
 
 # weldctl itself: threads, the hard-timed loop, heap accounting.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/weldctl_main.cpp)

@@ -5,36 +5,29 @@
 #include <set>
 #include <sstream>
 
-#include "arcsym/firmware/cell_file.hpp"
-#include "toml_reader.hpp"
+#include "arcsym/cell/cell_file.hpp"
+#include "arcsym/cell/toml_reader.hpp"
 
 namespace arcsym::firmware {
 
-namespace {
-
-using Reader = detail::TomlReader;
-
-}  // namespace
-
-void apply_cell(const Cell& cell, WeldctlConfig& c) {
+void apply_cell(const cell::Cell& cell, WeldctlConfig& c) {
   c.cell = cell;
-  apply_cell(cell, c.controller);
   for (std::size_t i = 0; i < 6; ++i) {
-    const CellDrive& d = cell.drives[i];
-    c.bus.node_ids[i] = d.node_id;
-    c.bus.encoders[i] = d.encoder;
-    c.bus.drives[i] = d.setup;
+    const cell::CellDrive& d = cell.drives[i];
     c.supervision.max_velocity(static_cast<int>(i)) = d.max_velocity;
     c.supervision.max_acceleration(static_cast<int>(i)) = d.max_acceleration;
   }
-  c.home = cell.home;
 }
 
 namespace {
 
+using Reader = cell::detail::TomlReader;
+namespace detail = cell::detail;
+using cell::UrdfReader;
+
 /// [cell] file = "..." (relative to weldctl.toml), or the built-in Puma cell.
 void read_cell(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& c) {
-  Cell cell = puma560_cell();
+  cell::Cell cell = cell::puma560_cell();
   if (const toml::table* t = r.section("cell", {"file"})) {
     std::string file;
     r.text(t, "cell", "file", file);
@@ -42,7 +35,7 @@ void read_cell(Reader& r, const std::string& source, UrdfReader urdf, WeldctlCon
       r.fail(t->get("file"), "cell.file must name a cell file");
     if (r.failed() || file.empty()) return apply_cell(cell, c);
     const std::string path = detail::join_path(detail::dir_of(source), file);
-    CellResult cr = load_cell_file(path, urdf);
+    cell::CellResult cr = cell::load_cell_file(path, urdf);
     if (!cr.ok) return r.fail(r.node(t, "file"), "cell.file: " + cr.error);
     cell = std::move(cr.cell);
   }
@@ -78,8 +71,7 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
       r.fail(t,
              "controller.strategy = \"mean\" needs controller.theta_bar (theta_Lambda, from "
              "weldpath simulate --strategy mean)");
-    if (c.controller.strategy == Strategy::mid && !r.node(t, "theta_bar"))
-      c.controller.theta_bar = c.controller.model.theta_R;
+    c.controller.theta_bar_given = r.node(t, "theta_bar") != nullptr;
     r.number(t, "controller", "k_null", c.controller.k_null, 0.0, 1e3);
     r.number(t, "controller", "feedback_gain", c.controller.feedback_gain, 0.0, 1e5);
     r.number(t, "controller", "pivot_floor", c.controller.pivot_floor, 1e-300, 1.0);
@@ -136,10 +128,10 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
       r.fail(n,
              "bus.node_ids belongs to the cell file now (each [[drive]] has its node_id), so "
              "that weldctl and the drive emulator use the same ids");
-    r.integer(t, "bus", "bitrate", c.bus.bitrate, 10'000, 1'000'000);
-    r.integer(t, "bus", "heartbeat_ms", c.bus.heartbeat_ms, 1, 10'000);
-    r.integer(t, "bus", "heartbeat_timeout_ms", c.bus.heartbeat_timeout_ms, 1, 60'000);
-    if (c.bus.heartbeat_timeout_ms <= c.bus.heartbeat_ms)
+    r.integer(t, "bus", "bitrate", c.bus.timing.bitrate, 10'000, 1'000'000);
+    r.integer(t, "bus", "heartbeat_ms", c.bus.timing.heartbeat_ms, 1, 10'000);
+    r.integer(t, "bus", "heartbeat_timeout_ms", c.bus.timing.heartbeat_timeout_ms, 1, 60'000);
+    if (c.bus.timing.heartbeat_timeout_ms <= c.bus.timing.heartbeat_ms)
       r.fail(r.node(t, "heartbeat_timeout_ms"),
              "bus.heartbeat_timeout_ms must exceed bus.heartbeat_ms");
   }
@@ -148,8 +140,8 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
                                      "postflow_s", "wire_feed_m_min"})) {
     PowerSourceSettings& p = c.power_source;
     r.integer(t, "power_source", "node", p.node, 1, 127);
-    for (std::size_t i = 0; i < c.bus.node_ids.size(); ++i)
-      if (p.node == c.bus.node_ids[i])
+    for (std::size_t i = 0; i < c.cell.drives.size(); ++i)
+      if (p.node == c.cell.drives[i].node_id)
         r.fail(r.node(t, "node"), "power_source.node is the node id of drive " +
                                       std::to_string(i + 1) + " in the cell");
     r.number(t, "power_source", "preflow_s", p.preflow_s, 0.0, 10.0);
@@ -197,14 +189,14 @@ void read(Reader& r, const std::string& source, UrdfReader urdf, WeldctlConfig& 
             .toRotationMatrix();
   }
   if (const toml::table* t = r.section("home", {"theta"})) {
-    r.numbers<6>(t, "home", "theta", c.home, -10.0, 10.0);
+    r.numbers<6>(t, "home", "theta", c.cell.home, -10.0, 10.0);
   }
 }
 
 }  // namespace
 
 ConfigResult parse_config(const std::string& text, const std::string& source_name,
-                          UrdfReader urdf) {
+                          cell::UrdfReader urdf) {
   ConfigResult out;
   toml::parse_result parsed;
   if (!detail::parse_toml_text(text, source_name, parsed, out.error)) return out;
@@ -218,7 +210,7 @@ ConfigResult parse_config(const std::string& text, const std::string& source_nam
   return out;
 }
 
-ConfigResult load_config_file(const std::string& path, UrdfReader urdf) {
+ConfigResult load_config_file(const std::string& path, cell::UrdfReader urdf) {
   std::string text;
   if (!detail::read_text_file(path, text)) {
     ConfigResult out;

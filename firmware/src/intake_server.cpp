@@ -45,8 +45,8 @@ IntakeServer::IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, Comm
   a.strategy = static_cast<std::uint8_t>(config.controller.strategy);
   for (int j = 0; j < 6; ++j) {
     const auto u = static_cast<std::size_t>(j);
-    a.joint_min[u] = config.controller.model.limits.min(j);
-    a.joint_max[u] = config.controller.model.limits.max(j);
+    a.joint_min[u] = config.cell.model.limits.min(j);
+    a.joint_max[u] = config.cell.model.limits.max(j);
     a.max_velocity[u] = config.supervision.max_velocity(j);
     a.max_acceleration[u] = config.supervision.max_acceleration(j);
   }

@@ -64,10 +64,10 @@ ControllerConfig augmented(ControllerConfig c) {
 }  // namespace
 
 PathValidator::PathValidator(const WeldctlConfig& config, const ValidatorTolerances& tol)
-    : core_(make_controller(config.controller)),
-      free_roll_(make_controller(augmented(config.controller))),
+    : core_(make_controller(controller_config(config))),
+      free_roll_(make_controller(augmented(controller_config(config)))),
       limits_(config.supervision),
-      band_(command_band(config.controller.model.limits, config.supervision.limit_margin_rad)),
+      band_(command_band(config.cell.model.limits, config.supervision.limit_margin_rad)),
       placement_(config.placement),
       tol_(tol),
       dt_(config.controller.dt) {}

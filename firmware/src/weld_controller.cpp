@@ -46,8 +46,8 @@ std::uint32_t approach_cycles(const WeldctlConfig& cfg, const Vec6& from, const 
 WeldController::WeldController(const WeldctlConfig& cfg, WeldPathRing& ring,
                                CommandMailbox& mailbox, WeldLogRing& log)
     : cfg_(cfg),
-      core_(make_controller(cfg.controller)),
-      band_(command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad)),
+      core_(make_controller(controller_config(cfg))),
+      band_(command_band(cfg.cell.model.limits, cfg.supervision.limit_margin_rad)),
       ring_(ring),
       mailbox_(mailbox),
       log_(log),
@@ -256,7 +256,7 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
       if (why != StopReason::none) {
         std::uint8_t node = 0;
         for (std::size_t i = 0; i < hal::kAxes; ++i)
-          if (fb.axes[i].fault || fb.axes[i].lost) node = cfg_.bus.node_ids[i];
+          if (fb.axes[i].fault || fb.axes[i].lost) node = cfg_.cell.drives[i].node_id;
         enter_fault(why, node, 0);
       }
     }
@@ -287,7 +287,7 @@ TickOutput WeldController::tick(const hal::CycleFeedback& fb, const hal::FaultEv
   }
 
   status_.theta = to_array(motion_.theta);
-  status_.margin = to_array(limit_margins(cfg_.controller.model.limits, motion_.theta));
+  status_.margin = to_array(limit_margins(cfg_.cell.model.limits, motion_.theta));
   status_.virtual_joint = motion_.virtual_joint;
   return output(status_.state == ControllerState::fault && before != ControllerState::fault);
 }

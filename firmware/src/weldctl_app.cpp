@@ -108,7 +108,7 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
                         self_test ? "self-test" : "bench");
     // The bench makes no approach move: every cycle runs the core. The self-test's drives start
     // where they are, and the approach takes them to the path.
-    if (opts.bench) cfg.home = path_start.head<6>();
+    if (opts.bench) cfg.cell.home = path_start.head<6>();
   }
 
   // The bus is opened now (a missing interface fails before anything else starts) but brought up
@@ -288,7 +288,8 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   }
   if (can) {
     for (std::size_t i = 0; i < 6; ++i)
-      std::printf("weldctl: node %u: \"%s\"\n", cfg.bus.node_ids[i], can->master().device_name(i));
+      std::printf("weldctl: node %u: \"%s\"\n", cfg.cell.drives[i].node_id,
+                  can->master().device_name(i));
     std::printf("weldctl: six drives in Operation Enabled (CSP)\n");
     if (cfg.power_source.node != 0)
       std::printf("weldctl: node %u (power source): \"%s\", operational\n", cfg.power_source.node,

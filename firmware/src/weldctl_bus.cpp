@@ -11,20 +11,7 @@
 namespace arcsym::firmware::app {
 
 hal::canopen::MasterConfig master_config(const WeldctlConfig& c) {
-  hal::canopen::MasterConfig m;
-  m.joints = c.bus.encoders;
-  m.node_ids = c.bus.node_ids;
-  m.drives = c.bus.drives;  // the cell's PDO layout, drive-side limits, quick stop, identity
-  m.cycle_ns = hal::ns_from_seconds(c.controller.dt);
-  m.producer_heartbeat_ms = c.bus.heartbeat_ms;
-  m.consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
-  // The drives watch the master's heartbeat with the same period and timeout.
-  m.master_heartbeat_ms = c.bus.heartbeat_ms;
-  m.drive_consumer_heartbeat_ms = c.bus.heartbeat_timeout_ms;
-  m.bitrate_bps = c.bus.bitrate;
-  m.power_source_node = c.power_source.node;
-  m.bus_kind = c.bus.interface.rfind("vcan", 0) == 0 ? hal::BusKind::Vcan : hal::BusKind::Classical;
-  return m;
+  return cell_configs(c).master;
 }
 
 bool check_bus_load(const WeldctlConfig& c) {
@@ -54,14 +41,9 @@ void describe_bus_error(char* out, std::size_t size, std::uint32_t error_class) 
 
 bool open_drive_bus(const WeldctlConfig& cfg, WeldctlBus& out, char* error, std::size_t size) {
   if (cfg.bus.interface == "sim") {
-    hal::sim::SimConfig& sc = out.sim_config;
-    sc.joints = cfg.bus.encoders;
-    sc.node_ids = cfg.bus.node_ids;
-    for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
-    sc.cycle_ns = hal::ns_from_seconds(cfg.controller.dt);
-    sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
-    sc.power_source = cfg.power_source.node != 0;
-    out.sim = std::make_unique<hal::sim::SimDriveBus>(sc);
+    // The cell's drives simulated: its encoders, node ids, home and speeds.
+    out.sim_config = cell_configs(cfg).sim;
+    out.sim = std::make_unique<hal::sim::SimDriveBus>(out.sim_config);
     out.bus = out.sim.get();
     return true;
   }

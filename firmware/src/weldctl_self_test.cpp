@@ -62,9 +62,9 @@ void feed_pipe_bride(WeldPathRing& ring, const WeldctlConfig& cfg, const std::at
 }
 
 bool pipe_bride_start(const WeldctlConfig& cfg, Vec7& out) {
-  const Controller core = make_controller(cfg.controller);
+  const Controller core = make_controller(controller_config(cfg));
   Vec7 seed;
-  seed << cfg.home, 0.0;
+  seed << cfg.cell.home, 0.0;
   const IkResult ik = solve_initial_configuration(
       core, to_base_frame(cfg.placement, pipe_bride_sample(PipeBride{}, 0.0)).pose, seed);
   out = ik.theta;

@@ -28,12 +28,11 @@ target_link_libraries(fuzz_path_files PUBLIC arcsym_kinematics PRIVATE arcsym_wa
 arcsym_fuzzer(csv_path fuzz_path_files arcsym_firmware_intake)
 arcsym_fuzzer(aptcl_path fuzz_path_files arcsym_firmware_intake)
 
-# Weld program files (tools/weldpath/src/program_file.cpp): read with the start-up files' TOML
-# reader and toml++ mode, as weldpath builds it; the seams' geometry as the reader builds it.
+# Weld program files (tools/weldpath/src/program_file.cpp): read with the cell's TOML reader and
+# toml++ mode (arcsym_toml), as weldpath builds it; the seams' geometry as the reader builds it.
 add_library(fuzz_program_files STATIC ${weldpath_src}/program_file.cpp ${weldpath_src}/seam_geometry.cpp)
-target_include_directories(fuzz_program_files PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
-target_compile_definitions(fuzz_program_files PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
-target_link_libraries(fuzz_program_files PUBLIC fuzz_path_files PRIVATE arcsym_firmware_config arcsym_warnings)
+target_link_libraries(fuzz_program_files PUBLIC fuzz_path_files PRIVATE arcsym_cell_file arcsym_toml
+                      arcsym_warnings)
 arcsym_fuzzer(program_file fuzz_program_files)
 
 # Start-up files: weldctl.toml, the cell file, the URDF loader; relative names in them are read

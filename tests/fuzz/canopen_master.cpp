@@ -18,7 +18,7 @@
 #include <cstdlib>
 #include <memory>
 
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/cell.hpp"
 #include "arcsym/hal/bus/inproc_bus.hpp"
 #include "arcsym/hal/canopen/master.hpp"
 #include "arcsym/hal/canopen/power_source.hpp"
@@ -132,7 +132,7 @@ class Rig final : public hal::Clock, public hal::FrameTransport {
   std::int64_t t_ = 1'000'000'000;
 };
 
-co::MasterConfig master_config(const arcsym::firmware::Cell& cell) {
+co::MasterConfig master_config(const arcsym::cell::Cell& cell) {
   co::MasterConfig mc;
   for (std::size_t i = 0; i < hal::kAxes; ++i) {
     mc.joints[i] = cell.drives[i].encoder;
@@ -147,7 +147,7 @@ co::MasterConfig master_config(const arcsym::firmware::Cell& cell) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const arcsym::firmware::Cell cell = arcsym::firmware::puma560_cell();
+  static const arcsym::cell::Cell cell = arcsym::cell::puma560_cell();
   static const co::MasterConfig mc = master_config(cell);
   puma_drives::EmulatorConfig ec;
   for (std::size_t i = 0; i < hal::kAxes; ++i) ec.initial_rad[i] = cell.home(static_cast<int>(i));

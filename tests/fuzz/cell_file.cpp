@@ -1,4 +1,4 @@
-// Fuzz harness: the cell file (firmware/src/cell_file.cpp), with the shipped cells' directory
+// Fuzz harness: the cell file (firmware/cell/src/cell_file.cpp), with the shipped cells' directory
 // as its base (a urdf = "ur5e.urdf" reads the real one) and the host's URDF reader. A bad cell
 // comes back as ok = false with a reason; a good one written out resolved
 // (resolved_cell_text, what `weldpath cell resolve` writes) must read back as a good cell.
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 
 using namespace arcsym::firmware;

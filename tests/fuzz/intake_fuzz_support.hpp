@@ -140,7 +140,7 @@ struct IntakeRig {
   int client = -1;
 
   explicit IntakeRig(const WeldctlConfig& config) {
-    for (int j = 0; j < 6; ++j) cycle.s.theta[static_cast<std::size_t>(j)] = config.home(j);
+    for (int j = 0; j < 6; ++j) cycle.s.theta[static_cast<std::size_t>(j)] = config.cell.home(j);
     cycle.s.state = ControllerState::idle;
     board->publish(cycle.s);
     server = &server_slot.make(config, *ring, *mailbox, *board);

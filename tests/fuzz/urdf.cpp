@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = arcsym::fuzz::write_input("robot.urdf", data, size);
   static const char* const kEnds[][2] = {{"base_link", "tool0"}, {"base_link", "flange"}};
   for (const auto& e : kEnds) {
-    arcsym::firmware::UrdfChain chain;
+    arcsym::cell::UrdfChain chain;
     std::string why;
     if (!arcsym::urdf::read_urdf_chain(path, e[0], e[1], chain, why)) {
       if (why.empty()) std::abort();

@@ -1,15 +1,16 @@
 # `cmake --install`: the libraries an integrator links, their headers, the host programs and the
 # shipped cells, in the GNU places (GNUInstallDirs); an exported CMake package
-# (find_package(arcsym CONFIG) gives arcsym::kinematics, arcsym::hal, arcsym::firmware,
-# arcsym::firmware_config, arcsym::firmware_intake) and a pkg-config file (arcsym.pc).
+# (find_package(arcsym CONFIG) gives arcsym::kinematics, arcsym::hal, arcsym::cell,
+# arcsym::cell_file, arcsym::firmware, arcsym::firmware_config, arcsym::firmware_intake) and a pkg-config file (arcsym.pc).
 # Included by the top-level CMakeLists.txt once every target exists; examples/ consumes the result.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# The core, the HAL and the firmware pieces that stand alone: the weld controller and supervisor,
-# the weldctl.toml and cell readers, the path intake (protocol codec, validator, TCP server).
-set(arcsym_installed_libraries arcsym_kinematics arcsym_hal arcsym_firmware arcsym_firmware_config
-    arcsym_firmware_intake)
+# The core, the HAL, the cell (model, derivations, file reader) and the firmware pieces that stand
+# alone: the weld controller and supervisor, the weldctl.toml reader, the path intake (protocol
+# codec, validator, TCP server).
+set(arcsym_installed_libraries arcsym_kinematics arcsym_hal arcsym_cell arcsym_cell_file
+    arcsym_firmware arcsym_firmware_config arcsym_firmware_intake)
 foreach(lib IN LISTS arcsym_installed_libraries)
   string(REGEX REPLACE "^arcsym_" "" export_name ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name})
@@ -21,7 +22,7 @@ install(TARGETS ${arcsym_installed_libraries} EXPORT arcsymTargets
 # Public headers. Those of the weldctl program's own parts (its cycle loop, real-time set-up and
 # application) stay out: their code is in no installed library.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/kinematics/include/ ${PROJECT_SOURCE_DIR}/hal/include/
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+                  ${PROJECT_SOURCE_DIR}/firmware/cell/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         PATTERN cycle_loop.hpp EXCLUDE PATTERN realtime_setup.hpp EXCLUDE
         PATTERN weldctl_app.hpp EXCLUDE)

@@ -11,17 +11,12 @@ add_library(weldpath_lib STATIC ${weldpath_lib_sources})
 target_include_directories(weldpath_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # arcsym_firmware_intake: the intake protocol codec and the path validator weldctl runs, shared
 # by check/send/status so host and firmware judge a path with the same code.
-target_link_libraries(weldpath_lib PUBLIC arcsym_kinematics arcsym_hal arcsym_firmware_intake
-                      arcsym_firmware_config arcsym_urdf arcsym_tool_support nlohmann_json::nlohmann_json
-                      PRIVATE NLopt::nlopt Threads::Threads arcsym_warnings)
-
-# The program file reader shares the start-up files' TOML reader (firmware/src/toml_reader.hpp)
-# and its toml++ mode (header-only, no exceptions; toml++ itself is found by firmware/); the
-# config command reads its template with the same file reader.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/program_file.cpp
-                            ${CMAKE_CURRENT_SOURCE_DIR}/src/config_command.cpp PROPERTIES
-  INCLUDE_DIRECTORIES "${PROJECT_SOURCE_DIR}/firmware/src"
-  COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_EXCEPTIONS=0")
+# The program file reader and the config command read TOML with the cell's TOML reader
+# (arcsym/cell/toml_reader.hpp, in arcsym_toml's toml++ mode).
+target_link_libraries(weldpath_lib PUBLIC arcsym_kinematics arcsym_hal arcsym_cell_file
+                      arcsym_firmware_intake arcsym_firmware_config arcsym_urdf arcsym_tool_support
+                      nlohmann_json::nlohmann_json
+                      PRIVATE arcsym_toml NLopt::nlopt Threads::Threads arcsym_warnings)
 
 add_executable(weldpath src/main.cpp)
 target_link_libraries(weldpath PRIVATE weldpath_lib CLI11::CLI11 arcsym_warnings)

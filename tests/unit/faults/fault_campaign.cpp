@@ -147,7 +147,7 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
 
   firmware::WeldctlConfig cfg;
   const double dt = cfg.controller.dt;
-  const Controller core = make_controller(cfg.controller);
+  const Controller core = make_controller(controller_config(cfg));
 
   // The weld: the pipe-bride at a random speed and start, or a straight seam (a sampled file
   // path) from a point of it; the start must be reachable, as the intake demands.
@@ -159,7 +159,7 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
   weld.samples = 300 + draw.below(3200);
   Vec7 start = Vec7::Zero();
   Vec7 seed_theta;
-  seed_theta << cfg.home, 0.0;
+  seed_theta << cfg.cell.home, 0.0;
   bool reachable = false;
   for (int attempt = 0; attempt < 8 && !reachable; ++attempt) {
     weld.tau0 = attempt == 7 ? 0.0 : draw.uniform(0.0, weld.path.period_s);
@@ -182,11 +182,13 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
 
   // The rig: the real controller and cycle exchange on simulated drives.
   hal::sim::SimConfig sc;
-  sc.joints = cfg.bus.encoders;
-  sc.node_ids = cfg.bus.node_ids;
-  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
+  for (std::size_t i = 0; i < 6; ++i) {
+    sc.joints[i] = cfg.cell.drives[i].encoder;
+    sc.node_ids[i] = cfg.cell.drives[i].node_id;
+    sc.initial_rad[i] = cfg.cell.home(static_cast<int>(i));
+  }
   sc.cycle_ns = static_cast<std::int64_t>(dt * 1e9 + 0.5);
-  sc.consumer_heartbeat_ms = cfg.bus.heartbeat_timeout_ms;
+  sc.consumer_heartbeat_ms = cfg.bus.timing.heartbeat_timeout_ms;
   auto ring = std::make_unique<firmware::WeldPathRing>();
   auto log = std::make_unique<firmware::WeldLogRing>();
   firmware::CommandMailbox mailbox;
@@ -205,7 +207,7 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
   firmware::CycleExchange exchange(*bus, ctl);
 
   // The schedule of faults, over the run as planned (approach, then the path).
-  const std::uint32_t approach = firmware::approach_cycles(cfg, cfg.home, start.head<6>());
+  const std::uint32_t approach = firmware::approach_cycles(cfg, cfg.cell.home, start.head<6>());
   const std::uint64_t planned = approach + weld.samples + 2;
   std::vector<Fault> faults;
   const std::uint32_t n_faults = draw.chance(0.1) ? 0 : 1 + draw.below(3);
@@ -269,7 +271,7 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
 
   // What the checks remember.
   const firmware::JointBand band =
-      firmware::command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad);
+      firmware::command_band(cfg.cell.model.limits, cfg.supervision.limit_margin_rad);
   const firmware::SupervisionLimits& lim = cfg.supervision;
   Vec6 prev_t, prev_rate = Vec6::Zero();
   for (int i = 0; i < 6; ++i) prev_t(i) = exchange.targets()[static_cast<std::size_t>(i)];
@@ -284,7 +286,7 @@ SeedResult run_seed(std::uint64_t seed, bool verbose) {
   bool host_stop_posted = false;
   std::vector<firmware::LogRecord> stops;
   const std::uint32_t hb_cycles =
-      static_cast<std::uint32_t>(std::ceil(cfg.bus.heartbeat_timeout_ms * 1e-3 / dt)) + 1;
+      static_cast<std::uint32_t>(std::ceil(cfg.bus.timing.heartbeat_timeout_ms * 1e-3 / dt)) + 1;
 
   const auto fail = [&](std::uint64_t k, const std::string& what) {
     if (!res.ok) return;

@@ -8,10 +8,10 @@ add_executable(firmware_tests ${firmware_test_sources})
 target_link_libraries(firmware_tests PRIVATE arcsym_firmware_config arcsym_firmware_intake
                       arcsym_firmware_cycle GTest::gtest_main arcsym_warnings)
 target_include_directories(firmware_tests PRIVATE ${ARCSYM_TEST_RIGS})
-# GCC 12 at -O1 with the sanitizers warns maybe-uninitialized inside libstdc++'s std::regex
-# (GCC bug 105562, a false positive); the cell tests edit and match text with it.
-set_source_files_properties(cell_file_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-# The cell tests read the shipped cells.
+# GCC 12 warns maybe-uninitialized on the std::string of a default-argument WeldctlConfig that
+# the rig copies and destroys (GCC bug 105562, a false positive of its inlined libstdc++ string).
+set_source_files_properties(weld_controller_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# The configuration tests read the shipped cells.
 target_compile_definitions(firmware_tests PRIVATE ARCSYM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(firmware_tests PROPERTIES LABELS unit)
 

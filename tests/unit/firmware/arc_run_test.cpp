@@ -35,7 +35,7 @@ WeldctlConfig arc_config(bool with_source) {
 
 Vec7 home7(const WeldctlConfig& cfg) {
   Vec7 h = Vec7::Zero();
-  h.head<6>() = cfg.home;
+  h.head<6>() = cfg.cell.home;
   return h;
 }
 

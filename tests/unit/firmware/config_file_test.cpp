@@ -47,8 +47,8 @@ yaw = 0.5
   EXPECT_DOUBLE_EQ(c.controller.k_null, 2.0);
   EXPECT_DOUBLE_EQ(c.supervision.limit_margin_rad, 0.1);
   EXPECT_DOUBLE_EQ(c.supervision.max_velocity(3), 2.0);
-  EXPECT_EQ(c.bus.node_ids[5], 6);  // the built-in Puma cell's
-  EXPECT_EQ(c.bus.heartbeat_timeout_ms, 35);
+  EXPECT_EQ(c.cell.drives[5].node_id, 6);  // the built-in Puma cell's
+  EXPECT_EQ(c.bus.timing.heartbeat_timeout_ms, 35);
   EXPECT_EQ(c.listen_port, 6000);
   EXPECT_DOUBLE_EQ(c.placement.p.x(), 0.1);
   EXPECT_NEAR(c.placement.R(1, 0), std::sin(0.5), 1e-15);
@@ -154,14 +154,18 @@ TEST(ConfigFile, TheCellFileSetsRobotDrivesAndDefaults) {
   std::ofstream(dir + "/other.toml") << cell;
   const ConfigResult r = parse_config("[cell]\nfile = \"other.toml\"\n", dir + "/weldctl.toml");
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_EQ(r.config.bus.node_ids[0], 21);
-  EXPECT_EQ(r.config.bus.node_ids[5], 26);
+  EXPECT_EQ(r.config.cell.drives[0].node_id, 21);
+  EXPECT_EQ(r.config.cell.drives[5].node_id, 26);
   EXPECT_DOUBLE_EQ(r.config.supervision.max_velocity(3), 1.5);
   EXPECT_DOUBLE_EQ(r.config.supervision.max_velocity(0), 3.0);
-  EXPECT_EQ(r.config.bus.drives[2].max_position_counts,
+  // What the master and the sim bus are given is this cell's, not the built-in one's.
+  const cell::CellConfigs derived = cell_configs(r.config);
+  EXPECT_EQ(derived.master.node_ids[0], 21);
+  EXPECT_EQ(derived.master.drives[2].max_position_counts,
             r.config.cell.drives[2].setup.max_position_counts);
-  EXPECT_EQ(r.config.controller.theta_bar, r.config.cell.model.theta_R);
-  EXPECT_EQ(r.config.home, r.config.cell.home);
+  EXPECT_EQ(derived.sim.node_ids[5], 26);
+  EXPECT_EQ(derived.sim.initial_rad[1], r.config.cell.home(1));
+  EXPECT_EQ(controller_config(r.config).theta_bar, r.config.cell.model.theta_R);
   // A duplicate node id in the cell is refused through weldctl.toml, with both files named.
   cell.replace(cell.find("node_id = 22"), 12, "node_id = 21");
   std::ofstream(dir + "/dup.toml") << cell;

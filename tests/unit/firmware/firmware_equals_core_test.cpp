@@ -26,7 +26,7 @@ constexpr double kTolerance = 1e-12;  // rad
 
 Vec7 home7(const WeldctlConfig& cfg) {
   Vec7 h = Vec7::Zero();
-  h.head<6>() = cfg.home;
+  h.head<6>() = cfg.cell.home;
   return h;
 }
 
@@ -63,7 +63,7 @@ ValidatedPath validate_five_dof(const WeldctlConfig& cfg, const std::vector<Part
 
 /// The core's offline run of the validated samples from the start: theta after each sample.
 std::vector<Vec7> offline(const WeldctlConfig& cfg, const ValidatedPath& p) {
-  const Controller core = make_controller(cfg.controller);
+  const Controller core = make_controller(controller_config(cfg));
   std::vector<Vec7> out;
   Vec7 theta = p.start;
   for (const RingSample& s : p.samples) {
@@ -122,7 +122,7 @@ TEST(FirmwareEqualsCore, TheValidatorsFiguresAreThoseOfTheCommandsTheFirmwareExe
     const Vec6 rate = (q - prev) / dt;
     max_rate = max_rate.cwiseMax(rate.cwiseAbs());
     max_accel = max_accel.cwiseMax(((rate - prev_rate) / dt).cwiseAbs());
-    min_margin = min_margin.cwiseMin(limit_margins(cfg.controller.model.limits, q));
+    min_margin = min_margin.cwiseMin(limit_margins(cfg.cell.model.limits, q));
     prev = q;
     prev_rate = rate;
   }

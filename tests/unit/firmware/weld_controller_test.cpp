@@ -43,14 +43,14 @@ struct Rig {
 
   explicit Rig(WeldctlConfig c = {}, double tau = 0.0) : cfg(c) {
     hal::sim::SimConfig sc;
-    for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
+    for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.cell.home(static_cast<int>(i));
     sc.cycle_ns = static_cast<std::int64_t>(cfg.controller.dt * 1e9);
     sc.tau_s = tau;
     bus = std::make_unique<hal::sim::SimDriveBus>(sc);
     EXPECT_EQ(bus->bring_up(), hal::BusStatus::Ok);
     ctl = std::make_unique<WeldController>(cfg, *ring, mailbox, log);
     hal::CycleFeedback fb;
-    for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
+    for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.cell.home(static_cast<int>(i));
     bus->cycle(targets, fb);
     ctl->enable(fb);
   }
@@ -58,7 +58,7 @@ struct Rig {
   /// Queue `n` pipe-bride samples (or fewer marked last) and post start.
   void start_pipe_bride(std::uint32_t n, std::uint32_t declared_length, bool mark_last = true) {
     const PipeBride p;
-    const Controller core = make_controller(cfg.controller);
+    const Controller core = make_controller(controller_config(cfg));
     Vec7 seed;
     seed << kPi / 2, -kPi / 3, kPi, 0, kPi / 3, 0, 0;
     const IkResult ik = solve_initial_configuration(core, pipe_bride_sample(p, 0).pose, seed);
@@ -95,7 +95,7 @@ struct Rig {
     max_accel.setZero();
     const double dt = cfg.controller.dt;
     Vec6 prev, rate = Vec6::Zero();
-    for (int i = 0; i < 6; ++i) prev(i) = cfg.home(i);
+    for (int i = 0; i < 6; ++i) prev(i) = cfg.cell.home(i);
     for (std::size_t k = 0; k < published.size() && path_cycles[k] == 0; ++k) {
       Vec6 next;
       for (int i = 0; i < 6; ++i) next(i) = published[k][static_cast<std::size_t>(i)];
@@ -146,7 +146,7 @@ TEST(WeldController, FollowsAPathToItsEndAndHolds) {
   rig.run(50);
   const auto& st = rig.ctl->status();
   for (int i = 0; i < 6; ++i) {
-    const double count = 1.0 / hal::counts_per_radian(rig.cfg.bus.encoders[i]);
+    const double count = 1.0 / hal::counts_per_radian(rig.cfg.cell.drives[i].encoder);
     EXPECT_NEAR(st.actual[i], st.theta[i], count) << "joint " << i + 1;
   }
 }
@@ -157,7 +157,7 @@ TEST(WeldController, PublishesTheMarginsOfWhatItCommands) {
   WeldctlConfig cfg;
   Rig rig(cfg);
   rig.start_pipe_bride(300, 300);
-  const JointLimits& l = cfg.controller.model.limits;
+  const JointLimits& l = cfg.cell.model.limits;
   for (int k = 0; k < 3000 && (k == 0 || rig.state() != ControllerState::idle); ++k) {
     rig.run(1);
     const ControllerStatus& st = rig.ctl->status();
@@ -218,9 +218,10 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
       Rig probe;
       probe.start_pipe_bride(1, 1);
       const double m = cfg.supervision.limit_margin_rad + 0.002;
-      cfg.controller.model.limits.min(0) = probe.start(0) - m;
-      cfg.controller.model.limits.max(0) = probe.start(0) + m;
-      cfg.home = probe.start.head<6>();
+      cfg.controller.allowable_deviation = half_ranges(cfg.cell.model.limits);  // W stays
+      cfg.cell.model.limits.min(0) = probe.start(0) - m;
+      cfg.cell.model.limits.max(0) = probe.start(0) + m;
+      cfg.cell.home = probe.start.head<6>();
       break;
     }
     case StopReason::velocity_limit:
@@ -229,7 +230,7 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
       // approach's checks have tests of their own).
       Rig probe;
       probe.start_pipe_bride(1, 1);
-      cfg.home = probe.start.head<6>();
+      cfg.cell.home = probe.start.head<6>();
       if (c.expected == StopReason::velocity_limit)
         cfg.supervision.max_velocity.setConstant(1e-3);
       else
@@ -268,8 +269,7 @@ TEST_P(StopReasons, EachReasonHasItsReaction) {
   EXPECT_EQ(rig.state(), c.quick ? ControllerState::fault : ControllerState::idle) << c.name;
   EXPECT_EQ(rig.quick_stopped, c.quick) << c.name;
   // The command never left the band.
-  const JointBand band =
-      command_band(cfg.controller.model.limits, cfg.supervision.limit_margin_rad);
+  const JointBand band = command_band(cfg.cell.model.limits, cfg.supervision.limit_margin_rad);
   for (int i = 0; i < 6; ++i) {
     EXPECT_GE(rig.ctl->status().theta[i], band.lo(i) - 1e-12) << c.name;
     EXPECT_LE(rig.ctl->status().theta[i], band.hi(i) + 1e-12) << c.name;
@@ -315,7 +315,7 @@ TEST(Approach, FasterThanTheVelocityLimitStopsDuringTheApproach) {
   cfg.supervision.max_velocity.setConstant(0.3);
   Rig rig(cfg);
   rig.start_pipe_bride(500, 500);
-  const std::uint32_t planned = approach_cycles(cfg, cfg.home, rig.start.head<6>());
+  const std::uint32_t planned = approach_cycles(cfg, cfg.cell.home, rig.start.head<6>());
   rig.run_until_rest(20000);
   const ControllerStatus& st = rig.ctl->status();
   EXPECT_EQ(rig.stop(), StopReason::velocity_limit) << to_string(rig.stop());
@@ -341,7 +341,8 @@ TEST(Approach, ToAStartOutsideTheJointBandStopsAtTheBand) {
   // Joint 1 moves from 1.571 (home) down to about 0.978 (the pipe-bride start); its band now
   // ends at 1.2, so the approach would carry it out of the band.
   WeldctlConfig cfg;
-  cfg.controller.model.limits.min(0) = 1.2 - cfg.supervision.limit_margin_rad;
+  cfg.controller.allowable_deviation = half_ranges(cfg.cell.model.limits);  // W stays the cell's
+  cfg.cell.model.limits.min(0) = 1.2 - cfg.supervision.limit_margin_rad;
   Rig rig(cfg);
   rig.start_pipe_bride(500, 500);
   ASSERT_LT(rig.start(0), 1.2);
@@ -380,7 +381,7 @@ TEST(Approach, TakesNoLongerThanItsLimitsNeed) {
        {(Vec6() << 0, 0, 0, 0, 0, 1.0).finished(), (Vec6() << 0.01, 0, 0, 0, 0, 0).finished(),
         (Vec6() << 0, 0, 0, 0, 0, 0.002).finished(),
         (Vec6() << 0.05, -0.03, 0.02, 0, 0.01, 0).finished()}) {
-    const std::uint32_t n = approach_cycles(cfg, cfg.home, cfg.home + d);
+    const std::uint32_t n = approach_cycles(cfg, cfg.cell.home, cfg.cell.home + d);
     ASSERT_GT(n, 1u);
     const Vec6 dist = d.cwiseAbs();
     EXPECT_TRUE(within(dist, n * dt)) << d.transpose() << ": " << n << " cycles";
@@ -399,11 +400,12 @@ TEST(Approach, AStartOnTheBandsEdgeIsInsideIt) {
   for (int k = 0; k < 8 && lo + margin != edge; ++k)
     lo = std::nextafter(lo, lo + margin < edge ? 1e9 : -1e9);
   ASSERT_EQ(lo + margin, edge);
-  cfg.controller.model.limits.min(0) = lo;
+  cfg.controller.allowable_deviation = half_ranges(cfg.cell.model.limits);  // W stays the cell's
+  cfg.cell.model.limits.min(0) = lo;
   Rig rig(cfg);
   rig.start_pipe_bride(1, 1);
   ASSERT_EQ(rig.start(0), edge);
-  const std::uint32_t planned = approach_cycles(cfg, cfg.home, rig.start.head<6>());
+  const std::uint32_t planned = approach_cycles(cfg, cfg.cell.home, rig.start.head<6>());
   rig.run_until_rest(20000);
   EXPECT_EQ(rig.ctl->status().approach_cycles, planned) << to_string(rig.stop());
 }
@@ -415,8 +417,8 @@ TEST(Approach, ShortMoveStaysWithinTheAccelerationLimits) {
   Rig probe;
   probe.start_pipe_bride(1, 1);
   WeldctlConfig cfg;
-  cfg.home = probe.start.head<6>();
-  cfg.home(5) += 0.002;
+  cfg.cell.home = probe.start.head<6>();
+  cfg.cell.home(5) += 0.002;
   Rig rig(cfg);
   rig.start_pipe_bride(250, 250);
   rig.run_until_rest(20000);
@@ -434,7 +436,8 @@ TEST(Approach, FromDrivesParkedWithinTheMarginMovesBackIntoTheBand) {
   // Joint 1 rests 0.03 rad inside its limit's margin (outside the band); the approach moves it
   // down, back into the band, and the path runs.
   WeldctlConfig cfg;
-  cfg.controller.model.limits.max(0) = cfg.home(0) + 0.02;
+  cfg.controller.allowable_deviation = half_ranges(cfg.cell.model.limits);  // W stays the cell's
+  cfg.cell.model.limits.max(0) = cfg.cell.home(0) + 0.02;
   Rig rig(cfg);
   rig.start_pipe_bride(250, 250);
   rig.run_until_rest(20000);

@@ -49,11 +49,11 @@ struct ValidatedPath {
 /// counts), the virtual joint 0: what the intake validates a path from.
 inline Vec7 enabled_command(const WeldctlConfig& cfg) {
   hal::sim::SimConfig sc;
-  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
+  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.cell.home(static_cast<int>(i));
   hal::sim::SimDriveBus bus(sc);
   EXPECT_EQ(bus.bring_up(), hal::BusStatus::Ok);
   hal::JointVector targets{};
-  for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
+  for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.cell.home(static_cast<int>(i));
   hal::CycleFeedback fb;
   bus.cycle(targets, fb);
   Vec7 q = Vec7::Zero();
@@ -81,7 +81,7 @@ using CycleHook = std::function<void(hal::sim::SimDriveBus&, const ControllerSta
 inline SimRun run_on_sim_drives(const WeldctlConfig& cfg, const ValidatedPath& p,
                                 const CycleHook& after_tick = {}) {
   hal::sim::SimConfig sc;
-  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.home(static_cast<int>(i));
+  for (std::size_t i = 0; i < 6; ++i) sc.initial_rad[i] = cfg.cell.home(static_cast<int>(i));
   sc.cycle_ns = hal::ns_from_seconds(cfg.controller.dt);
   sc.power_source = cfg.power_source.node != 0;
   hal::sim::SimDriveBus bus(sc);
@@ -91,7 +91,7 @@ inline SimRun run_on_sim_drives(const WeldctlConfig& cfg, const ValidatedPath& p
   auto log = std::make_unique<WeldLogRing>();
   WeldController ctl(cfg, *ring, mailbox, *log);
   hal::JointVector targets{};
-  for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.home(static_cast<int>(i));
+  for (std::size_t i = 0; i < 6; ++i) targets[i] = cfg.cell.home(static_cast<int>(i));
   hal::CycleFeedback fb;
   bus.cycle(targets, fb);
   ctl.enable(fb);

@@ -13,10 +13,10 @@ namespace puma_drives {
 
 namespace co = arcsym::hal::canopen;
 
-void apply_cell(const arcsym::firmware::Cell& cell, EmulatorConfig& cfg) {
+void apply_cell(const arcsym::cell::Cell& cell, EmulatorConfig& cfg) {
   cfg.nodes.clear();
   for (std::size_t i = 0; i < 6; ++i) {
-    const arcsym::firmware::CellDrive& d = cell.drives[i];
+    const arcsym::cell::CellDrive& d = cell.drives[i];
     cfg.node_ids[i] = d.node_id;
     cfg.nodes.push_back(d.node_id);
     cfg.encoders[i] = d.encoder;

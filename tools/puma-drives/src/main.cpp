@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/hal/canopen/cob_id.hpp"
 #include "arcsym/hal/clock.hpp"
 #include "arcsym/hal/socketcan/socketcan_transport.hpp"
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   // position limits until the master writes 0x607D).
   std::string cell_name = "puma560-torch";
   if (!cell_file.empty()) {
-    arcsym::firmware::CellResult r = arcsym::firmware::load_cell_file(cell_file);
+    arcsym::cell::CellResult r = arcsym::cell::load_cell_file(cell_file);
     if (!r.ok) {
       std::fprintf(stderr, "puma-drives: %s\n", r.error.c_str());
       return 2;

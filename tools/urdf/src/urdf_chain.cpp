@@ -184,7 +184,7 @@ bool moving_joint(const ::urdf::Joint& j, const Pose& before, ChainJoint& out, b
 }  // namespace
 
 bool read_urdf_chain(const std::string& path, const std::string& base_link,
-                     const std::string& tip_link, firmware::UrdfChain& out, std::string& error) {
+                     const std::string& tip_link, cell::UrdfChain& out, std::string& error) {
   std::string text;
   if (!read_text(path, text, error)) return false;
   std::string reason;
@@ -199,7 +199,7 @@ bool read_urdf_chain(const std::string& path, const std::string& base_link,
     return false;
   }
 
-  firmware::UrdfChain chain;
+  cell::UrdfChain chain;
   std::vector<std::string> moving;  // names of every revolute/continuous joint, for the count
   Pose fixed;                       // fixed transforms since the last moving joint
   for (const JointPtr& j : joints) {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/kinematics/angles.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
 #include "cell_option.hpp"
@@ -16,7 +16,7 @@ namespace weldpath {
 
 namespace {
 
-namespace fw = arcsym::firmware;
+namespace fw = arcsym::cell;
 using arcsym::Pose;
 using arcsym::Vec3;
 

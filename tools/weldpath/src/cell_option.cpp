@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 
@@ -13,22 +13,22 @@ void add_cell_option(CLI::App* command, std::string& cell_file) {
                       "cell file: robot, torch, drives (default: the built-in Puma 560 cell)");
 }
 
-arcsym::firmware::Cell load_cell(const std::string& cell_file) {
-  if (cell_file.empty()) return arcsym::firmware::puma560_cell();
-  arcsym::firmware::CellResult r =
-      arcsym::firmware::load_cell_file(cell_file, &arcsym::urdf::read_urdf_chain);
+arcsym::cell::Cell load_cell(const std::string& cell_file) {
+  if (cell_file.empty()) return arcsym::cell::puma560_cell();
+  arcsym::cell::CellResult r =
+      arcsym::cell::load_cell_file(cell_file, &arcsym::urdf::read_urdf_chain);
   if (!r.ok) throw std::runtime_error(r.error);
   return std::move(r.cell);
 }
 
-arcsym::Vec7 home_seed(const arcsym::firmware::Cell& cell) {
+arcsym::Vec7 home_seed(const arcsym::cell::Cell& cell) {
   arcsym::Vec7 s;
   s.head<6>() = cell.home;
   s(6) = 0.0;
   return s;
 }
 
-arcsym::Vec7 as_read_from_drives(const arcsym::firmware::Cell& cell, const arcsym::Vec7& joints) {
+arcsym::Vec7 as_read_from_drives(const arcsym::cell::Cell& cell, const arcsym::Vec7& joints) {
   arcsym::Vec7 out = joints;
   for (std::size_t i = 0; i < 6; ++i) {
     const arcsym::hal::JointEncoder& e = cell.drives[i].encoder;

@@ -43,14 +43,14 @@ struct TurnsReport {
 TurnsReport turns_possible(const WeldPath& path, const fw::WeldctlConfig& cfg, int max_turns,
                            bool given_bar) {
   SimulationOptions o;
-  o.controller = cfg.controller;
+  o.controller = fw::controller_config(cfg);
   if (given_bar) {
-    o.theta_bar = cfg.controller.theta_bar;
+    o.theta_bar = o.controller.theta_bar;
     o.mean_max_iterations = 0;
   }
   o.turns = max_turns;
   o.placement = cfg.placement;
-  o.seed.head<6>() = cfg.home;
+  o.seed.head<6>() = cfg.cell.home;
   o.limit_margin = cfg.supervision.limit_margin_rad;
   const SimulationResult r = simulate(path, o);
   TurnsReport t;
@@ -168,11 +168,12 @@ int run_check(const CheckArgs& a) {
   if (cfg.controller.strategy == arcsym::Strategy::mean && !given_bar) {
     if (!closed_path) throw std::runtime_error("the mean strategy needs a closed path");
     cfg.controller.theta_bar = turns.theta_bar;  // eq. 8, as the simulation iterated it
+    cfg.controller.theta_bar_given = true;
   }
 
   fw::PathValidator v(cfg);
   arcsym::Vec7 current;
-  current.head<6>() = cfg.home;
+  current.head<6>() = cfg.cell.home;
   current(6) = 0.0;
   v.begin(current);
   if (program) {

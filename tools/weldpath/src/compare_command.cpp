@@ -121,7 +121,7 @@ int run_compare(const CompareArgs& a) {
   const std::vector<CsvRow> exec = read_csv(a.executed, "t,theta1", 15);
   if (pred.empty() || exec.empty())
     throw std::runtime_error("nothing to compare: a file has no rows");
-  const arcsym::firmware::Cell cell = load_cell(a.cell);
+  const arcsym::cell::Cell cell = load_cell(a.cell);
   const arcsym::RobotModel& model = cell.model;
 
   std::vector<TrajectoryRow> executed_path;

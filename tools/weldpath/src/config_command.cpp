@@ -4,12 +4,12 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "arcsym/cell/toml_reader.hpp"
 #include "arcsym/firmware/config_file.hpp"
 #include "arcsym/kinematics/controller.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 #include "cli_values.hpp"
 #include "toml_edit.hpp"
-#include "toml_reader.hpp"
 
 namespace weldpath {
 
@@ -34,7 +34,7 @@ void split_key(const std::string& dotted, const std::string& option, std::string
 
 std::string read_file(const std::string& path) {
   std::string text;
-  if (!arcsym::firmware::detail::read_text_file(path, text))
+  if (!arcsym::cell::detail::read_text_file(path, text))
     throw std::runtime_error(path + ": cannot open");
   return text;
 }

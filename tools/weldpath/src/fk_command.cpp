@@ -20,7 +20,7 @@ void add_fk_command(CLI::App& app, FkArgs& a) {
 }
 
 int run_fk(const FkArgs& a) {
-  const arcsym::firmware::Cell cell = load_cell(a.cell);
+  const arcsym::cell::Cell cell = load_cell(a.cell);
   arcsym::Vec6 q = parse_vec6(a.theta, "--theta");
   if (a.degrees) q *= arcsym::kRadPerDeg;
   arcsym::Pose T;

@@ -16,6 +16,7 @@
 
 #include "arcsym/kinematics/angles.hpp"
 
+#include "arcsym/cell/cell_configs.hpp"
 #include "cell_option.hpp"
 #include "cli_values.hpp"
 #include "plots.hpp"
@@ -279,10 +280,10 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
 }
 
 int run_place(const PlaceArgs& a) {
-  const arcsym::firmware::Cell cell = load_cell(a.cell);
+  const arcsym::cell::Cell cell = load_cell(a.cell);
   const std::unique_ptr<WeldPath> path = load_place_path(a.path);
   PlaceOptions o;
-  arcsym::firmware::apply_cell(cell, o.controller);
+  arcsym::cell::apply_cell(cell, o.controller);
   o.seed = home_seed(cell);
   o.margin = a.margin;
   o.search_mean_acceleration = a.search_mixing;

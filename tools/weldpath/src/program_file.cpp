@@ -1,4 +1,4 @@
-// TomlReader (firmware/src/toml_reader.hpp) is the start-up files' reader: the same checks and
+// TomlReader (arcsym/cell/toml_reader.hpp) is the start-up files' reader: the same checks and
 // messages for a program as for weldctl.toml and the cell file. toml++ in its no-exceptions
 // mode, as there.
 #include "program_file.hpp"
@@ -14,13 +14,13 @@
 
 #include "arcsym/kinematics/angles.hpp"
 
+#include "arcsym/cell/toml_reader.hpp"
 #include "path_interpolation.hpp"
-#include "toml_reader.hpp"
 
 namespace weldpath {
 
 using arcsym::Vec3;
-using arcsym::firmware::detail::TomlReader;
+using arcsym::cell::detail::TomlReader;
 
 namespace {
 
@@ -170,7 +170,7 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
     r.text(&t, sec, "file", file);
     if (file.empty()) return r.fail(&t, sec + ": a seam of type 'points' needs file = \"...\"");
     try {
-      s.points = seam_from_file(arcsym::firmware::detail::join_path(dir, file));
+      s.points = seam_from_file(arcsym::cell::detail::join_path(dir, file));
     } catch (const std::runtime_error& e) {
       return r.fail(t.get("file"), e.what());
     }
@@ -288,11 +288,11 @@ bool is_program_file(const std::string& path) {
 
 WeldProgram read_program_file(const std::string& file) {
   std::string text;
-  if (!arcsym::firmware::detail::read_text_file(file, text))
+  if (!arcsym::cell::detail::read_text_file(file, text))
     throw std::runtime_error(file + ": cannot open");
   toml::parse_result parsed;
   std::string error;
-  if (!arcsym::firmware::detail::parse_toml_text(text, file, parsed, error))
+  if (!arcsym::cell::detail::parse_toml_text(text, file, parsed, error))
     throw std::runtime_error(error);
   const toml::table& root = parsed.table();
   TomlReader r(root, file);
@@ -312,7 +312,7 @@ WeldProgram read_program_file(const std::string& file) {
   const toml::array* list = seams ? seams->as_array() : nullptr;
   if (!r.failed() && (!list || list->empty()))
     r.fail(seams, "a program needs at least one [[seam]]");
-  const std::string dir = arcsym::firmware::detail::dir_of(file);
+  const std::string dir = arcsym::cell::detail::dir_of(file);
   for (std::size_t i = 0; list && i < list->size() && !r.failed(); ++i) {
     const toml::table* t = (*list)[i].as_table();
     if (!t) {

@@ -7,8 +7,7 @@
 
 namespace weldpath {
 
-PlanContext plan_context(const arcsym::firmware::Cell& cell, const arcsym::Pose& placement,
-                         double dt) {
+PlanContext plan_context(const arcsym::cell::Cell& cell, const arcsym::Pose& placement, double dt) {
   PlanContext p;
   p.model = cell.model;
   p.placement = placement;

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "arcsym/cell/cell.hpp"
 #include "arcsym/firmware/arc_segment.hpp"
-#include "arcsym/firmware/cell.hpp"
 #include "program_plan.hpp"
 
 namespace weldpath {
@@ -22,8 +22,7 @@ struct LoadedProgram {
 /// The plan's context: the cell (robot, home, the drives' ratings the air moves keep to a
 /// fraction of), where the part is, the cycle. What check, simulate and send all plan with, so
 /// the three give the same samples for the same cell, placement and cycle.
-PlanContext plan_context(const arcsym::firmware::Cell& cell, const arcsym::Pose& placement,
-                         double dt);
+PlanContext plan_context(const arcsym::cell::Cell& cell, const arcsym::Pose& placement, double dt);
 
 /// Throws std::runtime_error "FILE:LINE: reason".
 LoadedProgram load_program(const std::string& file, const PlanContext& context);

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "arcsym/cell/cell_configs.hpp"
 #include "arcsym/firmware/path_validator.hpp"
 
 namespace weldpath {
@@ -10,7 +11,8 @@ std::unique_ptr<WeldPath> sampled_prediction_path(const std::vector<PathPoint>& 
                                                   const std::string& name, SimulationOptions& o) {
   if (samples.empty()) throw std::runtime_error(name + ": no samples");
   arcsym::firmware::WeldctlConfig wc;
-  wc.controller = o.controller;
+  wc.cell.model = o.controller.model;
+  wc.controller = arcsym::cell::controller_settings(o.controller);
   wc.placement = o.placement;
   const arcsym::firmware::PathValidator validator(wc);
   const arcsym::firmware::FirstFrame first =

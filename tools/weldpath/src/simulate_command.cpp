@@ -15,6 +15,7 @@
 
 #include "arcsym/kinematics/angles.hpp"
 
+#include "arcsym/cell/cell_configs.hpp"
 #include "cell_option.hpp"
 #include "cli_values.hpp"
 #include "path_files.hpp"
@@ -34,7 +35,7 @@ namespace {
 
 /// The path to simulate: the built-in pipe-bride, or a program or a path file, started as
 /// weldctl starts it (sampled_prediction_path; o.seed may move).
-std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::firmware::Cell& cell,
+std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::cell::Cell& cell,
                                     SimulationOptions& o, std::optional<LoadedProgram>& program) {
   const std::string& name = a.path;
   const double dt = a.cycle_ms * 1e-3;
@@ -120,9 +121,9 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
 }
 
 int run_simulate(const SimulateArgs& a) {
-  const arcsym::firmware::Cell cell = load_cell(a.cell);
+  const arcsym::cell::Cell cell = load_cell(a.cell);
   SimulationOptions o;
-  arcsym::firmware::apply_cell(cell, o.controller);
+  arcsym::cell::apply_cell(cell, o.controller);
   o.controller.strategy = parse_strategy(a.strategy);
   o.controller.dt = a.cycle_ms * 1e-3;
   o.controller.k_null = a.k_null;

@@ -8,7 +8,8 @@
 
 #include <string>
 
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/cell.hpp"
+#include "arcsym/cell/urdf_reader.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
 
 namespace arcsym::firmware {
@@ -20,15 +21,14 @@ struct ConfigResult {
   WeldctlConfig config;  ///< the configuration (when ok)
 };
 
-/// The cell's robot and drives as weldctl uses them unless weldctl.toml says otherwise: the
-/// controller's model, node ids, encoders, drive setup, the supervisor's speed bounds (the drive
-/// ratings) and the home pose.
-void apply_cell(const Cell& cell, WeldctlConfig& c);
+/// The cell weldctl runs, and the supervisor's speed bounds set to its drive ratings (which
+/// weldctl.toml's [supervision] may lower, never raise).
+void apply_cell(const cell::Cell& cell, WeldctlConfig& c);
 
 /// `urdf` reads a cell that names a URDF ([cell] file = ...); the static target programs pass none.
-ConfigResult load_config_file(const std::string& path, UrdfReader urdf = nullptr);
+ConfigResult load_config_file(const std::string& path, cell::UrdfReader urdf = nullptr);
 /// Relative paths in the text ([cell] file) are taken from the directory of `source_name`.
 ConfigResult parse_config(const std::string& text, const std::string& source_name,
-                          UrdfReader urdf = nullptr);
+                          cell::UrdfReader urdf = nullptr);
 
 }  // namespace arcsym::firmware

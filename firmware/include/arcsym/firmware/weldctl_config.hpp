@@ -9,10 +9,9 @@
 #include <cstdint>
 #include <string>
 
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/cell.hpp"
+#include "arcsym/cell/cell_configs.hpp"
 #include "arcsym/firmware/protocol_auth.hpp"
-#include "arcsym/hal/canopen/drive_setup.hpp"
-#include "arcsym/hal/joint_encoder.hpp"
 #include "arcsym/kinematics/controller.hpp"
 
 namespace arcsym::firmware {
@@ -29,17 +28,11 @@ struct SupervisionLimits {
   double max_axis_jump_rad = 0.05;        ///< intake: largest tool-axis step between samples
 };
 
-/// The drive bus weldctl brings up.
+/// The drive bus weldctl brings up: its interface and timing ([bus] in weldctl.toml). The drives
+/// on it (node ids, encoders, PDO layout) are the cell's.
 struct BusSettings {
+  cell::BusTiming timing;           ///< bit rate and heartbeats
   std::string interface = "vcan0";  ///< CAN interface; "sim" runs the in-process drives
-  /// CANopen node id of each axis's drive
-  std::array<std::uint8_t, 6> node_ids = {1, 2, 3, 4, 5, 6};
-  /// encoder scaling of each axis
-  std::array<hal::JointEncoder, 6> encoders = hal::puma560_encoders();
-  std::array<hal::canopen::DriveSetup, 6> drives{};  ///< what bring-up writes (the cell's)
-  std::uint32_t bitrate = 1'000'000;        ///< of the real bus this stands for (vcan has none)
-  std::uint16_t heartbeat_ms = 20;          ///< drive producer heartbeat
-  std::uint16_t heartbeat_timeout_ms = 60;  ///< silence after which a drive is declared lost [ms]
 };
 
 /// The welding power source on the bus ([power_source] in weldctl.toml) and the timing of the
@@ -70,10 +63,12 @@ struct IntakeLimits {
 /// weldctl's whole configuration (weldctl.toml over the cell). Read once at start-up (its strings
 /// allocate); the cycle reads only its numbers.
 struct WeldctlConfig {
-  Cell cell = puma560_cell();     ///< the robot, torch and drives; the fields below start from it
-  ControllerConfig controller;    ///< model, limits, strategy, gains, dt (= cycle period)
-  SupervisionLimits supervision;  ///< the supervisor's bounds
-  BusSettings bus;                ///< the drive bus
+  /// the robot (chain, torch, limits, theta_R, home) and its drives; [home] in weldctl.toml moves
+  /// its home, which is where a sim bus starts
+  cell::Cell cell = cell::puma560_cell();
+  cell::ControllerSettings controller;       ///< strategy, gains, dt (= cycle period)
+  SupervisionLimits supervision;             ///< the supervisor's bounds
+  BusSettings bus;                           ///< the drive bus
   PowerSourceSettings power_source;          ///< the arc's power source and timing
   std::string listen_address = "127.0.0.1";  ///< address the path intake listens on
   std::uint16_t listen_port = 5555;          ///< TCP port of the path intake
@@ -83,9 +78,13 @@ struct WeldctlConfig {
   int cpu = 0;                     ///< CPU the cycle thread is pinned to (-1: no pinning)
   int priority = 80;               ///< SCHED_FIFO priority asked for
   Pose placement;                  ///< part frame in the robot base frame
-  Vec6 home = (Vec6() << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0.0,
-               1.0471975511965976, 0.0)
-                  .finished();  ///< where a sim bus starts
 };
+
+/// The cell's configurations as this weldctl.toml uses them (cell::derive_configs with its
+/// controller settings, bus timing and kind, and power source). Reads c; allocates nothing.
+cell::CellConfigs cell_configs(const WeldctlConfig& c);
+
+/// The core controller's configuration: the cell's robot with weldctl.toml's strategy and gains.
+ControllerConfig controller_config(const WeldctlConfig& c);
 
 }  // namespace arcsym::firmware

@@ -43,7 +43,7 @@ class IntakeAuthTest : public testing::IntakeOnLoopback {
  protected:
   void configure(WeldctlConfig& c) override { c.intake_key = key; }
   void before_listen() override {
-    cycle = std::make_unique<FakeCycle>(ring, mailbox, board, config.home);
+    cycle = std::make_unique<FakeCycle>(ring, mailbox, board, config.cell.home);
   }
 
   /// Connected, authenticated and past HELLO.

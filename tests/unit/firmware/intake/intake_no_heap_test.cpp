@@ -30,7 +30,7 @@ TEST(IntakeNoHeap, AWholeSessionAllocatesNothingOnTheServerThread) {
   WeldPathRing ring;
   CommandMailbox mailbox;
   StatusBoard board;
-  testing::FakeCycle cycle(ring, mailbox, board, config.home);
+  testing::FakeCycle cycle(ring, mailbox, board, config.cell.home);
   auto server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
   char err[160];
   ASSERT_TRUE(server->listen(err, sizeof err)) << err;
@@ -116,7 +116,7 @@ TEST(IntakeNoHeap, AnAuthenticatedSessionAndItsRefusalsAllocateNothing) {
   WeldPathRing ring;
   CommandMailbox mailbox;
   StatusBoard board;
-  testing::FakeCycle cycle(ring, mailbox, board, config.home);
+  testing::FakeCycle cycle(ring, mailbox, board, config.cell.home);
   auto server = std::make_unique<IntakeServer>(config, ring, mailbox, board);
   char err[160];
   ASSERT_TRUE(server->listen(err, sizeof err)) << err;

@@ -48,7 +48,7 @@ class IntakeOnLoopback : public ::testing::Test {
   /// What the cycle would publish in state `s`, the joints at home.
   ControllerStatus status_at_home(ControllerState s) const {
     ControllerStatus st;
-    for (int j = 0; j < 6; ++j) st.theta[static_cast<std::size_t>(j)] = config.home(j);
+    for (int j = 0; j < 6; ++j) st.theta[static_cast<std::size_t>(j)] = config.cell.home(j);
     st.state = s;
     return st;
   }

@@ -32,7 +32,7 @@ class IntakeServerTest : public testing::IntakeOnLoopback {
 
   void configure(WeldctlConfig& c) override { c.controller.strategy = strategy(); }
   void before_listen() override {
-    cycle = std::make_unique<FakeCycle>(ring, mailbox, board, config.home);
+    cycle = std::make_unique<FakeCycle>(ring, mailbox, board, config.cell.home);
   }
 
   /// Past HELLO, whose answer names the cycle and the ring's capacity.

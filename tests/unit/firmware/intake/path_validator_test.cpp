@@ -16,7 +16,7 @@ namespace {
 
 Vec7 home() {
   Vec7 h;
-  h.head<6>() = WeldctlConfig{}.home;
+  h.head<6>() = WeldctlConfig{}.cell.home;
   h(6) = 0.0;
   return h;
 }
@@ -59,7 +59,7 @@ TEST(PathValidator, PipeBrideAtTheRealCycleIsAcceptedAndMatchesTheCore) {
   RingSample rs;
   const int n = 70000;
   Vec7 theta = Vec7::Zero();
-  const Controller core = make_controller(cfg.controller);
+  const Controller core = make_controller(controller_config(cfg));
   for (int k = 0; k < n; ++k) {
     ASSERT_TRUE(v.push_complete(pipe_bride_sample(pb, k * 0.004), rs)) << v.reason();
     ASSERT_EQ(rs.index, static_cast<std::uint32_t>(k));

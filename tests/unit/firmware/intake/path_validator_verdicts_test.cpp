@@ -17,7 +17,7 @@ namespace {
 
 Vec7 home() {
   Vec7 h = Vec7::Zero();
-  h.head<6>() = WeldctlConfig{}.home;
+  h.head<6>() = WeldctlConfig{}.cell.home;
   return h;
 }
 
@@ -88,7 +88,7 @@ TEST(PathValidatorVerdicts, TheJointNamedOutsideTheBandIsTheOneOutsideIt) {
       << v.reason();
   ASSERT_GE(joint, 1);
   ASSERT_LE(joint, 6);
-  const JointLimits& limits = c.controller.model.limits;
+  const JointLimits& limits = c.cell.model.limits;
   EXPECT_NEAR(lo, limits.min(joint - 1) + 1.5, 5e-5) << v.reason();
   EXPECT_NEAR(hi, limits.max(joint - 1) - 1.5, 5e-5) << v.reason();
   EXPECT_TRUE(angle < lo || angle > hi) << v.reason();
@@ -135,7 +135,7 @@ TEST(PathValidatorVerdicts, TheSixJointStartSeedReachesTheFirstSamplesTipAndAxis
   first.q = c.placement.R.transpose() * base.R.col(2);
   const PathValidator v(c);
   const FirstFrame f = v.first_frame(home(), first);
-  const Pose at = forward_kinematics(c.controller.model.chain, f.seed);
+  const Pose at = forward_kinematics(c.cell.model.chain, f.seed);
   EXPECT_LT((at.p - base.p).norm(), 1e-9) << at.p.transpose() << " vs " << base.p.transpose();
   EXPECT_LT((at.R.col(2) - base.R.col(2)).norm(), 1e-9);
 }
@@ -152,7 +152,7 @@ TEST(PathValidatorVerdicts, AJointLimitVerdictNamesAJointOutsideItsBand) {
   for (int j = 0; j < 6; ++j) {
     WeldctlConfig c = slow_config();
     const double margin = c.supervision.limit_margin_rad;
-    c.controller.model.limits.min(j) += closest(j) - margin + 1e-3;
+    c.cell.model.limits.min(j) += closest(j) - margin + 1e-3;
     PathValidator v(c);
     v.begin(home());
     push_pipe_bride(v, 200);
@@ -169,8 +169,8 @@ TEST(PathValidatorVerdicts, AJointLimitVerdictNamesAJointOutsideItsBand) {
     ASSERT_GE(joint, 1);
     ASSERT_LE(joint, 6);
     EXPECT_TRUE(angle < lo || angle > hi) << v.reason();
-    EXPECT_NEAR(lo, c.controller.model.limits.min(joint - 1) + margin, 5e-5) << v.reason();
-    EXPECT_NEAR(hi, c.controller.model.limits.max(joint - 1) - margin, 5e-5) << v.reason();
+    EXPECT_NEAR(lo, c.cell.model.limits.min(joint - 1) + margin, 5e-5) << v.reason();
+    EXPECT_NEAR(hi, c.cell.model.limits.max(joint - 1) - margin, 5e-5) << v.reason();
   }
   EXPECT_GT(verdicts, 0) << "no joint's closest approach was to its lower limit";
 }

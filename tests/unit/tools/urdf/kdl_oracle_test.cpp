@@ -19,7 +19,7 @@
 #include <random>
 #include <vector>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
 #include "arcsym/kinematics/robot_model.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
@@ -114,7 +114,7 @@ void report(const std::string& what, const Errors& e) {
 void check_urdf(const std::string& name, const std::string& base, const std::string& tip,
                 const Pose& tool, std::uint64_t seed) {
   const std::string file = name.find('/') == std::string::npos ? test::cell_file(name) : name;
-  firmware::UrdfChain c;
+  cell::UrdfChain c;
   std::string error;
   ASSERT_TRUE(urdf::read_urdf_chain(file, base, tip, c, error)) << error;
   const Chain ours = augmented_joint_chain(c.joints, c.flange, tool);
@@ -142,7 +142,7 @@ TEST(KdlOracle, Puma560UrdfIsTable1) {
   // The Puma's URDF with Table 1's electrode frame (0.2 m back along F_6's z) against the core's
   // DH model of Table 1, the paper's robot, and both against KDL from the URDF.
   const RobotModel m = puma560_welding_torch();
-  firmware::UrdfChain c;
+  cell::UrdfChain c;
   std::string error;
   const std::string file = test::cell_file("puma560.urdf");
   ASSERT_TRUE(urdf::read_urdf_chain(file, "base_link", "flange", c, error)) << error;
@@ -180,10 +180,10 @@ TEST(KdlOracle, ShippedUrdfCellsAgreeWithKdl) {
   int checked = 0;
   std::uint64_t seed = 10;
   for (const std::filesystem::path& file : files) {
-    const firmware::CellResult r = firmware::load_cell_file(file.string(), urdf::read_urdf_chain);
+    const cell::CellResult r = cell::load_cell_file(file.string(), urdf::read_urdf_chain);
     ASSERT_TRUE(r.ok) << r.error;
-    if (r.cell.source != firmware::ChainSource::urdf) continue;
-    const firmware::Cell& c = r.cell;
+    if (r.cell.source != cell::ChainSource::urdf) continue;
+    const cell::Cell& c = r.cell;
     report(file.filename().string() + " (cell)",
            against_kdl(c.model.chain,
                        kdl_augmented_chain(c.urdf, c.base_link, c.tip_link, c.model.tool), seed++));

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/kinematics/angles.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
@@ -20,7 +20,7 @@ namespace {
 
 /// The flange (tip link) of a shipped URDF at joint values theta.
 Pose flange_at(const std::string& urdf_file, const Vec6& theta) {
-  firmware::UrdfChain c;
+  cell::UrdfChain c;
   std::string error;
   EXPECT_TRUE(urdf::read_urdf_chain(test::cell_file(urdf_file), "base_link", "tool0", c, error))
       << error;
@@ -52,10 +52,10 @@ class ShippedCell : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedCell, LoadsWithTheGenericTorchTheUrdfsSpeedsAndAGoodHome) {
   const std::string file = test::cell_file(GetParam());
-  const firmware::CellResult r = firmware::load_cell_file(file, urdf::read_urdf_chain);
+  const cell::CellResult r = cell::load_cell_file(file, urdf::read_urdf_chain);
   ASSERT_TRUE(r.ok) << r.error;
-  const firmware::Cell& c = r.cell;
-  EXPECT_EQ(c.source, firmware::ChainSource::urdf);
+  const cell::Cell& c = r.cell;
+  EXPECT_EQ(c.source, cell::ChainSource::urdf);
 
   // The torch: 0.16 m neck bent 22 deg about the flange's x, after a 0.25 m body along its z.
   const Mat3 bend = Eigen::AngleAxisd(22 * kRadPerDeg, Vec3::UnitX()).toRotationMatrix();
@@ -63,7 +63,7 @@ TEST_P(ShippedCell, LoadsWithTheGenericTorchTheUrdfsSpeedsAndAGoodHome) {
   EXPECT_LT((c.model.tool.p - (Vec3(0, 0, 0.25) + 0.16 * bend.col(2))).norm(), 1e-15);
 
   // The drives may do what the maker's URDF says the joints do, no more and no less.
-  firmware::UrdfChain u;
+  cell::UrdfChain u;
   std::string error;
   ASSERT_TRUE(urdf::read_urdf_chain(c.urdf, c.base_link, c.tip_link, u, error)) << error;
   for (int i = 0; i < 6; ++i) {

@@ -11,7 +11,7 @@
 namespace arcsym {
 namespace {
 
-using firmware::UrdfChain;
+using cell::UrdfChain;
 using test::urdf_data;
 
 /// An <origin>, computed here rather than by urdfdom: translation xyz, then

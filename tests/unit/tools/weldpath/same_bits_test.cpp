@@ -63,8 +63,8 @@ struct Runs {
 
   SimulationResult predict(const arcsym::Vec7& seed) const {
     SimulationOptions o;  // weldpath simulate --strategy mean --mean-iterations 0 ...
-    o.controller = cfg.controller;
-    o.theta_bar = cfg.controller.theta_bar;
+    o.controller = controller_config(cfg);
+    o.theta_bar = o.controller.theta_bar;
     o.mean_max_iterations = 0;
     o.placement = cfg.placement;
     o.seed = seed;
@@ -134,8 +134,8 @@ TEST_P(SameBitsFiveDof, APathFileIsPredictedBitForBit) {
   const std::vector<arcsym::Vec7> executed = fw::testing::firmware_run(cfg, p);
   // weldpath simulate on the same samples, seeded as weldctl reads the drives.
   SimulationOptions o;
-  o.controller = cfg.controller;
-  o.theta_bar = cfg.controller.theta_bar;
+  o.controller = controller_config(cfg);
+  o.theta_bar = o.controller.theta_bar;
   o.mean_max_iterations = 0;
   o.placement = cfg.placement;
   o.seed = as_read_from_drives(cfg.cell, home_seed(cfg.cell));
@@ -190,8 +190,8 @@ void expect_closed_file_predicted(arcsym::Strategy strategy) {
   const std::vector<arcsym::Vec7> executed = fw::testing::firmware_run(cfg, p);
   ASSERT_EQ(executed.size(), samples.size());
   SimulationOptions o;
-  o.controller = cfg.controller;
-  o.theta_bar = cfg.controller.theta_bar;
+  o.controller = controller_config(cfg);
+  o.theta_bar = o.controller.theta_bar;
   o.mean_max_iterations = 0;
   o.placement = cfg.placement;
   o.seed = as_read_from_drives(cfg.cell, home_seed(cfg.cell));

@@ -31,7 +31,7 @@ class SendTest : public ::testing::Test {
     config.controller.dt = 0.04;  // coarse: short dry runs
     config.listen_port = 0;
     configure(config);
-    cycle = std::make_unique<fw::testing::FakeCycle>(ring, mailbox, board, config.home);
+    cycle = std::make_unique<fw::testing::FakeCycle>(ring, mailbox, board, config.cell.home);
     server = std::make_unique<fw::IntakeServer>(config, ring, mailbox, board);
     char err[160];
     ASSERT_TRUE(server->listen(err, sizeof err)) << err;

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/cell.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
 #include "puma_drives/drive_node.hpp"
 #include "puma_drives/power_source_node.hpp"
@@ -46,7 +46,7 @@ std::string power_source_problem(const EmulatorConfig& cfg);
 
 // The drives a cell describes: node ids, encoders, speed limits, drive setup (PDO layout,
 // position limits, quick stop, identity), resting at the cell's home pose.
-void apply_cell(const arcsym::firmware::Cell& cell, EmulatorConfig& cfg);
+void apply_cell(const arcsym::cell::Cell& cell, EmulatorConfig& cfg);
 
 // Per-axis limits in counts from the joint-side configuration.
 AxisLimits axis_limits(const EmulatorConfig& cfg, std::size_t axis);

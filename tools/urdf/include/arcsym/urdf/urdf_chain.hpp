@@ -1,11 +1,11 @@
 // The robot chain of a URDF file, read with urdfdom: the joints from base_link down to tip_link,
-// in the form the cell needs (firmware::UrdfChain). Host-only: urdfdom ships only shared
+// in the form the cell needs (cell::UrdfChain). Host-only: urdfdom ships only shared
 // libraries, so the static target programs never link this; they are given no UrdfReader.
 #pragma once
 
 #include <string>
 
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/urdf_reader.hpp"
 
 namespace arcsym::urdf {
 
@@ -22,8 +22,8 @@ namespace arcsym::urdf {
 /// range (lower >= upper), and fewer or more than six moving joints. Meshes, inertials,
 /// <transmission>, <ros2_control>, <gazebo> and other tags are ignored.
 ///
-/// The signature is firmware::UrdfReader's, so the cell reader can be handed this function.
+/// The signature is cell::UrdfReader's, so the cell reader can be handed this function.
 bool read_urdf_chain(const std::string& path, const std::string& base_link,
-                     const std::string& tip_link, firmware::UrdfChain& out, std::string& error);
+                     const std::string& tip_link, cell::UrdfChain& out, std::string& error);
 
 }  // namespace arcsym::urdf

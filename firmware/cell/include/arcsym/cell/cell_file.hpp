@@ -9,9 +9,10 @@
 
 #include <string>
 
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/cell.hpp"
+#include "arcsym/cell/urdf_reader.hpp"
 
-namespace arcsym::firmware {
+namespace arcsym::cell {
 
 /// A cell file read: the cell, or why it could not be read.
 struct CellResult {
@@ -34,4 +35,4 @@ CellResult parse_cell(const std::string& text, const std::string& source_name,
 /// programs without a URDF reader (the target's) read exactly the robot the host resolved.
 std::string resolved_cell_text(const Cell& cell);
 
-}  // namespace arcsym::firmware
+}  // namespace arcsym::cell

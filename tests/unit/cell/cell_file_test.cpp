@@ -10,10 +10,10 @@
 #include <regex>
 #include <sstream>
 
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
 
-namespace arcsym::firmware {
+namespace arcsym::cell {
 namespace {
 
 #ifndef ARCSYM_SOURCE_DIR
@@ -257,4 +257,4 @@ TEST(CellFile, ModifiedDhRowsDescribeTheSameArm) {
 }
 
 }  // namespace
-}  // namespace arcsym::firmware
+}  // namespace arcsym::cell

@@ -1,14 +1,10 @@
-#include "arcsym/firmware/cell.hpp"
+#include "arcsym/cell/cell.hpp"
 
 #include <numbers>
 
-namespace arcsym::firmware {
+#include "arcsym/cell/cell_configs.hpp"
 
-void apply_cell(const Cell& cell, ControllerConfig& c) {
-  c.model = cell.model;
-  c.allowable_deviation = half_ranges(cell.model.limits);
-  c.theta_bar = cell.model.theta_R;
-}
+namespace arcsym::cell {
 
 Cell puma560_cell() {
   Cell c;
@@ -30,12 +26,12 @@ Cell puma560_cell() {
     d.encoder = encoders[static_cast<std::size_t>(i)];
     d.max_velocity = vmax[i];
     d.max_acceleration = amax[i];
-    const auto lo = hal::joint_to_counts(d.encoder, c.model.limits.min(i));
-    const auto hi = hal::joint_to_counts(d.encoder, c.model.limits.max(i));
-    d.setup.min_position_counts = std::min(lo.counts, hi.counts);
-    d.setup.max_position_counts = std::max(lo.counts, hi.counts);
+    const CountLimits counts =
+        joint_limit_counts(d.encoder, c.model.limits.min(i), c.model.limits.max(i));
+    d.setup.min_position_counts = counts.min_counts;
+    d.setup.max_position_counts = counts.max_counts;
   }
   return c;
 }
 
-}  // namespace arcsym::firmware
+}  // namespace arcsym::cell

@@ -1,7 +1,9 @@
-// Typed reads out of a parsed TOML document for the start-up files (weldctl.toml, the cell file):
-// every value is checked for type, finiteness and range, unknown keys are errors, and the first
-// problem is kept as "FILE:LINE: reason". Private to the firmware's file readers; include after
-// toml++ with TOML_EXCEPTIONS=0.
+/// \file
+/// Typed reads out of a parsed TOML document for the project's input files (the cell file,
+/// weldctl.toml, weld programs): every value is checked for type, finiteness and range, unknown
+/// keys are errors, and the first problem is kept as "FILE:LINE: reason". toml++ is used
+/// header-only without exceptions: a target that includes this links arcsym_toml, which sets
+/// TOML_HEADER_ONLY=1 and TOML_EXCEPTIONS=0 for every file of it.
 #pragma once
 
 #include <cmath>
@@ -22,7 +24,7 @@
 #include "arcsym/kinematics/angles.hpp"
 #include "arcsym/kinematics/types.hpp"
 
-namespace arcsym::firmware::detail {
+namespace arcsym::cell::detail {
 
 /// The line of the first non-ASCII byte that toml++ would read as a token (outside comments
 /// and strings, or in the whitespace a line-ending backslash trims in a multi-line string), 0
@@ -293,4 +295,4 @@ inline std::string join_path(const std::string& dir, const std::string& file) {
   return dir.empty() || dir == "." ? file : dir + "/" + file;
 }
 
-}  // namespace arcsym::firmware::detail
+}  // namespace arcsym::cell::detail

@@ -1,4 +1,4 @@
-#include "arcsym/firmware/cell_file.hpp"
+#include "arcsym/cell/cell_file.hpp"
 
 #include <cinttypes>
 #include <cmath>
@@ -7,9 +7,10 @@
 #include <set>
 #include <sstream>
 
-#include "toml_reader.hpp"
+#include "arcsym/cell/cell_configs.hpp"
+#include "arcsym/cell/toml_reader.hpp"
 
-namespace arcsym::firmware {
+namespace arcsym::cell {
 
 namespace {
 
@@ -392,16 +393,16 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
                                     " is already the node of another drive");
     if (r.failed()) return;
     // The drive's own software limits (0x607D) are the joint limits through its encoder.
-    const auto lo = hal::joint_to_counts(d.encoder, limits.min(static_cast<int>(i)));
-    const auto hi = hal::joint_to_counts(d.encoder, limits.max(static_cast<int>(i)));
-    if (!lo.in_range || !hi.in_range) {
+    const CountLimits counts = joint_limit_counts(d.encoder, limits.min(static_cast<int>(i)),
+                                                  limits.max(static_cast<int>(i)));
+    if (!counts.in_range) {
       r.fail(t, name +
                     ": the joint limits do not fit the drive's 32-bit position range with "
                     "this encoder scaling");
       return;
     }
-    d.setup.min_position_counts = std::min(lo.counts, hi.counts);
-    d.setup.max_position_counts = std::max(lo.counts, hi.counts);
+    d.setup.min_position_counts = counts.min_counts;
+    d.setup.max_position_counts = counts.max_counts;
   }
 }
 
@@ -539,4 +540,4 @@ std::string resolved_cell_text(const Cell& c) {
   return o.str();
 }
 
-}  // namespace arcsym::firmware
+}  // namespace arcsym::cell

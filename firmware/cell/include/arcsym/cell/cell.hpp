@@ -13,10 +13,9 @@
 
 #include "arcsym/hal/canopen/drive_setup.hpp"
 #include "arcsym/hal/joint_encoder.hpp"
-#include "arcsym/kinematics/controller.hpp"
 #include "arcsym/kinematics/robot_model.hpp"
 
-namespace arcsym::firmware {
+namespace arcsym::cell {
 
 /// One axis' drive: where it is on the bus, how its counts map to the joint, what it can do.
 struct CellDrive {
@@ -32,7 +31,7 @@ enum class ChainSource : std::uint8_t { dh, modified_dh, joints, urdf };
 
 /// A welding cell as one file describes it: the robot (chain, limits, theta_R, home), the torch and
 /// the six drives. Read at start-up (it holds strings: it allocates); the cycle uses only what
-/// apply_cell() copies out of it.
+/// derive_configs() (cell_configs.hpp) makes of it.
 struct Cell {
   std::string name;         ///< the cell's name
   std::string description;  ///< one line about it
@@ -48,31 +47,9 @@ struct Cell {
   std::array<CellDrive, kRobotJoints> drives{};  ///< the six drives, joint 1 first
 };
 
-/// The six revolute joints of a URDF chain from base_link to tip_link, as the cell reader needs
-/// them: fixed joints between them folded into the next joint's origin, the fixed part after the
-/// last one into `flange`. Filled by a UrdfReader (urdfdom, on hosts only).
-struct UrdfChain {
-  std::array<ChainJoint, kRobotJoints> joints{};  ///< the six revolute joints, base first
-  Pose flange;                                    ///< joint 6's frame to tip_link
-  std::array<std::string, kRobotJoints> names;    ///< the URDF joint names
-  std::array<bool, kRobotJoints> has_limits{};    ///< false for a continuous joint
-  JointLimits limits;                             ///< lower/upper where has_limits
-  Vec6 max_velocity = Vec6::Zero();               ///< URDF `<limit velocity>`; 0 when absent
-};
-
-/// Reads the chain from base_link to tip_link of a URDF file; false and `error` ("FILE: reason",
-/// naming the joint or link) when the file cannot be read or the chain is not six revolute
-/// joints. A plain function pointer so that programs without urdfdom (the static target
-/// programs) simply pass none.
-using UrdfReader = bool (*)(const std::string& path, const std::string& base_link,
-                            const std::string& tip_link, UrdfChain& out, std::string& error);
-
-/// The controller's robot from the cell: model (chain, torch, limits, theta_R), the weights
-/// W_ii = 1 / half range^2 (the allowable deviations of eq. 6), and theta-bar = theta_R.
-void apply_cell(const Cell& cell, ControllerConfig& c);
-
 /// The paper's cell: Table 1 (Puma 560 with the generic torch), its limits, theta_R and home, and
-/// the emulated Puma drives (node ids 1-6, puma560_encoders(), the default PDO layout).
+/// the emulated Puma drives (node ids 1-6, puma560_encoders(), the default PDO layout). The one
+/// place the built-in cell's values are written (firmware/cells/puma560-torch.toml says the same).
 Cell puma560_cell();
 
-}  // namespace arcsym::firmware
+}  // namespace arcsym::cell
