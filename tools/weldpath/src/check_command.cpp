@@ -93,6 +93,9 @@ void add_check_command(CLI::App& app, CheckArgs& a) {
       ->capture_default_str();
   s->add_option("--ramp-s", a.ramp_s,
                 "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
+  s->add_flag(
+      "--retime", a.retime,
+      "a file shorter than its ramps: run it slowed down until they fit (default: refuse it)");
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -131,6 +134,7 @@ int run_check(const CheckArgs& a) {
   std::string what;
   PathTiming timing_of{dt, run.ramp_s, 0.0};
   std::optional<LoadedProgram> program;
+  std::string retimed;                    // what --retime did to a file, for the verdict
   std::unique_ptr<WeldPath> closed_path;  // one turn of it, for the turns report
   long count = 0;
   if (pipe) {
@@ -152,12 +156,14 @@ int run_check(const CheckArgs& a) {
     what = program->description;
     timing_of.ramp_s = program->program.ramp_s;
   } else {
-    const Timing timing = file_timing(a.speed, a.ramp_s);
+    const Timing timing = file_timing(a.speed, a.ramp_s, a.retime);
     LoadedPath lp = load_path_file(a.path, dt, timing);
     samples = std::move(lp.samples);
     count = static_cast<long>(samples.size());
     what = lp.description;
+    retimed = lp.retimed;
     timing_of.ramp_s = lp.ramp_s;
+    timing_of.file_s = lp.file_s;
     auto sp = make_sampled_path(samples, dt, a.path);
     if (sp->closed()) closed_path = std::move(sp);
   }
@@ -234,12 +240,14 @@ int run_check(const CheckArgs& a) {
   else
     std::printf("  turns possible: 1 pass (the path is not closed)\n");
   if (v.rejected()) {
-    std::printf("  verdict: REJECTED: %s\n", v.reason());
+    std::printf("  verdict: REJECTED: %s%s%s\n", v.reason(), retimed.empty() ? "" : "; ",
+                retimed.c_str());
     timing_of.duration_s = static_cast<double>(count) * dt;
     std::printf("  %s\n", fix_for(v, timing_of).c_str());
     return 1;
   }
-  std::printf("  verdict: OK, weldctl would accept this path\n");
+  std::printf("  verdict: OK, weldctl would accept this path%s%s\n", retimed.empty() ? "" : "; ",
+              retimed.c_str());
   return 0;
 }
 

@@ -19,6 +19,7 @@ struct CheckArgs {
   double margin = -1.0;     ///< < 0: weldctl's default supervision margin
   double speed = 0.01;      ///< APT-CL travel speed [m/s]
   double ramp_s = -1.0;     ///< < 0: 0 for the pipe-bride (the paper's run), 0.5 s for files
+  bool retime = false;      ///< files: slow a path shorter than its ramps down (else refuse it)
   double period_s = 280.0;  ///< pipe-bride: one turn [s]
   int turns = 1;            ///< pipe-bride: turns in the run
   int max_turns = 3;        ///< closed paths: turns tried for "turns possible"

@@ -36,10 +36,14 @@ std::string fix_for(const fw::PathValidator& v, const PathTiming& timing) {
       if (!figure_and_limit(v.reason(), "rad/s^2", figure, limit)) break;
       if (in_ramp) {
         // A cosine ramp's acceleration falls as 1/ramp.
-        const double longer = std::ceil(std::max(r, 0.5) * figure / limit * 1.25 * 10.0) / 10.0;
-        std::snprintf(text, sizeof text,
-                      "fix: a longer ramp at t = %.3f s, e.g. --ramp-s %.1f (now %g s)", t,
-                      std::max(longer, r + 0.1), r);
+        const double longer =
+            std::max(std::ceil(std::max(r, 0.5) * figure / limit * 1.25 * 10.0) / 10.0, r + 0.1);
+        const int n = std::snprintf(
+            text, sizeof text, "fix: a longer ramp at t = %.3f s, e.g. --ramp-s %.1f (now %g s)", t,
+            longer, r);
+        if (timing.file_s >= 0.0 && longer > timing.file_s && n > 0)
+          std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n),
+                        " with --retime: the path lasts only %.3g s", timing.file_s);
       } else {
         // Accelerations along a path grow with the square of the speed.
         std::snprintf(text, sizeof text,

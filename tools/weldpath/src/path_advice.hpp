@@ -13,6 +13,9 @@ struct PathTiming {
   double dt = 0.004;        ///< cycle [s]
   double ramp_s = 0.0;      ///< ramps at both ends [s]
   double duration_s = 0.0;  ///< of the run [s]
+  /// A path file's own duration, ramps not included [s]; < 0: not a file. A longer ramp than
+  /// this needs --retime (load_path_file refuses it otherwise), and the advice says so.
+  double file_s = -1.0;
 };
 
 /// One line "fix: ..." for a rejected path ("" when the validator did not reject).

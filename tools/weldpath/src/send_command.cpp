@@ -221,6 +221,9 @@ void add_send_command(CLI::App& app, SendArgs& a) {
       ->capture_default_str();
   s->add_option("--ramp-s", a.ramp_s,
                 "speed ramps at start and end [s] (default: pipe-bride 0, files 0.5)");
+  s->add_flag(
+      "--retime", a.retime,
+      "a file shorter than its ramps: run it slowed down until they fit (default: refuse it)");
   s->add_option("--speed", a.speed, "APT-CL travel speed [m/s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -270,11 +273,12 @@ int run_send(const SendArgs& a) {
                    lp.plan.samples.size(), hello.cycle_s * 1e3);
     running = stream_samples(c, s, lp.plan.samples, hello.cycle_s, token, arc_segments(lp.plan));
   } else {
-    const Timing timing = file_timing(a.speed, a.ramp_s);
+    const Timing timing = file_timing(a.speed, a.ramp_s, a.retime);
     const LoadedPath lp = load_path_file(a.path, hello.cycle_s, timing);
     if (!a.quiet)
-      std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),
-                   lp.samples.size(), hello.cycle_s * 1e3);
+      std::fprintf(stderr, "%s: %zu samples at %.4g ms%s%s\n", lp.description.c_str(),
+                   lp.samples.size(), hello.cycle_s * 1e3, lp.retimed.empty() ? "" : "; ",
+                   lp.retimed.c_str());
     running = stream_samples(c, s, lp.samples, hello.cycle_s, token);
   }
   if (!running && !s.ended) {

@@ -16,6 +16,7 @@ struct SendArgs {
   double period_s = 280.0;          ///< pipe-bride: one turn [s]
   int turns = 1;
   double ramp_s = -1.0;  ///< < 0: pipe-bride 0, files 0.5 s
+  bool retime = false;   ///< files: slow a path shorter than its ramps down (else refuse it)
   double speed = 0.01;   ///< APT-CL travel speed [m/s]
   int telemetry_ms = 100;
   bool quiet = false;

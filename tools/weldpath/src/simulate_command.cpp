@@ -48,7 +48,8 @@ std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::firmwar
   if (name == "pipe-bride" && a.ramp_s > 0.0) return make_pipe_bride_run({pb, a.turns, a.ramp_s});
   if (name == "pipe-bride") return make_pipe_bride(pb);
   // A file, loaded, timed and checked as `weldpath check` and `send` do it.
-  const LoadedPath lp = load_path_file(name, dt, file_timing(a.speed, a.ramp_s));
+  const LoadedPath lp = load_path_file(name, dt, file_timing(a.speed, a.ramp_s, a.retime));
+  if (!lp.retimed.empty() && !a.quiet) std::printf("%s: %s\n", name.c_str(), lp.retimed.c_str());
   return sampled_prediction_path(lp.samples, dt, name, o);
 }
 
@@ -84,6 +85,9 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
                 "files: speed ramps at start and end (default 0.5 s; 0: none)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+  s->add_flag(
+      "--retime", a.retime,
+      "a file shorter than its ramps: run it slowed down until they fit (default: refuse it)");
   s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();

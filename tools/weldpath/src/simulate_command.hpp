@@ -16,6 +16,7 @@ struct SimulateArgs {
   double period_s = 280.0;  ///< pipe-bride: duration of one turn
   double ramp_s = -1.0;     ///< pipe-bride: > 0 runs all turns as one pass from rest to rest;
                             ///< files: the ramps (< 0: 0.5 s)
+  bool retime = false;      ///< files: slow a path shorter than its ramps down (else refuse it)
   double cycle_ms = 4.0;
   std::string out;
   std::string placement;

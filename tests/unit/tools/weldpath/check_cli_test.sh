@@ -54,6 +54,18 @@ sed 's/^GOTO\/100.0,600.0,-590.0/GOTO\/100000.0,600.0,-590.0/' "$dir/seam.apt" >
 expect 1 "metres.apt: the path would run 9991 s; one path may run at most 3600 s" -- \
   "$weldpath" check "$dir/metres.apt"
 
+# 47 mm in 25 ms: shorter than the default 0.5 s ramps, refused saying why and what retimes it;
+# with --retime accepted, and the verdict says it was retimed.
+printf 't,px,py,pz,qx,qy,qz\n0,0.1,0.6,-0.59,-1,0,-1\n0.025,0.1,0.647,-0.59,-1,0,-1\n' > "$dir/short.csv"
+expect 1 "short.csv: the path lasts 0.025 s by its time column, shorter than its ramps.*--retime" -- \
+  "$weldpath" check "$dir/short.csv"
+expect 0 "verdict: OK, weldctl would accept this path; retimed (--retime): the path's 0.025 s run over 1 s" -- \
+  "$weldpath" check "$dir/short.csv" --retime
+# Its own timing (1.9 m/s from rest in 12 ms) is more than the joints take; the fix's longer
+# ramp does not fit in the path, and the fix says what does.
+expect 1 "fix: a longer ramp .* with --retime: the path lasts only 0.025 s" -- \
+  "$weldpath" check "$dir/short.csv" --ramp-s 0.025
+
 printf 't,px,py,pz,qx,qy,qz\n0,0.1,0.6,-0.59,-1,0,-1\n1,0.1,0.61,-0.59,-1,0,-1\n2,0.1,0.62,oops,-1,0,-1\n' > "$dir/bad.csv"
 expect 1 "bad.csv:4: 'oops' is not a finite number" -- "$weldpath" check "$dir/bad.csv"
 printf 'GOTO/1,2\n' > "$dir/bad.apt"

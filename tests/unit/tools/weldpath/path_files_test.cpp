@@ -63,6 +63,65 @@ TEST(CsvPath, RampSZeroKeepsTheFilesTiming) {
   EXPECT_EQ(s.back().p, arcsym::Vec3(0.011, 0, 0));
 }
 
+// 47 mm in 25 ms: the 0.5 s ramps would run it over 1 s, slowed to 5 % throughout.
+const char* const kShortCsv =
+    "t,px,py,pz,qx,qy,qz\n0,0.1,0.6,-0.59,-1,0,-1\n0.0125,0.1,0.6235,-0.59,-1,0,-1\n"
+    "0.025,0.1,0.647,-0.59,-1,0,-1\n";
+
+TEST(CsvPath, AFileShorterThanItsRampsIsRefusedSayingWhatWouldFit) {
+  const std::string f = write("short.csv", kShortCsv);
+  const std::string e = error_of([&] { load_path_file(f, 0.004, file_timing(0.01, -1.0, false)); });
+  EXPECT_NE(e.find("short.csv: the path lasts 0.025 s by its time column, shorter than its ramps"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("a 0.5 s ramp from rest and one to rest take 0.5 s"), std::string::npos) << e;
+  EXPECT_NE(e.find("stretch this one to 1 s"), std::string::npos) << e;
+  EXPECT_NE(e.find("--ramp-s 0.025 or less"), std::string::npos) << e;
+  EXPECT_NE(e.find("--retime to run it slowed down to 1 s"), std::string::npos) << e;
+  // Ramps that fit keep the file's timing: exactly as long as the path, and none.
+  Timing fits;
+  fits.ramp_s = 0.025;
+  const LoadedPath lp = load_path_file(f, 0.001, fits);
+  EXPECT_NEAR(lp.duration_s, 0.05, 1e-12);
+  EXPECT_TRUE(lp.retimed.empty());
+  fits.ramp_s = 0.0;
+  EXPECT_NEAR(load_path_file(f, 0.001, fits).duration_s, 0.025, 1e-12);
+  // Just longer than the path: refused (the bound is the path's duration, not twice it).
+  fits.ramp_s = 0.026;
+  EXPECT_NE(error_of([&] { load_path_file(f, 0.001, fits); }).find("shorter than its ramps"),
+            std::string::npos);
+}
+
+TEST(CsvPath, RetimeRunsAShortFileSlowedDownAndSaysSo) {
+  const std::string f = write("short.csv", kShortCsv);
+  const LoadedPath lp = load_path_file(f, 0.004, file_timing(0.01, -1.0, true));
+  EXPECT_NEAR(lp.duration_s, 1.0, 1e-12);
+  ASSERT_EQ(lp.samples.size(), 251u);
+  EXPECT_EQ(lp.samples.front().p, arcsym::Vec3(0.1, 0.6, -0.59));
+  EXPECT_NEAR(lp.samples.back().p.y(), 0.647, 1e-15);
+  EXPECT_EQ(lp.retimed,
+            "retimed (--retime): the path's 0.025 s run over 1 s, at most 5 % of its speed, so "
+            "that its 0.5 s ramps fit");
+  EXPECT_NE(lp.description.find("ramps 0.5 s, retimed)"), std::string::npos) << lp.description;
+  // The fastest step is the file's 1.88 m/s slowed to 5 %: 94 mm/s, no faster.
+  double fastest = 0.0;
+  for (std::size_t k = 1; k < lp.samples.size(); ++k)
+    fastest = std::max(fastest, (lp.samples[k].p - lp.samples[k - 1].p).norm() / 0.004);
+  EXPECT_NEAR(fastest, 0.047 / 0.025 * 0.05, 0.002);
+}
+
+TEST(AptPath, APathShorterThanItsRampsAtItsSpeedIsRefusedToo) {
+  const std::string f = write("short.apt", "GOTO/100,600,-590,0,0,1\nGOTO/100,603,-590\n");
+  const std::string e = error_of([&] { load_path_file(f, 0.004, file_timing(0.01, -1.0, false)); });
+  EXPECT_NE(e.find("short.apt: the path lasts 0.3 s at 10 mm/s, shorter than its ramps"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("keep its speed"), std::string::npos) << e;
+  const LoadedPath lp = load_path_file(f, 0.004, file_timing(0.01, -1.0, true));
+  EXPECT_NEAR(lp.duration_s, 1.0, 1e-12);
+  EXPECT_NE(lp.retimed.find("0.3 s run over 1 s"), std::string::npos) << lp.retimed;
+}
+
 TEST(CsvPath, KnotsAreNotVelocitySteps) {
   // A quarter circle as 11 exported points, 1 s apart. Linear interpolation between them (what
   // weldpath did before) turns the velocity by 9 degrees at every knot in one cycle; the spline
@@ -133,7 +192,7 @@ TEST(AptPath, BadFilesNameTheLine) {
 TEST(PathFiles, AFileThatWouldRunLongerThanAnHourIsRefusedBeforeItIsSampled) {
   // 640 km at 10 mm/s: a file in metres read as millimetres. Sampling it every 4 ms would take
   // 1.6e10 samples (~770 GB); the loader refuses it from its duration alone.
-  const Timing t = file_timing(0.01, 0.5);
+  const Timing t = file_timing(0.01, 0.5, false);
   const std::string apt = write("far.apt",
                                 "GOTO/100.0,600.0,-590.0,0,0,1\n"
                                 "GOTO/100.0,640.0e6,-590.0\n");
