@@ -22,7 +22,8 @@
 # arc's timeline as weldctl switched it.
 cmd_demo() {
   local t0=$SECONDS
-  cmd_build release >&2
+  # Only what the demo runs (the target's programs and weldpath), not the test suite.
+  build_target_programs >&2
   cmd_target_image >&2
   # From here the host computes with the libm variants the target gets, so the prediction (and
   # a program's planned samples) are the target's run bit for bit; local to the demo.
