@@ -8,16 +8,51 @@
 
 namespace arcsym::tools {
 
+namespace {
+
+/// "unknown command 'X' (commands: a, b)" when a word was left over by a command that takes
+/// subcommands (on the chain of the commands given, from the top): CLI11 keeps it as an extra
+/// argument, and --help anywhere would print the help and exit 0 before extras are refused.
+std::optional<std::string> unknown_command(const CLI::App& app) {
+  for (const CLI::App* at = &app; at != nullptr;) {
+    const std::vector<const CLI::App*> subs =
+        at->get_subcommands([](const CLI::App*) { return true; });
+    if (!subs.empty())
+      for (const std::string& word : at->remaining(false)) {
+        if (word.empty() || word[0] == '-') continue;
+        std::string text = "unknown command '" + word + "'";
+        if (at != &app) text += " for '" + at->get_name() + "'";
+        text += " (commands:";
+        for (std::size_t i = 0; i < subs.size(); ++i)
+          text += (i == 0 ? " " : ", ") + subs[i]->get_name();
+        return text + ")";
+      }
+    const std::vector<CLI::App*> given = at->get_subcommands();
+    at = given.empty() ? nullptr : given.front();
+  }
+  return std::nullopt;
+}
+
+int refuse(const std::string& what, const char* program) {
+  std::fprintf(stderr, "%s: error: %s (see %s --help)\n", program, what.c_str(), program);
+  return kUsageExit;
+}
+
+}  // namespace
+
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* program) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    if (const auto unknown = unknown_command(app)) return refuse(*unknown, program);
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    if (const auto unknown = unknown_command(app)) return refuse(*unknown, program);
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: error: %s (see %s --help)\n", program, e.what(), program);
-    return kUsageExit;
+    // "A subcommand is required" for `weldpath nonsense` would hide the word that was wrong.
+    if (const auto unknown = unknown_command(app)) return refuse(*unknown, program);
+    return refuse(e.what(), program);
   }
   return std::nullopt;
 }

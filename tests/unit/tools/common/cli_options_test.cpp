@@ -100,5 +100,51 @@ TEST(CliOptions, HelpExitsZero) {
   EXPECT_EQ(*p.exit, 0);
 }
 
+// A tool with commands (weldpath's shape): run, and cell with its own show and resolve.
+Parsed parse_commands(std::vector<std::string> args) {
+  Parsed p;
+  CLI::App app{"tool: a test of commands"};
+  app.require_subcommand(1);
+  app.add_subcommand("run", "run it")->add_option("file", p.err);
+  CLI::App* cell = app.add_subcommand("cell", "a cell");
+  cell->require_subcommand(1);
+  cell->add_subcommand("show", "show it");
+  cell->add_subcommand("resolve", "resolve it");
+  args.insert(args.begin(), "tool");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  p.exit = parse_command_line(app, static_cast<int>(argv.size()), argv.data(), "tool");
+  p.err = ::testing::internal::GetCapturedStderr();
+  ::testing::internal::GetCapturedStdout();
+  return p;
+}
+
+TEST(CliOptions, AnUnknownCommandIsRefusedWhateverFollowsIt) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"nonsense"}, {"nonsense", "--help"}, {"--help", "nonsense"}, {"nonsense", "run"}}) {
+    const Parsed p = parse_commands(args);
+    ASSERT_TRUE(p.exit.has_value()) << args[0];
+    EXPECT_EQ(*p.exit, kUsageExit) << args[0] << " " << args.back();
+    EXPECT_EQ(p.err,
+              "tool: error: unknown command 'nonsense' (commands: run, cell) (see tool --help)\n");
+  }
+  const Parsed nested = parse_commands({"cell", "nonsense", "--help"});
+  ASSERT_TRUE(nested.exit.has_value());
+  EXPECT_EQ(*nested.exit, kUsageExit);
+  EXPECT_EQ(nested.err,
+            "tool: error: unknown command 'nonsense' for 'cell' (commands: show, resolve) (see "
+            "tool --help)\n");
+  // Known commands still get their help, and a command's own argument is not a command.
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"--help"}, {"run", "--help"}, {"run", "nonsense", "--help"}, {"cell", "--help"}}) {
+    const Parsed p = parse_commands(args);
+    ASSERT_TRUE(p.exit.has_value()) << args[0];
+    EXPECT_EQ(*p.exit, 0) << args[0] << " " << args.back() << ": " << p.err;
+  }
+  EXPECT_FALSE(parse_commands({"run", "nonsense"}).exit.has_value());
+}
+
 }  // namespace
 }  // namespace arcsym::tools

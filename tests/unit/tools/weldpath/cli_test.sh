@@ -18,6 +18,15 @@ check "cycle not dividing the path exits 1 on one line" "[ $rc -eq 1 ] && [ \$(w
 "$exe" simulate --theta-bar 1,2,x --out "$work/x" 2>"$work/err3"; rc=$?
 check "malformed theta-bar is refused" "[ $rc -ne 0 ] && grep -q 'theta-bar' '$work/err3'"
 
+# An unknown command: exit 2 and one line naming it and the commands, --help after it or not.
+for args in "nonsense" "nonsense --help"; do
+  # shellcheck disable=SC2086  # the words are the command line
+  "$exe" $args >"$work/unknown.out" 2>"$work/unknown.err"; rc=$?
+  check "weldpath $args exits 2" "[ $rc -eq 2 ]"
+  check "weldpath $args names the unknown command on one line" "[ \$(wc -l <'$work/unknown.err') -eq 1 ] && grep -q \"unknown command 'nonsense' (commands: simulate, place, check\" '$work/unknown.err'"
+  check "weldpath $args prints no help" "[ ! -s '$work/unknown.out' ]"
+done
+
 touch "$work/afile"
 "$exe" simulate --out "$work/afile/sub" 2>"$work/err4"; rc=$?
 check "unwritable output directory exits 1" "[ $rc -eq 1 ] && [ \$(wc -l <'$work/err4') -eq 1 ]"

@@ -17,7 +17,9 @@ namespace arcsym::tools {
 inline constexpr int kUsageExit = 2;
 
 /// Parses argv into app. nullopt: go on; otherwise the exit status to return from main (0 after
-/// --help, kUsageExit after a refusal, which has been reported on stderr as above).
+/// --help, kUsageExit after a refusal, which has been reported on stderr as above). A word where
+/// a command takes a subcommand and none of its subcommands is named so is refused as an
+/// unknown command ("unknown command 'X' (commands: a, b)"), --help after it or not.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* program);
 
 /// --nodes LIST (parse_node_list: ids and ranges, 1..max_id) into nodes, parsed with the rest of
