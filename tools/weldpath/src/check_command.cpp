@@ -17,6 +17,7 @@
 #include "program_file.hpp"
 #include "program_path.hpp"
 #include "simulation.hpp"
+#include "turn_report.hpp"
 
 namespace weldpath {
 
@@ -145,10 +146,7 @@ int run_check(const CheckArgs& a) {
     count = run.ramp_s > 0.0 ? std::lround((run.turns * run.path.period_s + run.ramp_s) / dt)
                              : std::lround(steps) * run.turns;
     closed_path = make_pipe_bride(run.path);
-    char text[128];
-    std::snprintf(text, sizeof text, "pipe-bride, %d turn(s) of %g s, ramps %g s", run.turns,
-                  run.path.period_s, run.ramp_s);
-    what = text;
+    what = "pipe-bride, " + turns_of_text(run.turns, run.path.period_s, run.ramp_s);
   } else if (is_program_file(a.path)) {
     program = load_program(a.path, plan_context(cfg.cell, cfg.placement, dt));
     samples = program->plan.samples;

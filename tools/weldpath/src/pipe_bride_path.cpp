@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "turn_report.hpp"
+
 namespace weldpath {
 
 namespace {
@@ -27,8 +29,7 @@ class PipeBrideRunPath final : public WeldPath {
   double duration() const override { return arcsym::pipe_bride_run_duration(r_); }
   bool closed() const override { return false; }  // one pass; its turns are inside it
   std::string name() const override {
-    return "pipe-bride (" + std::to_string(r_.turns) + " turn(s) of " +
-           std::to_string(r_.path.period_s) + " s, ramps " + std::to_string(r_.ramp_s) + " s)";
+    return "pipe-bride (" + turns_of_text(r_.turns, r_.path.period_s, r_.ramp_s) + ")";
   }
   /// Turn j ends where the path parameter reaches j T: at j T + ramp/2 while the run is at full
   /// speed (arcsym::pipe_bride_run_sample), the last at the end of the run, at rest. Turns

@@ -149,6 +149,7 @@ int run_simulate(const SimulateArgs& a) {
   o.threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   const std::unique_ptr<WeldPath> path = load_path(a, cell, o, program);
   o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
+  const std::string turns_or_pass = path->closed() ? turns_text(o.turns) : "one pass";
   if (!a.quiet)
     o.on_mean_iteration = [tty = isatty(fileno(stderr)) != 0](int i, double change) {
       // One line rewritten in place on a terminal, one line per iteration in a log.
@@ -183,8 +184,8 @@ int run_simulate(const SimulateArgs& a) {
                  a.out, pictures);
     });
     jobs.push_back([&] {
-      const std::string title = path->name() + " on " + cell.name + ", strategy " + a.strategy +
-                                ", " + std::to_string(o.turns) + " turn(s)";
+      const std::string title =
+          path->name() + " on " + cell.name + ", strategy " + a.strategy + ", " + turns_or_pass;
       struct Thinned {
         std::string file;
         ~Thinned() { std::remove(file.c_str()); }
@@ -207,8 +208,8 @@ int run_simulate(const SimulateArgs& a) {
   });
   run_at_once(jobs);
   if (!a.quiet) {
-    std::printf("%s on %s, strategy %s, %d turn(s), %zu cycles of %.3g ms simulated in %.3f s\n",
-                path->name().c_str(), cell.name.c_str(), a.strategy.c_str(), o.turns,
+    std::printf("%s on %s, strategy %s, %s, %zu cycles of %.3g ms simulated in %.3f s\n",
+                path->name().c_str(), cell.name.c_str(), a.strategy.c_str(), turns_or_pass.c_str(),
                 r.rows.size() - 1, a.cycle_ms, wall);
     if (r.strategy == arcsym::Strategy::mean)
       std::printf(a.mean_iterations == 0 ? "  theta_Lambda given (--theta-bar), not iterated\n"

@@ -17,6 +17,16 @@ std::string format(const char* fmt, auto... args) {
 
 }  // namespace
 
+std::string turns_text(int turns) {
+  return std::to_string(turns) + (turns == 1 ? " turn" : " turns");
+}
+
+std::string turns_of_text(int turns, double period_s, double ramp_s) {
+  // %g: no trailing zeros (14 s, not 14.000000 s), six significant digits.
+  return turns_text(turns) + format(" of %g s, ", period_s) +
+         (ramp_s > 0.0 ? format("ramps %g s", ramp_s) : std::string("no ramps"));
+}
+
 std::string turn_line(std::size_t turn, const TurnFigures& f) {
   const std::string margin =
       format("closest to a joint limit %.2f deg%s", arcsym::rad_to_deg(f.min_margin_rad),

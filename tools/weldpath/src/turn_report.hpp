@@ -30,4 +30,11 @@ std::string turn_line(std::size_t turn, const TurnFigures& f);
 /// (the stop ramp) is named, not judged: slowing down changes where the self-motion ends.
 std::string repeat_line(const std::vector<TurnFigures>& turns);
 
+/// A count of turns as a person writes it: "1 turn", "4 turns".
+std::string turns_text(int turns);
+
+/// A run of turns for titles and reports, numbers as a person writes them: "4 turns of 14 s,
+/// ramps 1 s", "1 turn of 280 s, no ramps", "2 turns of 0.25 s, ramps 0.125 s".
+std::string turns_of_text(int turns, double period_s, double ramp_s);
+
 }  // namespace weldpath

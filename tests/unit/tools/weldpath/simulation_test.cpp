@@ -185,6 +185,17 @@ TEST(Simulation, ARampedRunOfSeveralTurnsIsReportedTurnByTurnWhereThePathEndsEac
   EXPECT_TRUE(r.per_turn[2].ends_at_rest);  // the stop ramp
 }
 
+TEST(TurnReport, RunsOfTurnsAreWrittenAsAPersonWritesThem) {
+  EXPECT_EQ(turns_text(1), "1 turn");
+  EXPECT_EQ(turns_text(4), "4 turns");
+  EXPECT_EQ(turns_of_text(4, 14.0, 1.0), "4 turns of 14 s, ramps 1 s");
+  EXPECT_EQ(turns_of_text(1, 280.0, 0.0), "1 turn of 280 s, no ramps");
+  EXPECT_EQ(turns_of_text(2, 0.25, 0.125), "2 turns of 0.25 s, ramps 0.125 s");
+  // The demo's run, as the robot pictures' title names it.
+  EXPECT_EQ(make_pipe_bride_run({arcsym::PipeBride{.period_s = 14.0}, 4, 1.0})->name(),
+            "pipe-bride (4 turns of 14 s, ramps 1 s)");
+}
+
 TEST(TurnReport, SaysInWordsWhetherEachTurnEndsWhereThePreviousEnded) {
   EXPECT_EQ(turn_line(2, {1.5e-7, 0.25, true}),
             "turn 2 ends where turn 1 ended, to 1.5e-07 rad; closest to a joint limit 14.32 deg");
