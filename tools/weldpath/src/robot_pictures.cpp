@@ -1,6 +1,7 @@
 #include "robot_pictures.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -8,6 +9,7 @@
 
 #include "arcsym/kinematics/joint_chain.hpp"
 #include "plots.hpp"
+#include "seam_geometry.hpp"
 
 namespace weldpath {
 
@@ -62,45 +64,122 @@ std::string ranges(const std::vector<Vec3>& all) {
 
 }  // namespace
 
-void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
-                const std::string& title, const std::string& out_dir,
-                const RobotPictureOptions& o) {
+PartPicture part_picture(const WeldProgram& program, const arcsym::Pose& placement, double strip,
+                         double axis) {
+  PartPicture out;
+  auto base = [&](const Vec3& p) -> Vec3 { return placement.R * p + placement.p; };
+  for (const Seam& seam : program.seams) {
+    const SeamCurve curve(seam.points);
+    const double length = curve.length();
+    // The line every 2 mm (at most 400 points); the strips' rungs about every 10 mm.
+    const auto line_n = static_cast<int>(std::clamp(std::ceil(length / 0.002), 1.0, 400.0));
+    const auto strip_n = static_cast<int>(std::clamp(std::ceil(length / 0.01), 1.0, 60.0));
+    std::vector<Vec3> line;
+    for (int i = 0; i <= line_n; ++i) line.push_back(base(curve.at(length * i / line_n).p));
+    out.seams.push_back(std::move(line));
+    // Each surface runs from the seam away from the other one (the plate of a fillet towards
+    // the wall's normal, the wall up the plate's); a seam on one surface has it on both sides.
+    std::array<std::vector<Vec3>, 2> first, second;
+    for (int i = 0; i <= strip_n; ++i) {
+      const SeamFrame f = curve.at(length * i / strip_n);
+      Vec3 a, b;
+      if (f.two_surfaces) {
+        a = (f.n2 - f.n2.dot(f.n1) * f.n1).normalized();
+        b = (f.n1 - f.n1.dot(f.n2) * f.n2).normalized();
+      } else {
+        a = f.t.cross(f.n1).normalized();
+        b = -a;
+      }
+      first[0].push_back(base(f.p));
+      first[1].push_back(base(f.p + strip * a));
+      second[0].push_back(base(f.p));
+      second[1].push_back(base(f.p + strip * b));
+    }
+    out.surfaces.push_back(std::move(first));
+    out.surfaces.push_back(std::move(second));
+  }
+  out.frame = {placement.p, base(Vec3(axis, 0, 0)), base(Vec3(0, axis, 0)), base(Vec3(0, 0, axis))};
+  return out;
+}
+
+RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
+                     const std::string& title, const std::string& out_dir,
+                     const std::string& data_file, const RobotPictureOptions& o) {
   if (rows.empty()) throw std::runtime_error("nothing to draw");
   const std::size_t n = rows.size();
-  // The tip's path (about 1500 points) and the figures at the chosen instants.
-  const std::string data = out_dir + "/robot.dat";
+  // The tip's path (about 1500 points), the figures at the chosen instants, then the part.
   std::vector<Vec3> all;
-  {
-    std::ofstream f(data);
-    if (!f) throw std::runtime_error("cannot write " + data);
-    f.precision(6);
-    const std::size_t every = std::max<std::size_t>(1, n / 1500);
-    for (std::size_t k = 0; k < n; k += every) {
-      const Vec3 p = stick_figure(model, rows[k].theta).back();
-      f << p.x() << " " << p.y() << " " << p.z() << "\n";
-      all.push_back(p);
-    }
-    f << "\n\n";  // block 0: the path
-    auto figure_at = [&](std::size_t k) {
-      const std::vector<Vec3> pts = stick_figure(model, rows[std::min(k, n - 1)].theta);
-      all.insert(all.end(), pts.begin(), pts.end());
-      write_figure(f, pts);
-    };
-    for (int i = 0; i < o.instants; ++i)  // blocks 1..instants
-      figure_at(static_cast<std::size_t>(i) * (n - 1) /
-                static_cast<std::size_t>(std::max(1, o.instants - 1)));
-    for (int i = 0; i < o.frames; ++i)  // the animation's frames
-      figure_at(static_cast<std::size_t>(i) * (n - 1) /
-                static_cast<std::size_t>(std::max(1, o.frames - 1)));
+  std::ostringstream f;
+  f.precision(6);
+  auto point = [&](const Vec3& p) {
+    f << p.x() << " " << p.y() << " " << p.z() << "\n";
+    all.push_back(p);
+  };
+  const std::size_t every = std::max<std::size_t>(1, n / 1500);
+  for (std::size_t k = 0; k < n; k += every) point(stick_figure(model, rows[k].theta).back());
+  f << "\n\n";  // block 0: the path
+  auto figure_at = [&](std::size_t k) {
+    const std::vector<Vec3> pts = stick_figure(model, rows[std::min(k, n - 1)].theta);
+    all.insert(all.end(), pts.begin(), pts.end());
+    write_figure(f, pts);
+  };
+  for (int i = 0; i < o.instants; ++i)  // blocks 1..instants
+    figure_at(static_cast<std::size_t>(i) * (n - 1) /
+              static_cast<std::size_t>(std::max(1, o.instants - 1)));
+  for (int i = 0; i < o.frames; ++i)  // the animation's frames
+    figure_at(static_cast<std::size_t>(i) * (n - 1) /
+              static_cast<std::size_t>(std::max(1, o.frames - 1)));
+  // The part: a block per seam, a block per surface strip (two scans, which gnuplot draws as a
+  // mesh: the seam, the far edge and rungs between them), one block of the frame's three axes.
+  int block = 1 + o.instants + o.frames;
+  const PartPicture& part = o.part;
+  const int seams_at = block, surfaces_at = seams_at + static_cast<int>(part.seams.size());
+  const int frame_at = surfaces_at + static_cast<int>(part.surfaces.size());
+  for (const std::vector<Vec3>& line : part.seams) {
+    for (const Vec3& p : line) point(p);
+    f << "\n\n";
   }
-  const std::string d = gnuplot_quote(data);
+  for (const auto& strip : part.surfaces) {
+    for (const Vec3& p : strip[0]) point(p);
+    f << "\n";
+    for (const Vec3& p : strip[1]) point(p);
+    f << "\n\n";
+  }
+  if (part.frame.size() == 4) {
+    for (int i = 1; i <= 3; ++i) {
+      const Vec3 d = part.frame[static_cast<std::size_t>(i)] - part.frame[0];
+      f << part.frame[0].x() << " " << part.frame[0].y() << " " << part.frame[0].z() << " " << d.x()
+        << " " << d.y() << " " << d.z() << "\n";
+      all.push_back(part.frame[static_cast<std::size_t>(i)]);
+    }
+    all.push_back(part.frame[0]);
+    f << "\n\n";
+  }
+  const std::string d = gnuplot_quote(data_file);
+  // What every panel draws under the arm: the part's surfaces, the tip's path, and over it
+  // the seams (the weld's tip path weaves about them), then the part frame's axes.
+  std::ostringstream under;
+  if (!part.surfaces.empty())
+    under << d << " index " << surfaces_at << ":" << frame_at - 1
+          << " with lines lw 0.8 lc rgb 'gray60' title 'part (near its seams)', ";
+  under << d << " index 0 with lines lw 1.5 lc rgb '#ff7f0e' title 'electrode tip path', ";
+  if (!part.seams.empty())
+    under << d << " index " << seams_at << ":" << surfaces_at - 1
+          << " with lines lw 2.5 lc rgb '#d62728' title 'seams', ";
+  if (part.frame.size() == 4) {
+    const char* colour[3] = {"#d62728", "#2ca02c", "#1f77b4"};
+    for (int i = 0; i < 3; ++i)
+      under << d << " index " << frame_at << " every ::" << i << "::" << i
+            << " with vectors lw 2 lc rgb '" << colour[i] << "' "
+            << (i == 0 ? "title 'part frame x, y, z'" : "notitle") << ", ";
+  }
   std::ostringstream common;
   common << "set datafile separator whitespace\nset view equal xyz\nset ticslevel 0\n"
          << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
          << "set grid\nset key top left font ',9'\n"
          << ranges(all);
   // robot.png: a column per instant, a row per viewpoint; each panel the arm at that instant
-  // over the whole path of the tip.
+  // over the part and the whole path of the tip.
   std::ostringstream g;
   g << "set terminal pngcairo size 1800,950 font 'Sans,10'\n"
     << "set output " << gnuplot_quote(out_dir + "/robot.png") << "\n"
@@ -116,9 +195,8 @@ void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel
                     what.c_str(), view == 0 ? "oblique" : "from the front (along +y)");
       g << (view == 0 ? "set view 62,32\n" : "set view 90,0\n") << "set title "
         << gnuplot_quote(label) << "\n"
-        << (i == 0 && view == 0 ? "set key top left\n" : "unset key\n") << "splot " << d
-        << " index 0 with lines lw 1.5 lc rgb '#ff7f0e' title 'electrode tip path', " << d
-        << " index " << i + 1
+        << (i == 0 && view == 0 ? "set key top left\n" : "unset key\n") << "splot " << under.str()
+        << d << " index " << i + 1
         << " every :::0::0 with linespoints lw 3 pt 7 ps 1.1 lc rgb '#1f77b4' title 'arm', " << d
         << " index " << i + 1 << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
     }
@@ -131,16 +209,27 @@ void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel
   for (int i = 0; i < o.frames; ++i) {
     const std::size_t k =
         static_cast<std::size_t>(i) * (n - 1) / static_cast<std::size_t>(std::max(1, o.frames - 1));
-    const int block = 1 + o.instants + i;
+    const int figure = 1 + o.instants + i;
     const std::string what = o.describe ? o.describe(k) : "";
     char label[160];
     std::snprintf(label, sizeof label, "t = %.1f s%s%s", rows[k].t, what.empty() ? "" : ": ",
                   what.c_str());
     a << "set title " << gnuplot_quote(title + ", " + label) << "\n"
-      << "splot " << d << " index 0 with lines lw 1.5 lc rgb '#ff7f0e' title 'electrode tip path', "
-      << d << " index " << block
+      << "splot " << under.str() << d << " index " << figure
       << " every :::0::0 with linespoints lw 3 pt 7 ps 1 lc rgb '#1f77b4' title 'arm', " << d
-      << " index " << block << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
+      << " index " << figure << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
+  }
+  return {f.str(), g.str(), a.str()};
+}
+
+void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
+                const std::string& title, const std::string& out_dir,
+                const RobotPictureOptions& o) {
+  const std::string data = out_dir + "/robot.dat";
+  const RobotPlot plot = robot_plot(rows, model, title, out_dir, data, o);
+  {
+    std::ofstream f(data);
+    if (!f || !(f << plot.data)) throw std::runtime_error("cannot write " + data);
   }
   // The animation (the longer job) and the still drawn at once, from the one data file.
   struct RemoveData {
@@ -149,8 +238,8 @@ void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel
   } remove_data{data};
   std::vector<std::function<void()>> jobs;
   if (o.frames > 0 && o.animate)
-    jobs.push_back([&] { run_gnuplot(a.str(), out_dir + "/robot.gif"); });
-  jobs.push_back([&] { run_gnuplot(g.str(), out_dir + "/robot.png"); });
+    jobs.push_back([&] { run_gnuplot(plot.animation, out_dir + "/robot.gif"); });
+  jobs.push_back([&] { run_gnuplot(plot.still, out_dir + "/robot.png"); });
   run_at_once(jobs);
 }
 

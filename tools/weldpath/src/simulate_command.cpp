@@ -177,7 +177,10 @@ int run_simulate(const SimulateArgs& a) {
   if (!a.no_plots) {
     RobotPictureOptions pictures;
     pictures.animate = !a.no_animation;
-    if (program) pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+    if (program) {
+      pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+      pictures.part = part_picture(program->program, o.placement);
+    }
     jobs.push_back([&, pictures] {
       draw_robot(r.rows, cfg.model,
                  std::filesystem::path(path->name()).filename().string() + " on " + cell.name,

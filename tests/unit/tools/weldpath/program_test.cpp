@@ -3,9 +3,11 @@
 // program planned from file to samples (moves in order, arc events, no jumps, rest at the ends).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -309,6 +311,104 @@ TEST(RobotPictures, TheStickFigureEndsAtTheToolPoint) {
   EXPECT_GE(pts.size(), 5u);
   EXPECT_EQ(pts.front(), Vec3::Zero());
   EXPECT_NEAR((pts.back() - arcsym::forward_kinematics(m.chain, th).p).norm(), 0.0, 1e-12);
+}
+
+/// The fillet of the example program (docs/examples/welds/two-seams.toml): 80 mm along x on a
+/// plate facing up, against a wall facing -y; the part turned a quarter about z and moved.
+struct FilletPart {
+  WeldProgram program;
+  arcsym::Pose placement;
+  FilletPart() {
+    Seam s;
+    s.type = "fillet";
+    s.points = fillet_seam(Vec3(-0.04, 0.47, -0.59), Vec3(0.04, 0.47, -0.59), Vec3::UnitZ(),
+                           -Vec3::UnitY());
+    program.seams.push_back(s);
+    placement.R = arcsym::axis_rotation(Vec3::UnitZ(), 1.5707963267948966);
+    placement.p = Vec3(0.3, -0.1, 0.2);
+  }
+  Vec3 base(const Vec3& p) const { return placement.R * p + placement.p; }
+};
+
+TEST(RobotPictures, ThePartIsItsSeamsAndSurfacesThroughThePlacement) {
+  const FilletPart f;
+  const PartPicture part = part_picture(f.program, f.placement, 0.05, 0.1);
+  ASSERT_EQ(part.seams.size(), 1u);
+  EXPECT_NEAR((part.seams[0].front() - f.base(Vec3(-0.04, 0.47, -0.59))).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((part.seams[0].back() - f.base(Vec3(0.04, 0.47, -0.59))).norm(), 0.0, 1e-12);
+  // The plate runs from the seam towards the wall's normal, the wall up the plate's.
+  ASSERT_EQ(part.surfaces.size(), 2u);
+  const auto& plate = part.surfaces[0];
+  const auto& wall = part.surfaces[1];
+  ASSERT_EQ(plate[0].size(), plate[1].size());
+  EXPECT_NEAR((plate[1].front() - f.base(Vec3(-0.04, 0.42, -0.59))).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((wall[1].back() - f.base(Vec3(0.04, 0.47, -0.54))).norm(), 0.0, 1e-12);
+  ASSERT_EQ(part.frame.size(), 4u);
+  EXPECT_EQ(part.frame[0], f.placement.p);
+  EXPECT_NEAR((part.frame[1] - f.base(Vec3(0.1, 0, 0))).norm(), 0.0, 1e-12);
+}
+
+/// The data file's blocks (gnuplot's indices: separated by two blank lines).
+std::vector<std::string> blocks_of(const std::string& data) {
+  std::vector<std::string> out;
+  for (std::size_t at = 0; at < data.size();) {
+    const std::size_t end = data.find("\n\n\n", at);
+    out.push_back(data.substr(at, end == std::string::npos ? std::string::npos : end + 1 - at));
+    if (end == std::string::npos) break;
+    at = end + 3;
+  }
+  return out;
+}
+
+/// The first index of the plot titled `title` in a script ("... index 53:54 with ... title
+/// 'seams'"), or -1.
+int index_titled(const std::string& script, const std::string& title) {
+  const std::size_t t = script.find("title '" + title + "'");
+  if (t == std::string::npos) return -1;
+  const std::size_t i = script.rfind(" index ", t);
+  return i == std::string::npos ? -1 : std::stoi(script.substr(i + 7));
+}
+
+TEST(RobotPictures, TheScriptsDrawTheSeamsFromTheirBlockOfTheData) {
+  const FilletPart f;
+  std::vector<TrajectoryRow> rows(3);
+  for (std::size_t k = 0; k < rows.size(); ++k) rows[k].t = 0.1 * static_cast<double>(k);
+  RobotPictureOptions o;
+  o.frames = 2;
+  o.part = part_picture(f.program, f.placement);
+  const RobotPlot plot =
+      robot_plot(rows, arcsym::puma560_welding_torch(), "title", "/out", "/out/robot.dat", o);
+  const std::vector<std::string> blocks = blocks_of(plot.data);
+  const int seams = index_titled(plot.still, "seams");
+  ASSERT_GE(seams, 0) << plot.still;
+  ASSERT_LT(static_cast<std::size_t>(seams), blocks.size());
+  // The seam's start in the base frame, as the data file writes it (6 significant digits).
+  const Vec3 start = f.base(Vec3(-0.04, 0.47, -0.59));
+  std::ostringstream line;
+  line.precision(6);
+  line << start.x() << " " << start.y() << " " << start.z() << "\n";
+  const std::string& block = blocks[static_cast<std::size_t>(seams)];
+  EXPECT_EQ(block.rfind(line.str(), 0), 0u) << block;
+  // The whole line and only it (a surface strip starts at the seam too, but has two scans).
+  EXPECT_EQ(static_cast<std::size_t>(std::count(block.begin(), block.end(), '\n')),
+            o.part.seams[0].size())
+      << block;
+  // Every panel of robot.png (4 instants x 2 views) and every frame of robot.gif draws it.
+  auto count = [](const std::string& s, const std::string& what) {
+    int n = 0;
+    for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(plot.still, "title 'seams'"), 8);
+  EXPECT_EQ(count(plot.animation, "title 'seams'"), 2);
+  EXPECT_EQ(count(plot.still, "title 'part (near its seams)'"), 8);
+  EXPECT_EQ(count(plot.still, "title 'part frame x, y, z'"), 8);
+  EXPECT_EQ(index_titled(plot.animation, "seams"), seams);
+  // A path without a part (the pipe-bride, a file) draws none of it.
+  const RobotPlot bare =
+      robot_plot(rows, arcsym::puma560_welding_torch(), "title", "/out", "/out/robot.dat", {});
+  EXPECT_EQ(bare.still.find("seams"), std::string::npos);
+  EXPECT_EQ(bare.still.find("part"), std::string::npos);
 }
 
 }  // namespace
