@@ -20,7 +20,7 @@ target_link_libraries(placement_tests PRIVATE weldpath_lib GTest::gtest_main arc
 gtest_discover_tests(placement_tests PROPERTIES LABELS unit)
 
 add_test(NAME weldpath.place_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/place_cli_test.sh $<TARGET_FILE:weldpath>
-                                    ${CMAKE_CURRENT_BINARY_DIR}/cli)
+                                    ${CMAKE_CURRENT_BINARY_DIR}/place_cli)
 set_tests_properties(weldpath.place_cli PROPERTIES LABELS unit)
 
 # `weldpath check` on the command line: exit statuses and one-line errors.
