@@ -37,13 +37,13 @@ TimeLaw file_time_law(double nominal, const Timing& timing, const std::string& f
   char text[600];
   if (!timing.retime) {
     std::snprintf(text, sizeof text,
-                  "%s: the path lasts %.3g s %s, shorter than its ramps: a %g s ramp from rest "
+                  "the path lasts %.3g s %s, shorter than its ramps: a %g s ramp from rest "
                   "and one to rest take %g s of a path between them, so they would stretch this "
                   "one to %.3g s and keep its %s nowhere. Give --ramp-s %.3g or less to keep "
                   "its %s, or --retime to run it slowed down to %.3g s",
-                  file.c_str(), nominal, timed_by.c_str(), timing.ramp_s, timing.ramp_s, law.total,
-                  kept, nominal, kept, law.total);
-    throw std::runtime_error(text);
+                  nominal, timed_by.c_str(), timing.ramp_s, timing.ramp_s, law.total, kept, nominal,
+                  kept, law.total);
+    throw std::runtime_error(file + ": " + text);  // the file's name whatever its length
   }
   std::snprintf(text, sizeof text,
                 "retimed (--retime): the path's %.3g s run over %.3g s, at most %.3g %% of its "
