@@ -49,7 +49,8 @@ std::unique_ptr<WeldPath> load_path(const SimulateArgs& a, const arcsym::cell::C
   if (name == "pipe-bride" && a.ramp_s > 0.0) return make_pipe_bride_run({pb, a.turns, a.ramp_s});
   if (name == "pipe-bride") return make_pipe_bride(pb);
   // A file, loaded, timed and checked as `weldpath check` and `send` do it.
-  const LoadedPath lp = load_path_file(name, dt, file_timing(a.speed, a.ramp_s));
+  const LoadedPath lp = load_path_file(name, dt, file_timing(a.speed, a.ramp_s, a.retime));
+  if (!lp.retimed.empty() && !a.quiet) std::printf("%s: %s\n", name.c_str(), lp.retimed.c_str());
   return sampled_prediction_path(lp.samples, dt, name, o);
 }
 
@@ -85,6 +86,9 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
                 "files: speed ramps at start and end (default 0.5 s; 0: none)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+  s->add_flag(
+      "--retime", a.retime,
+      "a file shorter than its ramps: run it slowed down until they fit (default: refuse it)");
   s->add_option("--cycle-ms", a.cycle_ms, "control cycle [ms]")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
@@ -146,6 +150,7 @@ int run_simulate(const SimulateArgs& a) {
   o.threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   const std::unique_ptr<WeldPath> path = load_path(a, cell, o, program);
   o.turns = path->closed() ? a.turns : 1;  // a ramped run holds its turns in one pass
+  const std::string turns_or_pass = path->closed() ? turns_text(o.turns) : "one pass";
   if (!a.quiet)
     o.on_mean_iteration = [tty = isatty(fileno(stderr)) != 0](int i, double change) {
       // One line rewritten in place on a terminal, one line per iteration in a log.
@@ -173,15 +178,18 @@ int run_simulate(const SimulateArgs& a) {
   if (!a.no_plots) {
     RobotPictureOptions pictures;
     pictures.animate = !a.no_animation;
-    if (program) pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+    if (program) {
+      pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+      pictures.part = part_picture(program->program, o.placement);
+    }
     jobs.push_back([&, pictures] {
       draw_robot(r.rows, cfg.model,
                  std::filesystem::path(path->name()).filename().string() + " on " + cell.name,
                  a.out, pictures);
     });
     jobs.push_back([&] {
-      const std::string title = path->name() + " on " + cell.name + ", strategy " + a.strategy +
-                                ", " + std::to_string(o.turns) + " turn(s)";
+      const std::string title =
+          path->name() + " on " + cell.name + ", strategy " + a.strategy + ", " + turns_or_pass;
       struct Thinned {
         std::string file;
         ~Thinned() { std::remove(file.c_str()); }
@@ -204,8 +212,8 @@ int run_simulate(const SimulateArgs& a) {
   });
   run_at_once(jobs);
   if (!a.quiet) {
-    std::printf("%s on %s, strategy %s, %d turn(s), %zu cycles of %.3g ms simulated in %.3f s\n",
-                path->name().c_str(), cell.name.c_str(), a.strategy.c_str(), o.turns,
+    std::printf("%s on %s, strategy %s, %s, %zu cycles of %.3g ms simulated in %.3f s\n",
+                path->name().c_str(), cell.name.c_str(), a.strategy.c_str(), turns_or_pass.c_str(),
                 r.rows.size() - 1, a.cycle_ms, wall);
     if (r.strategy == arcsym::Strategy::mean)
       std::printf(a.mean_iterations == 0 ? "  theta_Lambda given (--theta-bar), not iterated\n"
