@@ -20,7 +20,8 @@ target_link_libraries(arcsym_firmware PUBLIC arcsym_cell arcsym_kinematics arcsy
 file(GLOB intake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/protocol*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/intake*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/path_validator*.cpp)
 add_library(arcsym_firmware_intake STATIC ${intake_sources})
-target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware PRIVATE $<BUILD_INTERFACE:arcsym_rt_rules>)
+target_link_libraries(arcsym_firmware_intake PUBLIC arcsym_firmware
+                      PRIVATE arcsym_cell_file $<BUILD_INTERFACE:arcsym_rt_rules>)
 
 # The hard-timed loop, weldctl's and the tests': it reads the process's heap counter
 # (g_heap_calls), which the program linking it defines (weldctl: src/heap_counter.cpp).

@@ -34,6 +34,7 @@ IntakeServer::IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, Comm
       key_(config.intake_key),
       limits_(config.intake_limits),
       dt_(config.controller.dt),
+      cell_(cell_identity(config.cell)),
       ring_(ring),
       mailbox_(mailbox),
       board_(status),
@@ -43,6 +44,8 @@ IntakeServer::IntakeServer(const WeldctlConfig& config, WeldPathRing& ring, Comm
   a.cycle_s = dt_;
   a.ring_capacity = static_cast<std::uint32_t>(WeldPathRing::capacity());
   a.strategy = static_cast<std::uint8_t>(config.controller.strategy);
+  a.cell_name = cell_.name;
+  a.cell_digest = cell_.digest;
   for (int j = 0; j < 6; ++j) {
     const auto u = static_cast<std::size_t>(j);
     a.joint_min[u] = config.cell.model.limits.min(j);

@@ -95,6 +95,9 @@ bool IntakeServer::handle(std::size_t i, const FrameHeader& h, const std::uint8_
     case MsgType::reset_fault:
       on_reset(c, h, p);
       return true;
+    case MsgType::cell_req:
+      on_cell_req(c, h, p);
+      return true;
     case MsgType::status_req:
       if (h.length != 0) {
         send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample, "STATUS_REQ has no payload");
@@ -135,6 +138,24 @@ void IntakeServer::on_hello(Client& c, const FrameHeader& h, const std::uint8_t*
   c.hello = true;
   const std::size_t pn = encode(hello_ack_, payload_.data(), payload_.size());
   send(c, MsgType::hello_ack, payload_.data(), pn);
+}
+
+void IntakeServer::on_cell_req(Client& c, const FrameHeader& h, const std::uint8_t* p) {
+  std::uint32_t offset = 0;
+  const std::size_t total = cell_.text.size();
+  if (!decode_u32(p, h.length, offset) || offset > total) {
+    send_error(c, h.sequence, ErrorCode::bad_payload, kNoSample,
+               "CELL_REQ: an offset into the cell text (0..%zu)", total);
+    return;
+  }
+  CellText m;
+  m.total = static_cast<std::uint32_t>(total);
+  m.offset = offset;
+  const std::size_t left = total - offset;
+  m.count = static_cast<std::uint16_t>(left < kMaxCellChunk ? left : kMaxCellChunk);
+  for (std::size_t k = 0; k < m.count; ++k) m.bytes[k] = cell_.text[offset + k];
+  const std::size_t pn = encode(m, payload_.data(), payload_.size());
+  send(c, MsgType::cell_text, payload_.data(), pn);
 }
 
 bool IntakeServer::begin_path(std::size_t i, const FrameHeader& h, PathKind kind,

@@ -44,7 +44,7 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) 
 }
 
 bool is_known_type(std::uint8_t t) {
-  return (t >= 0x01 && t <= 0x0D) || (t >= 0x81 && t <= 0x87);
+  return (t >= 0x01 && t <= 0x0E) || (t >= 0x81 && t <= 0x88);
 }
 
 const char* to_string(MsgType t) {
@@ -61,6 +61,8 @@ const char* to_string(MsgType t) {
       return "PATH_END";
     case MsgType::path_arc:
       return "PATH_ARC";
+    case MsgType::cell_req:
+      return "CELL_REQ";
     case MsgType::start:
       return "START";
     case MsgType::stop:
@@ -77,6 +79,8 @@ const char* to_string(MsgType t) {
       return "AUTH_PROOF";
     case MsgType::auth_challenge:
       return "AUTH_CHALLENGE";
+    case MsgType::cell_text:
+      return "CELL_TEXT";
     case MsgType::hello_ack:
       return "HELLO_ACK";
     case MsgType::ack:

@@ -111,6 +111,8 @@ std::size_t encode(const HelloAck& m, std::uint8_t* out, std::size_t cap) {
   w.f64(m.max_axis_jump);
   put(w, m.placement_p);
   put(w, m.placement_R);
+  w.bytes(m.cell_name.data(), m.cell_name.size());
+  w.bytes(m.cell_digest.data(), m.cell_digest.size());
   return finish(w);
 }
 
@@ -130,7 +132,31 @@ bool decode(const std::uint8_t* p, std::size_t n, HelloAck& m) {
   m.max_axis_jump = r.f64();
   get(r, m.placement_p);
   get(r, m.placement_R);
+  r.bytes(m.cell_name.data(), m.cell_name.size());
+  m.cell_name.back() = '\0';
+  r.bytes(m.cell_digest.data(), m.cell_digest.size());
   return r.done() && m.cycle_s > 0.0 && m.max_batch >= 1 && m.max_batch <= kMaxSamplesPerBatch;
+}
+
+std::size_t encode(const CellText& m, std::uint8_t* out, std::size_t cap) {
+  if (m.count > kMaxCellChunk) return 0;
+  Writer w(out, cap);
+  w.u32(m.total);
+  w.u32(m.offset);
+  w.u16(m.count);
+  w.bytes(m.bytes.data(), m.count);
+  return finish(w);
+}
+
+bool decode(const std::uint8_t* p, std::size_t n, CellText& m) {
+  Reader r(p, n);
+  m.total = r.u32();
+  m.offset = r.u32();
+  m.count = r.u16();
+  if (!r.ok() || m.count > kMaxCellChunk || r.remaining() != m.count) return false;
+  if (m.offset > m.total || m.count > m.total - m.offset) return false;
+  r.bytes(m.bytes.data(), m.count);
+  return r.done();
 }
 
 std::size_t encode(const PathBegin& m, std::uint8_t* out, std::size_t cap) {

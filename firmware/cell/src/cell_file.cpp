@@ -489,6 +489,19 @@ CellResult load_cell_file(const std::string& path, UrdfReader urdf) {
   return parse_cell(text, path, detail::dir_of(path), urdf);
 }
 
+std::string cell_identity_text(const Cell& cell) {
+  std::istringstream in(resolved_cell_text(cell));
+  std::string out, line;
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) == 0 || line.rfind("name = ", 0) == 0 ||
+        line.rfind("description = ", 0) == 0)
+      continue;
+    out += line;
+    out += '\n';
+  }
+  return out;
+}
+
 std::string resolved_cell_text(const Cell& c) {
   std::ostringstream o;
   o << "# Cell " << c.name << ", resolved from " << c.file;

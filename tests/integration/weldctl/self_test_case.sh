@@ -3,10 +3,10 @@
 # on in-process simulated drives unless the case says otherwise:
 #   pass       the example configuration: exit 0, one `self-test passed:` line, at least a
 #              second of samples followed, no heap allocation in the cycle
-#   fault      the example configuration on a cell whose drives claim what they cannot do
-#              (8 rad/s, 1000 rad/s^2), supervised at those figures (approach_speed 8 rad/s): the
-#              approach commands joints faster than the drives can move (2 rad/s), the
-#              supervisor's following-error check trips during the approach; exit 5, one
+#   fault      the example configuration with a following-error bound (1e-6 rad) below one
+#              encoder count of the drives (the simulated drives follow the cell's own speeds,
+#              so only the feedback's quantisation can exceed it): the supervisor's
+#              following-error check trips during the approach; exit 5, one
 #              `self-test failed: controller fault: following error` line
 #   fastapproach  approach_speed = 8 rad/s above max_velocity (2 rad/s): the configuration is
 #              refused (the approach is supervised as the path is); exit 2, the reason names
@@ -26,14 +26,7 @@ cfg="$out/weldctl.toml"
 sim=--sim
 case $case in
   pass) cp "$example" "$cfg" ;;
-  fault)
-    sed -e 's|^max_velocity = .*|max_velocity = 8.0|' -e 's|^max_acceleration = .*|max_acceleration = 1000.0|' \
-        "$(dirname "$example")/../cells/puma560-torch.toml" >"$out/overrated-cell.toml"
-    printf '[cell]\nfile = "overrated-cell.toml"\n\n' >"$cfg"
-    sed -e 's|^approach_speed = .*|approach_speed = 8.0|' \
-        -e 's|^max_velocity = .*|max_velocity = [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]|' \
-        -e 's|^max_acceleration = .*|max_acceleration = [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0]|' \
-        -e '/^\[cell\]$/d' "$example" >>"$cfg" ;;
+  fault) sed -e 's|^max_following_error_rad = .*|max_following_error_rad = 0.000001|' "$example" >"$cfg" ;;
   fastapproach) sed -e 's|^approach_speed = .*|approach_speed = 8.0|' "$example" >"$cfg" ;;
   badconfig) sed -e 's|^approach_speed = .*|approach_speed = 50.0|' "$example" >"$cfg" ;;
   nocan) sed -e 's|^interface = .*|interface = "arcsym-nocan0"|' "$example" >"$cfg"; sim= ;;

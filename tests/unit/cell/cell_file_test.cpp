@@ -256,5 +256,35 @@ TEST(CellFile, ModifiedDhRowsDescribeTheSameArm) {
   }
 }
 
+TEST(CellFile, TheIdentityTextIsTheRobotAndDrivesNotTheirNames) {
+  // The built-in cell and the shipped file of the same robot are one cell to the intake; a new
+  // name or description leaves it so; a changed limit, home, torch or drive does not.
+  const CellResult file = load_cell_file(kCells + "puma560-torch.toml");
+  ASSERT_TRUE(file.ok) << file.error;
+  const std::string built_in = cell_identity_text(puma560_cell());
+  EXPECT_EQ(cell_identity_text(file.cell), built_in);
+  EXPECT_EQ(built_in.find("name ="), std::string::npos);
+  EXPECT_EQ(built_in.find('#'), std::string::npos);
+  Cell c = puma560_cell();
+  c.name = "renamed";
+  c.description = "another line";
+  c.joint_names[2] = "elbow";
+  EXPECT_EQ(cell_identity_text(c), built_in);
+  const auto differs = [&](void (*edit)(Cell&), const char* what) {
+    Cell e = puma560_cell();
+    edit(e);
+    EXPECT_NE(cell_identity_text(e), built_in) << what;
+  };
+  differs([](Cell& e) { e.model.limits.max(4) -= 1e-9; }, "a limit");
+  differs([](Cell& e) { e.home(0) += 0.1; }, "the home");
+  differs([](Cell& e) { e.model.tool.p.z() += 1e-4; }, "the torch");
+  differs([](Cell& e) { e.drives[5].node_id = 9; }, "a node id");
+  differs([](Cell& e) { e.drives[1].max_velocity = 2.5; }, "a drive rating");
+  // Read back from its resolved text, a cell is the same cell.
+  const CellResult back = parse_cell(resolved_cell_text(file.cell), "back.toml", ".");
+  ASSERT_TRUE(back.ok) << back.error;
+  EXPECT_EQ(cell_identity_text(back.cell), built_in);
+}
+
 }  // namespace
 }  // namespace arcsym::cell

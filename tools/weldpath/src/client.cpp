@@ -29,6 +29,7 @@ template proto::Ack Frame::as<proto::Ack>() const;
 template proto::Error Frame::as<proto::Error>() const;
 template proto::StatusMessage Frame::as<proto::StatusMessage>() const;
 template proto::AuthChallenge Frame::as<proto::AuthChallenge>() const;
+template proto::CellText Frame::as<proto::CellText>() const;
 
 void split_host_port(const std::string& text, std::string& host, std::uint16_t& port) {
   const auto colon = text.rfind(':');

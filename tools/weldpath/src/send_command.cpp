@@ -12,6 +12,7 @@
 
 #include "cell_option.hpp"
 #include "client.hpp"
+#include "controller_cell.hpp"
 #include "path_files.hpp"
 #include "program_file.hpp"
 #include "program_path.hpp"
@@ -212,7 +213,9 @@ void add_send_command(CLI::App& app, SendArgs& a) {
   s->add_option("path,--path", a.path,
                 "pipe-bride, a CSV file, an APT-CL file or a weld program (.toml)")
       ->capture_default_str();
-  add_cell_option(s, a.cell);
+  s->add_option("--cell", a.cell,
+                "cell file to plan with; refused unless it is the cell weldctl runs (default: "
+                "weldctl's own cell, fetched from it)");
   s->add_option("--period", a.period_s, "pipe-bride: one turn [s] (280 s is the paper's)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -236,6 +239,9 @@ void add_send_command(CLI::App& app, SendArgs& a) {
 int run_send(const SendArgs& a) {
   IntakeClient c(a.to, 5000, a.key);
   const proto::HelloAck hello = c.hello();
+  // The cell weldctl runs, or --cell when it is that cell: a plan for another robot is refused
+  // before anything is sent.
+  const arcsym::cell::Cell cell = controller_cell(c, hello, a.cell);
   g_interrupted = 0;
   std::signal(SIGINT, on_interrupt);
   Progress progress(a.quiet);
@@ -266,7 +272,7 @@ int run_send(const SendArgs& a) {
     for (int i = 0; i < 3; ++i) placement.p(i) = hello.placement_p[static_cast<std::size_t>(i)];
     for (int i = 0; i < 9; ++i)
       placement.R(i / 3, i % 3) = hello.placement_R[static_cast<std::size_t>(i)];
-    const PlanContext ctx = plan_context(load_cell(a.cell), placement, hello.cycle_s);
+    const PlanContext ctx = plan_context(cell, placement, hello.cycle_s);
     const LoadedProgram lp = load_program(a.path, ctx);
     if (!a.quiet)
       std::fprintf(stderr, "%s: %zu samples at %.4g ms\n", lp.description.c_str(),

@@ -6,6 +6,7 @@
 #include "arcsym/kinematics/angles.hpp"
 
 #include "client.hpp"
+#include "controller_cell.hpp"
 
 namespace weldpath {
 
@@ -80,11 +81,14 @@ void add_status_command(CLI::App& app, StatusArgs& a) {
   s->add_option("--to", a.to, "weldctl's intake, HOST:PORT")->capture_default_str();
   s->add_option("--key", a.key,
                 "the intake's key file (weldctl's server.key_file), for an authenticated intake");
+  s->add_option("--cell", a.cell,
+                "a cell file: refused (exit 1) unless it is the cell weldctl runs");
 }
 
 int run_status(const StatusArgs& a) {
   IntakeClient c(a.to, 5000, a.key);
-  c.hello();
+  const fw::protocol::HelloAck hello = c.hello();
+  if (!a.cell.empty()) controller_cell(c, hello, a.cell);
   c.send_payload(fw::protocol::MsgType::status_req, nullptr, 0);
   const Frame f = c.reply(5000);
   if (f.type == fw::protocol::MsgType::error)
@@ -92,6 +96,7 @@ int run_status(const StatusArgs& a) {
   if (f.type != fw::protocol::MsgType::status)
     throw std::runtime_error("expected STATUS from weldctl");
   print_status(a.to, f.as<fw::protocol::StatusMessage>());
+  std::printf("  cell %s\n", cell_label(hello.cell_name.data(), hello.cell_digest).c_str());
   return 0;
 }
 

@@ -12,7 +12,8 @@ namespace weldpath {
 
 struct StatusArgs {
   std::string to = "127.0.0.1:5555";
-  std::string key;  ///< the intake's key file (weldctl's server.key_file); empty: none
+  std::string key;   ///< the intake's key file (weldctl's server.key_file); empty: none
+  std::string cell;  ///< a cell file that must be the one weldctl runs; empty: none checked
 };
 
 void add_status_command(CLI::App& app, StatusArgs& args);

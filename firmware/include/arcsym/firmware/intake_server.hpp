@@ -42,6 +42,7 @@
 #include "arcsym/firmware/path_ring.hpp"
 #include "arcsym/firmware/path_validator.hpp"
 #include "arcsym/firmware/protocol_auth.hpp"
+#include "arcsym/firmware/protocol_cell.hpp"
 #include "arcsym/firmware/protocol_messages.hpp"
 #include "arcsym/firmware/weldctl_config.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
@@ -170,6 +171,8 @@ class IntakeServer {
   void on_start(std::size_t i, const protocol::FrameHeader& h, const std::uint8_t* p);
   void on_stop(Client& c, const protocol::FrameHeader& h, const std::uint8_t* p);
   void on_reset(Client& c, const protocol::FrameHeader& h, const std::uint8_t* p);
+  /// CELL_REQ: the part of the cell text from the asked offset on, as CELL_TEXT.
+  void on_cell_req(Client& c, const protocol::FrameHeader& h, const std::uint8_t* p);
   bool begin_path(std::size_t i, const protocol::FrameHeader& h, PathKind kind,
                   std::uint32_t total);
   void reject_path(std::uint32_t seq);
@@ -193,6 +196,7 @@ class IntakeServer {
   int log_fd_ = 2;
   double dt_;
   protocol::HelloAck hello_ack_;
+  protocol::CellIdentity cell_;  ///< the cell's name, digest and text (written at start-up)
 
   WeldPathRing& ring_;
   CommandMailbox& mailbox_;

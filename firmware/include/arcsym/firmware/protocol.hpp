@@ -21,7 +21,7 @@ namespace arcsym::firmware::protocol {
 
 /// the bytes every frame starts with
 inline constexpr std::uint8_t kMagic[4] = {'A', 'W', 'L', 'D'};
-inline constexpr std::uint8_t kVersion = 1;  ///< protocol version of this build
+inline constexpr std::uint8_t kVersion = 2;  ///< protocol version of this build
 /// frame header: magic, version, type, sequence, length [bytes]
 inline constexpr std::size_t kHeaderSize = 12;
 inline constexpr std::size_t kCrcSize = 4;        ///< CRC-32 trailer [bytes]
@@ -45,6 +45,7 @@ enum class MsgType : std::uint8_t {
   auth_hello = 0x0B,  ///< authentication (protocol_auth.hpp): the client's nonce
   auth_proof = 0x0C,  ///< the client's proof of the key
   path_arc = 0x0D,    ///< the arc segments of the sampled path begun
+  cell_req = 0x0E,    ///< a part of the controller's cell text
   // server -> client
   hello_ack = 0x81,
   ack = 0x82,
@@ -53,6 +54,7 @@ enum class MsgType : std::uint8_t {
   telemetry = 0x85,
   run_end = 0x86,
   auth_challenge = 0x87,  ///< the server's nonce and proof of the key
+  cell_text = 0x88,       ///< a part of the controller's cell text (CellText)
 };
 
 /// True for a type this version defines.

@@ -8,7 +8,12 @@
 ///   HELLO_ACK        u8 version, f64 cycle_s, u32 ring capacity, u16 max samples per batch,
 ///                    u8 strategy, f64[6] joint min, f64[6] joint max, f64 limit margin,
 ///                    f64[6] max velocity, f64[6] max acceleration, f64 max position jump,
-///                    f64 max axis jump, f64[3] placement p, f64[9] placement R (row-major)
+///                    f64 max axis jump, f64[3] placement p, f64[9] placement R (row-major),
+///                    char[32] cell name (NUL-padded), u8[32] cell digest (SHA-256 of
+///                    cell_identity_text(), protocol_cell.hpp)
+///   CELL_REQ         u32 offset into the controller's cell text (any time after HELLO)
+///   CELL_TEXT        u32 total length, u32 offset, u16 count (<= kMaxCellChunk), count bytes:
+///                    the controller's resolved cell file from offset on
 ///   PATH_BEGIN       u32 total samples (0: streamed, ends with PATH_END), f64 sample period
 ///   PATH_SAMPLES     u32 index of the first sample, u16 count (<= kMaxSamplesPerBatch),
 ///                    count x (f64[3] tip p, f64[3] tool axis q), part frame [m]
@@ -47,6 +52,7 @@
 #include "arcsym/firmware/arc_segment.hpp"
 #include "arcsym/firmware/controller_status.hpp"
 #include "arcsym/firmware/protocol.hpp"
+#include "arcsym/firmware/protocol_hmac.hpp"
 
 namespace arcsym::firmware::protocol {
 
@@ -102,6 +108,19 @@ struct HelloAck {
   double max_position_jump = 0.0, max_axis_jump = 0.0;  ///< tool-axis step bound [rad]
   std::array<double, 3> placement_p{};  ///< placement: part frame origin in the base frame [m]
   std::array<double, 9> placement_R{};  ///< placement: part frame rotation, row-major
+  std::array<char, 32> cell_name{};     ///< the controller's cell, by name (NUL-padded)
+  Digest cell_digest{};                 ///< SHA-256 of the cell's identity text
+};
+
+/// Bytes of cell text in one CELL_TEXT.
+inline constexpr std::size_t kMaxCellChunk = 1024;
+
+/// CELL_TEXT: a part of the controller's resolved cell file (cell::resolved_cell_text).
+struct CellText {
+  std::uint32_t total = 0;                  ///< length of the whole text [bytes]
+  std::uint32_t offset = 0;                 ///< where this part starts
+  std::uint16_t count = 0;                  ///< bytes in this part
+  std::array<char, kMaxCellChunk> bytes{};  ///< the part (count of them used)
 };
 
 /// PATH_BEGIN: a sampled path follows.
@@ -185,6 +204,8 @@ struct StatusMessage {
 std::size_t encode(const Hello& m, std::uint8_t* out, std::size_t cap);
 /// Payload of HELLO_ACK; its size, 0 when it does not fit.
 std::size_t encode(const HelloAck& m, std::uint8_t* out, std::size_t cap);
+/// Payload of CELL_TEXT; its size, 0 when it does not fit.
+std::size_t encode(const CellText& m, std::uint8_t* out, std::size_t cap);
 /// Payload of PATH_BEGIN; its size, 0 when it does not fit.
 std::size_t encode(const PathBegin& m, std::uint8_t* out, std::size_t cap);
 /// Payload of PATH_SAMPLES; its size, 0 when it does not fit.
@@ -208,6 +229,9 @@ std::size_t encode_u32(std::uint32_t v, std::uint8_t* out, std::size_t cap);
 bool decode(const std::uint8_t* p, std::size_t n, Hello& m);
 /// HELLO_ACK from a payload; false when malformed.
 bool decode(const std::uint8_t* p, std::size_t n, HelloAck& m);
+/// CELL_TEXT from a payload; false when malformed (count beyond kMaxCellChunk or the payload,
+/// or a part that reaches past total).
+bool decode(const std::uint8_t* p, std::size_t n, CellText& m);
 /// PATH_BEGIN from a payload; false when malformed.
 bool decode(const std::uint8_t* p, std::size_t n, PathBegin& m);
 /// PATH_ARC from a payload; false when malformed (a count of 0 or beyond kMaxArcSegments, a

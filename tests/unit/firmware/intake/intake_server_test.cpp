@@ -304,10 +304,10 @@ TEST_F(IntakeServerTest, BadFramesGetErrorsAndTheConnectionKeepsWorking) {
   auto c = hello();
   std::uint8_t frame[kMaxFrame];
   std::uint8_t none[1] = {0};
-  // Unknown version: a well-formed frame with version byte 2 (CRC recomputed).
+  // Unknown version: a well-formed frame with version byte 1, the one before (CRC recomputed).
   std::size_t n =
       encode_frame(MsgType::status_req, c->next_sequence(), none, 0, frame, sizeof frame);
-  frame[4] = 2;
+  frame[4] = 1;
   const std::uint32_t crc = crc32(frame, kHeaderSize);
   std::memcpy(frame + kHeaderSize, &crc, 4);  // little-endian host
   c->raw(frame, n);

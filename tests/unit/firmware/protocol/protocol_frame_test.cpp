@@ -23,7 +23,7 @@ void append_crc(std::vector<std::uint8_t>& f) {
 /// START, sequence 0x01020304, payload = token 0x0A0B0C0D, written out byte by byte.
 std::vector<std::uint8_t> hand_built_start() {
   auto f = bytes(
-      {'A', 'W', 'L', 'D', 1, 0x06, 0x04, 0x03, 0x02, 0x01, 0x04, 0x00, 0x0D, 0x0C, 0x0B, 0x0A});
+      {'A', 'W', 'L', 'D', 2, 0x06, 0x04, 0x03, 0x02, 0x01, 0x04, 0x00, 0x0D, 0x0C, 0x0B, 0x0A});
   append_crc(f);
   return f;
 }
@@ -106,7 +106,7 @@ TEST(ProtocolFrame, GarbageBeforeAFrameIsSkippedToTheMagic) {
 }
 
 TEST(ProtocolFrame, LengthBeyondTheLimitIsRefusedWithoutWaitingForIt) {
-  auto f = bytes({'A', 'W', 'L', 'D', 1, 0x03, 0, 0, 0, 0, 0x01, 0x10});  // 4097 bytes
+  auto f = bytes({'A', 'W', 'L', 'D', 2, 0x03, 0, 0, 0, 0, 0x01, 0x10});  // 4097 bytes
   const Decoded d = decode_frame(f.data(), f.size());
   EXPECT_EQ(d.status, DecodeStatus::bad_length);
   EXPECT_EQ(d.consumed, f.size());  // no other magic in it
@@ -118,13 +118,13 @@ TEST(ProtocolFrame, LengthBeyondTheLimitIsRefusedWithoutWaitingForIt) {
 }
 
 TEST(ProtocolFrame, OtherVersionAndUnknownTypeAreNamedAndSkipped) {
-  auto v2 = bytes({'A', 'W', 'L', 'D', 2, 0x08, 1, 0, 0, 0, 0, 0});
-  append_crc(v2);
-  Decoded d = decode_frame(v2.data(), v2.size());
+  auto v1 = bytes({'A', 'W', 'L', 'D', 1, 0x08, 1, 0, 0, 0, 0, 0});  // the version before this
+  append_crc(v1);
+  Decoded d = decode_frame(v1.data(), v1.size());
   EXPECT_EQ(d.status, DecodeStatus::bad_version);
-  EXPECT_EQ(d.header.version, 2);
-  EXPECT_EQ(d.consumed, v2.size());
-  auto unknown = bytes({'A', 'W', 'L', 'D', 1, 0x42, 1, 0, 0, 0, 0, 0});
+  EXPECT_EQ(d.header.version, 1);
+  EXPECT_EQ(d.consumed, v1.size());
+  auto unknown = bytes({'A', 'W', 'L', 'D', 2, 0x42, 1, 0, 0, 0, 0, 0});
   append_crc(unknown);
   d = decode_frame(unknown.data(), unknown.size());
   EXPECT_EQ(d.status, DecodeStatus::unknown_type);

@@ -1,6 +1,7 @@
 // Message payloads: round trips, sizes, and the refusal of short, long or out-of-range ones.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -128,6 +129,48 @@ TEST(ProtocolMessages, HelloAckRoundTripsAndNeedsACycle) {
   EXPECT_EQ(back.placement_R, a.placement_R);
   a.cycle_s = 0.0;
   EXPECT_FALSE(decode(buf, encode(a, buf, sizeof buf), back));
+}
+
+TEST(ProtocolMessages, HelloAckCarriesTheCellsNameAndDigest) {
+  HelloAck a;
+  a.cycle_s = 0.004;
+  std::snprintf(a.cell_name.data(), a.cell_name.size(), "ur5e-torch");
+  for (std::size_t i = 0; i < a.cell_digest.size(); ++i)
+    a.cell_digest[i] = static_cast<std::uint8_t>(7 * i + 1);
+  std::uint8_t buf[kMaxPayload];
+  const std::size_t n = encode(a, buf, sizeof buf);
+  HelloAck back;
+  ASSERT_TRUE(decode(buf, n, back));
+  EXPECT_STREQ(back.cell_name.data(), "ur5e-torch");
+  EXPECT_EQ(back.cell_digest, a.cell_digest);
+  // A name that fills the field is cut, never read past its end.
+  a.cell_name.fill('x');
+  ASSERT_TRUE(decode(buf, encode(a, buf, sizeof buf), back));
+  EXPECT_EQ(std::strlen(back.cell_name.data()), a.cell_name.size() - 1);
+  EXPECT_FALSE(decode(buf, n - 1, back));
+}
+
+TEST(ProtocolMessages, CellTextPartsRoundTripAndMustFitTheirWhole) {
+  CellText m;
+  m.total = 3000;
+  m.offset = 2048;
+  m.count = 952;
+  for (std::size_t i = 0; i < m.count; ++i) m.bytes[i] = static_cast<char>('a' + i % 26);
+  std::uint8_t buf[kMaxPayload];
+  const std::size_t n = encode(m, buf, sizeof buf);
+  ASSERT_EQ(n, 10u + 952u);
+  CellText back;
+  ASSERT_TRUE(decode(buf, n, back));
+  EXPECT_EQ(back.total, 3000u);
+  EXPECT_EQ(back.offset, 2048u);
+  EXPECT_EQ(back.count, 952);
+  EXPECT_EQ(std::memcmp(back.bytes.data(), m.bytes.data(), m.count), 0);
+  EXPECT_FALSE(decode(buf, n - 1, back));  // fewer bytes than count says
+  m.total = 2999;                          // a part reaching past the whole
+  EXPECT_FALSE(decode(buf, encode(m, buf, sizeof buf), back));
+  m.total = 5000;
+  m.count = static_cast<std::uint16_t>(kMaxCellChunk + 1);
+  EXPECT_EQ(encode(m, buf, sizeof buf), 0u);
 }
 
 TEST(ProtocolMessages, FixedSizeMessagesRefuseOtherSizes) {

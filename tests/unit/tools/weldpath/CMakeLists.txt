@@ -11,6 +11,8 @@ add_executable(weldpath_intake_tests path_files_test.cpp send_test.cpp)
 target_link_libraries(weldpath_intake_tests PRIVATE weldpath_lib GTest::gtest_main Threads::Threads
                       arcsym_warnings)
 target_include_directories(weldpath_intake_tests PRIVATE ${ARCSYM_TEST_RIGS})
+# The cell tests read the shipped cells and programs.
+target_compile_definitions(weldpath_intake_tests PRIVATE ARCSYM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(weldpath_intake_tests PROPERTIES LABELS unit)
 
 # weldpath place: the placement optimiser and its command line. Coarse cycles and few

@@ -12,8 +12,12 @@
 #include <string>
 #include <thread>
 
+#include "arcsym/cell/cell_file.hpp"
 #include "arcsym/firmware/intake_server.hpp"
+#include "arcsym/firmware/protocol_cell.hpp"
 #include "arcsym/kinematics/pipe_bride.hpp"
+#include "cell_option.hpp"
+#include "controller_cell.hpp"
 #include "fake_cycle.hpp"
 #include "scratch_dir.hpp"
 #include "send_command.hpp"
@@ -124,6 +128,57 @@ std::string key_file(const std::string& name, std::uint8_t seed, fw::protocol::I
       path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   if (key) key->set = true;
   return path;
+}
+
+#ifndef ARCSYM_SOURCE_DIR
+#error "ARCSYM_SOURCE_DIR must name the source tree"
+#endif
+const std::string kCells = std::string(ARCSYM_SOURCE_DIR) + "/firmware/cells/";
+
+/// weldctl running the UR5e cell (its joints written out, as the target reads it).
+class Ur5eSendTest : public SendTest {
+ protected:
+  void configure(fw::WeldctlConfig& c) override {
+    const arcsym::cell::Cell ur5e = load_cell(kCells + "ur5e-torch.toml");
+    arcsym::cell::CellResult r =
+        arcsym::cell::parse_cell(arcsym::cell::resolved_cell_text(ur5e), "ur5e.resolved.toml", ".");
+    ASSERT_TRUE(r.ok) << r.error;
+    c.cell = r.cell;
+  }
+};
+
+TEST_F(Ur5eSendTest, AnotherCellIsRefusedWithBothCellsNamed) {
+  // The Puma's cell file against a UR5e weldctl: refused before anything is sent, naming both.
+  args.path = csv("good.csv", 20.0);
+  args.cell = kCells + "puma560-torch.toml";
+  try {
+    run_send(args);
+    FAIL() << "a plan for another cell was sent";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("puma560-torch (sha256 "), std::string::npos) << m;
+    EXPECT_NE(m.find("weldctl runs cell ur5e-torch (sha256 "), std::string::npos) << m;
+  }
+  EXPECT_EQ(cycle->executed.load(), 0u);
+  StatusArgs st;
+  st.to = args.to;
+  st.cell = args.cell;
+  EXPECT_THROW(run_status(st), std::runtime_error);
+  st.cell = kCells + "ur5e-torch.toml";  // the URDF form of the same cell is the same cell
+  EXPECT_EQ(run_status(st), 0);
+}
+
+TEST_F(Ur5eSendTest, WithoutACellTheControllersOwnIsFetchedAndPlannedWith) {
+  IntakeClient c(args.to);
+  const fw::protocol::HelloAck hello = c.hello();
+  EXPECT_STREQ(hello.cell_name.data(), "ur5e-torch");
+  const arcsym::cell::Cell got = controller_cell(c, hello, "");
+  EXPECT_EQ(got.name, "ur5e-torch");
+  EXPECT_EQ(arcsym::cell::cell_identity_text(got), arcsym::cell::cell_identity_text(config.cell));
+  EXPECT_EQ(fetch_cell_text(c), arcsym::cell::resolved_cell_text(config.cell));
+  // The same cell given by its URDF file is accepted; the default Puma is not.
+  EXPECT_EQ(controller_cell(c, hello, kCells + "ur5e-torch.toml").name, "ur5e-torch");
+  EXPECT_THROW(controller_cell(c, hello, kCells + "puma560-torch.toml"), std::runtime_error);
 }
 
 class KeyedSendTest : public SendTest {

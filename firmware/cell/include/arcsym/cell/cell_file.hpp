@@ -35,4 +35,11 @@ CellResult parse_cell(const std::string& text, const std::string& source_name,
 /// programs without a URDF reader (the target's) read exactly the robot the host resolved.
 std::string resolved_cell_text(const Cell& cell);
 
+/// What makes two cells the same cell to the controller and the planner: resolved_cell_text()
+/// without its comments and names (the cell's name and description, the joints' names), so the
+/// robot, torch, limits, theta_R, home and drives, every number to 17 digits. A URDF cell and
+/// the cell `weldpath cell resolve` makes of it give the same text; so do the built-in Puma cell
+/// and firmware/cells/puma560-torch.toml. Its SHA-256 is the cell's identity on the intake.
+std::string cell_identity_text(const Cell& cell);
+
 }  // namespace arcsym::cell
