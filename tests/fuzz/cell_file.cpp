@@ -10,7 +10,7 @@
 #include "arcsym/cell/cell_file.hpp"
 #include "arcsym/urdf/urdf_chain.hpp"
 
-using namespace arcsym::firmware;
+using namespace arcsym::cell;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

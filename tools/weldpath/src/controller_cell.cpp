@@ -54,6 +54,11 @@ arcsym::cell::Cell controller_cell(IntakeClient& c, const proto::HelloAck& hello
                                "with weldctl's cell, or start weldctl with this one)");
     return mine;
   }
+  // The built-in Puma is a DH chain; its resolved text is the same robot as a joint list, whose
+  // products round differently in the last bit. weldctl runs the built-in cell unless told
+  // otherwise, so that cell, matched by its digest, is planned with in its own form.
+  const arcsym::cell::Cell built_in = arcsym::cell::puma560_cell();
+  if (proto::cell_identity(built_in).digest == hello.cell_digest) return built_in;
   const std::string text = fetch_cell_text(c);
   arcsym::cell::CellResult r = arcsym::cell::parse_cell(text, "weldctl's cell", ".");
   if (!r.ok) throw std::runtime_error("weldctl's cell " + theirs + " cannot be read: " + r.error);

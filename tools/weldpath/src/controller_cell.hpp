@@ -21,7 +21,8 @@ std::string fetch_cell_text(IntakeClient& c);
 
 /// The cell to plan with for the controller behind `c` (HELLO already answered with `hello`).
 /// With `cell_file` (--cell): that cell, when its identity is the controller's; otherwise throws
-/// naming both cells. Without: the controller's cell, fetched and checked against its digest.
+/// naming both cells. Without: the built-in Puma cell when it is the controller's (in its DH
+/// form, as weldctl runs it), else the controller's cell fetched and checked against its digest.
 arcsym::cell::Cell controller_cell(IntakeClient& c,
                                    const arcsym::firmware::protocol::HelloAck& hello,
                                    const std::string& cell_file);
