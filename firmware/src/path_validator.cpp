@@ -84,7 +84,7 @@ void PathValidator::begin(const Vec7& current) {
   seed_ = current;
   start_theta_ = current;
   started_ = false;
-  have_pending_ = false;
+  frames_ = FrameStream{};
   have_last_ = false;
   inputs_ = 0;
   arc_count_ = 0;
@@ -94,7 +94,7 @@ void PathValidator::begin(const Vec7& current) {
   fault_ = PathFault::none;
   fault_index_ = 0;
   reason_[0] = '\0';
-  x_hint_ = first_frame_x_axis(core_.config.model, placement_, current);
+  frames_.x_hint = first_frame_x_axis(core_.config.model, placement_, current);
 }
 
 void PathValidator::reject(PathFault f, std::uint32_t index, const char* fmt, ...) {
@@ -321,23 +321,14 @@ bool PathValidator::push(const PartSample& s, RingSample& out) {
   if (!check_input(s.p, s.q, index)) return false;
   if (index == 0) {
     const FirstFrame f = first_frame(current_, s);
-    x_hint_ = f.x_axis;
+    frames_.x_hint = f.x_axis;
     seed_ = f.seed;
   }
-  Pose pose;
-  pose.R = frame_about_axis(s.q, x_hint_);
-  pose.p = s.p;
-  x_hint_ = pose.R.col(0);
-  bool emitted = false;
-  if (have_pending_) {
-    // The pending sample's twist is the forward difference to this one.
-    PathSample prev;
-    prev.pose = pending_;
-    prev.twist = twist_between(pending_, pose, dt_);
-    emitted = dry_run(to_base_frame(placement_, prev), index - 1, false, out);
-  }
-  pending_ = pose;
-  have_pending_ = !rejected();
+  // The pending sample's twist is the forward difference to this one.
+  PathSample prev;
+  const bool emitted = push_frame(frames_, complete_frame(frames_, s.p, s.q), dt_, prev) &&
+                       dry_run(to_base_frame(placement_, prev), index - 1, false, out);
+  if (rejected()) frames_.has_pending = false;
   return emitted;
 }
 
@@ -358,10 +349,8 @@ bool PathValidator::finish(RingSample& out) {
     reject(PathFault::empty, 0, "the path has no samples");
     return false;
   }
-  if (!have_pending_) return false;  // push_complete(): every sample is out already
-  have_pending_ = false;
-  PathSample last;
-  last.pose = pending_;  // no successor: arrive and stay (zero twist)
+  PathSample last;                                  // no successor: arrive and stay (zero twist)
+  if (!finish_frames(frames_, last)) return false;  // push_complete(): every sample is out
   return dry_run(to_base_frame(placement_, last), inputs_ - 1, true, out);
 }
 

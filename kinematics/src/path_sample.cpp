@@ -32,6 +32,33 @@ Mat3 frame_about_axis(const Vec3& q, const Vec3& x_hint) {
   return R;
 }
 
+Pose complete_frame(FrameStream& stream, const Vec3& p, const Vec3& q) {
+  Pose f;
+  f.R = frame_about_axis(q, stream.x_hint);
+  f.p = p;
+  stream.x_hint = f.R.col(0);
+  return f;
+}
+
+bool push_frame(FrameStream& stream, const Pose& frame, double dt, PathSample& out) {
+  const bool emitted = stream.has_pending;
+  if (emitted) {
+    out.pose = stream.pending;
+    out.twist = twist_between(stream.pending, frame, dt);
+  }
+  stream.pending = frame;
+  stream.has_pending = true;
+  return emitted;
+}
+
+bool finish_frames(FrameStream& stream, PathSample& out) {
+  if (!stream.has_pending) return false;
+  out.pose = stream.pending;
+  out.twist.setZero();
+  stream.has_pending = false;
+  return true;
+}
+
 Mat3 rotation_from_vector(const Vec3& v) {
   const double angle = v.norm();
   if (angle < 1e-12) {

@@ -102,14 +102,13 @@ class SampledPath final : public WeldPath {
     const std::size_t n = closed ? pts.size() - 1 : pts.size();
     closed_ = closed;
     frames_.resize(n);
-    Vec3 x = first_x;
-    for (std::size_t k = 0; k < n; ++k) {
-      frames_[k].pose.R = arcsym::frame_about_axis(pts[k].q, x);
-      frames_[k].pose.p = pts[k].p;
-      x = frames_[k].pose.R.col(0);
-    }
-    for (std::size_t k = 0; k + 1 < n; ++k)
-      frames_[k].twist = arcsym::twist_between(frames_[k].pose, frames_[k + 1].pose, dt);
+    arcsym::FrameStream stream;
+    stream.x_hint = first_x;
+    for (std::size_t k = 0; k < n; ++k)
+      arcsym::push_frame(stream, arcsym::complete_frame(stream, pts[k].p, pts[k].q), dt,
+                         frames_[k == 0 ? 0 : k - 1]);
+    if (n > 0) arcsym::finish_frames(stream, frames_[n - 1]);
+    // A closed path's last sample leads on to its first.
     if (closed && n > 1)
       frames_[n - 1].twist = arcsym::twist_between(frames_[n - 1].pose, frames_[0].pose, dt);
   }

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "arcsym/firmware/path_validator.hpp"
 #include "arcsym/kinematics/controller.hpp"
 #include "arcsym/kinematics/initial_configuration.hpp"
 #include "arcsym/kinematics/kinematics.hpp"
@@ -113,38 +114,37 @@ class Planner {
   }
 
   /// Runs the controller (mid-joint strategy) over the samples not yet tracked, as weldctl will
-  /// track them: the seam is out of reach where it cannot follow or a joint leaves its limits.
-  /// Leaves seed_ at the configuration the robot ends in.
+  /// track them (the frames completed as the intake's validator completes them; the last sample
+  /// planned so far at rest): the seam is out of reach where it cannot follow, with the
+  /// validator's tolerances, or a joint leaves its limits. Leaves seed_ at the configuration the
+  /// robot ends in.
   void track(int seam) {
     const std::vector<PathPoint>& s = plan_.samples;
-    for (; tracked_ < s.size(); ++tracked_) {
-      const std::size_t k = tracked_;
-      arcsym::PathSample d;
-      d.pose.R = arcsym::frame_about_axis(s[k].q, x_hint_);
-      d.pose.p = s[k].p;
-      x_hint_ = d.pose.R.col(0);
-      if (k + 1 < s.size()) {
-        arcsym::Pose next;
-        next.R = arcsym::frame_about_axis(s[k + 1].q, x_hint_);
-        next.p = s[k + 1].p;
-        d.twist = arcsym::twist_between(d.pose, next, ctx_.dt);
-      } else {
-        d.twist.setZero();
-      }
-      const arcsym::CycleResult r =
-          arcsym::control_cycle(ik_, seed_, arcsym::to_base_frame(ctx_.placement, d));
-      const double along = along_of(k);
-      if (r.status == arcsym::CycleStatus::bad_input || r.position_error > 1e-3 ||
-          r.axis_error > 1e-2) {
-        char what[160];
-        std::snprintf(what, sizeof what, "tip error %.3g m, axis error %.3g rad", r.position_error,
-                      r.axis_error);
-        fail(seam, "cannot be followed by the robot", along, what);
-      }
-      if (const int j = outside_limits(r.theta_next); j >= 0)
-        fail(seam, "needs joint " + std::to_string(j + 1) + " beyond its limits", along);
-      seed_ = r.theta_next;
+    arcsym::PathSample d;
+    for (; tracked_ < s.size(); ++tracked_)
+      if (arcsym::push_frame(frames_, arcsym::complete_frame(frames_, s[tracked_].p, s[tracked_].q),
+                             ctx_.dt, d))
+        track_sample(seam, d, tracked_ - 1);
+    if (arcsym::finish_frames(frames_, d)) track_sample(seam, d, s.size() - 1);
+  }
+
+  /// One completed sample `d` (sample k of the plan, part frame) through the controller from
+  /// seed_; fails naming the seam where it cannot be followed or leaves the limits.
+  void track_sample(int seam, const arcsym::PathSample& d, std::size_t k) {
+    const arcsym::CycleResult r =
+        arcsym::control_cycle(ik_, seed_, arcsym::to_base_frame(ctx_.placement, d));
+    const double along = along_of(k);
+    const arcsym::firmware::ValidatorTolerances tol;
+    if (r.status == arcsym::CycleStatus::bad_input || r.position_error > tol.max_position_error ||
+        r.axis_error > tol.max_axis_error) {
+      char what[160];
+      std::snprintf(what, sizeof what, "tip error %.3g m, axis error %.3g rad", r.position_error,
+                    r.axis_error);
+      fail(seam, "cannot be followed by the robot", along, what);
     }
+    if (const int j = outside_limits(r.theta_next); j >= 0)
+      fail(seam, "needs joint " + std::to_string(j + 1) + " beyond its limits", along);
+    seed_ = r.theta_next;
   }
 
   /// Where sample k lies along its seam, for messages: the weld's progress, else its ends.
@@ -265,9 +265,9 @@ class Planner {
   const WeldProgram& prog_;
   const PlanContext& ctx_;
   arcsym::Controller ik_;
-  Vec7 seed_ = Vec7::Zero();  ///< the robot's configuration as planned so far
-  std::size_t tracked_ = 0;   ///< samples the controller has run over
-  Vec3 x_hint_ = Vec3::UnitX();
+  Vec7 seed_ = Vec7::Zero();    ///< the robot's configuration as planned so far
+  std::size_t tracked_ = 0;     ///< samples the controller has run over
+  arcsym::FrameStream frames_;  ///< the samples' frames, completed as the validator does
   ProgramPlan plan_;
 };
 

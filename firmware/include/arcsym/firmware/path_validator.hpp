@@ -178,13 +178,12 @@ class PathValidator {
   Vec7 current_ = Vec7::Zero();
   Vec7 seed_ = Vec7::Zero();  ///< where the start solve begins
   Vec7 start_theta_ = Vec7::Zero();
-  bool started_ = false;        ///< the start configuration is solved
-  bool have_pending_ = false;   ///< push(): a sample waits for its successor
-  Pose pending_;                ///< part frame
+  bool started_ = false;  ///< the start configuration is solved
+  /// push(): the samples completed into part frames; a frame waits there for its successor
+  FrameStream frames_;
   Vec3 last_p_ = Vec3::Zero();  ///< previous input sample (jump checks)
   Vec3 last_q_ = Vec3::UnitZ();
   bool have_last_ = false;
-  Vec3 x_hint_ = Vec3::UnitX();                    ///< previous frame's x axis (parallel transport)
   std::uint32_t inputs_ = 0;                       ///< samples received
   CommandedMotion motion_;                         ///< dry run state, as WeldController keeps it
   std::array<ArcSegment, kMaxArcSegments> arc_{};  ///< the path's arc segments
