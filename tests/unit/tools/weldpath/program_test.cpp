@@ -24,6 +24,7 @@
 namespace weldpath {
 namespace {
 
+using arcsym::kDegPerRad;
 using arcsym::kRadPerDeg;
 using arcsym::Vec3;
 
@@ -195,6 +196,93 @@ TEST(Program, PlansMovesInOrderWithArcEventsAndNoJumps) {
     ASSERT_LT((plan.samples[k].p - plan.samples[k - 1].p).norm(), 1e-3) << k;
   for (const PlannedMove& m : plan.moves)
     EXPECT_LT((plan.samples[m.first + 1].p - plan.samples[m.first].p).norm() / ctx.dt, 1e-3);
+}
+
+/// A woven fillet along +x (plate up, wall facing -y) with the given weave and torch angles,
+/// planned on the built-in Puma; the weld move's samples.
+struct WovenFillet {
+  ProgramPlan plan;
+  PlannedMove weld;
+};
+WovenFillet plan_fillet(const std::string& name, const std::string& weave, double work_deg,
+                        double travel_deg) {
+  const std::string text = std::string(R"([program]
+name = "weave"
+
+[[seam]]
+type = "fillet"
+start_mm = [-30, 470, -590]
+end_mm = [30, 470, -590]
+base_normal = [0, 0, 1]
+wall_normal = [0, -1, 0]
+speed_mm_s = 10
+bead_width_mm = 8
+work_angle_deg = )") + std::to_string(work_deg) +
+                           "\ntravel_angle_deg = " + std::to_string(travel_deg) + "\n" + weave;
+  PlanContext ctx;
+  ctx.home << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0, 1.0471975511965976, 0;
+  WovenFillet f;
+  f.plan = plan_program(read_program_file(write(name, text)), ctx);
+  for (const PlannedMove& m : f.plan.moves)
+    if (m.kind == MoveKind::weld) f.weld = m;
+  return f;
+}
+
+/// The tip's offset from the seam line (y = 0.47, z = -0.59 m) at sample k.
+Vec3 off_seam(const ProgramPlan& plan, std::size_t k) {
+  const Vec3& p = plan.samples[k].p;
+  return Vec3(0.0, p.y() - 0.47, p.z() + 0.59);
+}
+
+TEST(Program, TheWeaveSwingsAcrossTheSeamAtItsAmplitudeAndFrequency) {
+  // A sine of 1.5 mm at 2 Hz: the tip swings 1.5 mm to each side of the seam line, across it
+  // (perpendicular to the electrode and the travel), about 2 x 2 times a second through the
+  // line. Ignoring the weave, taking its amplitude for its frequency or the other way round fails.
+  const WovenFillet f = plan_fillet(
+      "sine.toml", "[seam.weave]\npattern = \"sine\"\namplitude_mm = 1.5\nfrequency_hz = 2\n", 60,
+      10);
+  ASSERT_GT(f.weld.last, f.weld.first);
+  double lo = 0.0, hi = 0.0;
+  int crossings = 0;
+  double prev = 0.0;
+  for (std::size_t k = f.weld.first; k <= f.weld.last; ++k) {
+    const Vec3 o = off_seam(f.plan, k);
+    const Vec3 q = f.plan.samples[k].q;
+    const Vec3 w = q.cross(Vec3::UnitX()).normalized();  // across the seam, normal to q
+    const double side = o.dot(w);
+    EXPECT_LT((o - side * w).norm(), 1e-9) << "sample " << k << ": off the weave direction";
+    lo = std::min(lo, side);
+    hi = std::max(hi, side);
+    if (k > f.weld.first && (side > 0.0) != (prev > 0.0)) ++crossings;
+    prev = side;
+  }
+  EXPECT_NEAR(hi, 1.5e-3, 0.01 * 1.5e-3);
+  EXPECT_NEAR(lo, -1.5e-3, 0.01 * 1.5e-3);
+  const double seconds = static_cast<double>(f.weld.last - f.weld.first) * 0.004;
+  EXPECT_NEAR(crossings, 2.0 * 2.0 * seconds, 2.0) << seconds << " s of weld";
+  // Without a weave the tip stays on the seam line.
+  const WovenFillet plain = plan_fillet("plain.toml", "", 60, 10);
+  for (std::size_t k = plain.weld.first; k <= plain.weld.last; ++k)
+    ASSERT_LT(off_seam(plain.plan, k).norm(), 1e-9) << k;
+}
+
+TEST(Program, TheTorchHoldsItsWorkAndTravelAnglesAlongTheWeld) {
+  // Work angle 60 degrees from the plate across the seam, travel angle 10 degrees push: measured
+  // from the planned electrode axis at every sample of the weld, so the two swapped, either
+  // ignored, or the push taken as drag fails.
+  for (const auto& [work, travel] : {std::pair{60.0, 10.0}, std::pair{50.0, -5.0}}) {
+    const WovenFillet f = plan_fillet("angles.toml", "", work, travel);
+    ASSERT_GT(f.weld.last, f.weld.first);
+    for (std::size_t k = f.weld.first; k <= f.weld.last; ++k) {
+      const Vec3 up = -f.plan.samples[k].q;  // from the work towards the torch
+      const Vec3 t = Vec3::UnitX(), n1 = Vec3::UnitZ(), b = -Vec3::UnitY();
+      const double travel_got = std::asin(-up.dot(t)) * kDegPerRad;
+      const Vec3 across = up - up.dot(t) * t;
+      const double work_got = std::atan2(across.dot(n1), across.dot(b)) * kDegPerRad;
+      ASSERT_NEAR(travel_got, travel, 1e-9) << "sample " << k;
+      ASSERT_NEAR(work_got, work, 1e-9) << "sample " << k;
+    }
+  }
 }
 
 TEST(Program, BadInputIsRefusedWithFileLineAndReason) {
