@@ -93,7 +93,8 @@ inline constexpr MsgType kClientTypes[] = {MsgType::hello,
                                            MsgType::stop,
                                            MsgType::status_req,
                                            MsgType::telemetry_subscribe,
-                                           MsgType::reset_fault};
+                                           MsgType::reset_fault,
+                                           MsgType::cell_req};
 
 // Reads what the server sent; every frame must decode, and each goes to `on_frame`. False when
 // the server closed.

@@ -6,9 +6,11 @@
 # Jacobian, the limit margin and the stop bounds, the CiA 402 decoding, the encoder scale), then
 # --generated N operator mutants spread over the same files (< and <=, + and -, a constant
 # scaled). Every mutant is applied to a copy of the tree (build/mutate/tree; the checkout is
-# never touched), built (the host suite's targets) and run against `ctest -L unit` (no qemu),
-# stopping at the first failure. A mutant is killed when a test fails, survives when the whole
-# unit suite passes, and does not count when it does not compile. The report, build/mutate/
+# never touched), built (the host suite's targets) and run against `ctest -L unit` (no qemu)
+# without the pinned trajectory checksums (MUTATE_PINNED), stopping at the first failure. A
+# mutant is killed when a test that knows the right answer fails; one that only the pinned
+# checksums notice counts as survived (the report says so); one that does not compile does
+# not count. The report, build/mutate/
 # report.md, lists each with file:line, what it breaks and the test that caught it, and the
 # score of each list. Mutants start until --budget-min minutes have passed (default 90); the
 # rest are listed as not run.
@@ -23,13 +25,21 @@ usage: tools/arcsym mutate [--budget-min N] [--only K[,K...]] [--generated N] [-
 EOF
 }
 
-# The files the generated mutants are spread over: the method, the supervision, the CANopen state.
+# The files the generated mutants are spread over: the method, the supervision, the CANopen
+# state, bring-up and master, the intake server, the program planner, the update's install policy.
 MUTATE_FILES=(
   kinematics/src/redundancy.cpp kinematics/src/controller.cpp kinematics/src/lq_solver.cpp
   kinematics/src/kinematics.cpp kinematics/src/initial_configuration.cpp
   firmware/src/supervisor.cpp firmware/src/path_step.cpp firmware/src/path_validator.cpp
   firmware/src/weld_controller.cpp hal/src/canopen/cia402.cpp hal/src/joint_encoder.cpp
+  hal/src/canopen/bring_up.cpp hal/src/canopen/master.cpp firmware/src/intake_server.cpp
+  firmware/src/intake_server_path.cpp tools/weldpath/src/program_plan.cpp
+  tools/fwupdate/src/install_protocol.cpp
 )
+
+# The tests that pin a trajectory's bits instead of knowing a right answer: any change of the
+# arithmetic fails them, so a kill by them alone says nothing of what the suite knows.
+MUTATE_PINNED='^weldpath\.checksums$'
 
 # mutate_once FILE TEXT: status 0 when TEXT (literal) occurs exactly once in FILE.
 mutate_once() {
@@ -170,9 +180,11 @@ cmd_mutate() {
     local by=""
     if ! cmake --build "$bld" -j"$(nproc)" --target arcsym_host_suite >"$work/mutant.build.log" 2>&1; then
       result="does not compile"
-    elif ctest --test-dir "$bld" -L unit -j"$(nproc)" --stop-on-failure --timeout 300 \
-      >"$work/mutant.test.log" 2>&1; then
+    elif ctest --test-dir "$bld" -L unit -E "$MUTATE_PINNED" -j"$(nproc)" --stop-on-failure \
+      --timeout 300 >"$work/mutant.test.log" 2>&1; then
       result="SURVIVED"
+      ctest --test-dir "$bld" -R "$MUTATE_PINNED" --timeout 300 >"$work/mutant.pinned.log" 2>&1 ||
+        by="only the pinned checksums"
     else
       result="killed"
       # ctest's summary lines: "<TAB>  25 - Suite.Name (Failed)", or (SEGFAULT), (Timeout), ...
@@ -206,7 +218,8 @@ cmd_mutate() {
     local args="--budget-min $budget${only:+ --only $only}"
     [ "$generated" -eq 0 ] || args+=" --generated $generated"
     echo "\`tools/arcsym mutate $args\`: each"
-    echo "mutant built and run against \`ctest -L unit\` (stopping at the first failure) in a copy."
+    echo "mutant built and run against \`ctest -L unit -E '$MUTATE_PINNED'\` (stopping at the first"
+    echo "failure) in a copy: a kill by the pinned checksums alone is not counted."
     echo
     echo "- curated: $(score "$killed_c" "$survived_c"), $stillborn_c not compiling"
     echo "- generated: $(score "$killed_g" "$survived_g"), $stillborn_g not compiling"
