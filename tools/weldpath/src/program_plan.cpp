@@ -236,8 +236,21 @@ class Planner {
       track(index);
     }
     append(line(above_start.p, start.p, start.q, prog_.approach_speed), MoveKind::approach, index);
-    // The weld: travel from rest to rest; the weave grows and fades with the travel speed.
-    const TimeLaw law = TimeLaw::make((s.arc_end - s.arc_start) / s.speed, prog_.ramp_s);
+    // The weld: travel from rest to rest; the weave grows and fades with the travel speed. A weld
+    // shorter than one ramp would never reach its speed (the time law slows it down): refused,
+    // since the travel speed is a weld parameter (heat input), not a suggestion.
+    const double weld_s = (s.arc_end - s.arc_start) / s.speed;
+    if (weld_s < prog_.ramp_s * (1.0 - 1e-9)) {  // a ramp as long as the weld fits
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "%s:%d: %s's weld of %.1f mm at %.3g mm/s lasts %.3g s, shorter than the "
+                    "program's ramp_s %.3g s: it would never reach its speed; give ramp_s %.3g "
+                    "or less, or a longer weld",
+                    prog_.file.c_str(), s.line, s.name.c_str(), (s.arc_end - s.arc_start) * 1e3,
+                    s.speed * 1e3, weld_s, prog_.ramp_s, weld_s);
+      throw std::runtime_error(text);
+    }
+    const TimeLaw law = TimeLaw::make(weld_s, prog_.ramp_s);
     check_path_duration(law.total,
                         prog_.file + ":" + std::to_string(s.line) + ": " + s.name + "'s weld");
     std::vector<PathPoint> weld;

@@ -285,6 +285,34 @@ TEST(Program, TheTorchHoldsItsWorkAndTravelAnglesAlongTheWeld) {
   }
 }
 
+TEST(Program, AWeldShorterThanItsRampsIsRefusedNotSlowed) {
+  // 20 mm at 50 mm/s is 0.4 s, shorter than a 0.5 s ramp: the time law would hold it below its
+  // travel speed throughout. Refused with the seam's line and what fits; a ramp that fits plans.
+  const std::string text = R"([program]
+name = "short"
+ramp_s = 0.5
+
+[[seam]]
+type = "fillet"
+start_mm = [-10, 470, -590]
+end_mm = [10, 470, -590]
+wall_normal = [0, -1, 0]
+speed_mm_s = 50
+)";
+  PlanContext ctx;
+  ctx.home << 1.5707963267948966, -1.0471975511965976, 3.141592653589793, 0, 1.0471975511965976, 0;
+  const std::string why =
+      error_of([&] { plan_program(read_program_file(write("short.toml", text)), ctx); });
+  EXPECT_NE(why.find("short.toml:5: seam 1's weld of 20.0 mm at 50 mm/s"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("lasts 0.4 s, shorter than the program's ramp_s 0.5 s"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("give ramp_s 0.4 or less"), std::string::npos) << why;
+  std::string fits = text;
+  fits.replace(fits.find("ramp_s = 0.5"), 12, "ramp_s = 0.4");
+  EXPECT_NO_THROW(plan_program(read_program_file(write("fits.toml", fits)), ctx));
+}
+
 TEST(Program, BadInputIsRefusedWithFileLineAndReason) {
   auto refusal = [&](const std::string& name, const std::string& from, const std::string& to) {
     std::string text = kProgram;
