@@ -8,7 +8,9 @@
 #include <cstdarg>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <thread>
+#include <utility>
 
 #include "arcsym/firmware/cycle_loop.hpp"
 #include "arcsym/firmware/intake_server.hpp"
@@ -37,6 +39,9 @@ using app::write_trace;
 
 namespace {
 
+/// A start-up step's result when weldctl goes on (every exit status is 0 or more).
+constexpr int kCarryOn = -1;
+
 /// A failure before the cycle runs: the message on stderr as ever and, in self-test mode, the
 /// verdict line the health check records. Returns `status`.
 __attribute__((format(printf, 3, 4))) int fail_start(const AppOptions& o, int status,
@@ -57,10 +62,11 @@ bool is_loopback(const std::string& address) {
   return ::inet_pton(AF_INET, address.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
 }
 
-}  // namespace
-
-int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic<bool>& quit) {
-  WeldctlConfig cfg = cfg_in;
+/// Prints the cell and the mode's line, then checks what must hold before anything is opened:
+/// the bus load, the intake key, and that an intake without a key listens on loopback only.
+/// Reads cfg and opts; fills cfg.intake_key from cfg.key_file. Returns kCarryOn, or the exit
+/// status: 0 after the check-only run, 2 or 3 on a refusal (its message printed).
+int check_configuration(WeldctlConfig& cfg, const AppOptions& opts) {
   const bool self_test = opts.self_test_s > 0.0;
   const std::string strategy(strategy_name(cfg.controller.strategy));
   std::printf("weldctl: cell %s (%s)\n", cfg.cell.name.c_str(), cfg.cell.file.c_str());
@@ -92,208 +98,251 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
     std::printf("weldctl: configuration OK\n");
     return 0;
   }
+  return kCarryOn;
+}
 
-  // Everything the cycle touches is made now, once.
-  auto ring = std::make_unique<WeldPathRing>();
-  auto log = std::make_unique<WeldLogRing>();
-  auto board = std::make_unique<StatusBoard>();
+/// The drives' bring-up, as the cycle thread tells the threads that wait for it.
+enum class BusUp : int { pending, up, failed };
+
+/// weldctl after its checks: everything the cycle touches (made once, before the cycle runs),
+/// the threads beside the cycle and the flags between them. Lives on run_weldctl's stack and
+/// does not move once a thread is made: the threads use it by reference. Its members are
+/// declared in the order they are made, so they are destroyed in the reverse order.
+struct Weldctl {
+  Weldctl(WeldctlConfig c, const AppOptions& o, std::atomic<bool>& q)
+      : cfg(std::move(c)), opts(o), quit(q), self_test(o.self_test_s > 0.0) {}
+
+  WeldctlConfig cfg;        ///< as checked; the bench's home is moved onto the path's start
+  const AppOptions& opts;   ///< the command line's mode and options
+  std::atomic<bool>& quit;  ///< set by a signal, or once weldctl is done
+  const bool self_test;     ///< the self-test mode (the post-update health check)
+
+  std::unique_ptr<WeldPathRing> ring = std::make_unique<WeldPathRing>();
+  std::unique_ptr<WeldLogRing> log = std::make_unique<WeldLogRing>();
+  std::unique_ptr<StatusBoard> board = std::make_unique<StatusBoard>();
   CommandMailbox mailbox;
-
-  // The bench and the self-test follow the streamed pipe-bride from its first sample.
-  Vec7 path_start = Vec7::Zero();
-  if (opts.bench || self_test) {
-    if (!pipe_bride_start(cfg, path_start))
-      return fail_start(opts, 2,
-                        "%s: the pipe-bride start is unreachable at the configured placement",
-                        self_test ? "self-test" : "bench");
-    // The bench makes no approach move: every cycle runs the core. The self-test's drives start
-    // where they are, and the approach takes them to the path.
-    if (opts.bench) cfg.cell.home = path_start.head<6>();
-  }
-
-  // The bus is opened now (a missing interface fails before anything else starts) but brought up
-  // last, just before the cycle: from the first heartbeat the master sends, the drives watch
-  // for the next one (0x1016), and every start-up step between bring-up and the cycle (memory
-  // locking, threads, the self-test's first samples) would count against their consumer time.
+  Vec7 path_start = Vec7::Zero();  ///< bench and self-test: the streamed path's first sample
   WeldctlBus drive_bus;
-  char open_error[320];
-  if (!open_drive_bus(cfg, drive_bus, open_error, sizeof open_error))
-    return fail_start(opts, 4, "%s", open_error);
-  hal::DriveBus* const bus = drive_bus.bus;
-  hal::socketcan::SocketCanDriveBus* const can = drive_bus.can.get();  // null: simulated drives
-  const hal::sim::SimConfig& sc = drive_bus.sim_config;
-  hal::CycleFeedback fb0;
-
-  WeldController controller(cfg, *ring, mailbox, *log);
-  std::unique_ptr<TraceRing> trace;
-  FILE* record = nullptr;
-  if (!opts.record_csv.empty()) {
-    record = std::fopen(opts.record_csv.c_str(), "w");
-    if (!record) return fail_start(opts, 2, "cannot write %s", opts.record_csv.c_str());
-    std::fputs(
-        "t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
-        "actual1,actual2,actual3,actual4,actual5,actual6,path_index,state\n",
-        record);
-    trace = std::make_unique<TraceRing>();
-  }
-  CycleLoop loop(*bus, controller, *board, hal::ns_from_seconds(cfg.controller.dt), trace.get());
-
+  hal::DriveBus* bus = nullptr;                      ///< drive_bus's open bus
+  hal::socketcan::SocketCanDriveBus* can = nullptr;  ///< null: simulated drives
+  hal::CycleFeedback fb0;                            ///< the drives as they came up
+  std::optional<WeldController> controller;
+  std::unique_ptr<TraceRing> trace;  ///< recording: the executed cycles, for the logger
+  FILE* record = nullptr;            ///< recording: the CSV the logger writes
+  std::optional<CycleLoop> loop;
   RealtimeReport rt;
-  lock_memory(rt, 128 * 1024);
-  keep_off_cpu(cfg.cpu);  // the threads made from here on, but the cycle, use the other CPUs
 
-  std::atomic<bool> helpers_stop{false};
+  std::atomic<bool> helpers_stop{false};  ///< ends the feeder and the logger
   // The cycle runs until cycle_quit, not until the signal (quit): a signal during a run first
   // stops the run, so the record and the log end with the stop and its reason.
   std::atomic<bool> cycle_quit{false}, cycle_done{false}, intake_stop{false};
   std::unique_ptr<IntakeServer> intake;
   std::thread intake_thread;
   std::thread feeder;
-  if (opts.bench || self_test) {
-    feeder = std::thread([&] { feed_pipe_bride(*ring, cfg, helpers_stop); });
-    while (ring->size() < WeldPathRing::capacity() / 2)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    mailbox.post({Command::start, 0, kSelfTestStartToken, path_start});
+  std::thread logger;
+  std::uint64_t max_cycles = 0;  ///< 0: until cycle_quit
+  std::atomic<BusUp> bus_up{BusUp::pending};
+  char bring_up_error[400] = {};
+  std::thread watcher;  ///< --exit-after-run
+  SelfTestWatch watch;  ///< what the self-test's watcher saw
+  std::thread self_test_watcher;
+  std::thread cycle;
+
+  /// Waits until the cycle thread has brought the drives up or failed to; true when they are up.
+  bool wait_bus() const {
+    while (bus_up.load(std::memory_order_acquire) == BusUp::pending)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return bus_up.load(std::memory_order_acquire) == BusUp::up;
   }
-  std::thread logger([&] {
+};
+
+/// Recording: opens the --record CSV, writes its header and makes the trace ring the cycle fills
+/// and the logger empties into it. Reads s.opts.record_csv; fills s.record and s.trace. Returns
+/// kCarryOn, or 2 when the file cannot be written.
+int open_recording(Weldctl& s) {
+  s.record = std::fopen(s.opts.record_csv.c_str(), "w");
+  if (!s.record) return fail_start(s.opts, 2, "cannot write %s", s.opts.record_csv.c_str());
+  std::fputs(
+      "t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,"
+      "actual1,actual2,actual3,actual4,actual5,actual6,path_index,state\n",
+      s.record);
+  s.trace = std::make_unique<TraceRing>();
+  return kCarryOn;
+}
+
+/// Makes everything the cycle touches, once: the streamed path's start (bench and self-test),
+/// the drive bus (opened, not yet brought up), the controller, the recording, the cycle loop;
+/// then locks memory and keeps the threads made from here on off the cycle's CPU. Reads s.cfg
+/// and s.opts; fills s.path_start, s.cfg.cell.home (bench), s.drive_bus, s.bus, s.can,
+/// s.controller, s.record, s.trace, s.loop and s.rt. Returns kCarryOn or the exit status (2, 4).
+int make_cycle_parts(Weldctl& s) {
+  // The bench and the self-test follow the streamed pipe-bride from its first sample.
+  if (s.opts.bench || s.self_test) {
+    if (!pipe_bride_start(s.cfg, s.path_start))
+      return fail_start(s.opts, 2,
+                        "%s: the pipe-bride start is unreachable at the configured placement",
+                        s.self_test ? "self-test" : "bench");
+    // The bench makes no approach move: every cycle runs the core. The self-test's drives start
+    // where they are, and the approach takes them to the path.
+    if (s.opts.bench) s.cfg.cell.home = s.path_start.head<6>();
+  }
+
+  // The bus is opened now (a missing interface fails before anything else starts) but brought up
+  // last, just before the cycle: from the first heartbeat the master sends, the drives watch
+  // for the next one (0x1016), and every start-up step between bring-up and the cycle (memory
+  // locking, threads, the self-test's first samples) would count against their consumer time.
+  char open_error[320];
+  if (!open_drive_bus(s.cfg, s.drive_bus, open_error, sizeof open_error))
+    return fail_start(s.opts, 4, "%s", open_error);
+  s.bus = s.drive_bus.bus;
+  s.can = s.drive_bus.can.get();
+
+  s.controller.emplace(s.cfg, *s.ring, s.mailbox, *s.log);
+  if (!s.opts.record_csv.empty()) {
+    if (const int status = open_recording(s); status != kCarryOn) return status;
+  }
+  s.loop.emplace(*s.bus, *s.controller, *s.board, hal::ns_from_seconds(s.cfg.controller.dt),
+                 s.trace.get());
+
+  lock_memory(s.rt, 128 * 1024);
+  keep_off_cpu(s.cfg.cpu);  // the threads made from here on, but the cycle, use the other CPUs
+  return kCarryOn;
+}
+
+/// Bench and self-test: starts the pipe-bride feeder, waits until it has filled half the path
+/// ring, and posts the start command at the path's first sample. Reads s.cfg and s.path_start;
+/// fills s.feeder (the thread, which fills s.ring until s.helpers_stop) and s.mailbox.
+void start_path_feeder(Weldctl& s) {
+  s.feeder = std::thread([&s] { feed_pipe_bride(*s.ring, s.cfg, s.helpers_stop); });
+  while (s.ring->size() < WeldPathRing::capacity() / 2)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  s.mailbox.post({Command::start, 0, kSelfTestStartToken, s.path_start});
+}
+
+/// Starts the logger: every 10 ms until s.helpers_stop, and once more after it, it prints the
+/// cycle's log records on stderr and writes its trace records (recording) to s.record. Fills
+/// s.logger.
+void start_logger(Weldctl& s) {
+  s.logger = std::thread([&s] {
     LogRecord r;
     TraceRecord tr;
     auto drain = [&] {
-      while (log->pop(r)) print_log(r, cfg.controller.dt);
-      while (trace && trace->pop(tr)) write_trace(record, tr, cfg.controller.dt);
+      while (s.log->pop(r)) print_log(r, s.cfg.controller.dt);
+      while (s.trace && s.trace->pop(tr)) write_trace(s.record, tr, s.cfg.controller.dt);
     };
-    while (!helpers_stop.load(std::memory_order_relaxed)) {
+    while (!s.helpers_stop.load(std::memory_order_relaxed)) {
       drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     drain();
   });
+}
 
-  std::uint64_t max_cycles = opts.max_cycles;
-  if (opts.bench && max_cycles == 0)
-    max_cycles = static_cast<std::uint64_t>(opts.bench_duration_s / cfg.controller.dt + 0.5);
-
-  // The drives are brought up by the cycle thread itself, right before its first cycle: from
-  // bring-up on they watch the master's heartbeat (0x1016), which only the cycle sends, so no
-  // start-up work may come between the two. Every other thread is made before (creating a
-  // thread allocates, and the cycle counts the process's heap calls); those that need the
-  // drives up wait for it.
-  enum class BusUp : int { pending, up, failed };
-  std::atomic<BusUp> bus_up{BusUp::pending};
-  char bring_up_error[400] = {};
-  const auto wait_bus = [&] {
-    while (bus_up.load(std::memory_order_acquire) == BusUp::pending)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    return bus_up.load(std::memory_order_acquire) == BusUp::up;
-  };
-
-  // The path intake (not in the timing bench or the self-test, which stream their own path)
-  // listens from now on but accepts only once the controller is idle: a client that connects
-  // early waits in the backlog instead of being refused as "boot".
-  if (!opts.bench && !self_test) {
-    intake = std::make_unique<IntakeServer>(cfg, *ring, mailbox, *board);
-    char err[160];
-    if (!intake->listen(err, sizeof err)) {
-      std::fprintf(stderr, "weldctl: path intake: %s\n", err);
-      helpers_stop.store(true);
-      if (feeder.joinable()) feeder.join();
-      logger.join();
-      if (record) std::fclose(record);
-      return 2;
-    }
-    intake_thread = std::thread([&] {
-      if (wait_bus()) intake->run(intake_stop);
-    });
+/// Run mode: the path intake listens from now on but accepts only once the drives are up and the
+/// controller is idle (a client that connects early waits in the backlog instead of being
+/// refused as "boot"). Reads s.cfg; fills s.intake and s.intake_thread (which runs it until
+/// s.intake_stop). False, with the reason on stderr, when it cannot listen.
+bool start_intake(Weldctl& s) {
+  s.intake = std::make_unique<IntakeServer>(s.cfg, *s.ring, s.mailbox, *s.board);
+  char err[160];
+  if (!s.intake->listen(err, sizeof err)) {
+    std::fprintf(stderr, "weldctl: path intake: %s\n", err);
+    return false;
   }
-  std::thread watcher;
-  if (opts.exit_after_run) {
-    // Ends weldctl half a second after a run ends and its arc is off (the post-flow over), or
-    // the controller faults, so the drives' final positions are read.
-    watcher = std::thread([&] {
-      bool ran = false;
-      ControllerStatus s;
-      while (!quit.load()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        if (!board->read(s)) continue;
-        if (s.state == ControllerState::running || s.state == ControllerState::stopping) ran = true;
-        // A fault ends it too when no run came first: fault is terminal until a restart, so
-        // the run it waits for can never come.
-        const bool arc_off = static_cast<ArcState>(s.arc_state) == ArcState::off;
-        if ((ran && s.state == ControllerState::idle && arc_off) ||
-            s.state == ControllerState::fault) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(500));
-          quit.store(true);
-        }
+  s.intake_thread = std::thread([&s] {
+    if (s.wait_bus()) s.intake->run(s.intake_stop);
+  });
+  return true;
+}
+
+/// --exit-after-run: starts the thread that ends weldctl (sets s.quit) half a second after a run
+/// ends and its arc is off (the post-flow over), or the controller faults, so the drives' final
+/// positions are read. Reads s.board every 10 ms until s.quit; fills s.watcher.
+void start_run_watcher(Weldctl& s) {
+  s.watcher = std::thread([&s] {
+    bool ran = false;
+    ControllerStatus st;
+    while (!s.quit.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (!s.board->read(st)) continue;
+      if (st.state == ControllerState::running || st.state == ControllerState::stopping) ran = true;
+      // A fault ends it too when no run came first: fault is terminal until a restart, so
+      // the run it waits for can never come.
+      const bool arc_off = static_cast<ArcState>(st.arc_state) == ArcState::off;
+      if ((ran && st.state == ControllerState::idle && arc_off) ||
+          st.state == ControllerState::fault) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        s.quit.store(true);
       }
-    });
-  }
-  // The self-test's watcher; its deadline: the approach from where the drives came up, the path
-  // time, and a margin of 5 s plus a quarter (the missed releases of a stalling guest make the
-  // cycles slower than the clock).
-  SelfTestWatch watch;
-  std::thread self_test_watcher;
-  if (self_test) {
-    self_test_watcher = std::thread([&] {
-      if (!wait_bus()) return;
-      Vec6 from;
-      for (int i = 0; i < 6; ++i) from(i) = fb0.axes[static_cast<std::size_t>(i)].position_rad;
-      const double dt = cfg.controller.dt;
-      watch.approach_planned = approach_cycles(cfg, from, path_start.head<6>());
-      watch.samples_needed = static_cast<std::uint32_t>(std::ceil(opts.self_test_s / dt - 1e-9));
-      const double planned = watch.approach_planned * dt + opts.self_test_s;
-      watch.deadline_s = planned + 5.0 + 0.25 * planned;
-      std::printf(
-          "weldctl: self-test: approach of %u cycles (%.2f s) to the pipe-bride start, then %u "
-          "path samples (%.3g s), then stop; deadline %.1f s\n",
-          watch.approach_planned, watch.approach_planned * dt, watch.samples_needed,
-          opts.self_test_s, watch.deadline_s);
-      std::fflush(stdout);
-      watch_self_test(watch, *board, mailbox, quit);
-    });
-  }
+    }
+  });
+}
 
-  if (can) std::printf("weldctl: bringing up drives on %s ...\n", cfg.bus.interface.c_str());
-  std::fflush(stdout);
-  std::thread cycle([&] {
-    make_thread_realtime(rt, cfg.cpu, cfg.priority);
-    const hal::BusStatus bs = bus->bring_up();
+/// Self-test: starts its watcher once the drives are up. Its plan, printed: the approach from
+/// where the drives came up (s.fb0) to s.path_start, the path time, and a deadline with a margin
+/// of 5 s plus a quarter (the missed releases of a stalling guest make the cycles slower than
+/// the clock). Fills s.watch (read once the thread is joined) and s.self_test_watcher.
+void start_self_test_watcher(Weldctl& s) {
+  s.self_test_watcher = std::thread([&s] {
+    if (!s.wait_bus()) return;
+    Vec6 from;
+    for (int i = 0; i < 6; ++i) from(i) = s.fb0.axes[static_cast<std::size_t>(i)].position_rad;
+    const double dt = s.cfg.controller.dt;
+    SelfTestWatch& watch = s.watch;
+    watch.approach_planned = approach_cycles(s.cfg, from, s.path_start.head<6>());
+    watch.samples_needed = static_cast<std::uint32_t>(std::ceil(s.opts.self_test_s / dt - 1e-9));
+    const double planned = watch.approach_planned * dt + s.opts.self_test_s;
+    watch.deadline_s = planned + 5.0 + 0.25 * planned;
+    std::printf(
+        "weldctl: self-test: approach of %u cycles (%.2f s) to the pipe-bride start, then %u "
+        "path samples (%.3g s), then stop; deadline %.1f s\n",
+        watch.approach_planned, watch.approach_planned * dt, watch.samples_needed,
+        s.opts.self_test_s, watch.deadline_s);
+    std::fflush(stdout);
+    watch_self_test(watch, *s.board, s.mailbox, s.quit);
+  });
+}
+
+/// Starts the cycle thread. The drives are brought up by it, right before its first cycle: from
+/// bring-up on they watch the master's heartbeat (0x1016), which only the cycle sends, so no
+/// start-up work may come between the two. Every other thread is made before (creating a thread
+/// allocates, and the cycle counts the process's heap calls). Fills s.rt (its real-time set-up),
+/// s.fb0, s.bus_up (with s.bring_up_error when it failed), s.board, then runs s.loop until
+/// s.cycle_quit or s.max_cycles and sets s.cycle_done.
+void start_cycle(Weldctl& s) {
+  s.cycle = std::thread([&s] {
+    make_thread_realtime(s.rt, s.cfg.cpu, s.cfg.priority);
+    const hal::BusStatus bs = s.bus->bring_up();
     if (bs != hal::BusStatus::Ok) {
-      std::snprintf(bring_up_error, sizeof bring_up_error, "drive bring-up failed: %s: %s",
-                    hal::to_string(bs), can ? can->master().failure() : "simulated drives");
-      bus_up.store(BusUp::failed, std::memory_order_release);
+      std::snprintf(s.bring_up_error, sizeof s.bring_up_error, "drive bring-up failed: %s: %s",
+                    hal::to_string(bs), s.can ? s.can->master().failure() : "simulated drives");
+      s.bus_up.store(BusUp::failed, std::memory_order_release);
       return;
     }
-    if (can)
-      fb0 = can->master().feedback();
+    if (s.can)
+      s.fb0 = s.can->master().feedback();
     else
-      bus->cycle(sc.initial_rad, fb0);
-    controller.enable(fb0);
-    board->publish(controller.status());
-    bus_up.store(BusUp::up, std::memory_order_release);
-    loop.run(cycle_quit, max_cycles);
-    cycle_done.store(true);
+      s.bus->cycle(s.drive_bus.sim_config.initial_rad, s.fb0);
+    s.controller->enable(s.fb0);
+    s.board->publish(s.controller->status());
+    s.bus_up.store(BusUp::up, std::memory_order_release);
+    s.loop->run(s.cycle_quit, s.max_cycles);
+    s.cycle_done.store(true);
   });
-  if (!wait_bus()) {
-    cycle.join();
-    quit.store(true);
-    helpers_stop.store(true);
-    intake_stop.store(true);
-    if (watcher.joinable()) watcher.join();
-    if (self_test_watcher.joinable()) self_test_watcher.join();
-    if (intake_thread.joinable()) intake_thread.join();
-    if (feeder.joinable()) feeder.join();
-    logger.join();
-    if (record) std::fclose(record);
-    return fail_start(opts, 4, "%s", bring_up_error);
-  }
-  if (can) {
+}
+
+/// Once the drives are up: prints their names (CAN), the power source, the intake's port (run
+/// mode) and the cycle's real-time set-up (a warning on stderr when part of it failed). Reads s.
+void print_running(const Weldctl& s) {
+  const WeldctlConfig& cfg = s.cfg;
+  if (s.can) {
     for (std::size_t i = 0; i < 6; ++i)
       std::printf("weldctl: node %u: \"%s\"\n", cfg.cell.drives[i].node_id,
-                  can->master().device_name(i));
+                  s.can->master().device_name(i));
     std::printf("weldctl: six drives in Operation Enabled (CSP)\n");
     if (cfg.power_source.node != 0)
       std::printf("weldctl: node %u (power source): \"%s\", operational\n", cfg.power_source.node,
-                  can->master().power_source_identity().name);
+                  s.can->master().power_source_identity().name);
   } else if (cfg.power_source.node != 0) {
     std::printf("weldctl: simulated power source (arc established %.0f ms after the strike)\n",
                 hal::sim::PowerSourceModel{}.ignition_ns / 1e6);
@@ -301,62 +350,79 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
   if (cfg.power_source.node == 0)
     std::printf(
         "weldctl: no power source configured: arc segments run as dry runs (motion only)\n");
-  if (intake)
+  if (s.intake)
     std::printf("weldctl: path intake listening on %s:%u\n", cfg.listen_address.c_str(),
-                intake->port());
+                s.intake->port());
   std::printf("weldctl: cycle running: memory %s, CPU %d %s, %s\n",
-              rt.memory_locked ? "locked" : "NOT locked", cfg.cpu,
-              rt.pinned ? "pinned" : "not pinned", rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER");
-  if (rt.message[0]) std::fprintf(stderr, "weldctl: warning: %s; carrying on\n", rt.message);
+              s.rt.memory_locked ? "locked" : "NOT locked", cfg.cpu,
+              s.rt.pinned ? "pinned" : "not pinned", s.rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER");
+  if (s.rt.message[0]) std::fprintf(stderr, "weldctl: warning: %s; carrying on\n", s.rt.message);
   std::fflush(stdout);
+}
 
-  // Until the cycle ends by itself (--cycles, the bench's duration) or a signal comes; then a
-  // run in progress is stopped (an operator stop, the controlled ramp) and the cycle runs on to
-  // rest before it ends. The mailbox has one producer at a time: the intake and the self-test's
-  // watcher end first.
-  while (!cycle_done.load() && !quit.load())
+/// Waits until the cycle ends by itself (--cycles, the bench's duration) or a signal comes; then
+/// a run in progress is stopped (an operator stop, the controlled ramp) and the cycle runs on to
+/// rest, at most 10 s, before s.cycle_quit ends it. The mailbox has one producer at a time: the
+/// intake and the self-test's watcher end (are joined) first. Reads s.cycle_done, s.quit and
+/// s.board; posts to s.mailbox; sets s.intake_stop and s.cycle_quit.
+void stop_cycle(Weldctl& s) {
+  while (!s.cycle_done.load() && !s.quit.load())
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  intake_stop.store(true);
-  if (intake_thread.joinable()) intake_thread.join();
-  if (self_test_watcher.joinable()) self_test_watcher.join();
+  s.intake_stop.store(true);
+  if (s.intake_thread.joinable()) s.intake_thread.join();
+  if (s.self_test_watcher.joinable()) s.self_test_watcher.join();
   ControllerStatus now_st;
-  if (!cycle_done.load() && board->read(now_st) &&
+  if (!s.cycle_done.load() && s.board->read(now_st) &&
       (now_st.state == ControllerState::running || now_st.state == ControllerState::stopping)) {
     std::fprintf(stderr, "weldctl: signal received in state %s: stopping the run first\n",
                  to_string(now_st.state));
     if (now_st.state == ControllerState::running)
       for (int i = 0;
-           i < 100 && !mailbox.post({Command::stop, 0, 0, Vec7::Zero(), StopReason::shutdown}); ++i)
+           i < 100 && !s.mailbox.post({Command::stop, 0, 0, Vec7::Zero(), StopReason::shutdown});
+           ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     // At most 10 s: the ramp from the velocity limit takes max_velocity / stop_deceleration
     // (1 s with the defaults); a stalled cycle does not keep weldctl alive for ever.
-    for (int i = 0; i < 2000 && !cycle_done.load(); ++i) {
+    for (int i = 0; i < 2000 && !s.cycle_done.load(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
       // At rest, and the arc's post-flow over: weldctl does not cut the gas short.
-      if (board->read(now_st) && now_st.state != ControllerState::running &&
+      if (s.board->read(now_st) && now_st.state != ControllerState::running &&
           now_st.state != ControllerState::stopping &&
           static_cast<ArcState>(now_st.arc_state) == ArcState::off)
         break;
     }
   }
-  cycle_quit.store(true);
-  cycle.join();
-  quit.store(true);
-  if (watcher.joinable()) watcher.join();
-  if (self_test_watcher.joinable()) self_test_watcher.join();
-  helpers_stop.store(true);
-  if (feeder.joinable()) feeder.join();
-  if (intake_thread.joinable()) intake_thread.join();
-  logger.join();
-  if (record) std::fclose(record);
-  if (trace && trace->dropped())
-    std::fprintf(stderr, "weldctl: warning: %llu trace records dropped\n",
-                 static_cast<unsigned long long>(trace->dropped()));
-  bus->disable();
+  s.cycle_quit.store(true);
+}
 
-  const LoopTiming& t = loop.timing();
+/// Ends and joins the threads beside the cycle (those that were made): the intake, the watchers,
+/// then the feeder and the logger, which drains the rings once more; closes the recording.
+/// Called once the cycle thread is joined, or before it was made.
+void join_helpers(Weldctl& s) {
+  s.intake_stop.store(true);
+  if (s.watcher.joinable()) s.watcher.join();
+  if (s.self_test_watcher.joinable()) s.self_test_watcher.join();
+  s.helpers_stop.store(true);
+  if (s.feeder.joinable()) s.feeder.join();
+  if (s.intake_thread.joinable()) s.intake_thread.join();
+  s.logger.join();
+  if (s.record) std::fclose(s.record);
+}
+
+/// The end of a run that went through the cycle: warns of dropped trace records, disables the
+/// drives, prints the cycle statistics and writes the bench's JSON (--json). Reads s once every
+/// thread is joined. Returns the exit status: 1 when the JSON cannot be written, the self-test's
+/// verdict (0, 5 or 6), else 5 after a fault and 0.
+int finish_run(Weldctl& s) {
+  if (s.trace && s.trace->dropped())
+    std::fprintf(stderr, "weldctl: warning: %llu trace records dropped\n",
+                 static_cast<unsigned long long>(s.trace->dropped()));
+  s.bus->disable();
+
+  const LoopTiming& t = s.loop->timing();
+  const std::uint64_t heap = s.loop->heap_calls_during_run();
   ControllerStatus st;
-  board->read(st);
+  s.board->read(st);
   std::printf(
       "weldctl: %" PRIu64 " cycles, %" PRIu64 " overruns (%" PRIu64
       " releases skipped); wake-up latency p50 %.1f us, p99 %.1f us, "
@@ -364,14 +430,52 @@ int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic
       "\n",
       t.cycles, t.overruns, t.missed_releases, t.latency.percentile_ns(0.5) * 1e-3,
       t.latency.percentile_ns(0.99) * 1e-3, t.latency.max_ns() * 1e-3,
-      t.compute.percentile_ns(0.5) * 1e-3, t.compute.max_ns() * 1e-3, loop.heap_calls_during_run());
-  if (!opts.json_out.empty() &&
-      !write_json(opts.json_out, cfg, t, rt, loop.heap_calls_during_run(), st)) {
-    std::fprintf(stderr, "weldctl: cannot write %s\n", opts.json_out.c_str());
+      t.compute.percentile_ns(0.5) * 1e-3, t.compute.max_ns() * 1e-3, heap);
+  if (!s.opts.json_out.empty() && !write_json(s.opts.json_out, s.cfg, t, s.rt, heap, st)) {
+    std::fprintf(stderr, "weldctl: cannot write %s\n", s.opts.json_out.c_str());
     return 1;
   }
-  if (self_test) return self_test_verdict(cfg, opts, watch, st, loop.heap_calls_during_run());
+  if (s.self_test) return self_test_verdict(s.cfg, s.opts, s.watch, st, heap);
   return st.state == ControllerState::fault ? 5 : 0;
+}
+
+}  // namespace
+
+int run_weldctl(const WeldctlConfig& cfg_in, const AppOptions& opts, std::atomic<bool>& quit) {
+  WeldctlConfig cfg = cfg_in;
+  if (const int status = check_configuration(cfg, opts); status != kCarryOn) return status;
+  Weldctl s(std::move(cfg), opts, quit);
+  if (const int status = make_cycle_parts(s); status != kCarryOn) return status;
+
+  // The threads beside the cycle, each mode's own, all made before the cycle's.
+  if (opts.bench || s.self_test) start_path_feeder(s);
+  start_logger(s);
+  s.max_cycles = opts.max_cycles;
+  if (opts.bench && s.max_cycles == 0)
+    s.max_cycles = static_cast<std::uint64_t>(opts.bench_duration_s / s.cfg.controller.dt + 0.5);
+  // The path intake is the run mode's: the timing bench and the self-test stream their own path.
+  if (!opts.bench && !s.self_test && !start_intake(s)) {
+    join_helpers(s);
+    return 2;
+  }
+  if (opts.exit_after_run) start_run_watcher(s);
+  if (s.self_test) start_self_test_watcher(s);
+
+  if (s.can) std::printf("weldctl: bringing up drives on %s ...\n", s.cfg.bus.interface.c_str());
+  std::fflush(stdout);
+  start_cycle(s);
+  if (!s.wait_bus()) {
+    s.cycle.join();
+    quit.store(true);
+    join_helpers(s);
+    return fail_start(opts, 4, "%s", s.bring_up_error);
+  }
+  print_running(s);
+  stop_cycle(s);
+  s.cycle.join();
+  quit.store(true);
+  join_helpers(s);
+  return finish_run(s);
 }
 
 }  // namespace arcsym::firmware
