@@ -65,6 +65,97 @@ bool nmt_command_for(const Frame& f, std::uint8_t self, co::NmtCommand& command,
   return true;
 }
 
+void SdoServer::send_abort(std::uint8_t node, std::uint16_t index, std::uint8_t sub,
+                           std::uint32_t code, std::vector<Frame>& out, NodeCounters& counters) {
+  seg_active_ = false;
+  co::Sdo r{};
+  r.node = node;
+  r.kind = co::SdoKind::Abort;
+  r.index = index;
+  r.subindex = sub;
+  r.data = code;
+  ++counters.sdo_aborts;
+  out.push_back(co::encode_sdo_response(r));
+}
+
+void SdoServer::on_upload_segment(const Frame& f, std::uint8_t node, const ObjectDictionary& od,
+                                  std::vector<Frame>& out, NodeCounters& counters) {
+  std::uint8_t to = 0;
+  bool toggle = false;
+  if (co::decode_sdo_upload_segment_request(f, to, toggle) != DecodeStatus::Ok || !seg_active_)
+    return send_abort(node, seg_index_, seg_sub_, ab::kBadCommand, out, counters);
+  if (toggle != seg_toggle_)
+    return send_abort(node, seg_index_, seg_sub_, ab::kToggle, out, counters);
+  const OdEntry* e = od.find(seg_index_, seg_sub_);
+  const std::string& s = e ? e->text : std::string();
+  co::SdoSegment seg{};
+  seg.node = node;
+  seg.toggle = toggle;
+  const std::size_t rest = s.size() > seg_offset_ ? s.size() - seg_offset_ : 0;
+  seg.len = static_cast<std::uint8_t>(std::min<std::size_t>(rest, co::kSdoSegmentBytes));
+  std::memcpy(seg.data, s.data() + seg_offset_, seg.len);
+  seg_offset_ += seg.len;
+  seg.last = seg_offset_ >= s.size();
+  seg_toggle_ = !seg_toggle_;
+  if (seg.last) seg_active_ = false;
+  out.push_back(co::encode_sdo_upload_segment_response(seg));
+}
+
+void SdoServer::on_upload(const co::Sdo& q, std::uint8_t node, const OdEntry* e, SdoHooks& hooks,
+                          std::vector<Frame>& out, NodeCounters& counters) {
+  co::Sdo r{};
+  r.node = node;
+  r.index = q.index;
+  r.subindex = q.subindex;
+  if (!readable(e->access))
+    return send_abort(node, q.index, q.subindex, ab::kWriteOnly, out, counters);
+  hooks.sdo_before_upload();
+  if (e->type == DataType::VisibleString) {
+    if (e->text.size() <= 4) {
+      std::uint8_t b[4] = {0, 0, 0, 0};
+      std::memcpy(b, e->text.data(), e->text.size());
+      r.kind = co::SdoKind::UploadResponse;
+      r.data = co::get_u32(b);
+      r.size = static_cast<std::uint8_t>(e->text.size());
+    } else {
+      r.kind = co::SdoKind::UploadSegmentedResponse;
+      r.data = static_cast<std::uint32_t>(e->text.size());
+      seg_active_ = true;
+      seg_toggle_ = false;
+      seg_index_ = q.index;
+      seg_sub_ = q.subindex;
+      seg_offset_ = 0;
+    }
+  } else {
+    r.kind = co::SdoKind::UploadResponse;
+    r.data = e->value;
+    r.size = type_size(e->type);
+  }
+  out.push_back(co::encode_sdo_response(r));
+}
+
+void SdoServer::on_download(const co::Sdo& q, std::uint8_t node, OdEntry* e, SdoHooks& hooks,
+                            std::int64_t now, std::vector<Frame>& out, NodeCounters& counters) {
+  co::Sdo r{};
+  r.node = node;
+  r.index = q.index;
+  r.subindex = q.subindex;
+  if (!writable(e->access))
+    return send_abort(node, q.index, q.subindex, ab::kReadOnly, out, counters);
+  if (q.size != 0 && q.size != type_size(e->type))
+    return send_abort(node, q.index, q.subindex, ab::kLengthMismatch, out, counters);
+  const std::uint32_t v = raw(e->type, static_cast<std::int32_t>(q.data));
+  OdEntry probe = *e;
+  probe.value = v;
+  const std::int64_t n = numeric(probe);
+  if (e->limited && (n < e->low || n > e->high))
+    return send_abort(node, q.index, q.subindex, ab::kValueRange, out, counters);
+  if (const std::uint32_t a = hooks.sdo_write(*e, v, n, now, out))
+    return send_abort(node, q.index, q.subindex, a, out, counters);
+  r.kind = co::SdoKind::DownloadResponse;
+  out.push_back(co::encode_sdo_response(r));
+}
+
 void SdoServer::on_request(const Frame& f, std::uint8_t node, ObjectDictionary& od, SdoHooks& hooks,
                            std::int64_t now, std::vector<Frame>& out, NodeCounters& counters) {
   if (f.len != 8) {
@@ -72,46 +163,16 @@ void SdoServer::on_request(const Frame& f, std::uint8_t node, ObjectDictionary& 
     return;
   }
   ++counters.sdo_requests;
-  co::Sdo r{};
-  r.node = node;
-  auto abort = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
-    seg_active_ = false;
-    r.kind = co::SdoKind::Abort;
-    r.index = index;
-    r.subindex = sub;
-    r.data = code;
-    ++counters.sdo_aborts;
-    out.push_back(co::encode_sdo_response(r));
-  };
   const std::uint8_t ccs = f.data[0] >> 5;
-  if (ccs == 3) {  // upload segment
-    std::uint8_t to = 0;
-    bool toggle = false;
-    if (co::decode_sdo_upload_segment_request(f, to, toggle) != DecodeStatus::Ok || !seg_active_)
-      return abort(seg_index_, seg_sub_, ab::kBadCommand);
-    if (toggle != seg_toggle_) return abort(seg_index_, seg_sub_, ab::kToggle);
-    const OdEntry* e = od.find(seg_index_, seg_sub_);
-    const std::string& s = e ? e->text : std::string();
-    co::SdoSegment seg{};
-    seg.node = node;
-    seg.toggle = toggle;
-    const std::size_t rest = s.size() > seg_offset_ ? s.size() - seg_offset_ : 0;
-    seg.len = static_cast<std::uint8_t>(std::min<std::size_t>(rest, co::kSdoSegmentBytes));
-    std::memcpy(seg.data, s.data() + seg_offset_, seg.len);
-    seg_offset_ += seg.len;
-    seg.last = seg_offset_ >= s.size();
-    seg_toggle_ = !seg_toggle_;
-    if (seg.last) seg_active_ = false;
-    out.push_back(co::encode_sdo_upload_segment_response(seg));
-    return;
-  }
+  if (ccs == 3) return on_upload_segment(f, node, od, out, counters);
   co::Sdo q{};
   const DecodeStatus d = co::decode_sdo_request(f, q);
   if (d == DecodeStatus::NotData || d == DecodeStatus::WrongId) {
     ++counters.malformed;
     return;
   }
-  if (d != DecodeStatus::Ok) return abort(q.index, q.subindex, ab::kBadCommand);  // segmented
+  if (d != DecodeStatus::Ok)  // segmented
+    return send_abort(node, q.index, q.subindex, ab::kBadCommand, out, counters);
   if (q.kind == co::SdoKind::Abort) {
     seg_active_ = false;  // the client gave up
     return;
@@ -119,55 +180,15 @@ void SdoServer::on_request(const Frame& f, std::uint8_t node, ObjectDictionary& 
   seg_active_ = false;  // a new request ends any transfer in progress
   OdEntry* e = od.find(q.index, q.subindex);
   if (e == nullptr)
-    return abort(q.index, q.subindex, od.object(q.index) ? ab::kNoSubindex : ab::kNoObject);
-  r.index = q.index;
-  r.subindex = q.subindex;
+    return send_abort(node, q.index, q.subindex,
+                      od.object(q.index) ? ab::kNoSubindex : ab::kNoObject, out, counters);
   switch (q.kind) {
-    case co::SdoKind::UploadRequest: {
-      if (!readable(e->access)) return abort(q.index, q.subindex, ab::kWriteOnly);
-      hooks.sdo_before_upload();
-      if (e->type == DataType::VisibleString) {
-        if (e->text.size() <= 4) {
-          std::uint8_t b[4] = {0, 0, 0, 0};
-          std::memcpy(b, e->text.data(), e->text.size());
-          r.kind = co::SdoKind::UploadResponse;
-          r.data = co::get_u32(b);
-          r.size = static_cast<std::uint8_t>(e->text.size());
-        } else {
-          r.kind = co::SdoKind::UploadSegmentedResponse;
-          r.data = static_cast<std::uint32_t>(e->text.size());
-          seg_active_ = true;
-          seg_toggle_ = false;
-          seg_index_ = q.index;
-          seg_sub_ = q.subindex;
-          seg_offset_ = 0;
-        }
-      } else {
-        r.kind = co::SdoKind::UploadResponse;
-        r.data = e->value;
-        r.size = type_size(e->type);
-      }
-      out.push_back(co::encode_sdo_response(r));
-      return;
-    }
-    case co::SdoKind::DownloadRequest: {
-      if (!writable(e->access)) return abort(q.index, q.subindex, ab::kReadOnly);
-      if (q.size != 0 && q.size != type_size(e->type))
-        return abort(q.index, q.subindex, ab::kLengthMismatch);
-      const std::uint32_t v = raw(e->type, static_cast<std::int32_t>(q.data));
-      OdEntry probe = *e;
-      probe.value = v;
-      const std::int64_t n = numeric(probe);
-      if (e->limited && (n < e->low || n > e->high))
-        return abort(q.index, q.subindex, ab::kValueRange);
-      if (const std::uint32_t a = hooks.sdo_write(*e, v, n, now, out))
-        return abort(q.index, q.subindex, a);
-      r.kind = co::SdoKind::DownloadResponse;
-      out.push_back(co::encode_sdo_response(r));
-      return;
-    }
+    case co::SdoKind::UploadRequest:
+      return on_upload(q, node, e, hooks, out, counters);
+    case co::SdoKind::DownloadRequest:
+      return on_download(q, node, e, hooks, now, out, counters);
     default:
-      return abort(q.index, q.subindex, ab::kBadCommand);
+      return send_abort(node, q.index, q.subindex, ab::kBadCommand, out, counters);
   }
 }
 

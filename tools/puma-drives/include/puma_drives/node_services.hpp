@@ -84,6 +84,21 @@ class SdoServer {
   void reset() { seg_active_ = false; }
 
  private:
+  /// Ends any transfer and answers an abort of index:sub with code (counted).
+  void send_abort(std::uint8_t node, std::uint16_t index, std::uint8_t sub, std::uint32_t code,
+                  std::vector<Frame>& out, NodeCounters& counters);
+  /// An upload segment request: the next segment of the visible string being uploaded.
+  void on_upload_segment(const Frame& f, std::uint8_t node, const ObjectDictionary& od,
+                         std::vector<Frame>& out, NodeCounters& counters);
+  /// An upload (read) of entry e, expedited or, for a string over 4 bytes, segmented.
+  void on_upload(const arcsym::hal::canopen::Sdo& q, std::uint8_t node, const OdEntry* e,
+                 SdoHooks& hooks, std::vector<Frame>& out, NodeCounters& counters);
+  /// A download (write) of q's value to entry e: access, length and range checked, then the
+  /// node's hook decides.
+  void on_download(const arcsym::hal::canopen::Sdo& q, std::uint8_t node, OdEntry* e,
+                   SdoHooks& hooks, std::int64_t now_ns, std::vector<Frame>& out,
+                   NodeCounters& counters);
+
   bool seg_active_ = false;
   bool seg_toggle_ = false;
   std::uint16_t seg_index_ = 0;
