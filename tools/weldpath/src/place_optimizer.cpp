@@ -91,38 +91,13 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-}  // namespace
-
-PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions& o,
-                                       const PlacementParams& p, Stage stage,
-                                       const Vec6* first_guess) {
-  const bool verify = stage == Stage::verify;
-  const double margin = verify ? o.margin : o.margin + o.search_margin_slack;
-  const double cyclic_tolerance = verify ? o.cyclic_tolerance : 0.1 * o.cyclic_tolerance;
-  PlacementEvaluation e;
-  e.params = p;
-  e.cycle_s = verify ? o.verify_cycle_s : o.search_cycle_s;
-  const auto t0 = std::chrono::steady_clock::now();
-  SimulationResult r;
-  try {
-    SimulationOptions so = placement_simulation_options(
-        o, p, e.cycle_s, o.check_turns, verify ? o.verify_mean_tolerance : o.search_mean_tolerance);
-    if (first_guess) so.theta_bar = *first_guess;
-    if (!verify) so.mean_acceleration = o.search_mean_acceleration;
-    r = simulate(path, so);
-  } catch (const std::runtime_error& ex) {
-    e.reason = std::string("unreachable: ") + ex.what();
-    e.value = e.penalty = kUnreachablePenalty;
-    e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return e;
-  }
-  e.reachable = true;
-  e.mean_converged = r.mean_converged;
-  e.mean_iterations = r.mean_iterations;
-  // Per joint, the 2 pi branch with the widest margin over all checked turns (ties: nearest
-  // theta_R), then the figures on those branches.
+/// Per joint, the 2 pi branch (a shift of -2..2 turns) with the widest margin over all of r's
+/// checked turns, ties going to the one whose theta_bar lies nearest theta_R. Returns the shifts
+/// in turns.
+Vec6 widest_branches(const SimulationResult& r, const PlaceOptions& o) {
   const arcsym::JointLimits& lim = o.controller.model.limits;
   constexpr double two_pi = 2.0 * std::numbers::pi;
+  Vec6 branch_shift = Vec6::Zero();
   for (int i = 0; i < 6; ++i) {
     double best_margin = -std::numeric_limits<double>::infinity(), best_dist = 0.0;
     for (int k = -2; k <= 2; ++k) {
@@ -134,10 +109,21 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
       if (m > best_margin + 1e-12 || (std::abs(m - best_margin) <= 1e-12 && dist < best_dist)) {
         best_margin = m;
         best_dist = dist;
-        e.branch_shift(i) = k;
+        branch_shift(i) = k;
       }
     }
   }
+  return branch_shift;
+}
+
+/// The figures of r on the branches e.branch_shift: theta_Lambda and the objective, the margins
+/// per joint and per turn, the cyclic errors, the tracking errors, the conditioning, the turns
+/// inside limits - margin, the last turn's mean. Reads e.branch_shift; fills the rest of e's
+/// figures.
+void fill_figures(const SimulationResult& r, const PlaceOptions& o, double margin,
+                  PlacementEvaluation& e) {
+  const arcsym::JointLimits& lim = o.controller.model.limits;
+  constexpr double two_pi = 2.0 * std::numbers::pi;
   const Vec6 shift = e.branch_shift * two_pi;
   e.theta_lambda = r.theta_bar + shift;
   e.objective = placement_objective(o.controller, e.theta_lambda);
@@ -155,22 +141,21 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
   while (e.turns_within_limits < static_cast<int>(e.turn_min_margins.size()) &&
          e.turn_min_margins[static_cast<std::size_t>(e.turns_within_limits)] >= margin)
     ++e.turns_within_limits;
-  {
-    const std::size_t steps = static_cast<std::size_t>(r.steps_per_turn);
-    const std::size_t first = r.rows.size() - 1 - steps;
-    Vec6 sum = Vec6::Zero();
-    for (std::size_t k = first; k < first + steps; ++k) sum += r.rows[k].theta.head<6>();
-    e.last_turn_mean = sum / static_cast<double>(steps) + shift;
-  }
+  const std::size_t steps = static_cast<std::size_t>(r.steps_per_turn);
+  const std::size_t first = r.rows.size() - 1 - steps;
+  Vec6 sum = Vec6::Zero();
+  for (std::size_t k = first; k < first + steps; ++k) sum += r.rows[k].theta.head<6>();
+  e.last_turn_mean = sum / static_cast<double>(steps) + shift;
+}
 
-  // Violations, each >= 0 and about 1 per "order of magnitude" or per 0.1 rad.
+/// Judges e's figures against the stage's bounds (margin and cyclic tolerance as the stage
+/// demands them; verify: the fine cycle's tracking bounds): violations, each >= 0 and about 1
+/// per "order of magnitude" or per 0.1 rad, become the penalty and the reasons. Reads e's
+/// figures and r's convergence; fills e.feasible, e.penalty, e.value and e.reason.
+void judge(const SimulationResult& r, const PlaceOptions& o, bool verify, double margin,
+           double cyclic_tolerance, PlacementEvaluation& e) {
   double v = 0.0;
   std::vector<std::string> why;
-  if (!std::isfinite(e.objective) || !std::isfinite(e.min_margin) || r.bad_input_cycles > 0) {
-    e.value = e.penalty = kUnreachablePenalty;
-    e.reason = "the simulation produced non-finite joint values";
-    return e;
-  }
   if (!r.mean_converged) {
     v += 1.0;
     why.push_back("theta_Lambda iteration did not converge in " +
@@ -210,6 +195,44 @@ PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions&
   e.penalty = e.feasible ? 0.0 : kInfeasibleStep + v;
   e.value = (o.objective == PlaceObjective::margin ? -e.min_margin : e.objective) + e.penalty;
   for (std::size_t i = 0; i < why.size(); ++i) e.reason += (i ? "; " : "") + why[i];
+}
+
+}  // namespace
+
+PlacementEvaluation evaluate_placement(const WeldPath& path, const PlaceOptions& o,
+                                       const PlacementParams& p, Stage stage,
+                                       const Vec6* first_guess) {
+  const bool verify = stage == Stage::verify;
+  const double margin = verify ? o.margin : o.margin + o.search_margin_slack;
+  const double cyclic_tolerance = verify ? o.cyclic_tolerance : 0.1 * o.cyclic_tolerance;
+  PlacementEvaluation e;
+  e.params = p;
+  e.cycle_s = verify ? o.verify_cycle_s : o.search_cycle_s;
+  const auto t0 = std::chrono::steady_clock::now();
+  SimulationResult r;
+  try {
+    SimulationOptions so = placement_simulation_options(
+        o, p, e.cycle_s, o.check_turns, verify ? o.verify_mean_tolerance : o.search_mean_tolerance);
+    if (first_guess) so.theta_bar = *first_guess;
+    if (!verify) so.mean_acceleration = o.search_mean_acceleration;
+    r = simulate(path, so);
+  } catch (const std::runtime_error& ex) {
+    e.reason = std::string("unreachable: ") + ex.what();
+    e.value = e.penalty = kUnreachablePenalty;
+    e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return e;
+  }
+  e.reachable = true;
+  e.mean_converged = r.mean_converged;
+  e.mean_iterations = r.mean_iterations;
+  e.branch_shift = widest_branches(r, o);
+  fill_figures(r, o, margin, e);
+  if (!std::isfinite(e.objective) || !std::isfinite(e.min_margin) || r.bad_input_cycles > 0) {
+    e.value = e.penalty = kUnreachablePenalty;
+    e.reason = "the simulation produced non-finite joint values";
+    return e;
+  }
+  judge(r, o, verify, margin, cyclic_tolerance, e);
   e.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;
 }
@@ -260,20 +283,34 @@ bool better(const PlacementEvaluation& a, const PlacementEvaluation& b) {
   return a.value < b.value;
 }
 
-}  // namespace
+/// The indices of history, best first (equal values in the order of evaluation).
+std::vector<std::size_t> best_first(const std::vector<PlacementEvaluation>& history) {
+  std::vector<std::size_t> order(history.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return better(history[a], history[b]); });
+  return order;
+}
 
-PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
-  if (o.max_evals < 1) throw std::runtime_error("--max-evals must be >= 1");
-  if (o.check_turns < 2) throw std::runtime_error("at least 2 turns must be checked");
-  const auto t0 = std::chrono::steady_clock::now();
-  PlaceResult res;
-  const std::vector<int> dims = active_dims(o.bounds);
+/// Appends evals to res.history in order; the first that beats best_value becomes res.best (and
+/// its value best_value), and so on.
+void record(const std::vector<PlacementEvaluation>& evals, PlaceResult& res, double& best_value) {
+  for (const PlacementEvaluation& e : evals) {
+    res.history.push_back(e);
+    if (e.value < best_value) {
+      best_value = e.value;
+      res.best = e;
+    }
+  }
+}
+
+/// The search's first points: the start (clamped to the box) and a lattice of cell centres, n
+/// points per searched coordinate (dims) with 1 + n^d at most half of o.max_evals, n at most
+/// o.lattice_points. Fills n with the lattice's points per coordinate.
+std::vector<PlacementParams> lattice(const PlaceOptions& o, const std::vector<int>& dims, int& n) {
   const auto lo = o.bounds.lo.array(), hi = o.bounds.hi.array();
-  double best_value = std::numeric_limits<double>::infinity();
-  // 1. The start (the paper's placement unless told otherwise) and a lattice of cell centres,
-  //    n points per searched coordinate with n^d at most half the budget.
   std::vector<PlacementParams> points{clamp_to(o.bounds, o.start)};
-  int n = std::max(1, o.lattice_points);
+  n = std::max(1, o.lattice_points);
   const int d = static_cast<int>(dims.size());
   auto lattice_size = [d](int k) { return std::pow(static_cast<double>(k), d); };
   while (n > 1 && 1.0 + lattice_size(n) > std::max(1.0, o.max_evals / 2.0)) --n;
@@ -291,178 +328,186 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
       points.push_back(PlacementParams::from_array(a));
     }
   }
-  {
-    // The lattice's progress comes from its threads in completion order; the record (and so
-    // the result) is made afterwards in point order.
-    int done_count = 0;
-    double best_seen = std::numeric_limits<double>::infinity();
-    const std::vector<PlacementEvaluation> evals =
-        evaluate_batch(path, o, points, [&](const PlacementEvaluation& e) {
-          ++done_count;
-          best_seen = std::min(best_seen, e.value);
-          if (o.on_progress) o.on_progress("lattice", done_count, o.max_evals, best_seen, e.value);
-        });
-    for (const PlacementEvaluation& e : evals) {
-      res.history.push_back(e);
-      if (e.value < best_value) {
-        best_value = e.value;
-        res.best = e;
-      }
-    }
-  }
-  res.algorithm = "lattice " + std::to_string(n) + "^" + std::to_string(d);
+  return points;
+}
 
-  // 2. Bounded Nelder-Mead (NLopt LN_NELDERMEAD) on the penalised value from the best distinct
-  //    lattice points, best first, while the budget lasts.
-  if (d > 0 && static_cast<int>(res.history.size()) < o.max_evals) {
-    std::vector<std::size_t> order(res.history.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return better(res.history[a], res.history[b]);
-    });
-    // Progress of the runs below, from whichever thread finished an evaluation.
-    std::mutex progress_mutex;
-    int nm_done = static_cast<int>(res.history.size());
-    double nm_best = best_value;
-    const std::function<void(const PlacementEvaluation&)> progress =
-        [&](const PlacementEvaluation& e) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          ++nm_done;
-          nm_best = std::min(nm_best, e.value);
-          if (o.on_progress) o.on_progress("nelder-mead", nm_done, o.max_evals, nm_best, e.value);
-        };
-    const int starts = 3;
-    std::vector<std::size_t> chosen;
-    for (std::size_t i : order) {
-      if (static_cast<int>(chosen.size()) == starts) break;
-      if (res.history[i].value >= kUnreachablePenalty) break;
-      chosen.push_back(i);
-    }
-    nlopt::srand(20240601);  // NM draws nothing at random; fixed anyway
-    // One Nelder-Mead run from history[chosen[ci]] with `budget` evaluations; its evaluations in
-    // order. Runs share nothing, so they may run at once.
-    auto nelder_mead = [&](std::size_t ci, int budget) {
-      std::vector<PlacementEvaluation> evals;
-      nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(d));
-      std::vector<double> lb(static_cast<std::size_t>(d)), ub(lb), x0(lb), step(lb), xtol(lb);
-      const auto start = res.history[chosen[ci]].params.array();
-      for (int k = 0; k < d; ++k) {
-        const auto i = static_cast<std::size_t>(dims[static_cast<std::size_t>(k)]);
-        const auto ks = static_cast<std::size_t>(k);
-        lb[ks] = lo[i];
-        ub[ks] = hi[i];
-        x0[ks] = start[i];
-        step[ks] = (hi[i] - lo[i]) / (2.0 * n);
-        xtol[ks] = 1e-4;  // 0.1 mm, 0.1 mrad
-      }
-      opt.set_lower_bounds(lb);
-      opt.set_upper_bounds(ub);
-      opt.set_initial_step(step);
-      opt.set_xtol_abs(xtol);
-      opt.set_ftol_abs(1e-7);
-      opt.set_maxeval(budget);
-      struct Ctx {
-        const WeldPath* path;
-        const PlaceOptions* o;
-        const std::vector<int>* dims;
-        std::array<double, 6> base;
-        std::vector<PlacementEvaluation>* evals;
-        std::function<void(const PlacementEvaluation&)> done;
-      } ctx{&path, &o, &dims, start, &evals, progress};
-      opt.set_min_objective(
-          [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
-            auto* c = static_cast<Ctx*>(data);
-            auto a = c->base;
-            for (std::size_t k = 0; k < x.size(); ++k)
-              a[static_cast<std::size_t>((*c->dims)[k])] = x[k];
-            c->evals->push_back(
-                evaluate_placement(*c->path, *c->o, PlacementParams::from_array(a), Stage::search));
-            c->done(c->evals->back());
-            return c->evals->back().value;
-          },
-          &ctx);
-      double f = 0.0;
-      try {
-        opt.optimize(x0, f);
-      } catch (const nlopt::roundoff_limited&) {
-        // NM stalls on a penalty plateau: the best point so far stands.
-      } catch (const nlopt::forced_stop&) {
-      }
-      return evals;
-    };
-    // The runs one after the other give run ci the budget left over by the runs before it,
-    // shared evenly among the runs still to come. They are started at once (on o.jobs threads)
-    // with the budgets they get when every earlier run spends its whole share, which is what
-    // usually happens; a run whose budget turns out different (an earlier one stopped early) is
-    // run again with the right one. Either way the history is what the serial loop made.
-    const std::size_t runs = chosen.size();
-    std::vector<int> guess(runs, 0);
-    {
-      int left = o.max_evals - static_cast<int>(res.history.size());
-      for (std::size_t ci = 0; ci < runs && left > 0; ++ci) {
-        guess[ci] = left / static_cast<int>(runs - ci);
-        if (guess[ci] >= d + 2) left -= guess[ci];
-      }
-    }
-    std::vector<std::vector<PlacementEvaluation>> speculative(runs);
-    {
-      std::atomic<std::size_t> next{0};
-      auto work = [&] {
-        for (std::size_t ci = next++; ci < runs; ci = next++)
-          if (guess[ci] >= d + 2) speculative[ci] = nelder_mead(ci, guess[ci]);
+/// Step 1: evaluates the lattice's points (on o.jobs threads) and records them in point order in
+/// res.history, res.best and best_value. The progress comes from the threads in completion order.
+void search_lattice(const WeldPath& path, const PlaceOptions& o,
+                    const std::vector<PlacementParams>& points, PlaceResult& res,
+                    double& best_value) {
+  int done_count = 0;
+  double best_seen = std::numeric_limits<double>::infinity();
+  const std::vector<PlacementEvaluation> evals =
+      evaluate_batch(path, o, points, [&](const PlacementEvaluation& e) {
+        ++done_count;
+        best_seen = std::min(best_seen, e.value);
+        if (o.on_progress) o.on_progress("lattice", done_count, o.max_evals, best_seen, e.value);
+      });
+  record(evals, res, best_value);
+}
+
+/// One bounded Nelder-Mead run (NLopt LN_NELDERMEAD) over the searched coordinates dims of the
+/// box, from start (its other coordinates held), with its first step half a lattice cell (n
+/// points per coordinate) and at most budget evaluations, each reported to done. Returns its
+/// evaluations in order. Runs share nothing, so they may run at once.
+std::vector<PlacementEvaluation> nelder_mead(
+    const WeldPath& path, const PlaceOptions& o, const std::vector<int>& dims, int n,
+    const std::array<double, 6>& start, int budget,
+    const std::function<void(const PlacementEvaluation&)>& done) {
+  const int d = static_cast<int>(dims.size());
+  const auto lo = o.bounds.lo.array(), hi = o.bounds.hi.array();
+  std::vector<PlacementEvaluation> evals;
+  nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(d));
+  std::vector<double> lb(static_cast<std::size_t>(d)), ub(lb), x0(lb), step(lb), xtol(lb);
+  for (int k = 0; k < d; ++k) {
+    const auto i = static_cast<std::size_t>(dims[static_cast<std::size_t>(k)]);
+    const auto ks = static_cast<std::size_t>(k);
+    lb[ks] = lo[i];
+    ub[ks] = hi[i];
+    x0[ks] = start[i];
+    step[ks] = (hi[i] - lo[i]) / (2.0 * n);
+    xtol[ks] = 1e-4;  // 0.1 mm, 0.1 mrad
+  }
+  opt.set_lower_bounds(lb);
+  opt.set_upper_bounds(ub);
+  opt.set_initial_step(step);
+  opt.set_xtol_abs(xtol);
+  opt.set_ftol_abs(1e-7);
+  opt.set_maxeval(budget);
+  struct Ctx {
+    const WeldPath* path;
+    const PlaceOptions* o;
+    const std::vector<int>* dims;
+    std::array<double, 6> base;
+    std::vector<PlacementEvaluation>* evals;
+    std::function<void(const PlacementEvaluation&)> done;
+  } ctx{&path, &o, &dims, start, &evals, done};
+  opt.set_min_objective(
+      [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
+        auto* c = static_cast<Ctx*>(data);
+        auto a = c->base;
+        for (std::size_t k = 0; k < x.size(); ++k)
+          a[static_cast<std::size_t>((*c->dims)[k])] = x[k];
+        c->evals->push_back(
+            evaluate_placement(*c->path, *c->o, PlacementParams::from_array(a), Stage::search));
+        c->done(c->evals->back());
+        return c->evals->back().value;
+      },
+      &ctx);
+  double f = 0.0;
+  try {
+    opt.optimize(x0, f);
+  } catch (const nlopt::roundoff_limited&) {
+    // NM stalls on a penalty plateau: the best point so far stands.
+  } catch (const nlopt::forced_stop&) {
+  }
+  return evals;
+}
+
+/// The Nelder-Mead runs' starts: the best (at most three) reachable points of history, best
+/// first.
+std::vector<std::size_t> nelder_mead_starts(const std::vector<PlacementEvaluation>& history) {
+  const int starts = 3;
+  std::vector<std::size_t> chosen;
+  for (std::size_t i : best_first(history)) {
+    if (static_cast<int>(chosen.size()) == starts) break;
+    if (history[i].value >= kUnreachablePenalty) break;
+    chosen.push_back(i);
+  }
+  return chosen;
+}
+
+/// Step 2: bounded Nelder-Mead on the penalised value from the best distinct lattice points,
+/// best first, while the budget lasts. The runs one after the other give run ci the budget left
+/// over by the runs before it, shared evenly among the runs still to come. They are started at
+/// once (on o.jobs threads) with the budgets they get when every earlier run spends its whole
+/// share, which is what usually happens; a run whose budget turns out different (an earlier one
+/// stopped early) is run again with the right one. Either way the history is what the serial
+/// loop made. Reads res.history (the lattice's); records the runs' evaluations in res.history,
+/// res.best and best_value, and names them in res.algorithm.
+void search_nelder_mead(const WeldPath& path, const PlaceOptions& o, const std::vector<int>& dims,
+                        int n, PlaceResult& res, double& best_value) {
+  const int d = static_cast<int>(dims.size());
+  // Progress of the runs below, from whichever thread finished an evaluation.
+  std::mutex progress_mutex;
+  int nm_done = static_cast<int>(res.history.size());
+  double nm_best = best_value;
+  const std::function<void(const PlacementEvaluation&)> progress =
+      [&](const PlacementEvaluation& e) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++nm_done;
+        nm_best = std::min(nm_best, e.value);
+        if (o.on_progress) o.on_progress("nelder-mead", nm_done, o.max_evals, nm_best, e.value);
       };
-      const int threads = std::clamp(o.jobs, 1, static_cast<int>(std::max<std::size_t>(runs, 1)));
-      std::vector<std::thread> pool;
-      for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-      work();
-      for (std::thread& t : pool) t.join();
+  const std::vector<std::size_t> chosen = nelder_mead_starts(res.history);
+  nlopt::srand(20240601);  // NM draws nothing at random; fixed anyway
+  auto run_from = [&](std::size_t ci, int budget) {
+    return nelder_mead(path, o, dims, n, res.history[chosen[ci]].params.array(), budget, progress);
+  };
+  const std::size_t runs = chosen.size();
+  std::vector<int> guess(runs, 0);
+  {
+    int left = o.max_evals - static_cast<int>(res.history.size());
+    for (std::size_t ci = 0; ci < runs && left > 0; ++ci) {
+      guess[ci] = left / static_cast<int>(runs - ci);
+      if (guess[ci] >= d + 2) left -= guess[ci];
     }
-    int run = 0;
-    for (std::size_t ci = 0; ci < runs; ++ci) {
-      const int left = o.max_evals - static_cast<int>(res.history.size());
-      if (left <= 0) break;
-      const int budget = left / static_cast<int>(runs - ci);
-      if (budget < d + 2) continue;
-      const std::vector<PlacementEvaluation> evals =
-          budget == guess[ci] ? std::move(speculative[ci]) : nelder_mead(ci, budget);
-      for (const PlacementEvaluation& e : evals) {
-        res.history.push_back(e);
-        if (e.value < best_value) {
-          best_value = e.value;
-          res.best = e;
-        }
-      }
-      ++run;
-    }
-    res.algorithm += " + NLopt LN_NELDERMEAD x" + std::to_string(run);
   }
-  res.evaluations = static_cast<int>(res.history.size());
-  if (!res.best.reachable) {
-    throw std::runtime_error("no placement in the searched box can run the path (" +
-                             std::to_string(res.evaluations) +
-                             " evaluated; at the start: " + res.history.front().reason + ")");
+  std::vector<std::vector<PlacementEvaluation>> speculative(runs);
+  {
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t ci = next++; ci < runs; ci = next++)
+        if (guess[ci] >= d + 2) speculative[ci] = run_from(ci, guess[ci]);
+    };
+    const int threads = std::clamp(o.jobs, 1, static_cast<int>(std::max<std::size_t>(runs, 1)));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
   }
+  int run = 0;
+  for (std::size_t ci = 0; ci < runs; ++ci) {
+    const int left = o.max_evals - static_cast<int>(res.history.size());
+    if (left <= 0) break;
+    const int budget = left / static_cast<int>(runs - ci);
+    if (budget < d + 2) continue;
+    record(budget == guess[ci] ? std::move(speculative[ci]) : run_from(ci, budget), res,
+           best_value);
+    ++run;
+  }
+  res.algorithm += " + NLopt LN_NELDERMEAD x" + std::to_string(run);
+}
 
-  // 3. The answer at the fine cycle: the best search point, or, when the fine cycle finds it
-  //    infeasible (it sits on a constraint), the next best distinct feasible ones.
-  std::vector<std::size_t> order(res.history.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return better(res.history[a], res.history[b]);
-  });
+/// The placements step 3 checks at the fine cycle, as indices of history: the best search point,
+/// then the next best distinct feasible ones (o.verify_candidates in all, at least one).
+std::vector<std::size_t> verify_candidates(const std::vector<PlacementEvaluation>& history,
+                                           const PlaceOptions& o) {
+  const std::vector<std::size_t> order = best_first(history);
   std::vector<std::size_t> candidates{order.front()};
   for (std::size_t i : order) {
     if (static_cast<int>(candidates.size()) >= std::max(1, o.verify_candidates)) break;
-    const PlacementEvaluation& e = res.history[i];
+    const PlacementEvaluation& e = history[i];
     if (!e.feasible) break;
     bool distinct = true;
     for (std::size_t c : candidates)
-      distinct = distinct && res.history[c].params.array() != e.params.array();
+      distinct = distinct && history[c].params.array() != e.params.array();
     if (distinct) candidates.push_back(i);
   }
+  return candidates;
+}
+
+/// Step 3: the answer at the fine cycle: the best search point, or, when the fine cycle finds it
+/// infeasible (it sits on a constraint), the next best distinct feasible ones; when none is
+/// feasible, the search's best with its fine-cycle figures. o.during_verify (the heat map around
+/// the answer) runs beside it on the search's best point, which is the answer unless the check
+/// moves it; its exception is rethrown here. Reads res.history and res.best; fills res.best,
+/// res.verified and res.verify_attempts.
+void verify_answer(const WeldPath& path, const PlaceOptions& o, double best_value,
+                   PlaceResult& res) {
+  const std::vector<std::size_t> candidates = verify_candidates(res.history, o);
   const PlacementEvaluation first = res.best;
-  // Other work that needs the answer (the heat map around it) runs beside the fine-cycle check
-  // on the search's best point, which is the answer unless the check moves it.
   std::exception_ptr side_error;
   std::thread side;
   if (o.during_verify)
@@ -499,6 +544,33 @@ PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
   }
   if (side.joinable()) side.join();
   if (side_error) std::rethrow_exception(side_error);
+}
+
+}  // namespace
+
+PlaceResult optimise_placement(const WeldPath& path, const PlaceOptions& o) {
+  if (o.max_evals < 1) throw std::runtime_error("--max-evals must be >= 1");
+  if (o.check_turns < 2) throw std::runtime_error("at least 2 turns must be checked");
+  const auto t0 = std::chrono::steady_clock::now();
+  PlaceResult res;
+  const std::vector<int> dims = active_dims(o.bounds);
+  const int d = static_cast<int>(dims.size());
+  double best_value = std::numeric_limits<double>::infinity();
+  // 1. The start (the paper's placement unless told otherwise) and a lattice of cell centres.
+  int n = 1;
+  search_lattice(path, o, lattice(o, dims, n), res, best_value);
+  res.algorithm = "lattice " + std::to_string(n) + "^" + std::to_string(d);
+  // 2. Nelder-Mead from the best lattice points while the budget lasts.
+  if (d > 0 && static_cast<int>(res.history.size()) < o.max_evals)
+    search_nelder_mead(path, o, dims, n, res, best_value);
+  res.evaluations = static_cast<int>(res.history.size());
+  if (!res.best.reachable) {
+    throw std::runtime_error("no placement in the searched box can run the path (" +
+                             std::to_string(res.evaluations) +
+                             " evaluated; at the start: " + res.history.front().reason + ")");
+  }
+  // 3. The answer checked at the fine cycle.
+  verify_answer(path, o, best_value, res);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
