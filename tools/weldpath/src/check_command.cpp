@@ -108,7 +108,11 @@ void add_check_command(CLI::App& app, CheckArgs& a) {
       ->capture_default_str();
 }
 
-int run_check(const CheckArgs& a) {
+namespace {
+
+/// The configuration the path is judged with: weldctl's own (--config) or the one the options
+/// make from the cell. Throws std::runtime_error on a configuration weldctl would refuse.
+fw::WeldctlConfig check_config(const CheckArgs& a) {
   fw::WeldctlConfig cfg;
   if (!a.config.empty()) {
     fw::ConfigResult r = fw::load_config_file(a.config, &arcsym::urdf::read_urdf_chain);
@@ -121,93 +125,95 @@ int run_check(const CheckArgs& a) {
     if (a.margin >= 0.0) cfg.supervision.limit_margin_rad = a.margin;
     if (!a.placement.empty()) cfg.placement = parse_placement_arg(a.placement).pose;
   }
-  const double dt = cfg.controller.dt;
-  const double cycle_ms = dt * 1e3;
-  const std::string strategy(arcsym::strategy_name(cfg.controller.strategy));
-  const bool pipe = a.path == "pipe-bride";
+  return cfg;
+}
 
-  // The path: the parametric pipe-bride as weldctl generates it, or a file's samples.
+/// The path under check: the parametric pipe-bride as weldctl generates it, or a file's samples
+/// (a weld program with its plan), and one turn of it when it is closed.
+struct CheckedPath {
+  bool pipe = false;  ///< the pipe-bride (its samples are generated while validating)
   arcsym::PipeBrideRun run;
-  run.path.period_s = a.period_s;
-  run.turns = a.turns;
-  run.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.0;
-  std::vector<PathPoint> samples;
-  std::string what;
-  PathTiming timing_of{dt, run.ramp_s, 0.0};
+  std::vector<PathPoint> samples;  ///< a file's or a program's samples
+  std::string what;                ///< its description
+  PathTiming timing_of;            ///< for the fix of a rejected path
   std::optional<LoadedProgram> program;
-  std::string retimed;                    // what --retime did to a file, for the verdict
-  std::unique_ptr<WeldPath> closed_path;  // one turn of it, for the turns report
-  long count = 0;
-  if (pipe) {
-    const double steps = run.path.period_s / dt;
+  std::string retimed;                    ///< what --retime did to a file, for the verdict
+  std::unique_ptr<WeldPath> closed_path;  ///< one turn of it, for the turns report
+  long count = 0;                         ///< samples in the run
+};
+
+/// Loads a.path at the cycle dt with cfg's cell and placement into c. Throws
+/// std::runtime_error when it cannot be read or timed.
+void load_checked_path(const CheckArgs& a, const fw::WeldctlConfig& cfg, double dt,
+                       CheckedPath& c) {
+  c.pipe = a.path == "pipe-bride";
+  c.run.path.period_s = a.period_s;
+  c.run.turns = a.turns;
+  c.run.ramp_s = a.ramp_s >= 0.0 ? a.ramp_s : 0.0;
+  c.timing_of = PathTiming{dt, c.run.ramp_s, 0.0};
+  if (c.pipe) {
+    const double steps = c.run.path.period_s / dt;
     if (std::abs(steps - std::round(steps)) > 1e-6 ||
-        std::abs(run.ramp_s / dt - std::round(run.ramp_s / dt)) > 1e-6)
+        std::abs(c.run.ramp_s / dt - std::round(c.run.ramp_s / dt)) > 1e-6)
       throw std::runtime_error("--period and --ramp-s must be whole numbers of cycles");
-    count = run.ramp_s > 0.0 ? std::lround((run.turns * run.path.period_s + run.ramp_s) / dt)
-                             : std::lround(steps) * run.turns;
-    closed_path = make_pipe_bride(run.path);
-    what = "pipe-bride, " + turns_of_text(run.turns, run.path.period_s, run.ramp_s);
+    c.count = c.run.ramp_s > 0.0
+                  ? std::lround((c.run.turns * c.run.path.period_s + c.run.ramp_s) / dt)
+                  : std::lround(steps) * c.run.turns;
+    c.closed_path = make_pipe_bride(c.run.path);
+    c.what = "pipe-bride, " + turns_of_text(c.run.turns, c.run.path.period_s, c.run.ramp_s);
   } else if (is_program_file(a.path)) {
-    program = load_program(a.path, plan_context(cfg.cell, cfg.placement, dt));
-    samples = program->plan.samples;
-    count = static_cast<long>(samples.size());
-    what = program->description;
-    timing_of.ramp_s = program->program.ramp_s;
+    c.program = load_program(a.path, plan_context(cfg.cell, cfg.placement, dt));
+    c.samples = c.program->plan.samples;
+    c.count = static_cast<long>(c.samples.size());
+    c.what = c.program->description;
+    c.timing_of.ramp_s = c.program->program.ramp_s;
   } else {
     const Timing timing = file_timing(a.speed, a.ramp_s, a.retime);
     LoadedPath lp = load_path_file(a.path, dt, timing);
-    samples = std::move(lp.samples);
-    count = static_cast<long>(samples.size());
-    what = lp.description;
-    retimed = lp.retimed;
-    timing_of.ramp_s = lp.ramp_s;
-    timing_of.file_s = lp.file_s;
-    auto sp = make_sampled_path(samples, dt, a.path);
-    if (sp->closed()) closed_path = std::move(sp);
+    c.samples = std::move(lp.samples);
+    c.count = static_cast<long>(c.samples.size());
+    c.what = lp.description;
+    c.retimed = lp.retimed;
+    c.timing_of.ramp_s = lp.ramp_s;
+    c.timing_of.file_s = lp.file_s;
+    auto sp = make_sampled_path(c.samples, dt, a.path);
+    if (sp->closed()) c.closed_path = std::move(sp);
   }
+}
 
-  TurnsReport turns;
-  const bool given_bar = !a.config.empty();
-  if (closed_path) turns = turns_possible(*closed_path, cfg, a.max_turns, given_bar);
-  if (cfg.controller.strategy == arcsym::Strategy::mean && !given_bar) {
-    if (!closed_path) throw std::runtime_error("the mean strategy needs a closed path");
-    cfg.controller.theta_bar = turns.theta_bar;  // eq. 8, as the simulation iterated it
-    cfg.controller.theta_bar_given = true;
-  }
-
-  fw::PathValidator v(cfg);
-  arcsym::Vec7 current;
-  current.head<6>() = cfg.cell.home;
-  current(6) = 0.0;
-  v.begin(current);
-  if (program) {
-    // As weldctl judges it: the torch waits at rest where the arc switches.
-    const std::vector<fw::ArcSegment> arcs = arc_segments(program->plan);
-    char why[160];
-    if (!v.set_arc_segments(arcs.data(), arcs.size(), why, sizeof why))
-      throw std::runtime_error(std::string("arc segments: ") + why);
-  }
+/// Runs the path through the validator v (begun at weldctl's home) as weldctl's intake would:
+/// the pipe-bride's samples complete, a file's samples then finish. Stops at a rejection.
+void validate(const CheckedPath& c, double dt, fw::PathValidator& v) {
   fw::RingSample rs;
-  if (pipe) {
-    const long steps = std::lround(run.path.period_s / dt);
-    for (long k = 0; k < count && !v.rejected(); ++k) {
+  if (c.pipe) {
+    const long steps = std::lround(c.run.path.period_s / dt);
+    for (long k = 0; k < c.count && !v.rejected(); ++k) {
       const arcsym::PathSample s =
-          run.ramp_s > 0.0
-              ? arcsym::pipe_bride_run_sample(run, static_cast<double>(k) * dt)
-              : arcsym::pipe_bride_sample(run.path, static_cast<double>(k % steps) * dt);
+          c.run.ramp_s > 0.0
+              ? arcsym::pipe_bride_run_sample(c.run, static_cast<double>(k) * dt)
+              : arcsym::pipe_bride_sample(c.run.path, static_cast<double>(k % steps) * dt);
       v.push_complete(s, rs);
     }
   } else {
-    for (const PathPoint& p : samples) {
+    for (const PathPoint& p : c.samples) {
       if (v.rejected()) break;
       v.push({p.p, p.q}, rs);
     }
     if (!v.rejected()) v.finish(rs);
   }
+}
 
-  std::printf("check: %s on %s\n  %ld samples at %.4g ms (%.2f s), strategy %s, margin %.3g rad\n",
-              what.c_str(), cfg.cell.name.c_str(), count, cycle_ms, static_cast<double>(count) * dt,
-              strategy.c_str(), cfg.supervision.limit_margin_rad);
+/// The report on stdout: the path, the start, the validated figures, a program's timeline, the
+/// turns possible and the verdict (with a fix when rejected). Returns the exit status: 0
+/// accepted, 1 rejected.
+int print_check_report(const CheckedPath& c, const fw::WeldctlConfig& cfg, double dt,
+                       const fw::PathValidator& v, const TurnsReport& turns) {
+  const double cycle_ms = dt * 1e3;
+  const std::string strategy(arcsym::strategy_name(cfg.controller.strategy));
+  std::printf(
+      "check: %s on %s\n  %ld samples at %.4g ms (%.2f s), strategy %s, margin %.3g rad\n",
+      c.what.c_str(), cfg.cell.name.c_str(), c.count, cycle_ms, static_cast<double>(c.count) * dt,
+      strategy.c_str(), cfg.supervision.limit_margin_rad);
   const fw::ValidationFigures& f = v.figures();
   if (v.started()) {
     std::printf("  reachable: yes (start configuration from weldctl's home pose)\n");
@@ -227,27 +233,63 @@ int run_check(const CheckArgs& a) {
         "%.3g rad\n",
         f.max_position_error, f.max_axis_error, f.min_rcond, f.max_position_step, f.max_axis_step);
   }
-  if (program) {
+  if (c.program) {
     std::printf("  timeline:\n");
-    print_timeline(*program, dt, "    ");
+    print_timeline(*c.program, dt, "    ");
   }
-  if (closed_path)
+  if (c.closed_path)
     std::printf("  turns possible within the limits minus the margin: %d of %d tried%s\n",
-                turns.possible, turns.tried, pipe ? " (turns at full speed, no ramps)" : "");
+                turns.possible, turns.tried,
+                c.pipe ? " (turns at full speed, no ramps)" : "");
   else if (v.rejected())
-    std::printf("  turns possible: none (the path is not closed, and its one pass is rejected)\n");
+    std::printf(
+        "  turns possible: none (the path is not closed, and its one pass is rejected)\n");
   else
     std::printf("  turns possible: 1 pass (the path is not closed)\n");
   if (v.rejected()) {
-    std::printf("  verdict: REJECTED: %s%s%s\n", v.reason(), retimed.empty() ? "" : "; ",
-                retimed.c_str());
-    timing_of.duration_s = static_cast<double>(count) * dt;
+    std::printf("  verdict: REJECTED: %s%s%s\n", v.reason(), c.retimed.empty() ? "" : "; ",
+                c.retimed.c_str());
+    PathTiming timing_of = c.timing_of;
+    timing_of.duration_s = static_cast<double>(c.count) * dt;
     std::printf("  %s\n", fix_for(v, timing_of).c_str());
     return 1;
   }
-  std::printf("  verdict: OK, weldctl would accept this path%s%s\n", retimed.empty() ? "" : "; ",
-              retimed.c_str());
+  std::printf("  verdict: OK, weldctl would accept this path%s%s\n", c.retimed.empty() ? "" : "; ",
+              c.retimed.c_str());
   return 0;
+}
+
+}  // namespace
+
+int run_check(const CheckArgs& a) {
+  fw::WeldctlConfig cfg = check_config(a);
+  const double dt = cfg.controller.dt;
+  CheckedPath c;
+  load_checked_path(a, cfg, dt, c);
+
+  TurnsReport turns;
+  const bool given_bar = !a.config.empty();
+  if (c.closed_path) turns = turns_possible(*c.closed_path, cfg, a.max_turns, given_bar);
+  if (cfg.controller.strategy == arcsym::Strategy::mean && !given_bar) {
+    if (!c.closed_path) throw std::runtime_error("the mean strategy needs a closed path");
+    cfg.controller.theta_bar = turns.theta_bar;  // eq. 8, as the simulation iterated it
+    cfg.controller.theta_bar_given = true;
+  }
+
+  fw::PathValidator v(cfg);
+  arcsym::Vec7 current;
+  current.head<6>() = cfg.cell.home;
+  current(6) = 0.0;
+  v.begin(current);
+  if (c.program) {
+    // As weldctl judges it: the torch waits at rest where the arc switches.
+    const std::vector<fw::ArcSegment> arcs = arc_segments(c.program->plan);
+    char why[160];
+    if (!v.set_arc_segments(arcs.data(), arcs.size(), why, sizeof why))
+      throw std::runtime_error(std::string("arc segments: ") + why);
+  }
+  validate(c, dt, v);
+  return print_check_report(c, cfg, dt, v, turns);
 }
 
 }  // namespace weldpath

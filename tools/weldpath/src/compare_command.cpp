@@ -101,6 +101,105 @@ std::vector<CsvRow> read_csv(const std::string& file, const std::string& header_
   return rows;
 }
 
+/// The executed run matched to the prediction by path index.
+struct ExecutedRun {
+  std::vector<TrajectoryRow> executed_path;     ///< the executed commands on the path, timed
+  std::vector<arcsym::Vec6> executed_by_index;  ///< the executed command by path index
+  std::vector<bool> have_index;                 ///< which indices the run executed
+  double max_dtheta = 0.0;                      ///< largest command difference [rad]
+  double max_tip = 0.0;                         ///< largest tip deviation of the drives [m]
+  std::size_t compared = 0, last_index = 0;     ///< samples compared, last index reached
+};
+
+/// Matches exec (weldctl --record's rows) to pred (weldpath simulate's) by path index: the
+/// first row of each new index holds the command computed from that sample (the last one is
+/// already "stopping"); later rows with the same index are ramps and holds. The start (index 0)
+/// is the predicted one, which the controller starts from too.
+ExecutedRun match_executed(const std::vector<CsvRow>& pred, const std::vector<CsvRow>& exec,
+                           const arcsym::RobotModel& model, double cycle_ms) {
+  ExecutedRun x;
+  // The executed command by path index; the start (index 0) is the predicted one, which the
+  // controller starts from too.
+  x.executed_by_index.resize(pred.size());
+  x.have_index.assign(pred.size(), false);
+  for (int i = 0; i < 6; ++i) x.executed_by_index[0](i) = pred[0].v[1 + i];
+  x.have_index[0] = true;
+  for (const CsvRow& r : exec) {
+    // The first row of each new path index holds the command computed from that sample (the
+    // last one is already "stopping"); later rows with the same index are ramps and holds.
+    const std::size_t j = static_cast<std::size_t>(r.v[14]);
+    if (j == 0 || j <= x.last_index || j >= pred.size()) continue;
+    x.last_index = j;
+    arcsym::Vec7 th, thp;
+    for (int i = 0; i < 7; ++i) {
+      th(i) = r.v[1 + i];
+      thp(i) = pred[j].v[1 + i];
+    }
+    x.max_dtheta = std::max(x.max_dtheta, (th.head<6>() - thp.head<6>()).cwiseAbs().maxCoeff());
+    arcsym::Vec7 actual = th;
+    for (int i = 0; i < 6; ++i) actual(i) = r.v[8 + i];
+    const arcsym::Pose fa = arcsym::forward_kinematics(model.chain, actual);
+    const arcsym::Pose fp = arcsym::forward_kinematics(model.chain, thp);
+    x.max_tip = std::max(x.max_tip, (fa.p - fp.p).norm());
+    ++x.compared;
+    x.executed_by_index[j] = th.head<6>();
+    x.have_index[j] = true;
+    const arcsym::Pose fc = arcsym::forward_kinematics(model.chain, th);
+    x.executed_path.push_back({static_cast<double>(j) * cycle_ms * 1e-3, th, fc.p, fc.R.col(2)});
+  }
+  return x;
+}
+
+/// The drives at rest against the last command of row end, in encoder counts, per joint; fills
+/// worst_counts with the largest.
+nlohmann::json final_rest_counts(const CsvRow& end, const arcsym::cell::Cell& cell,
+                                 double& worst_counts) {
+  worst_counts = 0.0;
+  nlohmann::json final_counts = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i) {
+    const double cpr =
+        arcsym::hal::counts_per_radian(cell.drives[static_cast<std::size_t>(i)].encoder);
+    const double d = (end.v[8 + i] - end.v[1 + i]) * cpr;
+    final_counts.push_back(d);
+    worst_counts = std::max(worst_counts, std::abs(d));
+  }
+  return final_counts;
+}
+
+/// Turn by turn, as executed: where each turn ended against where the one before ended, and the
+/// closest approach to a joint limit, at the predicted run's turn boundaries. Fills per_turn
+/// with one object per turn.
+std::vector<TurnFigures> executed_turns(const CompareArgs& a, const std::vector<CsvRow>& pred,
+                                        const ExecutedRun& x, const arcsym::RobotModel& model,
+                                        nlohmann::json& per_turn) {
+  const double dt = a.cycle_ms * 1e-3;
+  std::vector<TurnFigures> turns;
+  per_turn = nlohmann::json::array();
+  for (const auto& [start_s, end_s, ends_at_rest] : run_turns(a.predicted)) {
+    const auto first = static_cast<std::size_t>(std::llround(start_s / dt));
+    const auto last = static_cast<std::size_t>(std::llround(end_s / dt));
+    if (last >= pred.size() || first >= last || !x.have_index[first] || !x.have_index[last]) break;
+    TurnFigures t;
+    t.cyclic_error_rad =
+        (x.executed_by_index[last] - x.executed_by_index[first]).cwiseAbs().maxCoeff();
+    t.min_margin_rad = std::numeric_limits<double>::infinity();
+    for (std::size_t k = first; k <= last; ++k)
+      if (x.have_index[k])
+        t.min_margin_rad =
+            std::min(t.min_margin_rad,
+                     arcsym::limit_margins(model.limits, x.executed_by_index[k]).minCoeff());
+    t.limits_respected = t.min_margin_rad >= 0.0;
+    t.ends_at_rest = ends_at_rest;
+    turns.push_back(t);
+    per_turn.push_back({{"start_s", start_s},
+                        {"end_s", end_s},
+                        {"cyclic_error_rad", t.cyclic_error_rad},
+                        {"min_limit_margin_rad", t.min_margin_rad},
+                        {"ends_at_rest", ends_at_rest}});
+  }
+  return turns;
+}
+
 }  // namespace
 
 void add_compare_command(CLI::App& app, CompareArgs& a) {
@@ -124,56 +223,18 @@ int run_compare(const CompareArgs& a) {
   const arcsym::cell::Cell cell = load_cell(a.cell);
   const arcsym::RobotModel& model = cell.model;
 
-  std::vector<TrajectoryRow> executed_path;
-  // The executed command by path index; the start (index 0) is the predicted one, which the
-  // controller starts from too.
-  std::vector<arcsym::Vec6> executed_by_index(pred.size());
-  std::vector<bool> have_index(pred.size(), false);
-  for (int i = 0; i < 6; ++i) executed_by_index[0](i) = pred[0].v[1 + i];
-  have_index[0] = true;
-  double max_dtheta = 0.0, max_tip = 0.0;
-  std::size_t compared = 0, last_index = 0;
-  for (const CsvRow& r : exec) {
-    // The first row of each new path index holds the command computed from that sample (the
-    // last one is already "stopping"); later rows with the same index are ramps and holds.
-    const std::size_t j = static_cast<std::size_t>(r.v[14]);
-    if (j == 0 || j <= last_index || j >= pred.size()) continue;
-    last_index = j;
-    arcsym::Vec7 th, thp;
-    for (int i = 0; i < 7; ++i) {
-      th(i) = r.v[1 + i];
-      thp(i) = pred[j].v[1 + i];
-    }
-    max_dtheta = std::max(max_dtheta, (th.head<6>() - thp.head<6>()).cwiseAbs().maxCoeff());
-    arcsym::Vec7 actual = th;
-    for (int i = 0; i < 6; ++i) actual(i) = r.v[8 + i];
-    const arcsym::Pose fa = arcsym::forward_kinematics(model.chain, actual);
-    const arcsym::Pose fp = arcsym::forward_kinematics(model.chain, thp);
-    max_tip = std::max(max_tip, (fa.p - fp.p).norm());
-    ++compared;
-    executed_by_index[j] = th.head<6>();
-    have_index[j] = true;
-    const arcsym::Pose fc = arcsym::forward_kinematics(model.chain, th);
-    executed_path.push_back({static_cast<double>(j) * a.cycle_ms * 1e-3, th, fc.p, fc.R.col(2)});
-  }
-  if (compared == 0) throw std::runtime_error("the executed run never reached the path");
-
+  const ExecutedRun x = match_executed(pred, exec, model, a.cycle_ms);
+  if (x.compared == 0) throw std::runtime_error("the executed run never reached the path");
+  const std::size_t compared = x.compared;
+  const double max_dtheta = x.max_dtheta, max_tip = x.max_tip;
   // Final rest: drives against the last command, in encoder counts.
-  const CsvRow& end = exec.back();
   double worst_counts = 0.0;
-  nlohmann::json final_counts = nlohmann::json::array();
-  for (int i = 0; i < 6; ++i) {
-    const double cpr =
-        arcsym::hal::counts_per_radian(cell.drives[static_cast<std::size_t>(i)].encoder);
-    const double d = (end.v[8 + i] - end.v[1 + i]) * cpr;
-    final_counts.push_back(d);
-    worst_counts = std::max(worst_counts, std::abs(d));
-  }
-  const bool complete = last_index + 1 >= pred.size();
+  const nlohmann::json final_counts = final_rest_counts(exec.back(), cell, worst_counts);
+  const bool complete = x.last_index + 1 >= pred.size();
 
   std::filesystem::create_directories(a.out);
   const std::string exec_csv = a.out + "/executed_path.csv";
-  write_trajectory_csv(exec_csv, executed_path);
+  write_trajectory_csv(exec_csv, x.executed_path);
   nlohmann::json j;
   j["predicted"] = a.predicted;
   j["executed"] = a.executed;
@@ -183,37 +244,13 @@ int run_compare(const CompareArgs& a) {
   j["max_tip_deviation_of_drives_m"] = max_tip;
   j["final_actual_minus_command_counts"] = final_counts;
   j["final_max_counts"] = worst_counts;
-  // Turn by turn, as executed: where each turn ended against where the one before ended, and
-  // the closest approach to a joint limit, at the predicted run's turn boundaries.
-  const double dt = a.cycle_ms * 1e-3;
-  std::vector<TurnFigures> turns;
-  j["per_turn"] = nlohmann::json::array();
-  for (const auto& [start_s, end_s, ends_at_rest] : run_turns(a.predicted)) {
-    const auto first = static_cast<std::size_t>(std::llround(start_s / dt));
-    const auto last = static_cast<std::size_t>(std::llround(end_s / dt));
-    if (last >= pred.size() || first >= last || !have_index[first] || !have_index[last]) break;
-    TurnFigures t;
-    t.cyclic_error_rad = (executed_by_index[last] - executed_by_index[first]).cwiseAbs().maxCoeff();
-    t.min_margin_rad = std::numeric_limits<double>::infinity();
-    for (std::size_t k = first; k <= last; ++k)
-      if (have_index[k])
-        t.min_margin_rad = std::min(
-            t.min_margin_rad, arcsym::limit_margins(model.limits, executed_by_index[k]).minCoeff());
-    t.limits_respected = t.min_margin_rad >= 0.0;
-    t.ends_at_rest = ends_at_rest;
-    turns.push_back(t);
-    j["per_turn"].push_back({{"start_s", start_s},
-                             {"end_s", end_s},
-                             {"cyclic_error_rad", t.cyclic_error_rad},
-                             {"min_limit_margin_rad", t.min_margin_rad},
-                             {"ends_at_rest", ends_at_rest}});
-  }
+  const std::vector<TurnFigures> turns = executed_turns(a, pred, x, model, j["per_turn"]);
   std::ofstream(a.out + "/compare.json") << j.dump(2) << "\n";
   if (!a.no_plots)
     plot_joints({{a.predicted, "offline prediction"}, {exec_csv, "executed on the target"}},
                 model.limits, run_theta_bar(a.predicted, model.theta_R),
                 "executed run vs offline prediction", a.out + "/joints.png");
-  if (!a.no_plots) draw_robot(executed_path, model, "executed on the target", a.out);
+  if (!a.no_plots) draw_robot(x.executed_path, model, "executed on the target", a.out);
 
   std::printf(
       "compared %zu samples: path %s; max command difference %.3g rad%s; drives within %.3g m "

@@ -279,9 +279,11 @@ void add_place_command(CLI::App& app, PlaceArgs& a) {
               "a progress bar with the time left on stderr even when it is not a terminal");
 }
 
-int run_place(const PlaceArgs& a) {
-  const arcsym::cell::Cell cell = load_cell(a.cell);
-  const std::unique_ptr<WeldPath> path = load_place_path(a.path);
+namespace {
+
+/// The search's options from the command line and the cell (its controller, its home as the IK
+/// seed). Throws std::runtime_error on a bad --bounds or --start.
+PlaceOptions place_options(const PlaceArgs& a, const arcsym::cell::Cell& cell) {
   PlaceOptions o;
   arcsym::cell::apply_cell(cell, o.controller);
   o.seed = home_seed(cell);
@@ -312,79 +314,59 @@ int run_place(const PlaceArgs& a) {
   }
   o.jobs = a.jobs > 0 ? a.jobs
                       : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1U, 4U));
-  // On a terminal (or with --progress) a bar rewritten in place with the time left in the
-  // phase; in a log a line per 10 evaluations, per phase and per improvement. Evaluations finish
-  // on several threads, hence the lock.
-  const bool tty = a.progress || isatty(fileno(stderr)) != 0;
-  if (!a.quiet) {
-    struct Progress {
-      std::mutex m;
-      std::string phase;
-      double best_shown = 1e300;
-      std::chrono::steady_clock::time_point phase_start;
-      int phase_first = 0;
-    };
-    auto state = std::make_shared<Progress>();
-    o.on_progress = [tty, state](const std::string& phase, int n, int budget, double best,
-                                 double value) {
-      std::lock_guard<std::mutex> lock(state->m);
-      const auto now = std::chrono::steady_clock::now();
-      const bool new_phase = phase != state->phase;
-      // The search's two phases share one budget: its clock starts at the first evaluation.
-      if (new_phase && !(phase == "nelder-mead" && state->phase == "lattice")) {
-        state->phase_start = now;
-        state->phase_first = n - 1;
-      }
-      if (tty) {
-        const double elapsed = std::chrono::duration<double>(now - state->phase_start).count();
-        const int done = n - state->phase_first;
-        const double left = done > 0 ? elapsed / done * std::max(0, budget - n) : 0.0;
-        constexpr int kWidth = 24;
-        const int filled = budget > 0 ? std::clamp(kWidth * n / budget, 0, kWidth) : kWidth;
-        char bar[kWidth + 1];
-        for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
-        bar[kWidth] = '\0';
-        std::fprintf(stderr, "\rplace: %-11s [%s] %4d/%-4d best %9.4f  about %4.0f s left  ",
-                     phase.c_str(), bar, n, budget, best, left);
-      } else if (new_phase || n % 10 == 0 || best < state->best_shown) {
-        std::fprintf(stderr, "place: %-11s %4d/%-4d best %10.4f  last %10.4f\n", phase.c_str(), n,
-                     budget, best, value);
-      }
-      std::fflush(stderr);
-      state->phase = phase;
-      state->best_shown = std::min(state->best_shown, best);
-    };
-  }
+  return o;
+}
 
-  std::error_code ec;
-  std::filesystem::create_directories(a.out, ec);
-  if (ec) throw std::runtime_error("cannot create " + a.out + ": " + ec.message());
+/// The search's progress on stderr: on a terminal (tty) a bar rewritten in place with the time
+/// left in the phase; in a log a line per 10 evaluations, per phase and per improvement.
+/// Evaluations finish on several threads, hence the lock.
+std::function<void(const std::string&, int, int, double, double)> progress_reporter(bool tty) {
+  struct Progress {
+    std::mutex m;
+    std::string phase;
+    double best_shown = 1e300;
+    std::chrono::steady_clock::time_point phase_start;
+    int phase_first = 0;
+  };
+  auto state = std::make_shared<Progress>();
+  return [tty, state](const std::string& phase, int n, int budget, double best, double value) {
+    std::lock_guard<std::mutex> lock(state->m);
+    const auto now = std::chrono::steady_clock::now();
+    const bool new_phase = phase != state->phase;
+    // The search's two phases share one budget: its clock starts at the first evaluation.
+    if (new_phase && !(phase == "nelder-mead" && state->phase == "lattice")) {
+      state->phase_start = now;
+      state->phase_first = n - 1;
+    }
+    if (tty) {
+      const double elapsed = std::chrono::duration<double>(now - state->phase_start).count();
+      const int done = n - state->phase_first;
+      const double left = done > 0 ? elapsed / done * std::max(0, budget - n) : 0.0;
+      constexpr int kWidth = 24;
+      const int filled = budget > 0 ? std::clamp(kWidth * n / budget, 0, kWidth) : kWidth;
+      char bar[kWidth + 1];
+      for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
+      bar[kWidth] = '\0';
+      std::fprintf(stderr, "\rplace: %-11s [%s] %4d/%-4d best %9.4f  about %4.0f s left  ",
+                   phase.c_str(), bar, n, budget, best, left);
+    } else if (new_phase || n % 10 == 0 || best < state->best_shown) {
+      std::fprintf(stderr, "place: %-11s %4d/%-4d best %10.4f  last %10.4f\n", phase.c_str(), n,
+                   budget, best, value);
+    }
+    std::fflush(stderr);
+    state->phase = phase;
+    state->best_shown = std::min(state->best_shown, best);
+  };
+}
 
-  // The heat map is made around the answer while the answer is verified; if the verification
-  // settles on another candidate it is made again around that one.
-  std::vector<PlacementEvaluation> grid;
-  PlacementParams grid_at;
-  if (a.heatmap > 0)
-    o.during_verify = [&](const PlacementParams& at) {
-      grid = objective_grid(*path, o, at, a.heatmap, a.heatmap);
-      grid_at = at;
-    };
-  PlaceResult r = optimise_placement(*path, o);
-  if (a.heatmap > 0 && (grid.empty() || grid_at.array() != r.best.params.array()))
-    grid = objective_grid(*path, o, r.best.params, a.heatmap, a.heatmap);
-  if (o.on_progress && tty) std::fprintf(stderr, "\n");
-  {
-    std::ofstream f(a.out + "/placement.json");
-    if (!f) throw std::runtime_error("cannot write " + a.out + "/placement.json");
-    f << placement_json(r, o, path->name(), cell.name).dump(2) << "\n";
-  }
-  write_history(r, a.out);
-  if (!grid.empty()) write_heat_map(grid, a.heatmap, r, o, a.out);
-
+/// The answer on stdout: the placement, the search, the verified figures, the command that
+/// repeats the run weldctl makes and the files written (the heat map's when with_grid).
+void print_answer(const PlaceArgs& a, const PlaceOptions& o, const PlaceResult& r,
+                  const std::string& path_name, const std::string& cell_name, bool with_grid) {
   const PlacementEvaluation& v = r.verified;
   const PlacementParams& b = r.best.params;
   std::printf("%s on %s: best placement x %.4f m, y %.4f m, z %.4f m, yaw %.2f deg",
-              path->name().c_str(), cell.name.c_str(), b.x, b.y, b.z, b.yaw * arcsym::kDegPerRad);
+              path_name.c_str(), cell_name.c_str(), b.x, b.y, b.z, b.yaw * arcsym::kDegPerRad);
   if (o.bounds.tilt)
     std::printf(", roll %.2f deg, pitch %.2f deg", b.roll * arcsym::kDegPerRad,
                 b.pitch * arcsym::kDegPerRad);
@@ -423,8 +405,44 @@ int run_place(const PlaceArgs& a) {
       a.cell.empty() ? "" : " --cell ", a.cell.c_str(), o.check_turns, o.margin,
       o.controller.k_null, placement_text(r.best.params, o.bounds.tilt).c_str(), bar.c_str());
   std::printf("  wrote %s/{placement.json,history.csv%s}\n", a.out.c_str(),
-              grid.empty() ? "" : ",objective.csv,objective.png");
-  return v.feasible ? 0 : 3;
+              !with_grid ? "" : ",objective.csv,objective.png");
+}
+
+}  // namespace
+
+int run_place(const PlaceArgs& a) {
+  const arcsym::cell::Cell cell = load_cell(a.cell);
+  const std::unique_ptr<WeldPath> path = load_place_path(a.path);
+  PlaceOptions o = place_options(a, cell);
+  const bool tty = a.progress || isatty(fileno(stderr)) != 0;
+  if (!a.quiet) o.on_progress = progress_reporter(tty);
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) throw std::runtime_error("cannot create " + a.out + ": " + ec.message());
+
+  // The heat map is made around the answer while the answer is verified; if the verification
+  // settles on another candidate it is made again around that one.
+  std::vector<PlacementEvaluation> grid;
+  PlacementParams grid_at;
+  if (a.heatmap > 0)
+    o.during_verify = [&](const PlacementParams& at) {
+      grid = objective_grid(*path, o, at, a.heatmap, a.heatmap);
+      grid_at = at;
+    };
+  PlaceResult r = optimise_placement(*path, o);
+  if (a.heatmap > 0 && (grid.empty() || grid_at.array() != r.best.params.array()))
+    grid = objective_grid(*path, o, r.best.params, a.heatmap, a.heatmap);
+  if (o.on_progress && tty) std::fprintf(stderr, "\n");
+  {
+    std::ofstream f(a.out + "/placement.json");
+    if (!f) throw std::runtime_error("cannot write " + a.out + "/placement.json");
+    f << placement_json(r, o, path->name(), cell.name).dump(2) << "\n";
+  }
+  write_history(r, a.out);
+  if (!grid.empty()) write_heat_map(grid, a.heatmap, r, o, a.out);
+  print_answer(a, o, r, path->name(), cell.name, !grid.empty());
+  return r.verified.feasible ? 0 : 3;
 }
 
 }  // namespace weldpath

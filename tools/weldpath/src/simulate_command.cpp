@@ -124,8 +124,12 @@ void add_simulate_command(CLI::App& app, SimulateArgs& a) {
   s->add_flag("--quiet", a.quiet, "print only errors");
 }
 
-int run_simulate(const SimulateArgs& a) {
-  const arcsym::cell::Cell cell = load_cell(a.cell);
+namespace {
+
+/// The simulation's options from the command line and the cell: its controller with the
+/// strategy, cycle and gains asked for, the IK seed (the cell's home, --seed, or as read from
+/// the drives), the placement and theta-bar. Throws std::runtime_error on a bad value.
+SimulationOptions simulation_options(const SimulateArgs& a, const arcsym::cell::Cell& cell) {
   SimulationOptions o;
   arcsym::cell::apply_cell(cell, o.controller);
   o.controller.strategy = parse_strategy(a.strategy);
@@ -145,6 +149,102 @@ int run_simulate(const SimulateArgs& a) {
     if (o.controller.strategy == arcsym::Strategy::mean) o.theta_bar = pa.theta_lambda;
   }
   if (!a.theta_bar.empty()) o.theta_bar = parse_vec6(a.theta_bar, "--theta-bar");
+  return o;
+}
+
+/// Writes trajectory.csv and summary.json (with a program's timeline) to a.out and, unless
+/// --no-plots, the pictures (the robot's, its animation unless --no-animation, joints.png and
+/// task.png), all at once. Reads the run r of path on cell with o; program may be empty.
+void write_simulation_files(const SimulateArgs& a, const arcsym::cell::Cell& cell,
+                            const WeldPath& path, const SimulationOptions& o,
+                            const std::optional<LoadedProgram>& program, const SimulationResult& r,
+                            const std::string& turns_or_pass, double wall) {
+  const std::string csv = a.out + "/trajectory.csv";
+  RunInfo info{path.name(), o.turns, a.cycle_ms, wall, cell.name};
+  arcsym::ControllerConfig cfg = o.controller;
+  // The files and the pictures do not depend on one another: all written at once. The pictures
+  // draw from the rows a thinned trajectory.csv would hold, written from memory, so they need
+  // not wait for the whole file; the robot's animation (the longest job) goes first.
+  std::vector<std::function<void()>> jobs;
+  if (!a.no_plots) {
+    RobotPictureOptions pictures;
+    pictures.animate = !a.no_animation;
+    if (program) {
+      pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
+      pictures.part = part_picture(program->program, o.placement);
+    }
+    jobs.push_back([&, pictures] {
+      draw_robot(r.rows, cfg.model,
+                 std::filesystem::path(path.name()).filename().string() + " on " + cell.name, a.out,
+                 pictures);
+    });
+    jobs.push_back([&] {
+      const std::string title =
+          path.name() + " on " + cell.name + ", strategy " + a.strategy + ", " + turns_or_pass;
+      struct Thinned {
+        std::string file;
+        ~Thinned() { std::remove(file.c_str()); }
+      } thinned{a.out + "/trajectory.plot.csv"};
+      write_trajectory_csv(thinned.file, r.rows, plot_rows(r.rows.size()));
+      run_at_once({[&] {
+                     plot_joints({{thinned.file, "strategy " + a.strategy}}, cfg.model.limits,
+                                 r.theta_bar, title, a.out + "/joints.png");
+                   },
+                   [&] { plot_task(thinned.file, title, a.out + "/task.png"); }});
+    });
+  }
+  jobs.push_back([&] { write_trajectory_csv(csv, r.rows); });
+  jobs.push_back([&] {
+    std::ofstream f(a.out + "/summary.json");
+    if (!f) throw std::runtime_error("cannot write " + a.out + "/summary.json");
+    nlohmann::json j = summary_json(r, info, cfg);
+    if (program) j["program"] = program_json(*program, cfg.dt);
+    f << j.dump(2) << "\n";
+  });
+  run_at_once(jobs);
+}
+
+/// The run's summary on stdout: what ran, theta-bar, ranges and margins, the turns, a
+/// program's timeline, the tracking figures and the files written.
+void print_simulation_summary(const SimulateArgs& a, const arcsym::cell::Cell& cell,
+                              const WeldPath& path, const arcsym::ControllerConfig& cfg,
+                              const std::optional<LoadedProgram>& program,
+                              const SimulationResult& r, const std::string& turns_or_pass,
+                              double wall) {
+  std::printf("%s on %s, strategy %s, %s, %zu cycles of %.3g ms simulated in %.3f s\n",
+              path.name().c_str(), cell.name.c_str(), a.strategy.c_str(), turns_or_pass.c_str(),
+              r.rows.size() - 1, a.cycle_ms, wall);
+  if (r.strategy == arcsym::Strategy::mean)
+    std::printf(a.mean_iterations == 0 ? "  theta_Lambda given (--theta-bar), not iterated\n"
+                                       : "  theta_Lambda after %d iteration(s)%s\n",
+                r.mean_iterations, r.mean_converged ? "" : " (NOT converged)");
+  print_vec_deg("theta-bar [deg]", r.theta_bar);
+  print_vec_deg("joint range [deg]", r.whole.range);
+  print_vec_deg("min limit margin [deg]", r.whole.min_margin);
+  std::vector<TurnFigures> turns;
+  for (const JointFigures& f : r.per_turn)
+    turns.push_back({f.cyclic_error, f.min_margin.minCoeff(), f.limits_respected, f.ends_at_rest});
+  std::printf("  limits respected: %s; %s\n", r.whole.limits_respected ? "yes" : "NO",
+              repeat_line(turns).c_str());
+  for (std::size_t j = 0; j < turns.size(); ++j)
+    std::printf("  %s\n", turn_line(j + 1, turns[j]).c_str());
+  if (program) {
+    std::printf("  timeline:\n");
+    print_timeline(*program, cfg.dt, "    ");
+  }
+  std::printf("  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
+              r.max_position_error, r.max_axis_error, r.min_rcond);
+  std::printf("  wrote %s/{trajectory.csv,summary.json%s}\n", a.out.c_str(),
+              a.no_plots       ? ""
+              : a.no_animation ? ",joints.png,task.png,robot.png"
+                               : ",joints.png,task.png,robot.png,robot.gif");
+}
+
+}  // namespace
+
+int run_simulate(const SimulateArgs& a) {
+  const arcsym::cell::Cell cell = load_cell(a.cell);
+  SimulationOptions o = simulation_options(a, cell);
   std::optional<LoadedProgram> program;
   o.turns = a.turns;  // a closed file chains its turns only when there are several
   o.threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
@@ -168,79 +268,9 @@ int run_simulate(const SimulateArgs& a) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.on_mean_iteration && isatty(fileno(stderr))) std::fprintf(stderr, "\n");
 
-  const std::string csv = a.out + "/trajectory.csv";
-  RunInfo info{path->name(), o.turns, a.cycle_ms, wall, cell.name};
-  arcsym::ControllerConfig cfg = o.controller;
-  // The files and the pictures do not depend on one another: all written at once. The pictures
-  // draw from the rows a thinned trajectory.csv would hold, written from memory, so they need
-  // not wait for the whole file; the robot's animation (the longest job) goes first.
-  std::vector<std::function<void()>> jobs;
-  if (!a.no_plots) {
-    RobotPictureOptions pictures;
-    pictures.animate = !a.no_animation;
-    if (program) {
-      pictures.describe = [&](std::size_t k) { return describe_sample(*program, k); };
-      pictures.part = part_picture(program->program, o.placement);
-    }
-    jobs.push_back([&, pictures] {
-      draw_robot(r.rows, cfg.model,
-                 std::filesystem::path(path->name()).filename().string() + " on " + cell.name,
-                 a.out, pictures);
-    });
-    jobs.push_back([&] {
-      const std::string title =
-          path->name() + " on " + cell.name + ", strategy " + a.strategy + ", " + turns_or_pass;
-      struct Thinned {
-        std::string file;
-        ~Thinned() { std::remove(file.c_str()); }
-      } thinned{a.out + "/trajectory.plot.csv"};
-      write_trajectory_csv(thinned.file, r.rows, plot_rows(r.rows.size()));
-      run_at_once({[&] {
-                     plot_joints({{thinned.file, "strategy " + a.strategy}}, cfg.model.limits,
-                                 r.theta_bar, title, a.out + "/joints.png");
-                   },
-                   [&] { plot_task(thinned.file, title, a.out + "/task.png"); }});
-    });
-  }
-  jobs.push_back([&] { write_trajectory_csv(csv, r.rows); });
-  jobs.push_back([&] {
-    std::ofstream f(a.out + "/summary.json");
-    if (!f) throw std::runtime_error("cannot write " + a.out + "/summary.json");
-    nlohmann::json j = summary_json(r, info, cfg);
-    if (program) j["program"] = program_json(*program, cfg.dt);
-    f << j.dump(2) << "\n";
-  });
-  run_at_once(jobs);
-  if (!a.quiet) {
-    std::printf("%s on %s, strategy %s, %s, %zu cycles of %.3g ms simulated in %.3f s\n",
-                path->name().c_str(), cell.name.c_str(), a.strategy.c_str(), turns_or_pass.c_str(),
-                r.rows.size() - 1, a.cycle_ms, wall);
-    if (r.strategy == arcsym::Strategy::mean)
-      std::printf(a.mean_iterations == 0 ? "  theta_Lambda given (--theta-bar), not iterated\n"
-                                         : "  theta_Lambda after %d iteration(s)%s\n",
-                  r.mean_iterations, r.mean_converged ? "" : " (NOT converged)");
-    print_vec_deg("theta-bar [deg]", r.theta_bar);
-    print_vec_deg("joint range [deg]", r.whole.range);
-    print_vec_deg("min limit margin [deg]", r.whole.min_margin);
-    std::vector<TurnFigures> turns;
-    for (const JointFigures& f : r.per_turn)
-      turns.push_back(
-          {f.cyclic_error, f.min_margin.minCoeff(), f.limits_respected, f.ends_at_rest});
-    std::printf("  limits respected: %s; %s\n", r.whole.limits_respected ? "yes" : "NO",
-                repeat_line(turns).c_str());
-    for (std::size_t j = 0; j < turns.size(); ++j)
-      std::printf("  %s\n", turn_line(j + 1, turns[j]).c_str());
-    if (program) {
-      std::printf("  timeline:\n");
-      print_timeline(*program, cfg.dt, "    ");
-    }
-    std::printf("  max tip error %.3g m, max axis error %.3g rad, min rcond %.3g\n",
-                r.max_position_error, r.max_axis_error, r.min_rcond);
-    std::printf("  wrote %s/{trajectory.csv,summary.json%s}\n", a.out.c_str(),
-                a.no_plots       ? ""
-                : a.no_animation ? ",joints.png,task.png,robot.png"
-                                 : ",joints.png,task.png,robot.png,robot.gif");
-  }
+  write_simulation_files(a, cell, *path, o, program, r, turns_or_pass, wall);
+  if (!a.quiet)
+    print_simulation_summary(a, cell, *path, o.controller, program, r, turns_or_pass, wall);
   return 0;
 }
 
