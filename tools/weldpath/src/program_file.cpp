@@ -91,14 +91,8 @@ void read_weave(TomlReader& r, const toml::table& t, const std::string& sec, Sea
     return r.fail(t.get("dwell_s"), sec + ".dwell_s is for the trapezoid pattern only");
 }
 
-void read_seam(TomlReader& r, const toml::table& t, int index, const std::string& dir, Seam& s) {
-  const std::string sec = "seam[" + std::to_string(index) + "]";
-  s.line = line_of(t);
-  s.name = "seam " + std::to_string(index + 1);
-  r.text(&t, sec, "name", s.name);
-  r.text(&t, sec, "type", s.type);
-  if (r.failed()) return;
-  static const std::initializer_list<const char*> common = {"name",
+/// The keys every seam may have, whatever its type.
+const std::initializer_list<const char*> kCommonSeamKeys = {"name",
                                                             "type",
                                                             "speed_mm_s",
                                                             "work_angle_deg",
@@ -111,75 +105,134 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
                                                             "arc_end_mm",
                                                             "wire_feed_m_min",
                                                             "weave"};
-  auto keys = [&](std::initializer_list<const char*> own) {
-    std::vector<const char*> all(common);
-    all.insert(all.end(), own.begin(), own.end());
-    const std::set<std::string> known(all.begin(), all.end());
-    for (const auto& [k, v] : t)
-      if (!known.count(std::string(k.str())))
-        r.fail(&v, "unknown key " + sec + "." + std::string(k.str()) + " for a seam of type '" +
-                       s.type + "'");
-  };
-  Reader rd{r, &t, sec};
-  if (s.type == "pipe-bride") {
-    keys({"radius_mm", "center_mm", "start_deg", "sweep_deg"});
-    double radius = 0.1, start = 0.0, sweep = 2.0 * std::numbers::pi;
-    Vec3 center(0.0, 0.6, -0.59);
-    rd.mm("radius_mm", radius, 1.0, 5000.0);
-    rd.mm3("center_mm", center);
-    rd.deg("start_deg", start, -720.0, 720.0);
-    rd.deg("sweep_deg", sweep, -360.0, 360.0);
-    if (!r.failed()) s.points = pipe_bride_seam(radius, center, start, sweep);
-  } else if (s.type == "saddle") {
-    keys({"branch_radius_mm", "main_radius_mm", "axis_angle_deg", "offset_mm", "main_axis_point_mm",
-          "yaw_deg", "start_deg", "sweep_deg"});
-    SaddleGeometry g;
-    rd.mm("branch_radius_mm", g.branch_radius, 1.0, 5000.0);
-    rd.mm("main_radius_mm", g.main_radius, 1.0, 5000.0);
-    rd.deg("axis_angle_deg", g.axis_angle, 30.0, 150.0);
-    rd.mm("offset_mm", g.offset, -5000.0, 5000.0);
-    rd.mm3("main_axis_point_mm", g.main_axis_point);
-    rd.deg("yaw_deg", g.yaw, -360.0, 360.0);
-    rd.deg("start_deg", g.start_angle, -720.0, 720.0);
-    rd.deg("sweep_deg", g.sweep, -360.0, 360.0);
-    if (!r.failed()) {
-      try {
-        s.points = saddle_seam(g);
-      } catch (const std::runtime_error& e) {
-        r.fail(&t, sec + ": " + e.what());
-      }
-    }
-  } else if (s.type == "fillet") {
-    keys({"start_mm", "end_mm", "base_normal", "wall_normal"});
-    Vec3 a = Vec3::Zero(), b = Vec3::Zero(), n1 = Vec3::UnitZ(), n2 = Vec3::UnitY();
-    if (!t.get("start_mm") || !t.get("end_mm"))
-      return r.fail(&t, sec + ": a fillet needs start_mm and end_mm");
-    rd.mm3("start_mm", a);
-    rd.mm3("end_mm", b);
-    rd.unit3("base_normal", n1);
-    rd.unit3("wall_normal", n2);
-    if (r.failed()) return;
-    if ((b - a).norm() < 1e-3)
-      return r.fail(t.get("end_mm"), sec + ": the fillet is shorter than 1 mm");
-    if (std::abs(n1.dot(n2)) > 0.99)
-      return r.fail(t.get("wall_normal"), sec + ": base_normal and wall_normal are parallel");
-    s.points = fillet_seam(a, b, n1, n2);
-  } else if (s.type == "points") {
-    keys({"file"});
-    std::string file;
-    r.text(&t, sec, "file", file);
-    if (file.empty()) return r.fail(&t, sec + ": a seam of type 'points' needs file = \"...\"");
+
+/// Fails r on every key of seam table t (named sec) that is neither common nor one of own, the
+/// keys of its type.
+void check_seam_keys(TomlReader& r, const toml::table& t, const std::string& sec,
+                     const std::string& type, std::initializer_list<const char*> own) {
+  std::vector<const char*> all(kCommonSeamKeys);
+  all.insert(all.end(), own.begin(), own.end());
+  const std::set<std::string> known(all.begin(), all.end());
+  for (const auto& [k, v] : t)
+    if (!known.count(std::string(k.str())))
+      r.fail(&v, "unknown key " + sec + "." + std::string(k.str()) + " for a seam of type '" +
+                     type + "'");
+}
+
+/// A pipe-bride seam's circle (radius, centre, start and sweep). Fills s.points.
+void read_pipe_bride_seam(TomlReader& r, Reader& rd, Seam& s) {
+  check_seam_keys(r, *rd.t, rd.sec, s.type, {"radius_mm", "center_mm", "start_deg", "sweep_deg"});
+  double radius = 0.1, start = 0.0, sweep = 2.0 * std::numbers::pi;
+  Vec3 center(0.0, 0.6, -0.59);
+  rd.mm("radius_mm", radius, 1.0, 5000.0);
+  rd.mm3("center_mm", center);
+  rd.deg("start_deg", start, -720.0, 720.0);
+  rd.deg("sweep_deg", sweep, -360.0, 360.0);
+  if (!r.failed()) s.points = pipe_bride_seam(radius, center, start, sweep);
+}
+
+/// A saddle seam: a branch pipe's intersection with a main pipe. Fills s.points.
+void read_saddle_seam(TomlReader& r, Reader& rd, Seam& s) {
+  const toml::table& t = *rd.t;
+  const std::string& sec = rd.sec;
+  check_seam_keys(r, t, sec, s.type,
+                  {"branch_radius_mm", "main_radius_mm", "axis_angle_deg", "offset_mm",
+                   "main_axis_point_mm", "yaw_deg", "start_deg", "sweep_deg"});
+  SaddleGeometry g;
+  rd.mm("branch_radius_mm", g.branch_radius, 1.0, 5000.0);
+  rd.mm("main_radius_mm", g.main_radius, 1.0, 5000.0);
+  rd.deg("axis_angle_deg", g.axis_angle, 30.0, 150.0);
+  rd.mm("offset_mm", g.offset, -5000.0, 5000.0);
+  rd.mm3("main_axis_point_mm", g.main_axis_point);
+  rd.deg("yaw_deg", g.yaw, -360.0, 360.0);
+  rd.deg("start_deg", g.start_angle, -720.0, 720.0);
+  rd.deg("sweep_deg", g.sweep, -360.0, 360.0);
+  if (!r.failed()) {
     try {
-      s.points = seam_from_file(arcsym::cell::detail::join_path(dir, file));
+      s.points = saddle_seam(g);
     } catch (const std::runtime_error& e) {
-      return r.fail(t.get("file"), e.what());
+      r.fail(&t, sec + ": " + e.what());
     }
-  } else {
-    return r.fail(
-        t.get("type") ? t.get("type") : &t,
-        sec + ".type must be pipe-bride, saddle, fillet or points (got '" + s.type + "')");
   }
-  if (!t.get("speed_mm_s")) return r.fail(&t, sec + ": speed_mm_s (the travel speed) is required");
+}
+
+/// A fillet seam: a straight line between two plates given by their normals. Fills s.points.
+/// False after a failure that ends the seam's reading.
+bool read_fillet_seam(TomlReader& r, Reader& rd, Seam& s) {
+  const toml::table& t = *rd.t;
+  const std::string& sec = rd.sec;
+  check_seam_keys(r, t, sec, s.type, {"start_mm", "end_mm", "base_normal", "wall_normal"});
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero(), n1 = Vec3::UnitZ(), n2 = Vec3::UnitY();
+  if (!t.get("start_mm") || !t.get("end_mm")) {
+    r.fail(&t, sec + ": a fillet needs start_mm and end_mm");
+    return false;
+  }
+  rd.mm3("start_mm", a);
+  rd.mm3("end_mm", b);
+  rd.unit3("base_normal", n1);
+  rd.unit3("wall_normal", n2);
+  if (r.failed()) return false;
+  if ((b - a).norm() < 1e-3) {
+    r.fail(t.get("end_mm"), sec + ": the fillet is shorter than 1 mm");
+    return false;
+  }
+  if (std::abs(n1.dot(n2)) > 0.99) {
+    r.fail(t.get("wall_normal"), sec + ": base_normal and wall_normal are parallel");
+    return false;
+  }
+  s.points = fillet_seam(a, b, n1, n2);
+  return true;
+}
+
+/// A seam of points from a file (relative to dir). Fills s.points. False after a failure.
+bool read_points_seam(TomlReader& r, Reader& rd, const std::string& dir, Seam& s) {
+  const toml::table& t = *rd.t;
+  const std::string& sec = rd.sec;
+  check_seam_keys(r, t, sec, s.type, {"file"});
+  std::string file;
+  r.text(&t, sec, "file", file);
+  if (file.empty()) {
+    r.fail(&t, sec + ": a seam of type 'points' needs file = \"...\"");
+    return false;
+  }
+  try {
+    s.points = seam_from_file(arcsym::cell::detail::join_path(dir, file));
+  } catch (const std::runtime_error& e) {
+    r.fail(t.get("file"), e.what());
+    return false;
+  }
+  return true;
+}
+
+/// The seam's curve by its type. Fills s.points. False after a failure that ends the seam's
+/// reading (an unknown type among them).
+bool read_seam_curve(TomlReader& r, Reader& rd, const std::string& dir, Seam& s) {
+  if (s.type == "pipe-bride") {
+    read_pipe_bride_seam(r, rd, s);
+    return true;
+  }
+  if (s.type == "saddle") {
+    read_saddle_seam(r, rd, s);
+    return true;
+  }
+  if (s.type == "fillet") return read_fillet_seam(r, rd, s);
+  if (s.type == "points") return read_points_seam(r, rd, dir, s);
+  const toml::table& t = *rd.t;
+  r.fail(t.get("type") ? t.get("type") : &t,
+         rd.sec + ".type must be pipe-bride, saddle, fillet or points (got '" + s.type + "')");
+  return false;
+}
+
+/// The seam's process: speed (required), torch angles, stick-out, bead, approach and retract,
+/// the arc's start and end on the seam, wire feed, weave. Fills s. False after a failure that
+/// ends the seam's reading.
+bool read_seam_process(TomlReader& r, Reader& rd, Seam& s) {
+  const toml::table& t = *rd.t;
+  const std::string& sec = rd.sec;
+  if (!t.get("speed_mm_s")) {
+    r.fail(&t, sec + ": speed_mm_s (the travel speed) is required");
+    return false;
+  }
   rd.mm("speed_mm_s", s.speed, 0.1, 200.0);
   rd.deg("work_angle_deg", s.work_angle, 1.0, 90.0);
   rd.deg("travel_angle_deg", s.travel_angle, -89.0, 89.0);
@@ -191,10 +244,19 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
   rd.mm("arc_end_mm", s.arc_end, 0.0, 1e6);
   r.number(&t, sec, "wire_feed_m_min", s.wire_feed, 0.5, 30.0);
   if (const toml::node* w = t.get("weave")) {
-    if (!w->as_table()) return r.fail(w, sec + ".weave must be a table");
+    if (!w->as_table()) {
+      r.fail(w, sec + ".weave must be a table");
+      return false;
+    }
     read_weave(r, *w->as_table(), sec + ".weave", s);
   }
-  if (r.failed()) return;
+  return true;
+}
+
+/// Checks the arc on the seam's curve (arc_end defaulting to its end): inside it, at least 1 mm
+/// long, a weld duration the controller takes, a weave inside the bead. Reads s; fills
+/// s.arc_end.
+void check_seam_arc(TomlReader& r, const toml::table& t, const std::string& sec, Seam& s) {
   const double length = SeamCurve(s.points).length();
   if (s.arc_end < 0.0) s.arc_end = length;
   if (s.arc_end > length + 1e-6)
@@ -216,6 +278,20 @@ void read_seam(TomlReader& r, const toml::table& t, int index, const std::string
                                       ".weave: " + TomlReader::num(2.0 * s.weave.amplitude / kMm) +
                                       " mm from side to side is wider than the bead_width_mm " +
                                       TomlReader::num(s.bead_width / kMm));
+}
+
+void read_seam(TomlReader& r, const toml::table& t, int index, const std::string& dir, Seam& s) {
+  const std::string sec = "seam[" + std::to_string(index) + "]";
+  s.line = line_of(t);
+  s.name = "seam " + std::to_string(index + 1);
+  r.text(&t, sec, "name", s.name);
+  r.text(&t, sec, "type", s.type);
+  if (r.failed()) return;
+  Reader rd{r, &t, sec};
+  if (!read_seam_curve(r, rd, dir, s)) return;
+  if (!read_seam_process(r, rd, s)) return;
+  if (r.failed()) return;
+  check_seam_arc(r, t, sec, s);
 }
 
 /// Two seams whose arc segments run within 0.5 mm of each other for `shared` metres.

@@ -102,15 +102,24 @@ PartPicture part_picture(const WeldProgram& program, const arcsym::Pose& placeme
   return out;
 }
 
-RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
-                     const std::string& title, const std::string& out_dir,
-                     const std::string& data_file, const RobotPictureOptions& o) {
-  if (rows.empty()) throw std::runtime_error("nothing to draw");
+namespace {
+
+/// Where the part's blocks start in the plot's data (after the path and the figures).
+struct PartBlocks {
+  int seams_at = 0;     ///< one block per seam
+  int surfaces_at = 0;  ///< one block per surface strip
+  int frame_at = 0;     ///< the part frame's three axes
+};
+
+/// The plot's data, gnuplot blocks into f: block 0 the tip's path (about 1500 points), blocks
+/// 1..instants the figures at the chosen instants, then the animation's frames, then the part
+/// (o.part). Fills all with every point drawn (for the ranges). Returns where the part's blocks
+/// start.
+PartBlocks write_robot_data(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
+                            const RobotPictureOptions& o, std::ostringstream& f,
+                            std::vector<Vec3>& all) {
   const std::size_t n = rows.size();
   // The tip's path (about 1500 points), the figures at the chosen instants, then the part.
-  std::vector<Vec3> all;
-  std::ostringstream f;
-  f.precision(6);
   auto point = [&](const Vec3& p) {
     f << p.x() << " " << p.y() << " " << p.z() << "\n";
     all.push_back(p);
@@ -131,10 +140,11 @@ RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::Robot
               static_cast<std::size_t>(std::max(1, o.frames - 1)));
   // The part: a block per seam, a block per surface strip (two scans, which gnuplot draws as a
   // mesh: the seam, the far edge and rungs between them), one block of the frame's three axes.
-  int block = 1 + o.instants + o.frames;
   const PartPicture& part = o.part;
-  const int seams_at = block, surfaces_at = seams_at + static_cast<int>(part.seams.size());
-  const int frame_at = surfaces_at + static_cast<int>(part.surfaces.size());
+  PartBlocks blocks;
+  blocks.seams_at = 1 + o.instants + o.frames;
+  blocks.surfaces_at = blocks.seams_at + static_cast<int>(part.seams.size());
+  blocks.frame_at = blocks.surfaces_at + static_cast<int>(part.surfaces.size());
   for (const std::vector<Vec3>& line : part.seams) {
     for (const Vec3& p : line) point(p);
     f << "\n\n";
@@ -155,35 +165,53 @@ RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::Robot
     all.push_back(part.frame[0]);
     f << "\n\n";
   }
-  const std::string d = gnuplot_quote(data_file);
-  // What every panel draws under the arm: the part's surfaces, the tip's path, and over it
-  // the seams (the weld's tip path weaves about them), then the part frame's axes.
+  return blocks;
+}
+
+/// What every panel draws under the arm, as the first terms of a splot command reading data
+/// file d: the part's surfaces, the tip's path, and over it the seams (the weld's tip path
+/// weaves about them), then the part frame's axes.
+std::string under_the_arm(const std::string& d, const PartPicture& part, const PartBlocks& b) {
   std::ostringstream under;
   if (!part.surfaces.empty())
-    under << d << " index " << surfaces_at << ":" << frame_at - 1
+    under << d << " index " << b.surfaces_at << ":" << b.frame_at - 1
           << " with lines lw 0.8 lc rgb 'gray60' title 'part (near its seams)', ";
   under << d << " index 0 with lines lw 1.5 lc rgb '#ff7f0e' title 'electrode tip path', ";
   if (!part.seams.empty())
-    under << d << " index " << seams_at << ":" << surfaces_at - 1
+    under << d << " index " << b.seams_at << ":" << b.surfaces_at - 1
           << " with lines lw 2.5 lc rgb '#d62728' title 'seams', ";
   if (part.frame.size() == 4) {
     const char* colour[3] = {"#d62728", "#2ca02c", "#1f77b4"};
     for (int i = 0; i < 3; ++i)
-      under << d << " index " << frame_at << " every ::" << i << "::" << i
+      under << d << " index " << b.frame_at << " every ::" << i << "::" << i
             << " with vectors lw 2 lc rgb '" << colour[i] << "' "
             << (i == 0 ? "title 'part frame x, y, z'" : "notitle") << ", ";
   }
+  return under.str();
+}
+
+/// The settings both pictures share: data format, equal axes, labels, grid, key, and the ranges
+/// that hold all.
+std::string common_settings(const std::vector<Vec3>& all) {
   std::ostringstream common;
   common << "set datafile separator whitespace\nset view equal xyz\nset ticslevel 0\n"
          << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
          << "set grid\nset key top left font ',9'\n"
          << ranges(all);
-  // robot.png: a column per instant, a row per viewpoint; each panel the arm at that instant
-  // over the part and the whole path of the tip.
+  return common.str();
+}
+
+/// robot.png's script: a column per instant, a row per viewpoint; each panel the arm at that
+/// instant over the part and the whole path of the tip (under, reading data file d).
+std::string robot_png_script(const std::vector<TrajectoryRow>& rows, const std::string& title,
+                             const std::string& out_dir, const RobotPictureOptions& o,
+                             const std::string& d, const std::string& common,
+                             const std::string& under) {
+  const std::size_t n = rows.size();
   std::ostringstream g;
   g << "set terminal pngcairo size 1800,950 font 'Sans,10'\n"
     << "set output " << gnuplot_quote(out_dir + "/robot.png") << "\n"
-    << common.str() << "set multiplot layout 2," << o.instants << " title " << gnuplot_quote(title)
+    << common << "set multiplot layout 2," << o.instants << " title " << gnuplot_quote(title)
     << " font ',13'\n";
   for (int view = 0; view < 2; ++view)
     for (int i = 0; i < o.instants; ++i) {
@@ -195,17 +223,26 @@ RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::Robot
                     what.c_str(), view == 0 ? "oblique" : "from the front (along +y)");
       g << (view == 0 ? "set view 62,32\n" : "set view 90,0\n") << "set title "
         << gnuplot_quote(label) << "\n"
-        << (i == 0 && view == 0 ? "set key top left\n" : "unset key\n") << "splot " << under.str()
-        << d << " index " << i + 1
+        << (i == 0 && view == 0 ? "set key top left\n" : "unset key\n") << "splot " << under << d
+        << " index " << i + 1
         << " every :::0::0 with linespoints lw 3 pt 7 ps 1.1 lc rgb '#1f77b4' title 'arm', " << d
         << " index " << i + 1 << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
     }
   g << "unset multiplot\n";
+  return g.str();
+}
+
+/// robot.gif's script: one frame per o.frames instant, the arm over the part and the tip's path.
+std::string robot_gif_script(const std::vector<TrajectoryRow>& rows, const std::string& title,
+                             const std::string& out_dir, const RobotPictureOptions& o,
+                             const std::string& d, const std::string& common,
+                             const std::string& under) {
+  const std::size_t n = rows.size();
   std::ostringstream a;
   a << "set terminal gif animate delay " << o.frame_delay_cs
     << " loop 0 size 720,600 font 'Sans,10'\n"
     << "set output " << gnuplot_quote(out_dir + "/robot.gif") << "\n"
-    << common.str() << "set view 62,32\n";
+    << common << "set view 62,32\n";
   for (int i = 0; i < o.frames; ++i) {
     const std::size_t k =
         static_cast<std::size_t>(i) * (n - 1) / static_cast<std::size_t>(std::max(1, o.frames - 1));
@@ -215,11 +252,28 @@ RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::Robot
     std::snprintf(label, sizeof label, "t = %.1f s%s%s", rows[k].t, what.empty() ? "" : ": ",
                   what.c_str());
     a << "set title " << gnuplot_quote(title + ", " + label) << "\n"
-      << "splot " << under.str() << d << " index " << figure
+      << "splot " << under << d << " index " << figure
       << " every :::0::0 with linespoints lw 3 pt 7 ps 1 lc rgb '#1f77b4' title 'arm', " << d
       << " index " << figure << " every :::1::1 with lines lw 5 lc rgb 'gray30' title 'torch'\n";
   }
-  return {f.str(), g.str(), a.str()};
+  return a.str();
+}
+
+}  // namespace
+
+RobotPlot robot_plot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
+                     const std::string& title, const std::string& out_dir,
+                     const std::string& data_file, const RobotPictureOptions& o) {
+  if (rows.empty()) throw std::runtime_error("nothing to draw");
+  std::vector<Vec3> all;
+  std::ostringstream f;
+  f.precision(6);
+  const PartBlocks blocks = write_robot_data(rows, model, o, f, all);
+  const std::string d = gnuplot_quote(data_file);
+  const std::string under = under_the_arm(d, o.part, blocks);
+  const std::string common = common_settings(all);
+  return {f.str(), robot_png_script(rows, title, out_dir, o, d, common, under),
+          robot_gif_script(rows, title, out_dir, o, d, common, under)};
 }
 
 void draw_robot(const std::vector<TrajectoryRow>& rows, const arcsym::RobotModel& model,
