@@ -219,29 +219,31 @@ bool read_joint_list(Reader& r, const toml::table& robot, UrdfChain& chain) {
   return !r.failed();
 }
 
-void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& c) {
-  r.only_sections({"cell", "robot", "limits", "home", "tool", "drive"});
-  if (const toml::table* t = r.section("cell", {"name", "description"})) {
-    r.text(t, "cell", "name", c.name);
-    r.text(t, "cell", "description", c.description);
-  }
+/// The robot as the cell gives it, before the chain is made: a URDF's or the written-out
+/// joints' chain, or the DH rows.
+struct RobotForm {
+  UrdfChain chain;                ///< URDF or written-out joints
+  DhRows6 rows{};                 ///< standard or modified DH
+  bool limits_from_urdf = false;  ///< the URDF gives limits and velocity ratings
+};
 
-  // The robot: exactly one of a DH table, a URDF, or the joints written out.
+/// [robot], checked for its form: exactly one of a DH table, a URDF, or the joints written out,
+/// with no key of another form (it would be ignored silently). nullptr after a failure.
+const toml::table* robot_section(Reader& r) {
   const toml::table* robot =
       r.section("robot", {"dh", "rows", "urdf", "base_link", "tip_link", "joint", "flange"});
   if (!robot) {
     r.fail(nullptr,
            "the cell has no [robot] (dh = \"standard\" with rows, urdf = \"FILE\", or "
            "[[robot.joint]] tables)");
-    return;
+    return nullptr;
   }
   const int forms = int(robot->get("dh") != nullptr) + int(robot->get("urdf") != nullptr) +
                     int(robot->get("joint") != nullptr);
   if (forms != 1) {
     r.fail(robot, "[robot] must give exactly one of dh (with rows), urdf, or [[robot.joint]]");
-    return;
+    return nullptr;
   }
-  // Keys of another form would be ignored silently: refuse them.
   const auto foreign = [&](std::initializer_list<const char*> keys, const char* form) {
     for (const char* k : keys)
       if (const toml::node* n = robot->get(k))
@@ -250,81 +252,97 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
   if (robot->get("dh")) foreign({"urdf", "base_link", "tip_link", "joint", "flange"}, "dh rows");
   if (robot->get("urdf")) foreign({"rows", "joint", "flange"}, "a URDF");
   if (robot->get("joint")) foreign({"rows", "base_link", "tip_link"}, "[[robot.joint]] tables");
-  if (r.failed()) return;
-  UrdfChain chain;
-  DhRows6 rows{};
-  bool limits_from_urdf = false;
+  if (r.failed()) return nullptr;
+  return robot;
+}
+
+/// The robot of [robot] in its form: DH rows, a URDF (relative to base_dir, read by
+/// urdf_reader) or the joints written out. Fills f, c.source and c.joint_names (and c.urdf,
+/// c.base_link, c.tip_link for a URDF). False after a failure.
+bool read_robot(Reader& r, const toml::table& robot, const std::string& base_dir,
+                UrdfReader urdf_reader, Cell& c, RobotForm& f) {
   std::string dh_kind;
-  if (robot->get("dh")) {
-    r.text(robot, "robot", "dh", dh_kind);
+  if (robot.get("dh")) {
+    r.text(&robot, "robot", "dh", dh_kind);
     if (dh_kind != "standard" && dh_kind != "modified")
-      r.fail(robot->get("dh"),
+      r.fail(robot.get("dh"),
              "robot.dh must be \"standard\" (Rz(theta) Tz(d) Tx(a) Rx(alpha)) "
              "or \"modified\" (Rx(alpha) Tx(a) Rz(theta) Tz(d), Craig)");
-    if (r.failed() || !read_dh_rows(r, *robot, rows)) return;
+    if (r.failed() || !read_dh_rows(r, robot, f.rows)) return false;
     c.source = dh_kind == "standard" ? ChainSource::dh : ChainSource::modified_dh;
     for (int i = 0; i < 6; ++i) c.joint_names[i] = "joint " + std::to_string(i + 1);
-  } else if (robot->get("urdf")) {
+  } else if (robot.get("urdf")) {
     std::string file;
-    r.text(robot, "robot", "urdf", file);
-    r.text(robot, "robot", "base_link", c.base_link);
-    r.text(robot, "robot", "tip_link", c.tip_link);
+    r.text(&robot, "robot", "urdf", file);
+    r.text(&robot, "robot", "base_link", c.base_link);
+    r.text(&robot, "robot", "tip_link", c.tip_link);
     if (c.base_link.empty() || c.tip_link.empty())
-      r.fail(robot->get("urdf"),
+      r.fail(robot.get("urdf"),
              "robot.urdf needs robot.base_link and robot.tip_link (the "
              "chain runs from the base link to the flange link)");
-    if (r.failed()) return;
+    if (r.failed()) return false;
     c.urdf = join_path(base_dir, file);
     if (!urdf_reader) {
-      r.fail(robot->get("urdf"),
+      r.fail(robot.get("urdf"),
              "robot.urdf: this program reads no URDF (weldctl and puma-drives are static "
              "programs for the target, built without urdfdom); give it the cell with its joints "
              "written out, made on a host by: weldpath cell resolve --cell " +
                  r.source() + " --out RESOLVED.toml");
-      return;
+      return false;
     }
     std::string why;
-    if (!urdf_reader(c.urdf, c.base_link, c.tip_link, chain, why)) {
-      r.fail(robot->get("urdf"), "robot.urdf: " + why);
-      return;
+    if (!urdf_reader(c.urdf, c.base_link, c.tip_link, f.chain, why)) {
+      r.fail(robot.get("urdf"), "robot.urdf: " + why);
+      return false;
     }
     c.source = ChainSource::urdf;
-    c.joint_names = chain.names;
-    limits_from_urdf = true;
+    c.joint_names = f.chain.names;
+    f.limits_from_urdf = true;
   } else {
-    if (!read_joint_list(r, *robot, chain)) return;
+    if (!read_joint_list(r, robot, f.chain)) return false;
     c.source = ChainSource::joints;
-    c.joint_names = chain.names;
+    c.joint_names = f.chain.names;
     for (int i = 0; i < 6; ++i)
       if (c.joint_names[i].empty()) c.joint_names[i] = "joint " + std::to_string(i + 1);
   }
+  return true;
+}
 
-  // The torch: the electrode frame in the flange frame, electrode along its z axis.
+/// [tool], the electrode frame in the flange frame (electrode along its z axis), and the
+/// augmented chain of f's robot with it. Reads c.source; fills c.model.tool and c.model.chain.
+/// False after a failure.
+bool read_tool(Reader& r, const RobotForm& f, Cell& c) {
   const toml::table* tool = r.section("tool", {"xyz", "rpy", "rpy_deg", "quaternion", "axis"});
   if (!tool) {
     r.fail(nullptr,
            "the cell has no [tool] (the electrode frame on the flange: xyz and rpy, "
            "quaternion or axis)");
-    return;
+    return false;
   }
   if (!tool->get("xyz")) r.fail(tool, "tool.xyz (the electrode tip on the flange) is missing");
   c.model.tool = read_frame(r, *tool, "tool", true);
-  if (r.failed()) return;
+  if (r.failed()) return false;
   if (c.source == ChainSource::dh)
-    c.model.chain = augmented_dh_chain(rows, c.model.tool);
+    c.model.chain = augmented_dh_chain(f.rows, c.model.tool);
   else if (c.source == ChainSource::modified_dh)
-    c.model.chain = augmented_modified_dh_chain(rows, c.model.tool);
+    c.model.chain = augmented_modified_dh_chain(f.rows, c.model.tool);
   else
-    c.model.chain = augmented_joint_chain(chain.joints, chain.flange, c.model.tool);
+    c.model.chain = augmented_joint_chain(f.chain.joints, f.chain.flange, c.model.tool);
+  return true;
+}
 
-  // Limits: the URDF's where it has them, or the file's (which override a URDF's).
+/// [limits]: the URDF's where it has them, or the file's (which override a URDF's), every joint
+/// limited and not inverted; theta_R (default the middle) inside them. robot is where a missing
+/// [limits] is reported. Reads f and c.joint_names; fills c.model.limits and c.model.theta_R.
+/// False after a failure that ends the reading (a bad theta_R does not).
+bool read_limits(Reader& r, const toml::table* robot, const RobotForm& f, Cell& c) {
   const toml::table* lim =
       r.section("limits", {"min", "min_deg", "max", "max_deg", "theta_R", "theta_R_deg"});
   JointLimits limits;
   std::array<bool, 6> have{};
-  if (limits_from_urdf) {
-    limits = chain.limits;
-    have = chain.has_limits;
+  if (f.limits_from_urdf) {
+    limits = f.chain.limits;
+    have = f.chain.has_limits;
   }
   const bool file_min = Reader::has_angle(lim, "min"), file_max = Reader::has_angle(lim, "max");
   if (file_min != file_max) r.fail(lim, "limits: give both min and max (or min_deg and max_deg)");
@@ -333,21 +351,21 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
     r.angles<6>(lim, "limits", "max", limits.max, -kAngleBound, kAngleBound);
     have.fill(true);
   }
-  if (r.failed()) return;
+  if (r.failed()) return false;
   for (int i = 0; i < 6; ++i) {
     if (!have[i]) {
       r.fail(lim ? static_cast<const toml::node*>(lim) : robot,
              "joint " + std::to_string(i + 1) + " (" + c.joint_names[i] + ") has no limits" +
-                 (limits_from_urdf ? " in the URDF (a continuous joint)" : "") +
+                 (f.limits_from_urdf ? " in the URDF (a continuous joint)" : "") +
                  ": give [limits] min and max (radians, or min_deg/max_deg)");
-      return;
+      return false;
     }
     if (!(limits.min(i) < limits.max(i))) {
       r.fail(lim ? static_cast<const toml::node*>(lim) : robot,
              "joint " + std::to_string(i + 1) + " (" + c.joint_names[i] +
                  "): the limits are inverted or empty (min " + Reader::num(limits.min(i)) +
                  " >= max " + Reader::num(limits.max(i)) + " rad)");
-      return;
+      return false;
     }
   }
   c.model.limits = limits;
@@ -357,7 +375,12 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
     if (c.model.theta_R(i) < limits.min(i) || c.model.theta_R(i) > limits.max(i))
       r.fail(lim->get("theta_R") ? lim->get("theta_R") : Reader::node(lim, "theta_R_deg"),
              "limits.theta_R: joint " + std::to_string(i + 1) + " lies outside its limits");
+  return true;
+}
 
+/// [home]: the home pose (default theta_R), inside the limits. Reads c.model; fills c.home.
+void read_home(Reader& r, Cell& c) {
+  const JointLimits& limits = c.model.limits;
   c.home = c.model.theta_R;
   const toml::table* home = r.section("home", {"theta", "theta_deg"});
   r.angles<6>(home, "home", "theta", c.home, -kAngleBound, kAngleBound);
@@ -365,8 +388,13 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
     if (c.home(i) < limits.min(i) || c.home(i) > limits.max(i))
       r.fail(home, "home: joint " + std::to_string(i + 1) + " (" + c.joint_names[i] +
                        ") lies outside its limits");
+}
 
-  // Six drives, one per joint in joint order; each node id once.
+/// Six [[drive]] tables, one per joint in joint order, each node id once; each drive's software
+/// limits (0x607D) are its joint's limits through its encoder. Reads f (a URDF's velocity
+/// ratings) and c.model.limits; fills c.drives.
+void read_drives(Reader& r, const RobotForm& f, Cell& c) {
+  const JointLimits& limits = c.model.limits;
   const toml::node* dn = r.root().get("drive");
   const toml::array* drives = dn ? dn->as_array() : nullptr;
   if (!drives || drives->size() != 6) {
@@ -385,8 +413,8 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
     CellDrive& d = c.drives[i];
     d.node_id = static_cast<std::uint8_t>(i + 1);
     // A URDF's <limit velocity> is the joint's rating unless the drive says otherwise.
-    if (limits_from_urdf && chain.max_velocity(static_cast<int>(i)) > 0.0)
-      d.max_velocity = chain.max_velocity(static_cast<int>(i));
+    if (f.limits_from_urdf && f.chain.max_velocity(static_cast<int>(i)) > 0.0)
+      d.max_velocity = f.chain.max_velocity(static_cast<int>(i));
     read_drive(r, *t, name, d);
     if (!r.failed() && !ids.insert(d.node_id).second)
       r.fail(t->get("node_id"), name + ".node_id " + std::to_string(d.node_id) +
@@ -404,6 +432,25 @@ void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& 
     d.setup.min_position_counts = counts.min_counts;
     d.setup.max_position_counts = counts.max_counts;
   }
+}
+
+/// The whole cell file: [cell]'s name, the robot, the tool and chain, the limits, home and the
+/// drives, each in turn (each later one checked against the earlier ones). Fills c; the first
+/// problem fails r.
+void read(Reader& r, const std::string& base_dir, UrdfReader urdf_reader, Cell& c) {
+  r.only_sections({"cell", "robot", "limits", "home", "tool", "drive"});
+  if (const toml::table* t = r.section("cell", {"name", "description"})) {
+    r.text(t, "cell", "name", c.name);
+    r.text(t, "cell", "description", c.description);
+  }
+  const toml::table* robot = robot_section(r);
+  if (!robot) return;
+  RobotForm f;
+  if (!read_robot(r, *robot, base_dir, urdf_reader, c, f)) return;
+  if (!read_tool(r, f, c)) return;
+  if (!read_limits(r, robot, f, c)) return;
+  read_home(r, c);
+  read_drives(r, f, c);
 }
 
 /// A TOML basic string: quotes, backslashes and control characters escaped.
