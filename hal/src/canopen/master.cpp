@@ -1,6 +1,7 @@
 #include "arcsym/hal/canopen/master.hpp"
 
 #include <cstdio>
+#include <optional>
 
 namespace arcsym::hal::canopen {
 namespace {
@@ -215,6 +216,133 @@ bool CanopenMaster::configure(Axis& a, std::size_t axis, std::int64_t now) {
   return false;
 }
 
+/// Bring-up's deadline passed: the failure names the phase and the last drive not yet in
+/// Operation Enabled (and whether it ever sent a TPDO). Returns fail(Timeout).
+BusStatus CanopenMaster::fail_bring_up_timeout() {
+  int stuck = -1;
+  for (std::size_t i = 0; i < kAxes; ++i)
+    if (axes_[i].present && axes_[i].state != Cia402State::OperationEnabled) stuck = int(i);
+  const Axis* a = stuck >= 0 ? &axes_[std::size_t(stuck)] : nullptr;
+  std::snprintf(failure_, sizeof failure_,
+                "bring-up timed out in phase %d; node %d last state %s%s", int(phase_),
+                a ? a->id : 0, a ? to_string(a->state) : "-",
+                a && !a->tpdo_seen && phase_ == Phase::Enable ? " (no TPDO received)" : "");
+  return fail(BusStatus::Timeout);
+}
+
+/// Boot phase: waits until every node announced boot-up (or boot_wait_ns passed: a node that
+/// does not announce it may still be there; SDO 0x1000 decides), then starts each node's
+/// bring-up script. nullopt: on to the Configure phase in this step; else the step's result.
+std::optional<BusStatus> CanopenMaster::step_boot(std::int64_t now) {
+  bool all = true;
+  for (const Axis& a : axes_) all = all && (!a.present || a.heartbeat.booted());
+  all = all && (!source_.present || source_.heartbeat.booted());
+  // A drive that does not announce boot-up may still be there; SDO 0x1000 decides.
+  if (!all && now - phase_start_ns_ < cfg_.boot_wait_ns) return BusStatus::NotReady;
+  phase_ = Phase::Configure;
+  for (std::size_t i = 0; i < kAxes; ++i)
+    if (axes_[i].present && !configure(axes_[i], i, now)) return fail(config_failure_);
+  if (source_.present && !configure(source_, kAxes, now)) return fail(config_failure_);
+  return std::nullopt;
+}
+
+/// Configure phase: runs every node's bring-up script (SDO retries included) as far as it can
+/// go now; once all are done, starts the nodes (NMT Start) and the SYNCs. nullopt: on to the
+/// Enable phase in this step; else the step's result.
+std::optional<BusStatus> CanopenMaster::step_configure(std::int64_t now) {
+  bool all_done = true;
+  for (std::size_t i = 0; i < kAxes; ++i) {
+    Axis& a = axes_[i];
+    if (!a.present) continue;
+    Frame retry{};
+    if (a.sdo.poll(now, retry)) send(retry);
+    if (!configure(a, i, now)) return fail(config_failure_);
+    all_done = all_done && a.configured;
+  }
+  if (source_.present) {
+    Frame retry{};
+    if (source_.sdo.poll(now, retry)) send(retry);
+    if (!configure(source_, kAxes, now)) return fail(config_failure_);
+    all_done = all_done && source_.configured;
+  }
+  if (!all_done) return BusStatus::NotReady;
+  for (const Axis& a : axes_)
+    if (a.present) send(encode_nmt(NmtCommand::Start, a.id));
+  if (source_.present) send(encode_nmt(NmtCommand::Start, source_.id));
+  phase_ = Phase::Enable;
+  next_sync_ns_ = now;
+  return std::nullopt;
+}
+
+/// Enable phase, once per cycle: fails on a lost heartbeat or a drive outside its limits, else
+/// steps each drive's controlword toward Operation Enabled, holding it where it is, and sends
+/// the process data; done once every drive is enabled and heard and the power source sends.
+/// nullopt: the step goes on (NotReady); else its result (Ok once running).
+std::optional<BusStatus> CanopenMaster::step_enable(std::int64_t now) {
+  check_heartbeats(now);
+  for (const Axis& a : axes_) {
+    if (a.present && a.heartbeat.lost()) {
+      std::snprintf(failure_, sizeof failure_, "node %u: heartbeat lost during bring-up", a.id);
+      return fail(BusStatus::Fault);
+    }
+  }
+  if (source_.present && source_.heartbeat.lost()) {
+    std::snprintf(failure_, sizeof failure_,
+                  "node %u (power source): heartbeat lost during bring-up", source_.id);
+    return fail(BusStatus::Fault);
+  }
+  if (now < next_sync_ns_) return BusStatus::NotReady;
+  next_sync_ns_ += cfg_.cycle_ns;
+  if (next_sync_ns_ <= now) next_sync_ns_ = now + cfg_.cycle_ns;  // do not burst to catch up
+  bool all_enabled = true;
+  for (std::size_t i = 0; i < kAxes; ++i) {
+    Axis& a = axes_[i];
+    if (!a.present) continue;
+    if (!a.tpdo_seen) {
+      a.cw = controlword::kDisableVoltage;
+      all_enabled = false;
+      continue;
+    }
+    // Holding a drive where it is must not mean commanding it beyond its limits (an arm moved
+    // there by hand, or a corrupt TPDO): it is not enabled at all.
+    const DriveSetup& d = cfg_.drives[i];
+    if (outside_limits(d, a.actual)) {
+      std::snprintf(failure_, sizeof failure_,
+                    "node %u: position %ld counts is outside its limits [%ld, %ld]: not enabled",
+                    a.id, long{a.actual}, long{d.min_position_counts}, long{d.max_position_counts});
+      return fail(BusStatus::Fault);
+    }
+    const bool enabled = a.state == Cia402State::OperationEnabled;
+    // Hold the drive where it is until it is enabled; once enabled keep that hold target.
+    if (!enabled) a.target = a.actual;
+    a.cw = controlword_toward_enabled(a.state, a.cw);
+    all_enabled = all_enabled && enabled && a.heartbeat.seen();
+  }
+  // The power source is up once it sends its process data and its heartbeat.
+  if (source_.present) all_enabled = all_enabled && source_.tpdo_seen && source_.heartbeat.seen();
+  if (all_enabled) {
+    enter_running();
+    return BusStatus::Ok;
+  }
+  send_process_data(nullptr, now);
+  return std::nullopt;
+}
+
+/// Bring-up done: the master runs, and the faults and EMCYs of the resets during bring-up are
+/// forgotten; the feedback is filled from the last process data.
+void CanopenMaster::enter_running() {
+  phase_ = Phase::Done;
+  mode_ = Mode::Running;
+  for (Axis& a : axes_) {  // resets during bring-up
+    a.fault = false;
+    a.emcy.reset();
+  }
+  source_.fault = false;
+  source_.emcy.reset();
+  arc_emcy_ = 0;
+  fill_feedback();
+}
+
 BusStatus CanopenMaster::step_bring_up() {
   if (mode_ != Mode::BringUp) return BusStatus::NotReady;
   const std::int64_t now = clock_.now_ns();
@@ -222,112 +350,13 @@ BusStatus CanopenMaster::step_bring_up() {
   drain(now);
   if (config_failure_ != BusStatus::Ok) return fail(config_failure_);  // abort or bad value
   if (transport_failed_) return fail(BusStatus::TransportError);
-  if (now > deadline_ns_) {
-    int stuck = -1;
-    for (std::size_t i = 0; i < kAxes; ++i)
-      if (axes_[i].present && axes_[i].state != Cia402State::OperationEnabled) stuck = int(i);
-    const Axis* a = stuck >= 0 ? &axes_[std::size_t(stuck)] : nullptr;
-    std::snprintf(failure_, sizeof failure_,
-                  "bring-up timed out in phase %d; node %d last state %s%s", int(phase_),
-                  a ? a->id : 0, a ? to_string(a->state) : "-",
-                  a && !a->tpdo_seen && phase_ == Phase::Enable ? " (no TPDO received)" : "");
-    return fail(BusStatus::Timeout);
-  }
-
-  if (phase_ == Phase::Boot) {
-    bool all = true;
-    for (const Axis& a : axes_) all = all && (!a.present || a.heartbeat.booted());
-    all = all && (!source_.present || source_.heartbeat.booted());
-    // A drive that does not announce boot-up may still be there; SDO 0x1000 decides.
-    if (!all && now - phase_start_ns_ < cfg_.boot_wait_ns) return BusStatus::NotReady;
-    phase_ = Phase::Configure;
-    for (std::size_t i = 0; i < kAxes; ++i)
-      if (axes_[i].present && !configure(axes_[i], i, now)) return fail(config_failure_);
-    if (source_.present && !configure(source_, kAxes, now)) return fail(config_failure_);
-  }
-
-  if (phase_ == Phase::Configure) {
-    bool all_done = true;
-    for (std::size_t i = 0; i < kAxes; ++i) {
-      Axis& a = axes_[i];
-      if (!a.present) continue;
-      Frame retry{};
-      if (a.sdo.poll(now, retry)) send(retry);
-      if (!configure(a, i, now)) return fail(config_failure_);
-      all_done = all_done && a.configured;
-    }
-    if (source_.present) {
-      Frame retry{};
-      if (source_.sdo.poll(now, retry)) send(retry);
-      if (!configure(source_, kAxes, now)) return fail(config_failure_);
-      all_done = all_done && source_.configured;
-    }
-    if (!all_done) return BusStatus::NotReady;
-    for (const Axis& a : axes_)
-      if (a.present) send(encode_nmt(NmtCommand::Start, a.id));
-    if (source_.present) send(encode_nmt(NmtCommand::Start, source_.id));
-    phase_ = Phase::Enable;
-    next_sync_ns_ = now;
-  }
-
-  if (phase_ == Phase::Enable) {
-    check_heartbeats(now);
-    for (const Axis& a : axes_) {
-      if (a.present && a.heartbeat.lost()) {
-        std::snprintf(failure_, sizeof failure_, "node %u: heartbeat lost during bring-up", a.id);
-        return fail(BusStatus::Fault);
-      }
-    }
-    if (source_.present && source_.heartbeat.lost()) {
-      std::snprintf(failure_, sizeof failure_,
-                    "node %u (power source): heartbeat lost during bring-up", source_.id);
-      return fail(BusStatus::Fault);
-    }
-    if (now < next_sync_ns_) return BusStatus::NotReady;
-    next_sync_ns_ += cfg_.cycle_ns;
-    if (next_sync_ns_ <= now) next_sync_ns_ = now + cfg_.cycle_ns;  // do not burst to catch up
-    bool all_enabled = true;
-    for (std::size_t i = 0; i < kAxes; ++i) {
-      Axis& a = axes_[i];
-      if (!a.present) continue;
-      if (!a.tpdo_seen) {
-        a.cw = controlword::kDisableVoltage;
-        all_enabled = false;
-        continue;
-      }
-      // Holding a drive where it is must not mean commanding it beyond its limits (an arm moved
-      // there by hand, or a corrupt TPDO): it is not enabled at all.
-      const DriveSetup& d = cfg_.drives[i];
-      if (outside_limits(d, a.actual)) {
-        std::snprintf(failure_, sizeof failure_,
-                      "node %u: position %ld counts is outside its limits [%ld, %ld]: not enabled",
-                      a.id, long{a.actual}, long{d.min_position_counts},
-                      long{d.max_position_counts});
-        return fail(BusStatus::Fault);
-      }
-      const bool enabled = a.state == Cia402State::OperationEnabled;
-      // Hold the drive where it is until it is enabled; once enabled keep that hold target.
-      if (!enabled) a.target = a.actual;
-      a.cw = controlword_toward_enabled(a.state, a.cw);
-      all_enabled = all_enabled && enabled && a.heartbeat.seen();
-    }
-    // The power source is up once it sends its process data and its heartbeat.
-    if (source_.present) all_enabled = all_enabled && source_.tpdo_seen && source_.heartbeat.seen();
-    if (all_enabled) {
-      phase_ = Phase::Done;
-      mode_ = Mode::Running;
-      for (Axis& a : axes_) {  // resets during bring-up
-        a.fault = false;
-        a.emcy.reset();
-      }
-      source_.fault = false;
-      source_.emcy.reset();
-      arc_emcy_ = 0;
-      fill_feedback();
-      return BusStatus::Ok;
-    }
-    send_process_data(nullptr, now);
-  }
+  if (now > deadline_ns_) return fail_bring_up_timeout();
+  if (phase_ == Phase::Boot)
+    if (const std::optional<BusStatus> s = step_boot(now)) return *s;
+  if (phase_ == Phase::Configure)
+    if (const std::optional<BusStatus> s = step_configure(now)) return *s;
+  if (phase_ == Phase::Enable)
+    if (const std::optional<BusStatus> s = step_enable(now)) return *s;
   return transport_failed_ ? fail(BusStatus::TransportError) : BusStatus::NotReady;
 }
 

@@ -35,6 +35,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "arcsym/hal/bus_load.hpp"
 #include "arcsym/hal/canopen/bring_up.hpp"
@@ -130,6 +131,12 @@ class CanopenMaster final : public DriveBus {
   void handle_sdo(Axis& a, std::size_t slot, const Frame& f, std::int64_t now);
   // Runs an axis's bring-up script as far as it can go now; false after a failure.
   bool configure(Axis& a, std::size_t axis, std::int64_t now);
+  // The phases of step_bring_up: nullopt goes on to the next phase in the same step.
+  BusStatus fail_bring_up_timeout();
+  std::optional<BusStatus> step_boot(std::int64_t now);
+  std::optional<BusStatus> step_configure(std::int64_t now);
+  std::optional<BusStatus> step_enable(std::int64_t now);
+  void enter_running();
   void check_heartbeats(std::int64_t now);
   void check_drive_faults(std::int64_t now);
   void send_process_data(const JointVector* targets, std::int64_t now);
