@@ -292,7 +292,8 @@ void start_self_test_watcher(Weldctl& s) {
     watch.approach_planned = approach_cycles(s.cfg, from, s.path_start.head<6>());
     watch.samples_needed = static_cast<std::uint32_t>(std::ceil(s.opts.self_test_s / dt - 1e-9));
     const double planned = watch.approach_planned * dt + s.opts.self_test_s;
-    watch.deadline_s = planned + 5.0 + 0.25 * planned;
+    watch.deadline_s = s.opts.self_test_deadline_s > 0.0 ? s.opts.self_test_deadline_s
+                                                         : planned + 5.0 + 0.25 * planned;
     std::printf(
         "weldctl: self-test: approach of %u cycles (%.2f s) to the pipe-bride start, then %u "
         "path samples (%.3g s), then stop; deadline %.1f s\n",

@@ -46,7 +46,8 @@ struct Args {
   const char* json = nullptr;
   const char* record = nullptr;
   bool exit_after_run = false;
-  double self_test_s = 0.0;  // > 0: --self-test
+  double self_test_s = 0.0;           // > 0: --self-test
+  double self_test_deadline_s = 0.0;  // > 0: --self-test-deadline
 };
 
 /// The last command-line error, for the self-test's verdict line.
@@ -90,6 +91,8 @@ void usage(FILE* f) {
       "                   deadline. Prints one line 'weldctl: self-test passed: ...' (exit 0) or\n"
       "                   'weldctl: self-test failed: REASON' on stdout; exit 5 if the controller\n"
       "                   entered fault, 6 for any other self-test failure (2, 3, 4 as ever)\n"
+      "  --self-test-deadline S\n"
+      "                   the self-test's deadline in seconds (1 to 3600) instead of its own\n"
       "  --bench-cycle    timing run: the real cycle following a streamed pipe-bride path on\n"
       "                   simulated drives; histograms of wake-up latency and compute time\n",
       f);
@@ -160,6 +163,9 @@ bool parse_args(int argc, char** argv, Args& a) {
         arg_error("--self-test SECONDS must be in [0.1, 60]");
         return false;
       }
+    } else if (!std::strcmp(s, "--self-test-deadline")) {
+      if (!number(s, d) || d < 1 || d > 3600) return false;
+      a.self_test_deadline_s = d;
     } else if (!std::strcmp(s, "--json")) {
       if (!(a.json = value(s))) return false;
     } else if (!std::strcmp(s, "-h") || !std::strcmp(s, "--help")) {
@@ -178,6 +184,10 @@ bool parse_args(int argc, char** argv, Args& a) {
     arg_error(
         "--self-test does not go with --bench-cycle, --check-config, --cycles or "
         "--exit-after-run");
+    return false;
+  }
+  if (a.self_test_deadline_s > 0.0 && !(a.self_test_s > 0.0)) {
+    arg_error("--self-test-deadline goes with --self-test only");
     return false;
   }
   return true;
@@ -222,6 +232,7 @@ int main(int argc, char** argv) {
   opts.record_csv = args.record ? args.record : "";
   opts.exit_after_run = args.exit_after_run;
   opts.self_test_s = args.self_test_s;
+  opts.self_test_deadline_s = args.self_test_deadline_s;
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;

@@ -5,7 +5,8 @@
 # a weld (weldctl --self-test: the approach, then the streamed pipe-bride), and checks
 #   - the verdict: a silent node is a heartbeat loss, an EMCY a drive fault (exit 5, the node
 #     named); dropped or delayed frames within the bounds neither fault nor stop the weld (the
-#     self-test passes, or its deadline passes with the controller still following);
+#     self-test passes: its deadline is set far beyond any stall of the emulated target, so a
+#     seed passes only on the outcome it asks for);
 #   - the record: every commanded joint rate within its velocity limit, every change of rate
 #     within its acceleration limit while the drives follow (not in fault), the commands held
 #     once in fault, the last row in the state the verdict names.
@@ -40,7 +41,8 @@ while [ "$seed" -lt $((first + count)) ]; do
     *) cmd="delay $param"; want="self-test passed" ;;
   esac
   start_drives /tmp/drives.log --initial-rad "$home" --seed "$seed" --at "$at:$cmd" || exit 1
-  weldctl --config /tmp/weldctl.toml --self-test 2 --record /tmp/record.csv >/tmp/weldctl.log 2>&1
+  weldctl --config /tmp/weldctl.toml --self-test 2 --self-test-deadline 600 --record /tmp/record.csv \
+    >/tmp/weldctl.log 2>&1
   rc=$?
   stop_drives
   verdict=$(grep 'self-test' /tmp/weldctl.log | tail -1)
@@ -68,10 +70,6 @@ while [ "$seed" -lt $((first + count)) ]; do
   ok=1
   case "$verdict" in
     *"$want"*) ;;
-    # A benign fault: what matters is that nothing stopped the weld. On a loaded host the TCG
-    # guest runs the cycle at half speed and the self-test's deadline can pass with the
-    # controller still following: no fault, no stop, which is what this checks.
-    *"deadline passed"*"in state running"*) [ "$want" = "self-test passed" ] || ok=0 ;;
     *) ok=0 ;;
   esac
   [ -z "$problems" ] || ok=0

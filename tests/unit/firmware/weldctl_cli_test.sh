@@ -38,4 +38,6 @@ printf '[controller]\nk_null = "fast"\n' >"$dir/bad.toml"
 expect 2 "configuration rejected: $dir/bad.toml:2:" -- "$weldctl" --config "$dir/bad.toml" --check-config
 expect 2 "cannot open the configuration file" -- "$weldctl" --config "$dir/none.toml" --check-config
 expect 2 "unknown argument '--no-such-option'" -- "$weldctl" --no-such-option
+expect 2 "self-test-deadline goes with --self-test only" -- \
+  "$weldctl" --config "$dir/vcan.toml" --self-test-deadline 30 --check-config
 exit $fail

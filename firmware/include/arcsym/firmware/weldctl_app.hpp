@@ -27,6 +27,9 @@ struct AppOptions {
   /// one verdict line `weldctl: self-test passed: ...` or `weldctl: self-test failed: REASON`
   /// goes to stdout.
   double self_test_s = 0.0;
+  /// > 0: the self-test's deadline [s] instead of its own (the approach and the path's time, plus
+  /// 5 s and a quarter); a test on a slow emulated target waits for the outcome it asks for
+  double self_test_deadline_s = 0.0;
 };
 
 /// Exit statuses:
