@@ -114,85 +114,73 @@ JointFigures figures(const std::vector<TrajectoryRow>& rows, std::size_t first, 
   return f;
 }
 
-}  // namespace
-
-SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
-  if (o.turns < 1) throw std::runtime_error("turns must be >= 1");
-  if (o.turns > 1 && !path.closed())
-    throw std::runtime_error("the path is not closed: only one turn can be simulated");
-  arcsym::ControllerConfig cfg = o.controller;
-  if (!(cfg.allowable_deviation.array() > 0.0).all())
-    throw std::runtime_error("allowable deviations must be > 0");
-  const int steps = steps_per_turn(path, cfg.dt);
-  if (static_cast<long>(steps) * o.turns > kMaxCycles)
-    throw std::runtime_error("run too long: " + std::to_string(static_cast<long>(steps) * o.turns) +
-                             " cycles");
-
-  // The eq. 8 iteration runs the same turn many times: its samples are taken once.
-  const std::vector<arcsym::PathSample> samples =
-      cfg.strategy == arcsym::Strategy::mean
-          ? sample_turn(path, o.placement, steps, cfg.dt, o.threads)
-          : std::vector<arcsym::PathSample>{};
-  SimulationResult r;
-  r.strategy = cfg.strategy;
-  const arcsym::Vec6 first_bar = o.theta_bar ? *o.theta_bar : cfg.model.theta_R;
-  if (cfg.strategy == arcsym::Strategy::mid) cfg.theta_bar = first_bar;
-  if (cfg.strategy == arcsym::Strategy::mean) {
-    // Eq. 8 by fixed-point iteration: start from theta_R, run a turn, take its mean, repeat.
-    Vec6 bar = first_bar;
-    // Anderson mixing (o.mean_acceleration > 0): the next guess is the combination of the last
-    // few images g(x) whose residuals g(x) - x cancel best in least squares, instead of the
-    // last image alone. Stopping is the same test on the same quantity (|g(x) - x| below the
-    // tolerance, g(x) the answer), so both converge to the fixed point to the same tolerance;
-    // the mixing needs far fewer turns where the plain iteration contracts slowly.
-    const int m = std::clamp(o.mean_acceleration, 0, 5);
-    Vec6 xs[6], gs[6];  // the last m + 1 guesses and their images
-    int stored = 0;
-    double last_residual = std::numeric_limits<double>::infinity();
-    for (int i = 1; i <= o.mean_max_iterations; ++i) {
-      cfg.theta_bar = bar;
-      const Vec6 next = mean_over_turn(arcsym::make_controller(cfg), path, o, samples);
-      const double change = (next - bar).cwiseAbs().maxCoeff();
-      r.mean_iterations = i;
-      if (o.on_mean_iteration) o.on_mean_iteration(i, change);
-      if (change < o.mean_tolerance || m == 0 || !std::isfinite(change)) {
-        bar = next;
-        if (change < o.mean_tolerance) {
-          r.mean_converged = true;
-          break;
-        }
-        continue;
-      }
-      // A residual that grew means the history describes the map badly here: start again.
-      if (change > last_residual) stored = 0;
-      last_residual = change;
-      if (stored == m + 1) {
-        for (int k = 1; k <= m; ++k) xs[k - 1] = xs[k], gs[k - 1] = gs[k];
-        --stored;
-      }
-      xs[stored] = bar;
-      gs[stored] = next;
-      ++stored;
-      if (stored < 2) {
-        bar = next;
-        continue;
-      }
-      // min |f_last - dF gamma|, f = g - x, dF's columns the differences of successive f.
-      const int cols = stored - 1;
-      Eigen::Matrix<double, 6, Eigen::Dynamic> dF(6, cols), dG(6, cols);
-      for (int k = 0; k < cols; ++k) {
-        dF.col(k) = (gs[k + 1] - xs[k + 1]) - (gs[k] - xs[k]);
-        dG.col(k) = gs[k + 1] - gs[k];
-      }
-      const Vec6 f = gs[stored - 1] - xs[stored - 1];
-      const Eigen::VectorXd gamma = dF.completeOrthogonalDecomposition().solve(f);
-      const Vec6 mixed = gs[stored - 1] - dG * gamma;
-      bar = mixed.allFinite() ? mixed : next;
-    }
+/// Eq. 8 by fixed-point iteration from first_bar, accelerated by Anderson mixing when
+/// o.mean_acceleration > 0. Reads the path, its turn's samples and cfg (whose theta_bar it sets
+/// for each turn); fills r.mean_iterations and r.mean_converged; returns theta_Lambda.
+Vec6 iterate_mean(const WeldPath& path, const SimulationOptions& o, arcsym::ControllerConfig cfg,
+                  const std::vector<arcsym::PathSample>& samples, const Vec6& first_bar,
+                  SimulationResult& r) {
+  // Eq. 8 by fixed-point iteration: start from theta_R, run a turn, take its mean, repeat.
+  Vec6 bar = first_bar;
+  // Anderson mixing (o.mean_acceleration > 0): the next guess is the combination of the last
+  // few images g(x) whose residuals g(x) - x cancel best in least squares, instead of the
+  // last image alone. Stopping is the same test on the same quantity (|g(x) - x| below the
+  // tolerance, g(x) the answer), so both converge to the fixed point to the same tolerance;
+  // the mixing needs far fewer turns where the plain iteration contracts slowly.
+  const int m = std::clamp(o.mean_acceleration, 0, 5);
+  Vec6 xs[6], gs[6];  // the last m + 1 guesses and their images
+  int stored = 0;
+  double last_residual = std::numeric_limits<double>::infinity();
+  for (int i = 1; i <= o.mean_max_iterations; ++i) {
     cfg.theta_bar = bar;
+    const Vec6 next = mean_over_turn(arcsym::make_controller(cfg), path, o, samples);
+    const double change = (next - bar).cwiseAbs().maxCoeff();
+    r.mean_iterations = i;
+    if (o.on_mean_iteration) o.on_mean_iteration(i, change);
+    if (change < o.mean_tolerance || m == 0 || !std::isfinite(change)) {
+      bar = next;
+      if (change < o.mean_tolerance) {
+        r.mean_converged = true;
+        break;
+      }
+      continue;
+    }
+    // A residual that grew means the history describes the map badly here: start again.
+    if (change > last_residual) stored = 0;
+    last_residual = change;
+    if (stored == m + 1) {
+      for (int k = 1; k <= m; ++k) xs[k - 1] = xs[k], gs[k - 1] = gs[k];
+      --stored;
+    }
+    xs[stored] = bar;
+    gs[stored] = next;
+    ++stored;
+    if (stored < 2) {
+      bar = next;
+      continue;
+    }
+    // min |f_last - dF gamma|, f = g - x, dF's columns the differences of successive f.
+    const int cols = stored - 1;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> dF(6, cols), dG(6, cols);
+    for (int k = 0; k < cols; ++k) {
+      dF.col(k) = (gs[k + 1] - xs[k + 1]) - (gs[k] - xs[k]);
+      dG.col(k) = gs[k + 1] - gs[k];
+    }
+    const Vec6 f = gs[stored - 1] - xs[stored - 1];
+    const Eigen::VectorXd gamma = dF.completeOrthogonalDecomposition().solve(f);
+    const Vec6 mixed = gs[stored - 1] - dG * gamma;
+    bar = mixed.allFinite() ? mixed : next;
   }
-  r.theta_bar = cfg.theta_bar;
+  return bar;
+}
 
+/// The final pass: o.turns turns of `steps` cycles from the start configuration, with cfg
+/// (theta_bar settled). Reads the path (or its turn's samples) and o; fills r.start,
+/// r.steps_per_turn, r.rows (one per cycle and the end) and the run's error and conditioning
+/// figures. Returns the number of cycles.
+std::size_t run_pass(const WeldPath& path, const SimulationOptions& o,
+                     const arcsym::ControllerConfig& cfg, int steps,
+                     const std::vector<arcsym::PathSample>& samples, SimulationResult& r) {
   const arcsym::Controller c = arcsym::make_controller(cfg);
   r.start = start_configuration(c, path, o);
   r.steps_per_turn = steps;
@@ -239,6 +227,14 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
     row.q = end.R.col(2);
   }
 
+  return cycles;
+}
+
+/// The joint figures of the whole run and of each turn (a closed path's turns of `steps`
+/// cycles, or the turns a ramped run's path names). Reads r.rows; fills r.whole and r.per_turn.
+void turn_figures(const WeldPath& path, const SimulationOptions& o,
+                  const arcsym::ControllerConfig& cfg, int steps, std::size_t cycles,
+                  SimulationResult& r) {
   r.whole = figures(r.rows, 0, cycles, cfg.model.limits, o.limit_margin);
   // A pass holding several turns (a ramped pipe-bride run): each turn from where the previous
   // one ended, at the cycle nearest to where the path says it ends.
@@ -259,6 +255,38 @@ SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
                              ? r.whole
                              : figures(r.rows, from, to, cfg.model.limits, o.limit_margin));
   }
+}
+
+}  // namespace
+
+SimulationResult simulate(const WeldPath& path, const SimulationOptions& o) {
+  if (o.turns < 1) throw std::runtime_error("turns must be >= 1");
+  if (o.turns > 1 && !path.closed())
+    throw std::runtime_error("the path is not closed: only one turn can be simulated");
+  arcsym::ControllerConfig cfg = o.controller;
+  if (!(cfg.allowable_deviation.array() > 0.0).all())
+    throw std::runtime_error("allowable deviations must be > 0");
+  const int steps = steps_per_turn(path, cfg.dt);
+  if (static_cast<long>(steps) * o.turns > kMaxCycles)
+    throw std::runtime_error("run too long: " + std::to_string(static_cast<long>(steps) * o.turns) +
+                             " cycles");
+
+  // The eq. 8 iteration runs the same turn many times: its samples are taken once.
+  const std::vector<arcsym::PathSample> samples =
+      cfg.strategy == arcsym::Strategy::mean
+          ? sample_turn(path, o.placement, steps, cfg.dt, o.threads)
+          : std::vector<arcsym::PathSample>{};
+  SimulationResult r;
+  r.strategy = cfg.strategy;
+  const arcsym::Vec6 first_bar = o.theta_bar ? *o.theta_bar : cfg.model.theta_R;
+  if (cfg.strategy == arcsym::Strategy::mid) cfg.theta_bar = first_bar;
+  if (cfg.strategy == arcsym::Strategy::mean) {
+    cfg.theta_bar = iterate_mean(path, o, cfg, samples, first_bar, r);
+  }
+  r.theta_bar = cfg.theta_bar;
+
+  const std::size_t cycles = run_pass(path, o, cfg, steps, samples, r);
+  turn_figures(path, o, cfg, steps, cycles, r);
   // Cyclic error of the whole run is that of its last turn, as summary.json defines it.
   r.whole.cyclic_error = r.per_turn.back().cyclic_error;
   return r;
